@@ -1,0 +1,14 @@
+#pragma once
+// The `videt` command's subcommands. Each add_*_command registers its options on `app` and,
+// when the subcommand is chosen, sets `action` to the function that runs it (returning the
+// process exit code). One file per subcommand: apps/<name>.cpp.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace videt::cli {
+
+using Action = std::function<int()>;
+
+
+}  // namespace videt::cli

@@ -1,0 +1,33 @@
+// videt — touch what a pair of cameras sees. Entry point: dispatches to one subcommand.
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "videt/error.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App app{"videt: stereo depth -> bas-relief model -> wire-actuated haptic rendering"};
+    app.require_subcommand(1);
+    videt::cli::Action action;
+    // Subcommands, one file each in apps/.
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        // One line: the option and what is wrong with it.
+        std::fprintf(stderr, "videt: error: %s (see --help)\n", e.what());
+        return 2;
+    }
+    try {
+        return action ? action() : 2;
+    } catch (const videt::Error& e) {
+        std::fprintf(stderr, "videt: error: %s\n", e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "videt: internal error: %s\n", e.what());
+        return 3;
+    }
+}

@@ -1,0 +1,36 @@
+#pragma once
+// Reading and writing images: PNG (8/16-bit gray and RGB, libpng), PGM/PPM (P2/P3/P5/P6,
+// 8 or 16 bit) and PFM (Middlebury float maps: 1 or 3 channels, rows stored bottom-to-top).
+// Every reader throws videt::Error with a one-line message naming the file on bad input and
+// refuses images larger than kMaxImageSide / kMaxImagePixels before allocating.
+// Every writer writes to a temporary file beside the target and renames it, so an interrupted
+// or failed write never leaves a partial file under the final name.
+#include <string>
+
+#include "videt/image.hpp"
+
+namespace videt {
+
+// A decoded image at its native sample depth: 8-bit files give values 0..255, 16-bit 0..65535.
+struct DecodedImage {
+    ImageU16 samples;
+    int bit_depth = 8;  // 8 or 16
+};
+
+// PNG or PNM, chosen by the file's signature (not its name).
+DecodedImage read_image(const std::string& path);
+// Any readable PNG/PNM as 8-bit gray: RGB goes through to_gray, 16-bit keeps its high byte.
+ImageU8 read_gray8(const std::string& path);
+// Any readable PNG/PNM as 8-bit with its own channels (1 or 3).
+ImageU8 read_image8(const std::string& path);
+
+void write_png(const std::string& path, const ImageU8& image);   // 1 or 3 channels
+void write_png(const std::string& path, const ImageU16& image);  // 16-bit, 1 or 3 channels
+enum class PnmEncoding { binary, ascii };
+void write_pnm(const std::string& path, const ImageU8& image, PnmEncoding encoding = PnmEncoding::binary);
+void write_pnm(const std::string& path, const ImageU16& image, PnmEncoding encoding = PnmEncoding::binary);
+
+ImageF32 read_pfm(const std::string& path);  // rows returned top-to-bottom
+void write_pfm(const std::string& path, const ImageF32& image);  // little endian, 1 or 3 channels
+
+}  // namespace videt

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package videt uses, then configures and builds it with CMake.
+# Usage (as root on Debian 12): bash scripts/setup.sh [BUILD_DIR]   (default: build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir=${1:-build}
+
+packages=(
+  # toolchain
+  g++ cmake ninja-build pkg-config git
+  # core library and tools
+  libeigen3-dev libpng-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # OpenCV adapter, baseline comparison and benchmarks (the core library never links it)
+  libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIDET_OPENCV=ON >/dev/null
+cmake --build "$build_dir" -j "$(nproc)"

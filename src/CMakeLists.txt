@@ -1,0 +1,10 @@
+# The core library: no OpenCV, no logging library; throws videt::Error on bad input.
+add_library(videt STATIC
+  core/thread_pool.cpp
+  image/image.cpp
+  image/atomic_file.cpp
+  image/image_io.cpp
+)
+target_include_directories(videt PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
+target_compile_features(videt PUBLIC cxx_std_20)

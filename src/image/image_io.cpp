@@ -1,0 +1,346 @@
+#include "videt/image_io.hpp"
+
+#include <png.h>
+
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "atomic_file.hpp"
+#include "videt/error.hpp"
+
+namespace videt {
+namespace {
+
+struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
+
+FilePtr open_for_reading(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw Error(path + ": cannot open: " + std::strerror(errno));
+    return FilePtr(f);
+}
+
+void check_size(const std::string& path, long long width, long long height) {
+    if (width <= 0 || height <= 0)
+        throw Error(path + ": invalid image size " + std::to_string(width) + "x" + std::to_string(height));
+    if (width > kMaxImageSide || height > kMaxImageSide || width * height > kMaxImagePixels)
+        throw Error(path + ": image size " + std::to_string(width) + "x" + std::to_string(height) +
+                    " exceeds the limit (" + std::to_string(kMaxImageSide) + " px a side, 2^28 pixels)");
+}
+
+// ---------------------------------------------------------------- PNG
+// libpng reports errors by longjmp. Only trivially destructible locals live in the functions
+// that call setjmp, so the jump never skips a C++ destructor.
+struct PngContext {
+    char message[256] = "corrupt PNG data";
+};
+
+[[noreturn]] void png_error_handler(png_structp png, png_const_charp msg) {
+    auto* ctx = static_cast<PngContext*>(png_get_error_ptr(png));
+    std::snprintf(ctx->message, sizeof ctx->message, "%s", msg);
+    png_longjmp(png, 1);
+}
+void png_warning_handler(png_structp, png_const_charp) {}
+
+bool png_read_header(png_structp png, png_infop info, std::FILE* f, png_uint_32* w, png_uint_32* h,
+                     int* depth, int* color) {
+    if (setjmp(png_jmpbuf(png))) return false;
+    png_init_io(png, f);
+    png_set_user_limits(png, kMaxImageSide, kMaxImageSide);
+    png_read_info(png, info);
+    int interlace = 0;
+    png_get_IHDR(png, info, w, h, depth, color, &interlace, nullptr, nullptr);
+    // Normalise to 8/16-bit gray or RGB, alpha dropped.
+    if (*color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+    if (*color == PNG_COLOR_TYPE_GRAY && *depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+    if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+    png_set_strip_alpha(png);
+    if (*depth == 16) png_set_swap(png);  // little-endian 16-bit samples, native on x86
+    png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    *depth = png_get_bit_depth(png, info);
+    *color = png_get_color_type(png, info);
+    return true;
+}
+
+bool png_read_rows(png_structp png, png_bytepp rows) {
+    if (setjmp(png_jmpbuf(png))) return false;
+    png_read_image(png, rows);
+    png_read_end(png, nullptr);
+    return true;
+}
+
+DecodedImage read_png(const std::string& path, std::FILE* f) {
+    PngContext ctx;
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &ctx, png_error_handler, png_warning_handler);
+    if (!png) throw Error(path + ": out of memory");
+    png_infop info = png_create_info_struct(png);
+    struct Guard {
+        png_structp* png;
+        png_infop* info;
+        ~Guard() { png_destroy_read_struct(png, info, nullptr); }
+    } guard{&png, &info};
+    png_uint_32 w = 0, h = 0;
+    int depth = 0, color = 0;
+    if (!info || !png_read_header(png, info, f, &w, &h, &depth, &color))
+        throw Error(path + ": corrupt PNG: " + ctx.message);
+    check_size(path, w, h);
+    const int channels = (color & PNG_COLOR_MASK_COLOR) ? 3 : 1;
+    const std::size_t row_bytes = png_get_rowbytes(png, info);
+    const std::size_t bytes_per_sample = depth == 16 ? 2 : 1;
+    if (row_bytes != std::size_t{w} * channels * bytes_per_sample)
+        throw Error(path + ": unsupported PNG layout");
+    std::vector<unsigned char> buffer(row_bytes * h);
+    std::vector<png_bytep> rows(h);
+    for (png_uint_32 y = 0; y < h; ++y) rows[y] = buffer.data() + y * row_bytes;
+    if (!png_read_rows(png, rows.data())) throw Error(path + ": corrupt or truncated PNG: " + ctx.message);
+
+    DecodedImage out;
+    out.bit_depth = depth == 16 ? 16 : 8;
+    out.samples.resize(static_cast<int>(w), static_cast<int>(h), channels);
+    std::uint16_t* dst = out.samples.data();
+    const std::size_t n = out.samples.size();
+    if (depth == 16) {
+        std::memcpy(dst, buffer.data(), n * 2);
+    } else {
+        for (std::size_t i = 0; i < n; ++i) dst[i] = buffer[i];
+    }
+    return out;
+}
+
+bool png_write_all(png_structp png, png_infop info, std::FILE* f, png_uint_32 w, png_uint_32 h, int depth,
+                   int color, png_bytepp rows) {
+    if (setjmp(png_jmpbuf(png))) return false;
+    png_init_io(png, f);
+    png_set_IHDR(png, info, w, h, depth, color, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, 6);
+    png_write_info(png, info);
+    if (depth == 16) png_set_swap(png);
+    png_write_image(png, rows);
+    png_write_end(png, nullptr);
+    return true;
+}
+
+void write_png_bytes(const std::string& path, int width, int height, int channels, int depth,
+                     const unsigned char* data) {
+    if (width <= 0 || height <= 0) throw Error(path + ": cannot write an empty image");
+    if (channels != 1 && channels != 3)
+        throw Error(path + ": PNG writer takes 1 or 3 channels, got " + std::to_string(channels));
+    AtomicFile file(path);
+    PngContext ctx;
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &ctx, png_error_handler, png_warning_handler);
+    if (!png) throw Error(path + ": out of memory");
+    png_infop info = png_create_info_struct(png);
+    struct Guard {
+        png_structp* png;
+        png_infop* info;
+        ~Guard() { png_destroy_write_struct(png, info); }
+    } guard{&png, &info};
+    const std::size_t row_bytes = std::size_t(width) * channels * (depth == 16 ? 2 : 1);
+    std::vector<png_bytep> rows(static_cast<std::size_t>(height));
+    for (int y = 0; y < height; ++y) rows[y] = const_cast<unsigned char*>(data) + y * row_bytes;
+    const int color = channels == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY;
+    if (!info || !png_write_all(png, info, file.stream(), width, height, depth, color, rows.data()))
+        throw Error(path + ": PNG write failed: " + ctx.message);
+    file.commit();
+}
+
+// ---------------------------------------------------------------- PNM
+class PnmParser {
+public:
+    PnmParser(const std::string& path, std::FILE* f) : path_(path), f_(f) {}
+
+    // Next header integer, skipping whitespace and '#' comments.
+    long long header_int(const char* what) {
+        int c = std::fgetc(f_);
+        for (;;) {
+            while (c != EOF && std::isspace(c)) c = std::fgetc(f_);
+            if (c == '#') {
+                while (c != EOF && c != '\n') c = std::fgetc(f_);
+                continue;
+            }
+            break;
+        }
+        if (c == EOF) throw Error(path_ + ": truncated PNM header (missing " + what + ")");
+        if (!std::isdigit(c)) throw Error(path_ + ": corrupt PNM header (bad " + std::string(what) + ")");
+        long long v = 0;
+        while (c != EOF && std::isdigit(c)) {
+            v = v * 10 + (c - '0');
+            if (v > (1LL << 40)) throw Error(path_ + ": corrupt PNM header (" + what + " too large)");
+            c = std::fgetc(f_);
+        }
+        last_ = c;
+        return v;
+    }
+    int last_char() const { return last_; }
+
+private:
+    const std::string& path_;
+    std::FILE* f_;
+    int last_ = EOF;
+};
+
+DecodedImage read_pnm(const std::string& path, std::FILE* f) {
+    char magic[2];
+    if (std::fread(magic, 1, 2, f) != 2) throw Error(path + ": truncated file");
+    const char kind = magic[1];
+    const bool ascii = kind == '2' || kind == '3';
+    const int channels = (kind == '3' || kind == '6') ? 3 : 1;
+    PnmParser parser(path, f);
+    const long long w = parser.header_int("width");
+    const long long h = parser.header_int("height");
+    const long long maxval = parser.header_int("maxval");
+    check_size(path, w, h);
+    if (maxval < 1 || maxval > 65535) throw Error(path + ": invalid PNM maxval " + std::to_string(maxval));
+    if (!std::isspace(parser.last_char())) throw Error(path + ": corrupt PNM header");
+    DecodedImage out;
+    out.bit_depth = maxval > 255 ? 16 : 8;
+    out.samples.resize(static_cast<int>(w), static_cast<int>(h), channels);
+    const std::size_t n = out.samples.size();
+    std::uint16_t* dst = out.samples.data();
+    if (ascii) {
+        for (std::size_t i = 0; i < n; ++i) {
+            long long v = parser.header_int("sample");
+            if (v > maxval) throw Error(path + ": PNM sample " + std::to_string(v) + " exceeds maxval");
+            dst[i] = static_cast<std::uint16_t>(v);
+        }
+    } else {
+        const std::size_t bytes = n * (out.bit_depth == 16 ? 2 : 1);
+        std::vector<unsigned char> buf(bytes);
+        if (std::fread(buf.data(), 1, bytes, f) != bytes) throw Error(path + ": truncated PNM data");
+        for (std::size_t i = 0; i < n; ++i) {
+            const unsigned v = out.bit_depth == 16 ? (unsigned(buf[2 * i]) << 8) | buf[2 * i + 1] : buf[i];
+            if (v > maxval) throw Error(path + ": PNM sample " + std::to_string(v) + " exceeds maxval");
+            dst[i] = static_cast<std::uint16_t>(v);
+        }
+    }
+    return out;
+}
+
+template <typename T>
+void write_pnm_samples(const std::string& path, const Image<T>& image, int maxval, PnmEncoding encoding) {
+    if (image.empty()) throw Error(path + ": cannot write an empty image");
+    if (image.channels() != 1 && image.channels() != 3)
+        throw Error(path + ": PNM writer takes 1 or 3 channels, got " + std::to_string(image.channels()));
+    const bool binary = encoding == PnmEncoding::binary;
+    const char kind = image.channels() == 3 ? (binary ? '6' : '3') : (binary ? '5' : '2');
+    AtomicFile file(path);
+    file.write("P" + std::string(1, kind) + "\n" + std::to_string(image.width()) + " " +
+               std::to_string(image.height()) + "\n" + std::to_string(maxval) + "\n");
+    const std::size_t n = image.size();
+    if (binary) {
+        std::vector<unsigned char> buf;
+        buf.reserve(n * sizeof(T));
+        for (std::size_t i = 0; i < n; ++i) {
+            const unsigned v = image.data()[i];
+            if (sizeof(T) == 2) buf.push_back(static_cast<unsigned char>(v >> 8));
+            buf.push_back(static_cast<unsigned char>(v & 0xFF));
+        }
+        file.write(buf.data(), buf.size());
+    } else {
+        std::string text;
+        const std::size_t per_row = image.stride();
+        for (std::size_t i = 0; i < n; ++i) {
+            text += std::to_string(static_cast<unsigned>(image.data()[i]));
+            text += (i + 1) % per_row == 0 ? '\n' : ' ';
+        }
+        file.write(text);
+    }
+    file.commit();
+}
+
+}  // namespace
+
+DecodedImage read_image(const std::string& path) {
+    FilePtr f = open_for_reading(path);
+    unsigned char sig[8] = {};
+    const std::size_t got = std::fread(sig, 1, 8, f.get());
+    if (got == 0) throw Error(path + ": empty file");
+    std::rewind(f.get());
+    if (got == 8 && png_sig_cmp(sig, 0, 8) == 0) return read_png(path, f.get());
+    if (got >= 2 && sig[0] == 'P' && (sig[1] == '2' || sig[1] == '3' || sig[1] == '5' || sig[1] == '6'))
+        return read_pnm(path, f.get());
+    throw Error(path + ": not a PNG, PGM or PPM file (unrecognised signature)");
+}
+
+ImageU8 read_image8(const std::string& path) {
+    const DecodedImage d = read_image(path);
+    ImageU8 out(d.samples.width(), d.samples.height(), d.samples.channels());
+    const int shift = d.bit_depth == 16 ? 8 : 0;
+    for (std::size_t i = 0; i < out.size(); ++i) out.data()[i] = static_cast<std::uint8_t>(d.samples.data()[i] >> shift);
+    return out;
+}
+
+ImageU8 read_gray8(const std::string& path) { return to_gray(read_image8(path)); }
+
+void write_png(const std::string& path, const ImageU8& image) {
+    write_png_bytes(path, image.width(), image.height(), image.channels(), 8, image.data());
+}
+
+void write_png(const std::string& path, const ImageU16& image) {
+    write_png_bytes(path, image.width(), image.height(), image.channels(), 16,
+                    reinterpret_cast<const unsigned char*>(image.data()));
+}
+
+void write_pnm(const std::string& path, const ImageU8& image, PnmEncoding encoding) {
+    write_pnm_samples(path, image, 255, encoding);
+}
+
+void write_pnm(const std::string& path, const ImageU16& image, PnmEncoding encoding) {
+    write_pnm_samples(path, image, 65535, encoding);
+}
+
+// ---------------------------------------------------------------- PFM
+ImageF32 read_pfm(const std::string& path) {
+    FilePtr f = open_for_reading(path);
+    char magic[3] = {};
+    if (std::fread(magic, 1, 2, f.get()) != 2) throw Error(path + ": truncated file");
+    if (magic[0] != 'P' || (magic[1] != 'f' && magic[1] != 'F'))
+        throw Error(path + ": not a PFM file (expected 'Pf' or 'PF')");
+    const int channels = magic[1] == 'F' ? 3 : 1;
+    long long w = 0, h = 0;
+    double scale = 0;
+    if (std::fscanf(f.get(), "%lld %lld %lf", &w, &h, &scale) != 3) throw Error(path + ": corrupt PFM header");
+    const int sep = std::fgetc(f.get());
+    if (sep == EOF || !std::isspace(sep)) throw Error(path + ": corrupt PFM header");
+    check_size(path, w, h);
+    if (scale == 0 || !std::isfinite(scale)) throw Error(path + ": invalid PFM scale");
+    const bool little = scale < 0;
+    ImageF32 out(static_cast<int>(w), static_cast<int>(h), channels);
+    const std::size_t per_row = out.stride();
+    std::vector<std::uint32_t> row(per_row);
+    for (int y = static_cast<int>(h) - 1; y >= 0; --y) {  // PFM rows run bottom-to-top
+        if (std::fread(row.data(), 4, per_row, f.get()) != per_row) throw Error(path + ": truncated PFM data");
+        float* dst = out.row(y);
+        for (std::size_t i = 0; i < per_row; ++i) {
+            std::uint32_t v = row[i];
+            if (little != (std::endian::native == std::endian::little)) v = __builtin_bswap32(v);
+            std::memcpy(&dst[i], &v, 4);
+        }
+    }
+    return out;
+}
+
+void write_pfm(const std::string& path, const ImageF32& image) {
+    if (image.empty()) throw Error(path + ": cannot write an empty image");
+    if (image.channels() != 1 && image.channels() != 3)
+        throw Error(path + ": PFM writer takes 1 or 3 channels, got " + std::to_string(image.channels()));
+    static_assert(std::endian::native == std::endian::little, "PFM writer assumes a little-endian host");
+    AtomicFile file(path);
+    file.write(std::string(image.channels() == 3 ? "PF" : "Pf") + "\n" + std::to_string(image.width()) + " " +
+               std::to_string(image.height()) + "\n-1.0\n");
+    for (int y = image.height() - 1; y >= 0; --y) file.write(image.row(y), image.stride() * sizeof(float));
+    file.commit();
+}
+
+}  // namespace videt

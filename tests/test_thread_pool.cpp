@@ -1,0 +1,53 @@
+#include "videt/thread_pool.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <vector>
+
+using videt::ThreadPool;
+
+TEST(ThreadPool, RunsEveryIndexExactlyOnce) {
+    for (int threads : {1, 2, 3, 8}) {
+        ThreadPool pool(threads);
+        EXPECT_EQ(pool.size(), threads);
+        for (int n : {0, 1, 2, 7, 100, 1000}) {
+            std::vector<std::atomic<int>> hits(static_cast<std::size_t>(n));
+            pool.parallel_for(n, [&](int i) { hits[static_cast<std::size_t>(i)]++; });
+            for (int i = 0; i < n; ++i) ASSERT_EQ(hits[static_cast<std::size_t>(i)].load(), 1) << threads << " " << n;
+        }
+    }
+}
+
+TEST(ThreadPool, IsReusableManyTimes) {
+    ThreadPool pool(4);
+    std::atomic<long> sum{0};
+    for (int round = 0; round < 2000; ++round) pool.parallel_for(5, [&](int i) { sum += i; });
+    EXPECT_EQ(sum.load(), 2000L * 10);
+}
+
+TEST(ThreadPool, RethrowsTheTaskException) {
+    ThreadPool pool(3);
+    EXPECT_THROW(pool.parallel_for(10, [](int i) { if (i == 7) throw std::runtime_error("boom"); }),
+                 std::runtime_error);
+    // The pool still works afterwards.
+    std::atomic<int> count{0};
+    pool.parallel_for(10, [&](int) { count++; });
+    EXPECT_EQ(count.load(), 10);
+}
+
+TEST(ThreadPool, UsesMoreThanOneThreadWhenGiven) {
+    ThreadPool pool(2);
+    std::atomic<int> inside{0};
+    std::atomic<int> max_inside{0};
+    pool.parallel_for(2, [&](int) {
+        int now = ++inside;
+        int prev = max_inside.load();
+        while (now > prev && !max_inside.compare_exchange_weak(prev, now)) {}
+        // Wait (bounded) for the other task to arrive, proving both run at once.
+        for (int spin = 0; spin < 200000000 && inside.load() < 2; ++spin) {}
+        --inside;
+    });
+    EXPECT_EQ(max_inside.load(), 2);
+}
