@@ -1,0 +1,48 @@
+#pragma once
+// StereoMatcher: the Videt Stereo Algorithm for one image size. Build it once per size and call
+// compute() on every frame: after the first frame nothing is allocated. It splits the rows into
+// bands over the thread pool it is given.
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "videt/image.hpp"
+#include "videt/stereo/params.hpp"
+#include "videt/thread_pool.hpp"
+
+namespace videt::stereo {
+
+// Why a pixel of the semi-dense map has no disparity (kept per pixel).
+enum class Rejection : std::uint8_t { none = 0, border = 1, texture = 2, left_right = 3, uniqueness = 4 };
+
+enum class Stage : int { preprocess, match, validate, subpixel, median, fill, count };
+const char* stage_name(Stage stage);
+
+struct StereoResult {
+    ImageF32 disparity;       // final dense map, px; +inf where still unknown
+    ImageF32 semi_dense;      // after validation and sub-pixel, px; +inf where rejected
+    ImageU8 rejection;        // Rejection per pixel of semi_dense
+    std::array<double, static_cast<int>(Stage::count)> stage_ms{};  // time of each stage, last call
+};
+
+class StereoMatcher {
+public:
+    // Throws videt::Error if params do not fit the size.
+    StereoMatcher(const StereoParams& params, int width, int height, ThreadPool& pool);
+    ~StereoMatcher();
+    StereoMatcher(StereoMatcher&&) noexcept;
+    StereoMatcher& operator=(StereoMatcher&&) noexcept;
+
+    // left and right: 8-bit gray, both of the matcher's size (videt::Error otherwise).
+    void compute(const ImageU8& left, const ImageU8& right, StereoResult& result);
+
+    const StereoParams& params() const;
+    int width() const;
+    int height() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace videt::stereo
