@@ -5,22 +5,23 @@
 
 namespace videt::stereo {
 
+// Defaults were chosen on the 13 bundled Middlebury scenes (docs/stereo.md): one set for all.
 struct StereoParams {
     int min_disparity = 0;
     int max_disparity = 63;     // inclusive; must be < image width
     int window = 9;             // SAD window side (odd, 3..15)
-    int norm_window = 9;        // side of the window whose mean is subtracted (odd, 3..31)
+    int norm_window = 7;        // side of the window whose mean is subtracted (odd, 3..31)
 
     bool left_right_check = true;
     int left_right_tolerance_px = 1;
     bool texture_check = true;
-    double texture_min_variance = 4.0;  // gray levels^2 over the norm window
+    double texture_min_variance = 1.0;  // gray levels^2 over the norm window
     bool uniqueness_check = true;
 
     bool subpixel = true;       // 1/4 px refinement
     int median_window = 3;      // 0 or 1 disables; odd
     bool fill = true;           // gradient-constrained propagation into unmatched pixels
-    double fill_max_gradient = 1.0;  // largest disparity step (px per px) still interpolated
+    double fill_max_gradient = 0.25;  // largest disparity step (px per px) still interpolated
 
     // Throws videt::Error naming the option when a value is out of range for `width`.
     void validate(int width, int height) const;

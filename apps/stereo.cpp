@@ -1,0 +1,114 @@
+// `videt stereo`: the Videt Stereo Algorithm on one rectified pair.
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "stereo_options.hpp"
+#include "videt/error.hpp"
+#include "videt/image_io.hpp"
+#include "videt/stereo/matcher.hpp"
+#include "videt/stereo/preview.hpp"
+
+namespace videt::cli {
+namespace {
+
+struct StereoOptions {
+    std::string left, right, output, semi_dense, preview, preview_color, reasons;
+    stereo::StereoParams params;
+    int threads = 0;
+    int repeat = 1;
+    bool json = false;
+};
+
+double density(const ImageF32& d) {
+    std::size_t valid = 0;
+    for (std::size_t i = 0; i < d.size(); ++i) valid += std::isfinite(d.data()[i]);
+    return d.size() ? double(valid) / double(d.size()) : 0.0;
+}
+
+int run_stereo(const StereoOptions& o) {
+    if (o.repeat < 1) throw Error("--repeat: must be at least 1");
+    if (o.threads < 0) throw Error("--threads: must be >= 0 (0 = all cores)");
+    const ImageU8 left = read_gray8(o.left);
+    const ImageU8 right = read_gray8(o.right);
+    if (!left.same_size(right))
+        throw Error(o.right + ": size " + std::to_string(right.width()) + "x" + std::to_string(right.height()) +
+                    " differs from the left image " + o.left + " (" + std::to_string(left.width()) + "x" +
+                    std::to_string(left.height()) + ")");
+    ThreadPool pool(o.threads);
+    stereo::StereoMatcher matcher(o.params, left.width(), left.height(), pool);
+    stereo::StereoResult result;
+    std::vector<double> total_ms;
+    std::array<std::vector<double>, static_cast<int>(stereo::Stage::count)> stage_ms;
+    Progress progress("stereo: matching");
+    for (int i = 0; i < o.repeat; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        matcher.compute(left, right, result);
+        total_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        for (int s = 0; s < static_cast<int>(stereo::Stage::count); ++s) stage_ms[s].push_back(result.stage_ms[s]);
+        if (o.repeat > 1) progress.update(i + 1, o.repeat);
+    }
+    progress.finish();
+
+    const auto lo = static_cast<float>(o.params.min_disparity);
+    const auto hi = static_cast<float>(o.params.max_disparity);
+    write_pfm(o.output, result.disparity);
+    if (!o.semi_dense.empty()) write_pfm(o.semi_dense, result.semi_dense);
+    if (!o.preview.empty()) write_png(o.preview, stereo::disparity_preview(result.disparity, lo, hi));
+    if (!o.preview_color.empty()) write_png(o.preview_color, stereo::disparity_preview_color(result.disparity, lo, hi));
+    if (!o.reasons.empty())
+        write_png(o.reasons, stereo::rejection_preview(result.semi_dense, result.rejection, lo, hi));
+
+    const double median_ms = median_of(total_ms);
+    if (o.json) {
+        nlohmann::json j;
+        j["width"] = left.width();
+        j["height"] = left.height();
+        j["min_disparity"] = o.params.min_disparity;
+        j["max_disparity"] = o.params.max_disparity;
+        j["window"] = o.params.window;
+        j["threads"] = pool.size();
+        j["repeat"] = o.repeat;
+        j["compute_ms_median"] = median_ms;
+        j["compute_ms_min"] = *std::min_element(total_ms.begin(), total_ms.end());
+        nlohmann::json stages;
+        for (int s = 0; s < static_cast<int>(stereo::Stage::count); ++s)
+            stages[stereo::stage_name(static_cast<stereo::Stage>(s))] = median_of(stage_ms[s]);
+        j["stage_ms"] = stages;
+        j["density_semi_dense"] = density(result.semi_dense);
+        j["density"] = density(result.disparity);
+        std::cout << j.dump(2) << "\n";
+    } else {
+        std::printf("%dx%d, disparities %d..%d, %d thread(s): %.2f ms median over %d run(s); density %.1f%% semi-dense, %.1f%% final\n",
+                    left.width(), left.height(), o.params.min_disparity, o.params.max_disparity, pool.size(), median_ms,
+                    o.repeat, 100 * density(result.semi_dense), 100 * density(result.disparity));
+    }
+    return 0;
+}
+
+}  // namespace
+
+void add_stereo_command(CLI::App& app, Action& action) {
+    auto o = std::make_shared<StereoOptions>();
+    CLI::App* cmd = app.add_subcommand("stereo", "Dense disparity from a rectified pair (Videt Stereo Algorithm)");
+    cmd->add_option("LEFT", o->left, "Left image (gray or RGB PNG/PGM/PPM)")->required();
+    cmd->add_option("RIGHT", o->right, "Right image, same size")->required();
+    cmd->add_option("-o,--output", o->output, "Final dense disparity, PFM (px, +inf = invalid)")->required();
+    cmd->add_option("--semi-dense", o->semi_dense, "Semi-dense map after validation and sub-pixel, PFM");
+    cmd->add_option("--preview", o->preview, "Disparity picture, PNG (255 gray levels, brighter = closer, 0 = invalid)");
+    cmd->add_option("--preview-color", o->preview_color, "Colour-mapped disparity picture, PNG");
+    cmd->add_option("--reasons", o->reasons, "Semi-dense map with rejected pixels coloured by reason, PNG");
+    add_stereo_params(*cmd, o->params);
+    cmd->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
+    cmd->add_option("--repeat", o->repeat, "Match the loaded pair N times (timing)")->capture_default_str();
+    cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
+    cmd->callback([o, &action] { action = [o] { return run_stereo(*o); }; });
+}
+
+}  // namespace videt::cli

@@ -1,0 +1,50 @@
+#pragma once
+// VSA stage 3, winner selection and validation of one row of matches.
+// Disparities here are integers (px); -1 means "no disparity". Rejection reasons are kept per
+// pixel; a check only looks at pixels that every earlier check accepted. The order is
+// border, texture, left-right, uniqueness.
+#include <cstdint>
+#include <vector>
+
+#include "videt/stereo/matcher.hpp"
+
+namespace videt::stereo {
+
+// One row of the cost volume: cost(x, k) = costs[x * stride + k], k = d - min_d.
+struct CostRow {
+    const std::uint16_t* costs = nullptr;
+    int width = 0;
+    int stride = 0;
+    int min_disparity = 0;
+    int disparity_count = 0;
+    const std::uint16_t* at(int x) const { return costs + static_cast<std::size_t>(x) * stride; }
+    // Largest disparity whose right pixel x - d is inside the image.
+    int max_disparity_at(int x) const { return std::min(min_disparity + disparity_count - 1, x); }
+};
+
+// Left winners: for each x the smallest disparity of minimum cost over [min_d, min(max_d, x)];
+// -1 (and cost 0xFFFF) where x < min_d.
+void select_left_winners(const CostRow& row, std::int16_t* disparity, std::uint16_t* cost);
+
+// Right winners: for each right pixel xr the smallest d of minimum cost(xr + d, d) over the
+// disparities whose left pixel xr + d is inside the image; -1 where there is none.
+void select_right_winners(const CostRow& row, std::int16_t* right_disparity);
+
+// Marks `border` where disparity is -1, `texture` where texture_ok is 0 (if given).
+void reject_border_and_texture(int width, const std::int16_t* disparity, const std::uint8_t* texture_ok,
+                               std::uint8_t* reason);
+
+// Left-right consistency: |d_left(x) - d_right(x - d_left(x))| <= tolerance, else `left_right`.
+void left_right_check(int width, const std::int16_t* disparity, const std::int16_t* right_disparity,
+                      int tolerance_px, std::uint8_t* reason);
+
+// Uniqueness by a single matching phase (Di Stefano, Marchionni & Mattoccia 2004): left pixels
+// are taken in order; each claims right pixel x - d. A claim on a right pixel already held by a
+// strictly worse (higher) cost evicts the holder (`uniqueness`); otherwise the newcomer is
+// rejected. claimed_by/claimed_cost are scratch of `width` entries.
+void uniqueness_check(int width, const std::int16_t* disparity, const std::uint16_t* cost, std::uint8_t* reason,
+                      std::int32_t* claimed_by, std::uint16_t* claimed_cost);
+
+inline std::uint8_t to_byte(Rejection r) { return static_cast<std::uint8_t>(r); }
+
+}  // namespace videt::stereo

@@ -1,0 +1,192 @@
+#include "videt/stereo/matcher.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <vector>
+
+#include "videt/error.hpp"
+#include "videt/stereo/preprocess.hpp"
+#include "videt/stereo/regularise.hpp"
+#include "videt/stereo/sad.hpp"
+#include "videt/stereo/subpixel.hpp"
+#include "videt/stereo/validate.hpp"
+
+namespace videt::stereo {
+
+const char* stage_name(Stage stage) {
+    switch (stage) {
+        case Stage::preprocess: return "preprocess";
+        case Stage::match: return "match";
+        case Stage::validate: return "validate";
+        case Stage::subpixel: return "subpixel";
+        case Stage::median: return "median";
+        case Stage::fill: return "fill";
+        case Stage::count: break;
+    }
+    return "?";
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+constexpr float kInf = std::numeric_limits<float>::infinity();
+}  // namespace
+
+// Work and scratch of one band of rows, owned by one task.
+struct Band {
+    int y_begin = 0, y_end = 0;
+    BoxSumRows box;
+    SadRowCost sad;
+    std::vector<std::int16_t> left_d, right_d;
+    std::vector<std::uint16_t> left_cost, claimed_cost;
+    std::vector<std::int32_t> claimed_by;
+    double match_ms = 0, validate_ms = 0, subpixel_ms = 0;
+};
+
+struct StereoMatcher::Impl {
+    StereoParams params;
+    int width, height;
+    ThreadPool& pool;
+    ImageU8 left_norm, right_norm, left_texture, right_texture;
+    DisparityQ semi, regular;
+    std::vector<Band> bands;
+
+    Impl(const StereoParams& p, int w, int h, ThreadPool& tp) : params(p), width(w), height(h), pool(tp) {
+        params.validate(w, h);
+        left_norm.resize(w, h);
+        right_norm.resize(w, h);
+        left_texture.resize(w, h);
+        right_texture.resize(w, h);
+        semi.resize(w, h);
+        regular.resize(w, h);
+        const int band_count = std::clamp(pool.size(), 1, h);
+        bands.resize(static_cast<std::size_t>(band_count));
+        for (int b = 0; b < band_count; ++b) {
+            Band& band = bands[static_cast<std::size_t>(b)];
+            band.y_begin = h * b / band_count;
+            band.y_end = h * (b + 1) / band_count;
+            band.sad.configure(w, h, p.min_disparity, p.max_disparity, p.window);
+            band.left_d.resize(static_cast<std::size_t>(w));
+            band.right_d.resize(static_cast<std::size_t>(w));
+            band.left_cost.resize(static_cast<std::size_t>(w));
+            band.claimed_cost.resize(static_cast<std::size_t>(w));
+            band.claimed_by.resize(static_cast<std::size_t>(w));
+        }
+    }
+
+    void match_band(Band& band, StereoResult& result) {
+        band.match_ms = band.validate_ms = band.subpixel_ms = 0;
+        const StereoParams& p = params;
+        for (int y = band.y_begin; y < band.y_end; ++y) {
+            auto t0 = Clock::now();
+            if (y == band.y_begin) band.sad.start(left_norm, right_norm, y); else band.sad.next();
+            const CostRow row{band.sad.cost(0), width, band.sad.stride(), p.min_disparity, band.sad.disparity_count()};
+            band.match_ms += ms_since(t0);
+
+            t0 = Clock::now();
+            std::uint8_t* reason = result.rejection.row(y);
+            select_left_winners(row, band.left_d.data(), band.left_cost.data());
+            reject_border_and_texture(width, band.left_d.data(), p.texture_check ? left_texture.row(y) : nullptr, reason);
+            if (p.left_right_check) {
+                select_right_winners(row, band.right_d.data());
+                left_right_check(width, band.left_d.data(), band.right_d.data(), p.left_right_tolerance_px, reason);
+            }
+            if (p.uniqueness_check)
+                uniqueness_check(width, band.left_d.data(), band.left_cost.data(), reason, band.claimed_by.data(),
+                                 band.claimed_cost.data());
+            band.validate_ms += ms_since(t0);
+
+            t0 = Clock::now();
+            std::int16_t* q = semi.row(y);
+            float* out = result.semi_dense.row(y);
+            for (int x = 0; x < width; ++x) {
+                if (reason[x] != to_byte(Rejection::none)) {
+                    q[x] = kInvalidDisparity;
+                    out[x] = kInf;
+                    continue;
+                }
+                const int d = band.left_d[static_cast<std::size_t>(x)];
+                int quarters = 4 * d;
+                if (p.subpixel && d > p.min_disparity && d < row.max_disparity_at(x)) {
+                    const std::uint16_t* c = row.at(x) + (d - p.min_disparity);
+                    quarters += subpixel_offset_quarters(c[-1], c[0], c[1]);
+                }
+                q[x] = static_cast<std::int16_t>(quarters);
+                out[x] = static_cast<float>(quarters) * 0.25f;
+            }
+            band.subpixel_ms += ms_since(t0);
+        }
+    }
+
+    void compute(const ImageU8& left, const ImageU8& right, StereoResult& result) {
+        if (left.channels() != 1 || right.channels() != 1) throw Error("stereo matcher: images must be 8-bit gray");
+        if (left.width() != width || left.height() != height || !left.same_size(right))
+            throw Error("stereo matcher: built for " + std::to_string(width) + "x" + std::to_string(height) +
+                        ", given left " + std::to_string(left.width()) + "x" + std::to_string(left.height()) +
+                        " and right " + std::to_string(right.width()) + "x" + std::to_string(right.height()));
+        result.disparity.resize(width, height);
+        result.semi_dense.resize(width, height);
+        result.rejection.resize(width, height);
+        const int band_count = static_cast<int>(bands.size());
+        auto stage = [&](Stage s) -> double& { return result.stage_ms[static_cast<std::size_t>(s)]; };
+
+        auto t0 = Clock::now();
+        pool.parallel_for(band_count, [&](int b) {
+            Band& band = bands[static_cast<std::size_t>(b)];
+            preprocess_rows(left, params.norm_window, params.texture_min_variance, band.y_begin, band.y_end, band.box,
+                            left_norm, left_texture);
+            preprocess_rows(right, params.norm_window, params.texture_min_variance, band.y_begin, band.y_end, band.box,
+                            right_norm, right_texture);
+        });
+        stage(Stage::preprocess) = ms_since(t0);
+
+        pool.parallel_for(band_count, [&](int b) { match_band(bands[static_cast<std::size_t>(b)], result); });
+        stage(Stage::match) = stage(Stage::validate) = stage(Stage::subpixel) = 0;
+        for (const Band& band : bands) {  // the slowest band sets the pace
+            stage(Stage::match) = std::max(stage(Stage::match), band.match_ms);
+            stage(Stage::validate) = std::max(stage(Stage::validate), band.validate_ms);
+            stage(Stage::subpixel) = std::max(stage(Stage::subpixel), band.subpixel_ms);
+        }
+
+        t0 = Clock::now();
+        const int median = params.median_window;
+        pool.parallel_for(band_count, [&](int b) {
+            const Band& band = bands[static_cast<std::size_t>(b)];
+            median_filter_rows(semi, median, band.y_begin, band.y_end, regular);
+        });
+        stage(Stage::median) = ms_since(t0);
+
+        t0 = Clock::now();
+        if (params.fill) {
+            pool.parallel_for(band_count, [&](int b) {
+                const Band& band = bands[static_cast<std::size_t>(b)];
+                for (int y = band.y_begin; y < band.y_end; ++y) fill_row(regular.row(y), width, params.fill_max_gradient);
+            });
+            fill_empty_rows(regular);
+        }
+        for (int y = 0; y < height; ++y) {
+            const std::int16_t* q = regular.row(y);
+            float* out = result.disparity.row(y);
+            for (int x = 0; x < width; ++x) out[x] = q[x] == kInvalidDisparity ? kInf : static_cast<float>(q[x]) * 0.25f;
+        }
+        stage(Stage::fill) = ms_since(t0);
+    }
+};
+
+StereoMatcher::StereoMatcher(const StereoParams& params, int width, int height, ThreadPool& pool)
+    : impl_(std::make_unique<Impl>(params, width, height, pool)) {}
+StereoMatcher::~StereoMatcher() = default;
+StereoMatcher::StereoMatcher(StereoMatcher&&) noexcept = default;
+StereoMatcher& StereoMatcher::operator=(StereoMatcher&&) noexcept = default;
+
+void StereoMatcher::compute(const ImageU8& left, const ImageU8& right, StereoResult& result) {
+    impl_->compute(left, right, result);
+}
+const StereoParams& StereoMatcher::params() const { return impl_->params; }
+int StereoMatcher::width() const { return impl_->width; }
+int StereoMatcher::height() const { return impl_->height; }
+
+}  // namespace videt::stereo

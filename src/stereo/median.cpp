@@ -1,0 +1,35 @@
+#include <algorithm>
+#include <array>
+
+#include "videt/stereo/regularise.hpp"
+
+namespace videt::stereo {
+namespace {
+inline int clamp_index(int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
+}  // namespace
+
+void median_filter_rows(const DisparityQ& in, int window, int y_begin, int y_end, DisparityQ& out) {
+    const int w = in.width();
+    const int h = in.height();
+    if (window <= 1) {
+        for (int y = y_begin; y < y_end; ++y) std::copy(in.row(y), in.row(y) + w, out.row(y));
+        return;
+    }
+    const int r = window / 2;
+    const int n = window * window;
+    std::array<std::int16_t, 31 * 31> values{};
+    for (int y = y_begin; y < y_end; ++y) {
+        std::int16_t* dst = out.row(y);
+        for (int x = 0; x < w; ++x) {
+            int k = 0;
+            for (int j = -r; j <= r; ++j) {
+                const std::int16_t* src = in.row(clamp_index(y + j, h));
+                for (int i = -r; i <= r; ++i) values[k++] = src[clamp_index(x + i, w)];
+            }
+            std::nth_element(values.begin(), values.begin() + n / 2, values.begin() + n);
+            dst[x] = values[n / 2];
+        }
+    }
+}
+
+}  // namespace videt::stereo

@@ -1,0 +1,86 @@
+#include "videt/stereo/validate.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace videt::stereo {
+
+void select_left_winners(const CostRow& row, std::int16_t* disparity, std::uint16_t* cost) {
+    for (int x = 0; x < row.width; ++x) {
+        const int last = row.max_disparity_at(x) - row.min_disparity;
+        if (last < 0) {
+            disparity[x] = -1;
+            cost[x] = 0xFFFF;
+            continue;
+        }
+        const std::uint16_t* c = row.at(x);
+        int best = 0;
+        std::uint16_t best_cost = c[0];
+        for (int k = 1; k <= last; ++k) {
+            if (c[k] < best_cost) {
+                best_cost = c[k];
+                best = k;
+            }
+        }
+        disparity[x] = static_cast<std::int16_t>(row.min_disparity + best);
+        cost[x] = best_cost;
+    }
+}
+
+void select_right_winners(const CostRow& row, std::int16_t* right_disparity) {
+    for (int xr = 0; xr < row.width; ++xr) {
+        int best = -1;
+        std::uint32_t best_cost = 0x10000;
+        for (int k = 0; k < row.disparity_count; ++k) {
+            const int x = xr + row.min_disparity + k;
+            if (x >= row.width) break;
+            const std::uint16_t c = row.at(x)[k];
+            if (c < best_cost) {
+                best_cost = c;
+                best = k;
+            }
+        }
+        right_disparity[xr] = static_cast<std::int16_t>(best < 0 ? -1 : row.min_disparity + best);
+    }
+}
+
+void reject_border_and_texture(int width, const std::int16_t* disparity, const std::uint8_t* texture_ok,
+                               std::uint8_t* reason) {
+    for (int x = 0; x < width; ++x) {
+        if (disparity[x] < 0) reason[x] = to_byte(Rejection::border);
+        else if (texture_ok && !texture_ok[x]) reason[x] = to_byte(Rejection::texture);
+        else reason[x] = to_byte(Rejection::none);
+    }
+}
+
+void left_right_check(int width, const std::int16_t* disparity, const std::int16_t* right_disparity,
+                      int tolerance_px, std::uint8_t* reason) {
+    for (int x = 0; x < width; ++x) {
+        if (reason[x] != to_byte(Rejection::none)) continue;
+        const int xr = x - disparity[x];
+        const int dr = right_disparity[xr];
+        if (dr < 0 || std::abs(dr - disparity[x]) > tolerance_px) reason[x] = to_byte(Rejection::left_right);
+    }
+}
+
+void uniqueness_check(int width, const std::int16_t* disparity, const std::uint16_t* cost, std::uint8_t* reason,
+                      std::int32_t* claimed_by, std::uint16_t* claimed_cost) {
+    std::fill(claimed_by, claimed_by + width, -1);
+    for (int x = 0; x < width; ++x) {
+        if (reason[x] != to_byte(Rejection::none)) continue;
+        const int xr = x - disparity[x];
+        const int holder = claimed_by[xr];
+        if (holder >= 0) {
+            if (cost[x] < claimed_cost[xr]) {
+                reason[holder] = to_byte(Rejection::uniqueness);
+            } else {
+                reason[x] = to_byte(Rejection::uniqueness);
+                continue;
+            }
+        }
+        claimed_by[xr] = x;
+        claimed_cost[xr] = cost[x];
+    }
+}
+
+}  // namespace videt::stereo
