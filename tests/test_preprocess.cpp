@@ -1,0 +1,82 @@
+#include "videt/stereo/preprocess.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "reference.hpp"
+
+using namespace videt;
+using namespace videt::stereo;
+
+TEST(Preprocess, BoxSumsEqualBruteForceAtEveryPixel) {
+    for (auto [w, h, r] : {std::tuple{37, 23, 1}, {17, 31, 3}, {64, 5, 4}, {5, 9, 7}, {1, 1, 2}}) {
+        const ImageU8 img = test::random_image(w, h, static_cast<std::uint32_t>(w * 131 + h));
+        BoxSumRows box;
+        for (int y = 0; y < h; ++y) {
+            if (y == 0) box.start(img, r, 0); else box.next();
+            for (int x = 0; x < w; ++x) {
+                std::uint64_t s, s2;
+                test::brute_box_sum(img, r, x, y, s, s2);
+                ASSERT_EQ(box.sum()[x], s) << w << "x" << h << " r" << r << " at " << x << "," << y;
+                ASSERT_EQ(box.sum_sq()[x], s2);
+            }
+        }
+    }
+}
+
+TEST(Preprocess, StartingMidImageMatchesRunningFromTheTop) {
+    const ImageU8 img = test::random_image(40, 30, 7);
+    BoxSumRows a, b;
+    a.start(img, 2, 0);
+    for (int y = 1; y <= 17; ++y) a.next();
+    b.start(img, 2, 17);
+    for (int x = 0; x < 40; ++x) EXPECT_EQ(a.sum()[x], b.sum()[x]);
+}
+
+TEST(Preprocess, MeanAndVarianceEqualBruteForce) {
+    const ImageU8 img = test::random_image(29, 21, 3);
+    ImageF32 mean, var;
+    box_mean_variance(img, 5, mean, var);
+    for (int y = 0; y < 21; ++y)
+        for (int x = 0; x < 29; ++x) {
+            std::uint64_t s, s2;
+            test::brute_box_sum(img, 2, x, y, s, s2);
+            const double m = s / 25.0;
+            EXPECT_NEAR(mean(x, y), m, 1e-4);
+            EXPECT_NEAR(var(x, y), s2 / 25.0 - m * m, 1e-2);
+        }
+}
+
+TEST(Preprocess, NormalisedIsGrayMinusRoundedMeanAndTextureIsVarianceThreshold) {
+    const ImageU8 img = test::random_image(33, 19, 11);
+    ImageU8 norm(33, 19), tex(33, 19);
+    BoxSumRows box;
+    const double threshold = 5000.0;  // near the median variance of uniform noise (~5461)
+    preprocess_rows(img, 7, threshold, 0, 19, box, norm, tex);
+    int textured = 0;
+    for (int y = 0; y < 19; ++y)
+        for (int x = 0; x < 33; ++x) {
+            std::uint64_t s, s2;
+            test::brute_box_sum(img, 3, x, y, s, s2);
+            const int mean = static_cast<int>(std::floor(s / 49.0 + 0.5));
+            EXPECT_EQ(norm(x, y), std::clamp(img(x, y) - mean + 128, 0, 255));
+            const double var = s2 / 49.0 - (s / 49.0) * (s / 49.0);
+            if (std::fabs(var - threshold) > 1e-6) {
+                EXPECT_EQ(tex(x, y), var >= threshold ? 1 : 0) << var;
+            }
+            textured += tex(x, y);
+        }
+    EXPECT_GT(textured, 0);
+    EXPECT_LT(textured, 33 * 19);
+}
+
+TEST(Preprocess, FlatImageHasNoTextureAndZeroNormalisedLevel) {
+    ImageU8 img(20, 10, 1, 77), norm(20, 10), tex(20, 10);
+    BoxSumRows box;
+    preprocess_rows(img, 9, 0.5, 0, 10, box, norm, tex);
+    for (std::size_t i = 0; i < img.size(); ++i) {
+        EXPECT_EQ(norm.data()[i], 128);
+        EXPECT_EQ(tex.data()[i], 0);
+    }
+}

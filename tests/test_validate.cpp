@@ -1,0 +1,117 @@
+#include "videt/stereo/validate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+using namespace videt::stereo;
+
+namespace {
+// A cost row of `width` pixels and `count` disparities, all costs `fill`.
+struct Costs {
+    Costs(int width, int min_d, int count, std::uint16_t fill = 1000)
+        : width(width), min_d(min_d), count(count), stride((count + 31) / 32 * 32),
+          data(static_cast<std::size_t>(width) * stride, fill) {}
+    std::uint16_t& at(int x, int d) { return data[static_cast<std::size_t>(x) * stride + (d - min_d)]; }
+    CostRow row() const { return CostRow{data.data(), width, stride, min_d, count}; }
+    int width, min_d, count, stride;
+    std::vector<std::uint16_t> data;
+};
+constexpr auto kNone = static_cast<std::uint8_t>(Rejection::none);
+}  // namespace
+
+TEST(Validate, LeftWinnersAreTheSmallestDisparityOfMinimumCost) {
+    std::mt19937 rng(3);
+    std::uniform_int_distribution<int> cost(0, 20);  // many ties
+    Costs c(60, 2, 17);
+    for (auto& v : c.data) v = static_cast<std::uint16_t>(cost(rng));
+    std::vector<std::int16_t> d(60);
+    std::vector<std::uint16_t> best(60);
+    select_left_winners(c.row(), d.data(), best.data());
+    for (int x = 0; x < 60; ++x) {
+        if (x < 2) {
+            EXPECT_EQ(d[x], -1);
+            continue;
+        }
+        int bd = -1, bc = 1 << 20;
+        for (int k = 2; k <= std::min(18, x); ++k)
+            if (c.at(x, k) < bc) { bc = c.at(x, k); bd = k; }
+        EXPECT_EQ(d[x], bd) << x;
+        EXPECT_EQ(best[x], bc);
+    }
+}
+
+TEST(Validate, RightWinnersSearchAlongTheRightScanline) {
+    std::mt19937 rng(4);
+    std::uniform_int_distribution<int> cost(0, 30);
+    Costs c(45, 0, 10);
+    for (auto& v : c.data) v = static_cast<std::uint16_t>(cost(rng));
+    std::vector<std::int16_t> dr(45);
+    select_right_winners(c.row(), dr.data());
+    for (int xr = 0; xr < 45; ++xr) {
+        int bd = -1, bc = 1 << 20;
+        for (int d = 0; d < 10 && xr + d < 45; ++d)
+            if (c.at(xr + d, d) < bc) { bc = c.at(xr + d, d); bd = d; }
+        EXPECT_EQ(dr[xr], bd) << xr;
+    }
+}
+
+TEST(Validate, LeftRightRejectsAnInconsistentMatchAndKeepsAConsistentOne) {
+    Costs c(30, 0, 8);
+    // Pixel 10 prefers d = 3 (right pixel 7); right pixel 7 prefers left pixel 13 (d = 6).
+    c.at(10, 3) = 10;
+    c.at(13, 6) = 5;
+    // Pixel 20 prefers d = 2 (right pixel 18), and right pixel 18's best is also d = 2.
+    c.at(20, 2) = 7;
+    std::vector<std::int16_t> d(30), dr(30);
+    std::vector<std::uint16_t> cost(30);
+    std::vector<std::uint8_t> reason(30);
+    select_left_winners(c.row(), d.data(), cost.data());
+    select_right_winners(c.row(), dr.data());
+    reject_border_and_texture(30, d.data(), nullptr, reason.data());
+    ASSERT_EQ(d[10], 3);
+    ASSERT_EQ(dr[7], 6);
+    left_right_check(30, d.data(), dr.data(), 1, reason.data());
+    EXPECT_EQ(reason[10], static_cast<std::uint8_t>(Rejection::left_right));
+    EXPECT_EQ(reason[20], kNone);
+    EXPECT_EQ(reason[13], kNone);  // 13 -> right 7 -> back to 13: consistent
+    // With a tolerance of 3 px the first match passes too.
+    reject_border_and_texture(30, d.data(), nullptr, reason.data());
+    left_right_check(30, d.data(), dr.data(), 3, reason.data());
+    EXPECT_EQ(reason[10], kNone);
+}
+
+TEST(Validate, TextureAndBorderAreRejectedWithTheirReason) {
+    const std::vector<std::int16_t> d{-1, -1, 4, 4, 4};
+    const std::vector<std::uint8_t> texture{1, 1, 1, 0, 1};
+    std::vector<std::uint8_t> reason(5);
+    reject_border_and_texture(5, d.data(), texture.data(), reason.data());
+    EXPECT_EQ(reason, (std::vector<std::uint8_t>{1, 1, 0, 2, 0}));
+}
+
+TEST(Validate, UniquenessKeepsTheBetterOfTwoClaimsOnOneRightPixel) {
+    // Only pixels 10 (d 3) and 12 (d 5) take part; both claim right pixel 7.
+    std::vector<std::int16_t> d(20, 0);
+    d[10] = 3;
+    d[12] = 5;
+    std::vector<std::uint16_t> cost(20, 100);
+    std::vector<std::int32_t> claimed(20);
+    std::vector<std::uint16_t> claimed_cost(20);
+    const auto texture = static_cast<std::uint8_t>(Rejection::texture);
+    const auto uniqueness = static_cast<std::uint8_t>(Rejection::uniqueness);
+    auto run = [&](std::uint16_t cost10, std::uint16_t cost12) {
+        std::vector<std::uint8_t> reason(20, texture);
+        reason[10] = reason[12] = kNone;
+        cost[10] = cost10;
+        cost[12] = cost12;
+        uniqueness_check(20, d.data(), cost.data(), reason.data(), claimed.data(), claimed_cost.data());
+        return std::pair{reason[10], reason[12]};
+    };
+    EXPECT_EQ(run(90, 40), std::pair(uniqueness, kNone));  // a better later claim evicts the holder
+    EXPECT_EQ(run(90, 95), std::pair(kNone, uniqueness));  // a worse later claim is rejected
+    EXPECT_EQ(run(90, 90), std::pair(kNone, uniqueness));  // a tie keeps the first
+    // Different right pixels: both kept.
+    d[12] = 4;
+    EXPECT_EQ(run(90, 40), std::pair(kNone, kNone));
+}
