@@ -4,6 +4,7 @@ include(GoogleTest)
 # One test program per unit; each is registered with CTest test by test.
 function(videt_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
+  add_dependencies(${name} videt_cli)
   target_link_libraries(${name} PRIVATE videt GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}"
@@ -19,3 +20,4 @@ videt_test(test_validate)
 videt_test(test_subpixel)
 videt_test(test_regularise)
 videt_test(test_matcher)
+videt_test(test_stereo_cli)

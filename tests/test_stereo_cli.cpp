@@ -1,0 +1,105 @@
+// `videt stereo` end to end: outputs on a real pair, and one clear error line for bad input.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli_runner.hpp"
+#include "videt/image_io.hpp"
+
+using namespace videt;
+using namespace videt::test;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kLeft = data_path("stereo/tsukuba/left.png");
+const std::string kRight = data_path("stereo/tsukuba/right.png");
+
+void write_bytes(const fs::path& p, const std::string& bytes) {
+    std::ofstream(p, std::ios::binary) << bytes;
+}
+
+// Runs a failing stereo command: non-zero exit, one stderr line naming `needle`, no output.
+void expect_refused(const std::string& args, const std::string& needle, const fs::path& dir) {
+    const fs::path out = dir / "disp.pfm";
+    const CliResult r = run_cli("stereo " + args + " -o " + out.string() + " --preview " + (dir / "p.png").string(), dir);
+    EXPECT_NE(r.exit_code, 0) << args;
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr: " << r.err << " expected: " << needle;
+    EXPECT_FALSE(fs::exists(out)) << args;
+    EXPECT_FALSE(fs::exists(dir / "p.png")) << args;
+    EXPECT_EQ(r.out, "");
+}
+}  // namespace
+
+TEST(StereoCli, WritesEveryOutputAndReportsJson) {
+    const fs::path dir = temp_dir("stereo-ok");
+    const CliResult r = run_cli("stereo " + kLeft + " " + kRight + " --max-disparity 15 --threads 2 --repeat 3 --json -o " +
+                                    (dir / "d.pfm").string() + " --semi-dense " + (dir / "s.pfm").string() +
+                                    " --preview " + (dir / "p.png").string() + " --reasons " + (dir / "r.png").string(),
+                                dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["width"], 384);
+    EXPECT_EQ(j["height"], 288);
+    EXPECT_EQ(j["max_disparity"], 15);
+    EXPECT_EQ(j["threads"], 2);
+    EXPECT_GT(j["compute_ms_median"].get<double>(), 0.0);
+    EXPECT_GT(j["density_semi_dense"].get<double>(), 0.5);
+    EXPECT_LT(j["density_semi_dense"].get<double>(), 1.0);
+    EXPECT_EQ(j["density"].get<double>(), 1.0);
+    for (const char* s : {"preprocess", "match", "validate", "subpixel", "median", "fill"})
+        EXPECT_TRUE(j["stage_ms"].contains(s)) << s;
+    const ImageF32 d = read_pfm((dir / "d.pfm").string());
+    EXPECT_EQ(d.width(), 384);
+    const ImageU8 preview = read_image8((dir / "p.png").string());
+    EXPECT_EQ(preview.channels(), 1);
+    // Brighter = nearer: the preview orders pixels as the disparity does, over 1..255.
+    for (int y = 0; y < d.height(); y += 7)
+        for (int x = 0; x + 13 < d.width(); x += 13) {
+            const float a = d(x, y), b = d(x + 13, y);
+            ASSERT_GE(preview(x, y), 1);
+            if (a > b + 0.5f) {
+                ASSERT_GT(preview(x, y), preview(x + 13, y));
+            }
+        }
+    EXPECT_EQ(read_image8((dir / "r.png").string()).channels(), 3);
+    for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().string().find(".part-"), std::string::npos);
+}
+
+TEST(StereoCli, BadInputGetsOneClearLineAndNoOutput) {
+    const fs::path dir = temp_dir("stereo-bad");
+    const std::string png = read_text(kLeft);
+    write_bytes(dir / "truncated.png", png.substr(0, png.size() / 2));
+    std::string corrupt = png;
+    for (std::size_t i = png.size() / 3; i < png.size() / 3 + 64; ++i) corrupt[i] = static_cast<char>(corrupt[i] ^ 0x5A);
+    write_bytes(dir / "corrupt.png", corrupt);
+    write_bytes(dir / "text.png", "this is not an image\n");
+    write_bytes(dir / "huge.pgm", "P5\n100000 100000\n255\n");
+    write_bytes(dir / "empty.png", "");
+    const std::string other = data_path("stereo/teddy/right.png");
+
+    expect_refused(kLeft + " " + (dir / "missing.png").string(), "missing.png", dir);
+    expect_refused((dir / "truncated.png").string() + " " + kRight, "truncated.png", dir);
+    expect_refused((dir / "corrupt.png").string() + " " + kRight, "corrupt.png", dir);
+    expect_refused((dir / "text.png").string() + " " + kRight, "text.png", dir);
+    expect_refused((dir / "huge.pgm").string() + " " + kRight, "exceeds the limit", dir);
+    expect_refused((dir / "empty.png").string() + " " + kRight, "empty.png", dir);
+    expect_refused(kLeft + " " + other, "differs from the left image", dir);
+    expect_refused(kLeft + " " + kRight + " --max-disparity 384", "--max-disparity", dir);
+    expect_refused(kLeft + " " + kRight + " --window 8", "--window", dir);
+    expect_refused(kLeft + " " + kRight + " --window 21", "--window", dir);
+    expect_refused(kLeft + " " + kRight + " --window nine", "--window", dir);
+    expect_refused(kLeft + " " + kRight + " --threads -2", "--threads", dir);
+}
+
+TEST(StereoCli, UnwritableOutputIsAnErrorWithNoPartialFile) {
+    const fs::path dir = temp_dir("stereo-unwritable");
+    const CliResult r = run_cli("stereo " + kLeft + " " + kRight + " --max-disparity 15 -o " +
+                                    (dir / "no-such-dir" / "d.pfm").string(),
+                                dir);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("d.pfm"), std::string::npos) << r.err;
+}
