@@ -23,6 +23,14 @@ inline void add_stereo_params(CLI::App& cmd, stereo::StereoParams& p, bool with_
     cmd.add_flag("!--no-uniqueness", p.uniqueness_check, "Disable the uniqueness check");
     cmd.add_flag("!--no-subpixel", p.subpixel, "Disable 1/4 px refinement");
     cmd.add_flag("!--no-fill", p.fill, "Leave unmatched pixels invalid in the final map");
+    cmd.add_option_function<std::string>(
+           "--simd",
+           [&p](const std::string& name) {
+               if (!parse_simd(name.c_str(), p.simd))
+                   throw CLI::ValidationError("--simd", "'" + name + "' is not one of scalar, sse2, avx2, avx512, best");
+           },
+           "Kernels: scalar, sse2, avx2, avx512 or best (all give identical maps)")
+        ->default_str("best");
 }
 
 }  // namespace videt::cli

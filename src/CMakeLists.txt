@@ -1,6 +1,7 @@
 # The core library: no OpenCV, no logging library; throws videt::Error on bad input.
 add_library(videt STATIC
   core/thread_pool.cpp
+  core/synthetic.cpp
   image/image.cpp
   image/atomic_file.cpp
   image/image_io.cpp
@@ -13,7 +14,19 @@ add_library(videt STATIC
   stereo/fill.cpp
   stereo/matcher.cpp
   stereo/preview.cpp
+  stereo/kernels/kernels_scalar.cpp
+  stereo/kernels/kernels_sse2.cpp
+  stereo/kernels/kernels_avx2.cpp
+  stereo/kernels/kernels_avx512.cpp
+  core/simd.cpp
 )
+# Each SIMD level's kernels are compiled for its own instruction set and chosen at run time.
+set_source_files_properties(stereo/kernels/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
+set_source_files_properties(stereo/kernels/kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
+set_source_files_properties(stereo/kernels/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+# (-Wno-maybe-uninitialized: GCC 12 warns inside its own AVX-512 headers about _mm*_undefined_*.)
+set_source_files_properties(stereo/kernels/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                            "-mavx512f;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized")
 target_include_directories(videt PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_features(videt PUBLIC cxx_std_20)

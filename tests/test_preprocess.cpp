@@ -80,3 +80,15 @@ TEST(Preprocess, FlatImageHasNoTextureAndZeroNormalisedLevel) {
         EXPECT_EQ(tex.data()[i], 0);
     }
 }
+
+TEST(Preprocess, FloatRoundedMeanIsExactForEveryWindowAndSum) {
+    // The kernels compute round_half_up(s / n) as a truncated float quotient; check every s.
+    for (int window = 3; window <= 31; window += 2) {
+        const int n = window * window;
+        const float inv = 1.0f / float(2 * n);
+        for (std::uint32_t s = 0; s <= 255u * n; ++s) {
+            const int exact = static_cast<int>((2 * s + n) / (2 * n));
+            ASSERT_EQ(static_cast<int>(float(2 * s + std::uint32_t(n)) * inv), exact) << "window " << window << " s " << s;
+        }
+    }
+}

@@ -7,14 +7,21 @@
 using namespace videt;
 using namespace videt::stereo;
 
-TEST(Sad, EveryCostEqualsTheBruteForceWindowSum) {
+class Sad : public ::testing::TestWithParam<SimdLevel> {
+protected:
+    void SetUp() override {
+        if (!simd_supported(GetParam())) GTEST_SKIP() << simd_name(GetParam()) << " not supported by this CPU";
+    }
+};
+
+TEST_P(Sad, EveryCostEqualsTheBruteForceWindowSum) {
     struct Case { int w, h, min_d, max_d, window; };
     for (const Case c : {Case{41, 17, 0, 12, 3}, Case{23, 29, 0, 22, 9}, Case{50, 12, 5, 40, 5}, Case{19, 7, 3, 3, 15},
                          Case{70, 9, 0, 63, 7}}) {
         const ImageU8 l = test::random_image(c.w, c.h, 1u + c.w);
         const ImageU8 r = test::random_image(c.w, c.h, 2u + c.h);
         SadRowCost sad;
-        sad.configure(c.w, c.h, c.min_d, c.max_d, c.window);
+        sad.configure(c.w, c.h, c.min_d, c.max_d, c.window, GetParam());
         ASSERT_EQ(sad.stride() % 32, 0);
         for (int y = 0; y < c.h; ++y) {
             if (y == 0) sad.start(l, r, 0); else sad.next();
@@ -22,16 +29,15 @@ TEST(Sad, EveryCostEqualsTheBruteForceWindowSum) {
                 for (int d = c.min_d; d <= c.max_d; ++d)
                     ASSERT_EQ(sad.cost(x)[d - c.min_d], test::brute_sad(l, r, c.window / 2, x, y, d))
                         << c.w << "x" << c.h << " window " << c.window << " at " << x << "," << y << " d " << d;
-            for (int k = c.max_d - c.min_d + 1; k < sad.stride(); ++k) ASSERT_EQ(sad.cost(0)[k], 0xFFFF);
         }
     }
 }
 
-TEST(Sad, StartInTheMiddleEqualsRunningDown) {
+TEST_P(Sad, StartInTheMiddleEqualsRunningDown) {
     const ImageU8 l = test::random_image(30, 30, 5), r = test::random_image(30, 30, 6);
     SadRowCost a, b;
-    a.configure(30, 30, 0, 15, 7);
-    b.configure(30, 30, 0, 15, 7);
+    a.configure(30, 30, 0, 15, 7, GetParam());
+    b.configure(30, 30, 0, 15, 7, GetParam());
     a.start(l, r, 0);
     for (int y = 1; y <= 20; ++y) a.next();
     b.start(l, r, 20);
@@ -39,7 +45,7 @@ TEST(Sad, StartInTheMiddleEqualsRunningDown) {
         for (int k = 0; k < 16; ++k) ASSERT_EQ(a.cost(x)[k], b.cost(x)[k]);
 }
 
-TEST(Sad, LargestWindowOfSaturatedContrastFitsSixteenBits) {
+TEST_P(Sad, LargestWindowOfSaturatedContrastFitsSixteenBits) {
     // Alternating 0/255 columns against its negative: every difference is 255.
     ImageU8 l(40, 20), r(40, 20);
     for (int y = 0; y < 20; ++y)
@@ -48,7 +54,11 @@ TEST(Sad, LargestWindowOfSaturatedContrastFitsSixteenBits) {
             r(x, y) = (x % 2) ? 0 : 255;
         }
     SadRowCost sad;
-    sad.configure(40, 20, 0, 0, 15);
+    sad.configure(40, 20, 0, 0, 15, GetParam());
     sad.start(l, r, 10);
     EXPECT_EQ(sad.cost(20)[0], 255 * 225);
 }
+
+INSTANTIATE_TEST_SUITE_P(EverySimdLevel, Sad,
+                         ::testing::Values(SimdLevel::scalar, SimdLevel::sse2, SimdLevel::avx2, SimdLevel::avx512),
+                         [](const auto& info) { return std::string(simd_name(info.param)); });

@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "kernels/kernels.hpp"
 #include "videt/error.hpp"
 #include "videt/stereo/preprocess.hpp"
 #include "videt/stereo/regularise.hpp"
@@ -43,6 +44,9 @@ struct Band {
     std::vector<std::int16_t> left_d, right_d;
     std::vector<std::uint16_t> left_cost, claimed_cost;
     std::vector<std::int32_t> claimed_by;
+    std::vector<std::int16_t> median_scratch;
+    struct alignas(64) Block { std::uint16_t v[32]; };
+    std::vector<Block> winner_scratch;  // 2 * stride 16-bit values, 64-byte aligned
     double match_ms = 0, validate_ms = 0, subpixel_ms = 0;
 };
 
@@ -50,12 +54,13 @@ struct StereoMatcher::Impl {
     StereoParams params;
     int width, height;
     ThreadPool& pool;
+    const kernels::Kernels& kernels;
     ImageU8 left_norm, right_norm, left_texture, right_texture;
     DisparityQ semi, regular;
     std::vector<Band> bands;
 
-    Impl(const StereoParams& p, int w, int h, ThreadPool& tp) : params(p), width(w), height(h), pool(tp) {
-        params.validate(w, h);
+    Impl(const StereoParams& p, int w, int h, ThreadPool& tp)
+        : params(p), width(w), height(h), pool(tp), kernels(checked_kernels(p, w, h)) {
         left_norm.resize(w, h);
         right_norm.resize(w, h);
         left_texture.resize(w, h);
@@ -68,13 +73,20 @@ struct StereoMatcher::Impl {
             Band& band = bands[static_cast<std::size_t>(b)];
             band.y_begin = h * b / band_count;
             band.y_end = h * (b + 1) / band_count;
-            band.sad.configure(w, h, p.min_disparity, p.max_disparity, p.window);
+            band.sad.configure(w, h, p.min_disparity, p.max_disparity, p.window, p.simd);
+            band.median_scratch.resize(static_cast<std::size_t>(3 * w));
+            band.winner_scratch.resize(static_cast<std::size_t>(2 * band.sad.stride() / 32));
             band.left_d.resize(static_cast<std::size_t>(w));
             band.right_d.resize(static_cast<std::size_t>(w));
             band.left_cost.resize(static_cast<std::size_t>(w));
             band.claimed_cost.resize(static_cast<std::size_t>(w));
             band.claimed_by.resize(static_cast<std::size_t>(w));
         }
+    }
+
+    static const kernels::Kernels& checked_kernels(const StereoParams& p, int w, int h) {
+        p.validate(w, h);
+        return kernels::kernels_for(p.simd);
     }
 
     void match_band(Band& band, StereoResult& result) {
@@ -88,12 +100,20 @@ struct StereoMatcher::Impl {
 
             t0 = Clock::now();
             std::uint8_t* reason = result.rejection.row(y);
-            select_left_winners(row, band.left_d.data(), band.left_cost.data());
+            kernels::WinnerJob winners;
+            winners.cost = row.costs;
+            winners.width = width;
+            winners.stride = row.stride;
+            winners.min_disparity = p.min_disparity;
+            winners.disparity_count = row.disparity_count;
+            winners.left_d = band.left_d.data();
+            winners.left_cost = band.left_cost.data();
+            winners.right_d = p.left_right_check ? band.right_d.data() : nullptr;
+            winners.scratch = band.winner_scratch.data()->v;
+            kernels.winners(winners);
             reject_border_and_texture(width, band.left_d.data(), p.texture_check ? left_texture.row(y) : nullptr, reason);
-            if (p.left_right_check) {
-                select_right_winners(row, band.right_d.data());
+            if (p.left_right_check)
                 left_right_check(width, band.left_d.data(), band.right_d.data(), p.left_right_tolerance_px, reason);
-            }
             if (p.uniqueness_check)
                 uniqueness_check(width, band.left_d.data(), band.left_cost.data(), reason, band.claimed_by.data(),
                                  band.claimed_cost.data());
@@ -137,9 +157,9 @@ struct StereoMatcher::Impl {
         pool.parallel_for(band_count, [&](int b) {
             Band& band = bands[static_cast<std::size_t>(b)];
             preprocess_rows(left, params.norm_window, params.texture_min_variance, band.y_begin, band.y_end, band.box,
-                            left_norm, left_texture);
+                            left_norm, left_texture, params.simd);
             preprocess_rows(right, params.norm_window, params.texture_min_variance, band.y_begin, band.y_end, band.box,
-                            right_norm, right_texture);
+                            right_norm, right_texture, params.simd);
         });
         stage(Stage::preprocess) = ms_since(t0);
 
@@ -154,8 +174,8 @@ struct StereoMatcher::Impl {
         t0 = Clock::now();
         const int median = params.median_window;
         pool.parallel_for(band_count, [&](int b) {
-            const Band& band = bands[static_cast<std::size_t>(b)];
-            median_filter_rows(semi, median, band.y_begin, band.y_end, regular);
+            Band& band = bands[static_cast<std::size_t>(b)];
+            median_filter_rows(semi, median, band.y_begin, band.y_end, regular, band.median_scratch.data(), params.simd);
         });
         stage(Stage::median) = ms_since(t0);
 

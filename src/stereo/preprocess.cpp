@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/kernels.hpp"
+
 namespace videt::stereo {
 namespace {
 inline int clamp_index(int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
@@ -18,6 +20,8 @@ void BoxSumRows::start(const ImageU8& image, int radius, int y) {
     col_sum_sq_.assign(static_cast<std::size_t>(w), 0);
     sum_.resize(static_cast<std::size_t>(w));
     sum_sq_.resize(static_cast<std::size_t>(w));
+    prefix_.resize(static_cast<std::size_t>(w + 2 * radius + 1));
+    prefix_sq_.resize(static_cast<std::size_t>(w + 2 * radius + 1));
     for (int j = -radius; j <= radius; ++j) {
         const std::uint8_t* row = image.row(clamp_index(y + j, h));
         for (int x = 0; x < w; ++x) {
@@ -42,47 +46,48 @@ void BoxSumRows::next() {
 }
 
 void BoxSumRows::horizontal_pass() {
+    // Window sums along x from prefix sums of the column sums over the replicated row:
+    // sum(x) = P(x + r) - P(x - r - 1), with P(i) the sum of columns clamp(-r)..clamp(i).
+    // One add per pixel for the prefix, then a difference that vectorises.
     const int w = image_->width();
     const int r = radius_;
+    const int padded = w + 2 * r;
+    // prefix_[i] = sum of col(clamp(j - r)) for j in [0, i)   (i in [0, padded])
     std::uint32_t s = 0, s2 = 0;
-    for (int i = -r; i <= r; ++i) {
-        s += col_sum_[clamp_index(i, w)];
-        s2 += col_sum_sq_[clamp_index(i, w)];
+    prefix_[0] = prefix_sq_[0] = 0;
+    for (int i = 0; i < padded; ++i) {
+        const int c = i < r ? 0 : (i - r >= w ? w - 1 : i - r);
+        s += col_sum_[c];
+        s2 += col_sum_sq_[c];
+        prefix_[i + 1] = s;
+        prefix_sq_[i + 1] = s2;
     }
-    sum_[0] = s;
-    sum_sq_[0] = s2;
-    for (int x = 1; x < w; ++x) {
-        const int in = clamp_index(x + r, w);
-        const int out = clamp_index(x - r - 1, w);
-        s += col_sum_[in] - col_sum_[out];
-        s2 += col_sum_sq_[in] - col_sum_sq_[out];
-        sum_[x] = s;
-        sum_sq_[x] = s2;
+    const int window = 2 * r + 1;
+    for (int x = 0; x < w; ++x) {
+        sum_[x] = prefix_[x + window] - prefix_[x];
+        sum_sq_[x] = prefix_sq_[x + window] - prefix_sq_[x];
     }
 }
 
 void preprocess_rows(const ImageU8& image, int window, double min_variance, int y_begin, int y_end,
-                     BoxSumRows& box, ImageU8& normalised, ImageU8& texture_ok) {
+                     BoxSumRows& box, ImageU8& normalised, ImageU8& texture_ok, SimdLevel level) {
     if (y_begin >= y_end) return;
-    const int w = image.width();
-    const int r = window / 2;
-    const std::int64_t n = std::int64_t{window} * window;
-    // variance >= t  <=>  n * S2 - S^2 >= t * n^2 (all integers once t * n^2 is rounded up).
-    const std::int64_t min_scaled = static_cast<std::int64_t>(std::ceil(min_variance * double(n) * double(n)));
-    box.start(image, r, y_begin);
+    const kernels::Kernels& k = kernels::kernels_for(level);
+    const int n = window * window;
+    // variance >= t  <=>  n * S2 - S^2 >= t * n^2
+    kernels::PreprocessRow job;
+    job.width = image.width();
+    job.area = n;
+    job.min_scaled = min_variance * double(n) * double(n);
+    box.start(image, window / 2, y_begin);
     for (int y = y_begin; y < y_end; ++y) {
         if (y > y_begin) box.next();
-        const std::uint32_t* s = box.sum();
-        const std::uint32_t* s2 = box.sum_sq();
-        const std::uint8_t* src = image.row(y);
-        std::uint8_t* dst = normalised.row(y);
-        std::uint8_t* tex = texture_ok.row(y);
-        for (int x = 0; x < w; ++x) {
-            const int mean = static_cast<int>((s[x] + n / 2) / n);  // round half up
-            dst[x] = static_cast<std::uint8_t>(std::clamp(src[x] - mean + kNormalisedZero, 0, 255));
-            const std::int64_t var_scaled = n * std::int64_t{s2[x]} - std::int64_t{s[x]} * s[x];
-            tex[x] = var_scaled >= min_scaled ? 1 : 0;
-        }
+        job.src = image.row(y);
+        job.sum = box.sum();
+        job.sum_sq = box.sum_sq();
+        job.normalised = normalised.row(y);
+        job.texture_ok = texture_ok.row(y);
+        k.preprocess_row(job);
     }
 }
 

@@ -1,16 +1,19 @@
 #include "videt/stereo/sad.hpp"
 
 #include <algorithm>
-#include <cstdlib>
+#include <cstring>
+
+#include "kernels/kernels.hpp"
 
 namespace videt::stereo {
 namespace {
 inline int clamp_index(int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
+const kernels::Kernels& kernels_of(const void* k) { return *static_cast<const kernels::Kernels*>(k); }
 }  // namespace
 
 int SadRowCost::padded_disparities(int disparity_count) { return (disparity_count + 31) / 32 * 32; }
 
-void SadRowCost::configure(int width, int height, int min_disparity, int max_disparity, int window) {
+void SadRowCost::configure(int width, int height, int min_disparity, int max_disparity, int window, SimdLevel level) {
     width_ = width;
     height_ = height;
     min_d_ = min_disparity;
@@ -18,54 +21,53 @@ void SadRowCost::configure(int width, int height, int min_disparity, int max_dis
     count_ = max_disparity - min_disparity + 1;
     stride_ = padded_disparities(count_);
     radius_ = window / 2;
-    left_row_.assign(static_cast<std::size_t>(width + 2 * radius_), 0);
-    right_row_.assign(static_cast<std::size_t>(width + 2 * radius_ + max_disparity), 0);
-    column_.assign(static_cast<std::size_t>(width + 2 * radius_) * stride_, 0);
+    kernels_ = &kernels::kernels_for(level);
+    // Reversed right row: right[j] = R(clamp(width - 1 + r - min_d - j)); lane k of padded column u
+    // (image column u - r, disparity min_d + k) then reads right[right_offset - u + k].
+    right_offset_ = width + 2 * radius_ - 1;
+    const std::size_t columns = static_cast<std::size_t>(width + 2 * radius_);
+    for (auto* row : {&left_in_, &left_out_}) row->assign(columns, 0);
+    for (auto* row : {&right_in_, &right_out_}) row->assign(columns + stride_, 0);
+    column_.assign(columns * stride_, 0);
     cost_.assign(static_cast<std::size_t>(width) * stride_, 0xFFFF);
 }
 
-// left_row_[u] = L(u - r), right_row_[k] = R(k - r - max_d), both clamped to the image.
-void SadRowCost::load_rows(int image_row) {
+void SadRowCost::load_row(int image_row, std::uint8_t* left_row, std::uint8_t* right_row) const {
     const std::uint8_t* l = left_->row(image_row);
     const std::uint8_t* r = right_->row(image_row);
-    const int lw = static_cast<int>(left_row_.size());
-    const int rw = static_cast<int>(right_row_.size());
-    for (int u = 0; u < lw; ++u) left_row_[u] = l[clamp_index(u - radius_, width_)];
-    for (int k = 0; k < rw; ++k) right_row_[k] = r[clamp_index(k - radius_ - max_d_, width_)];
+    const int w = width_, pad = radius_;
+    // left_row[u] = L(clamp(u - r))
+    std::memset(left_row, l[0], static_cast<std::size_t>(pad));
+    std::memcpy(left_row + pad, l, static_cast<std::size_t>(w));
+    std::memset(left_row + pad + w, l[w - 1], static_cast<std::size_t>(pad));
+    // right_row[j] = R(clamp(offset - j)): the row reversed, between its replicated ends.
+    const int n = w + 2 * pad + stride_;
+    const int offset = w - 1 + pad - min_d_;
+    const int lead = std::clamp(offset - (w - 1), 0, n);
+    const int body_end = std::clamp(offset + 1, 0, n);
+    int j = 0;
+    for (; j < lead; ++j) right_row[j] = r[w - 1];
+    for (; j < body_end; ++j) right_row[j] = r[offset - j];
+    for (; j < n; ++j) right_row[j] = r[0];
 }
 
-// column(u, k) += sign * |L(u - r) - R(u - r - (min_d + k))| for one image row.
-void SadRowCost::accumulate_row(int image_row, int sign) {
-    load_rows(image_row);
-    const int columns = width_ + 2 * radius_;
-    for (int u = 0; u < columns; ++u) {
-        std::uint16_t* col = column_.data() + static_cast<std::size_t>(u) * stride_;
-        const int l = left_row_[u];
-        // R index for lane k: (u - r - min_d - k) + r + max_d = u + max_d - min_d - k
-        const std::uint8_t* r = right_row_.data() + u + (max_d_ - min_d_);
-        for (int k = 0; k < count_; ++k) {
-            const int diff = std::abs(l - r[-k]);
-            col[k] = static_cast<std::uint16_t>(col[k] + sign * diff);
-        }
+void SadRowCost::step(int row_in, int row_out, bool with_cost) {
+    load_row(row_in, left_in_.data(), right_in_.data());
+    kernels::SadStep s;
+    s.left_in = left_in_.data();
+    s.right_in = right_in_.data();
+    if (row_out >= 0) {
+        load_row(row_out, left_out_.data(), right_out_.data());
+        s.left_out = left_out_.data();
+        s.right_out = right_out_.data();
     }
-}
-
-void SadRowCost::horizontal_pass() {
-    const int window = 2 * radius_ + 1;
-    // cost(x) = sum of column(u) for u in [x, x + 2r]  (column u is image column u - r)
-    std::uint16_t* acc = cost_.data();
-    std::fill(acc, acc + count_, 0);
-    for (int u = 0; u < window; ++u) {
-        const std::uint16_t* col = column_.data() + static_cast<std::size_t>(u) * stride_;
-        for (int k = 0; k < count_; ++k) acc[k] = static_cast<std::uint16_t>(acc[k] + col[k]);
-    }
-    for (int x = 1; x < width_; ++x) {
-        const std::uint16_t* prev = cost_.data() + static_cast<std::size_t>(x - 1) * stride_;
-        std::uint16_t* cur = cost_.data() + static_cast<std::size_t>(x) * stride_;
-        const std::uint16_t* in = column_.data() + static_cast<std::size_t>(x + window - 1) * stride_;
-        const std::uint16_t* out = column_.data() + static_cast<std::size_t>(x - 1) * stride_;
-        for (int k = 0; k < count_; ++k) cur[k] = static_cast<std::uint16_t>(prev[k] + in[k] - out[k]);
-    }
+    s.column = column_.data();
+    s.cost = with_cost ? cost_.data() : nullptr;
+    s.width = width_;
+    s.radius = radius_;
+    s.stride = stride_;
+    s.right_offset = right_offset_;
+    kernels_of(kernels_).sad_step(s);
 }
 
 void SadRowCost::start(const ImageU8& left, const ImageU8& right, int y) {
@@ -73,15 +75,12 @@ void SadRowCost::start(const ImageU8& left, const ImageU8& right, int y) {
     right_ = &right;
     y_ = y;
     std::fill(column_.begin(), column_.end(), 0);
-    for (int j = -radius_; j <= radius_; ++j) accumulate_row(clamp_index(y + j, height_), +1);
-    horizontal_pass();
+    for (int j = -radius_; j <= radius_; ++j) step(clamp_index(y + j, height_), -1, j == radius_);
 }
 
 void SadRowCost::next() {
-    accumulate_row(clamp_index(y_ - radius_, height_), -1);
-    accumulate_row(clamp_index(y_ + radius_ + 1, height_), +1);
+    step(clamp_index(y_ + radius_ + 1, height_), clamp_index(y_ - radius_, height_), true);
     ++y_;
-    horizontal_pass();
 }
 
 }  // namespace videt::stereo

@@ -3,6 +3,8 @@
 // Disparities are in pixels, left-referenced: left (x, y) matches right (x - d, y).
 #include <string>
 
+#include "videt/simd.hpp"
+
 namespace videt::stereo {
 
 // Defaults were chosen on the 13 bundled Middlebury scenes (docs/stereo.md): one set for all.
@@ -22,6 +24,8 @@ struct StereoParams {
     int median_window = 3;      // 0 or 1 disables; odd
     bool fill = true;           // gradient-constrained propagation into unmatched pixels
     double fill_max_gradient = 0.25;  // largest disparity step (px per px) still interpolated
+
+    SimdLevel simd = SimdLevel::best;  // kernels used; every level gives identical maps
 
     // Throws videt::Error naming the option when a value is out of range for `width`.
     void validate(int width, int height) const;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "videt/image.hpp"
+#include "videt/simd.hpp"
 
 namespace videt::stereo {
 
@@ -24,7 +25,7 @@ private:
     const ImageU8* image_ = nullptr;
     int radius_ = 0;
     int y_ = 0;
-    std::vector<std::uint32_t> col_sum_, col_sum_sq_, sum_, sum_sq_;
+    std::vector<std::uint32_t> col_sum_, col_sum_sq_, prefix_, prefix_sq_, sum_, sum_sq_;
 };
 
 // Offset added to the mean-subtracted gray level so it fits an unsigned byte (saturated).
@@ -34,7 +35,8 @@ inline constexpr int kNormalisedZero = 128;
 // mean over the `window`-sided box, and texture_ok(x, y) = 1 where the window variance is at
 // least min_variance (gray levels^2), else 0. Both outputs must already have the image's size.
 void preprocess_rows(const ImageU8& image, int window, double min_variance, int y_begin, int y_end,
-                     BoxSumRows& scratch, ImageU8& normalised, ImageU8& texture_ok);
+                     BoxSumRows& scratch, ImageU8& normalised, ImageU8& texture_ok,
+                     SimdLevel level = SimdLevel::best);
 
 // The same, as plain floats, for reports and tests: mean and variance images.
 void box_mean_variance(const ImageU8& image, int window, ImageF32& mean, ImageF32& variance);

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "videt/image.hpp"
+#include "videt/simd.hpp"
 
 namespace videt::stereo {
 
@@ -14,7 +15,9 @@ inline constexpr std::int16_t kInvalidDisparity = -1;
 // Median of the window x window neighbourhood (borders replicated), unknown pixels counting as
 // the smallest value: isolated matches (fewer than half the window known) are removed and holes
 // that most of the window knows are closed. Rows [y_begin, y_end) of `out` are written.
-void median_filter_rows(const DisparityQ& in, int window, int y_begin, int y_end, DisparityQ& out);
+// scratch: 3 * width values, used by the 3x3 kernel.
+void median_filter_rows(const DisparityQ& in, int window, int y_begin, int y_end, DisparityQ& out,
+                        std::int16_t* scratch, SimdLevel level = SimdLevel::best);
 
 // Fills the unknown runs of one row. A run between known values dl and dr is interpolated
 // linearly when the disparity gradient |dr - dl| / (run length + 1) is at most max_gradient

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "videt/image.hpp"
+#include "videt/simd.hpp"
 
 namespace videt::stereo {
 
@@ -18,27 +19,33 @@ public:
     // every SIMD width divides it. Lanes past the range hold 0xFFFF.
     static int padded_disparities(int disparity_count);
 
-    void configure(int width, int height, int min_disparity, int max_disparity, int window);
+    // level: the SIMD kernels to use (all give identical costs); must be supported by the CPU.
+    void configure(int width, int height, int min_disparity, int max_disparity, int window,
+                   SimdLevel level = SimdLevel::best);
     // Start at row y of the normalised pair (O(width * disparities * window)).
     void start(const ImageU8& left, const ImageU8& right, int y);
     void next();  // advance to row y + 1 (O(width * disparities))
     int y() const { return y_; }
 
-    // Costs of pixel x of the current row: padded_disparities() values, lane k = disparity min_d + k.
+    // Costs of pixel x of the current row: padded_disparities() values, lane k = disparity
+    // min_d + k for k < disparity_count(); the lanes past it hold unspecified values.
     const std::uint16_t* cost(int x) const { return cost_.data() + static_cast<std::size_t>(x) * stride_; }
     int stride() const { return stride_; }
     int disparity_count() const { return count_; }
     int min_disparity() const { return min_d_; }
 
 private:
-    void load_rows(int image_row);
-    void accumulate_row(int image_row, int sign);
-    void horizontal_pass();
+    void load_row(int image_row, std::uint8_t* left_row, std::uint8_t* right_row) const;
+    void step(int row_in, int row_out, bool with_cost);
 
     const ImageU8* left_ = nullptr;
     const ImageU8* right_ = nullptr;
     int width_ = 0, height_ = 0, min_d_ = 0, max_d_ = 0, count_ = 0, stride_ = 0, radius_ = 0, y_ = 0;
-    std::vector<std::uint8_t> left_row_, right_row_;  // one padded row of each image
+    int right_offset_ = 0;
+    const void* kernels_ = nullptr;
+    // Padded rows entering and leaving the window: left[u] = L(u - r); right is stored
+    // reversed so that consecutive disparities read consecutive bytes.
+    std::vector<std::uint8_t> left_in_, right_in_, left_out_, right_out_;
     std::vector<std::uint16_t> column_;  // (width + 2r) x stride: column sums of |L - R|
     std::vector<std::uint16_t> cost_;    // width x stride: window costs of the current row
 };

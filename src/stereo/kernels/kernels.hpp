@@ -1,0 +1,80 @@
+#pragma once
+// The inner loops of the VSA stages, built once per SIMD level (kernels_<level>.cpp, each
+// compiled for its instruction set) and chosen at run time. Every level gives bit-identical
+// results; the scalar level is the reference the others are tested against.
+#include <cstdint>
+
+#include "videt/simd.hpp"
+
+namespace videt::stereo::kernels {
+
+// One row step of the incremental SAD. For every padded column u in [0, width + 2 radius) and
+// disparity lane k in [0, stride):
+//   column[u][k] += |left_in[u] - right_in[right_offset - u + k]|
+//                 - |left_out[u] - right_out[right_offset - u + k]|   (when left_out is set)
+// then, when cost is set, cost[x][k] = sum of column[u][k] for u in [x, x + 2 radius].
+// right_* rows are stored reversed so that lanes read consecutive bytes. 16-bit wrap-around
+// arithmetic; lanes past the disparity range carry values that callers ignore.
+struct SadStep {
+    const std::uint8_t* left_in = nullptr;
+    const std::uint8_t* right_in = nullptr;
+    const std::uint8_t* left_out = nullptr;
+    const std::uint8_t* right_out = nullptr;
+    std::uint16_t* column = nullptr;
+    std::uint16_t* cost = nullptr;
+    int width = 0, radius = 0, stride = 0, right_offset = 0;
+};
+
+// Winner selection on one cost row (cost[x * stride + k], k = d - min_d): left winners as
+// select_left_winners, and right winners as select_right_winners when right_d is set.
+// scratch: 2 * stride 16-bit values, 64-byte aligned.
+struct WinnerJob {
+    const std::uint16_t* cost = nullptr;
+    int width = 0, stride = 0, min_disparity = 0, disparity_count = 0;
+    std::int16_t* left_d = nullptr;
+    std::uint16_t* left_cost = nullptr;
+    std::int16_t* right_d = nullptr;
+    std::uint16_t* scratch = nullptr;
+};
+
+// One row of preprocessing from its window sums (see preprocess.hpp):
+//   normalised = clamp(src - round_half_up(sum / area) + 128, 0, 255)
+//   texture_ok = area * sum_sq - sum^2 >= min_scaled
+struct PreprocessRow {
+    const std::uint8_t* src = nullptr;
+    const std::uint32_t* sum = nullptr;
+    const std::uint32_t* sum_sq = nullptr;
+    int width = 0, area = 0;
+    double min_scaled = 0;
+    std::uint8_t* normalised = nullptr;
+    std::uint8_t* texture_ok = nullptr;
+};
+
+// One row of the 3x3 median (borders replicated) from the rows above, at and below.
+// scratch: 3 * width values.
+struct Median3Row {
+    const std::int16_t* above = nullptr;
+    const std::int16_t* row = nullptr;
+    const std::int16_t* below = nullptr;
+    int width = 0;
+    std::int16_t* out = nullptr;
+    std::int16_t* scratch = nullptr;
+};
+
+struct Kernels {
+    SimdLevel level;
+    void (*sad_step)(const SadStep&);
+    void (*winners)(const WinnerJob&);
+    void (*preprocess_row)(const PreprocessRow&);
+    void (*median3_row)(const Median3Row&);
+};
+
+// The kernels of a level (best resolved to the widest supported). The caller checks support.
+const Kernels& kernels_for(SimdLevel level);
+
+const Kernels& scalar_kernels();
+const Kernels& sse2_kernels();
+const Kernels& avx2_kernels();
+const Kernels& avx512_kernels();
+
+}  // namespace videt::stereo::kernels

@@ -1,0 +1,64 @@
+// The reference level: plain loops, compiled without auto-vectorisation.
+#include <cstdlib>
+
+#include "kernels.hpp"
+#include "row_kernels.inc"
+#include "videt/stereo/validate.hpp"
+
+namespace videt::stereo::kernels {
+namespace {
+
+void sad_step_scalar(const SadStep& s) {
+    const int columns = s.width + 2 * s.radius;
+    for (int u = 0; u < columns; ++u) {
+        std::uint16_t* col = s.column + static_cast<std::size_t>(u) * s.stride;
+        const int l_in = s.left_in[u];
+        const std::uint8_t* r_in = s.right_in + s.right_offset - u;
+        if (s.left_out) {
+            const int l_out = s.left_out[u];
+            const std::uint8_t* r_out = s.right_out + s.right_offset - u;
+            for (int k = 0; k < s.stride; ++k)
+                col[k] = static_cast<std::uint16_t>(col[k] + std::abs(l_in - r_in[k]) - std::abs(l_out - r_out[k]));
+        } else {
+            for (int k = 0; k < s.stride; ++k) col[k] = static_cast<std::uint16_t>(col[k] + std::abs(l_in - r_in[k]));
+        }
+    }
+    if (!s.cost) return;
+    const int window = 2 * s.radius + 1;
+    std::uint16_t* acc = s.cost;
+    for (int k = 0; k < s.stride; ++k) acc[k] = 0;
+    for (int u = 0; u < window; ++u)
+        for (int k = 0; k < s.stride; ++k)
+            acc[k] = static_cast<std::uint16_t>(acc[k] + s.column[static_cast<std::size_t>(u) * s.stride + k]);
+    for (int x = 1; x < s.width; ++x) {
+        const std::uint16_t* prev = s.cost + static_cast<std::size_t>(x - 1) * s.stride;
+        std::uint16_t* cur = s.cost + static_cast<std::size_t>(x) * s.stride;
+        const std::uint16_t* in = s.column + static_cast<std::size_t>(x + window - 1) * s.stride;
+        const std::uint16_t* out = s.column + static_cast<std::size_t>(x - 1) * s.stride;
+        for (int k = 0; k < s.stride; ++k) cur[k] = static_cast<std::uint16_t>(prev[k] + in[k] - out[k]);
+    }
+}
+
+void winners_scalar(const WinnerJob& j) {
+    const CostRow row{j.cost, j.width, j.stride, j.min_disparity, j.disparity_count};
+    select_left_winners(row, j.left_d, j.left_cost);
+    if (j.right_d) select_right_winners(row, j.right_d);
+}
+
+}  // namespace
+
+const Kernels& scalar_kernels() {
+    static const Kernels k{SimdLevel::scalar, sad_step_scalar, winners_scalar, preprocess_row_impl, median3_row_impl};
+    return k;
+}
+
+const Kernels& kernels_for(SimdLevel level) {
+    switch (resolve_simd(level)) {
+        case SimdLevel::sse2: return sse2_kernels();
+        case SimdLevel::avx2: return avx2_kernels();
+        case SimdLevel::avx512: return avx512_kernels();
+        default: return scalar_kernels();
+    }
+}
+
+}  // namespace videt::stereo::kernels

@@ -1,0 +1,76 @@
+// Plain C++ row kernels shared by every SIMD level: each kernels_<level>.cpp includes this file
+// and is compiled for its instruction set, so the compiler vectorises these loops for it
+// (the scalar level is compiled without vectorisation). Integer arithmetic only, plus a float
+// division whose truncation is exact for these ranges (see preprocess_row), so every level
+// gives the same bits.
+#include <algorithm>
+#include <cstdint>
+
+namespace {
+
+void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
+    const int n = job.area;
+    // round_half_up(s / n) = floor((2 s + n) / (2 n)). The float quotient truncates exactly:
+    // an inexact quotient lies at least 1 / (2 n) below the next integer, i.e. a relative gap
+    // of >= 1 / (2 * 961 * 256) > 2^-20, far above float rounding (2^-24), and exact integer
+    // quotients are exact in float. Checked exhaustively in test_preprocess.
+    const float inv = 1.0f / float(2 * n);
+    const double nd = n;
+    for (int x = 0; x < job.width; ++x) {
+        const float q = float(2 * job.sum[x] + std::uint32_t(n)) * inv;
+        const int mean = static_cast<int>(q);
+        const int v = std::clamp(int(job.src[x]) - mean + 128, 0, 255);
+        job.normalised[x] = static_cast<std::uint8_t>(v);
+        const double s = job.sum[x];
+        const double var_scaled = nd * double(job.sum_sq[x]) - s * s;  // exact: < 2^53
+        job.texture_ok[x] = var_scaled >= job.min_scaled ? 1 : 0;
+    }
+}
+
+inline void sort3(std::int16_t& a, std::int16_t& b, std::int16_t& c) {
+    const std::int16_t lo = std::min(a, b), hi = std::max(a, b);
+    const std::int16_t lo2 = std::min(lo, c), t = std::max(lo, c);
+    a = lo2;
+    b = std::min(t, hi);
+    c = std::max(t, hi);
+}
+
+inline std::int16_t median3(std::int16_t a, std::int16_t b, std::int16_t c) {
+    return std::max(std::min(a, b), std::min(std::max(a, b), c));
+}
+
+void median3_row_impl(const videt::stereo::kernels::Median3Row& job) {
+    const int w = job.width;
+    std::int16_t* lo = job.scratch;
+    std::int16_t* mid = job.scratch + w;
+    std::int16_t* hi = job.scratch + 2 * w;
+    for (int x = 0; x < w; ++x) {  // sort each column of three
+        std::int16_t a = job.above[x], b = job.row[x], c = job.below[x];
+        sort3(a, b, c);
+        lo[x] = a;
+        mid[x] = b;
+        hi[x] = c;
+    }
+    // Median of 9 from sorted columns: med(max of lows, med of mids, min of highs).
+    auto at = [&](const std::int16_t* v, int x) { return v[std::clamp(x, 0, w - 1)]; };
+    auto one = [&](int x) {
+        const std::int16_t max_lo = std::max(std::max(at(lo, x - 1), lo[x]), at(lo, x + 1));
+        const std::int16_t med_mid = median3(at(mid, x - 1), mid[x], at(mid, x + 1));
+        const std::int16_t min_hi = std::min(std::min(at(hi, x - 1), hi[x]), at(hi, x + 1));
+        job.out[x] = median3(max_lo, med_mid, min_hi);
+    };
+    if (w <= 2) {
+        for (int x = 0; x < w; ++x) one(x);
+        return;
+    }
+    one(0);
+    for (int x = 1; x < w - 1; ++x) {
+        const std::int16_t max_lo = std::max(std::max(lo[x - 1], lo[x]), lo[x + 1]);
+        const std::int16_t med_mid = median3(mid[x - 1], mid[x], mid[x + 1]);
+        const std::int16_t min_hi = std::min(std::min(hi[x - 1], hi[x]), hi[x + 1]);
+        job.out[x] = median3(max_lo, med_mid, min_hi);
+    }
+    one(w - 1);
+}
+
+}  // namespace

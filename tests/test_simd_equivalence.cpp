@@ -1,0 +1,114 @@
+// Every SIMD level gives the scalar reference's results, bit for bit: kernel by kernel on random
+// data of odd sizes, and for the whole matcher on the Middlebury scenes.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "stereo/kernels/kernels.hpp"
+#include "reference.hpp"
+#include "videt/image_io.hpp"
+#include "videt/stereo/matcher.hpp"
+#include "videt/stereo/preprocess.hpp"
+#include "videt/stereo/sad.hpp"
+
+using namespace videt;
+using namespace videt::stereo;
+
+namespace {
+const SimdLevel kVectorLevels[] = {SimdLevel::sse2, SimdLevel::avx2, SimdLevel::avx512};
+
+class SimdEquivalence : public ::testing::TestWithParam<SimdLevel> {
+protected:
+    void SetUp() override {
+        if (!simd_supported(GetParam())) GTEST_SKIP() << simd_name(GetParam()) << " not supported by this CPU";
+    }
+};
+
+StereoResult run(const ImageU8& l, const ImageU8& r, StereoParams p, SimdLevel level, int threads = 1) {
+    p.simd = level;
+    ThreadPool pool(threads);
+    StereoMatcher m(p, l.width(), l.height(), pool);
+    StereoResult res;
+    m.compute(l, r, res);
+    return res;
+}
+
+void expect_same(const StereoResult& a, const StereoResult& b, const std::string& what) {
+    EXPECT_TRUE(a.disparity == b.disparity) << what << ": final map differs";
+    EXPECT_TRUE(a.semi_dense == b.semi_dense) << what << ": semi-dense map differs";
+    EXPECT_TRUE(a.rejection == b.rejection) << what << ": rejection reasons differ";
+}
+}  // namespace
+
+TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
+    std::mt19937 rng(21);
+    for (auto [w, min_d, count] : {std::tuple{37, 0, 5}, {61, 3, 32}, {100, 0, 64}, {45, 7, 33}, {20, 0, 20}, {300, 2, 97}}) {
+        const int stride = SadRowCost::padded_disparities(count);
+        std::uniform_int_distribution<int> cost(0, 40);  // small range: many ties
+        std::vector<std::uint16_t> costs(static_cast<std::size_t>(w) * stride);
+        for (auto& c : costs) c = static_cast<std::uint16_t>(cost(rng));
+        struct alignas(64) Block { std::uint16_t v[32]; };
+        std::vector<Block> scratch(static_cast<std::size_t>(2 * stride / 32));
+        auto winners = [&](const kernels::Kernels& k, std::vector<std::int16_t>& ld, std::vector<std::uint16_t>& lc,
+                           std::vector<std::int16_t>& rd) {
+            ld.assign(w, 99);
+            lc.assign(w, 99);
+            rd.assign(w, 99);
+            kernels::WinnerJob j{costs.data(), w, stride, min_d, count, ld.data(), lc.data(), rd.data(), scratch.data()->v};
+            k.winners(j);
+        };
+        std::vector<std::int16_t> ld0, rd0, ld1, rd1;
+        std::vector<std::uint16_t> lc0, lc1;
+        winners(kernels::scalar_kernels(), ld0, lc0, rd0);
+        winners(kernels::kernels_for(GetParam()), ld1, lc1, rd1);
+        EXPECT_EQ(ld0, ld1) << w << " " << count;
+        EXPECT_EQ(lc0, lc1);
+        EXPECT_EQ(rd0, rd1) << w << " " << count;
+    }
+}
+
+TEST_P(SimdEquivalence, PreprocessingMatchesScalar) {
+    for (auto [w, h, window] : {std::tuple{37, 21, 7}, {640, 7, 31}, {5, 5, 3}, {129, 33, 9}}) {
+        const ImageU8 img = test::random_image(w, h, 5u + w);
+        ImageU8 n0(w, h), t0(w, h), n1(w, h), t1(w, h);
+        BoxSumRows box;
+        preprocess_rows(img, window, 1000.0, 0, h, box, n0, t0, SimdLevel::scalar);
+        preprocess_rows(img, window, 1000.0, 0, h, box, n1, t1, GetParam());
+        EXPECT_TRUE(n0 == n1);
+        EXPECT_TRUE(t0 == t1);
+    }
+}
+
+TEST_P(SimdEquivalence, MatcherOnRandomPairsOfOddSizes) {
+    for (auto [w, h, max_d, window] : {std::tuple{97, 31, 40, 9}, {33, 17, 31, 3}, {211, 45, 100, 15}, {64, 9, 63, 7}}) {
+        const ImageU8 l = test::random_image(w, h, 100u + w), r = test::random_image(w, h, 200u + w);
+        StereoParams p;
+        p.max_disparity = max_d;
+        p.min_disparity = max_d / 5;
+        p.window = window;
+        expect_same(run(l, r, p, SimdLevel::scalar), run(l, r, p, GetParam(), 2),
+                    std::to_string(w) + "x" + std::to_string(h));
+    }
+}
+
+TEST_P(SimdEquivalence, MatcherOnEveryMiddleburyScene) {
+    const std::filesystem::path root = std::string(VIDET_DATA_DIR) + "/stereo";
+    int scenes = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(root)) {
+        if (!std::filesystem::exists(entry.path() / "scene.json")) continue;
+        const auto j = nlohmann::json::parse(std::ifstream(entry.path() / "scene.json"));
+        const ImageU8 l = read_gray8((entry.path() / "left.png").string());
+        const ImageU8 r = read_gray8((entry.path() / "right.png").string());
+        StereoParams p;
+        p.max_disparity = j["max_disparity"].get<int>();
+        expect_same(run(l, r, p, SimdLevel::scalar), run(l, r, p, GetParam(), 2), entry.path().filename().string());
+        ++scenes;
+    }
+    EXPECT_EQ(scenes, 13);
+}
+
+INSTANTIATE_TEST_SUITE_P(Levels, SimdEquivalence, ::testing::ValuesIn(kVectorLevels),
+                         [](const auto& info) { return std::string(simd_name(info.param)); });
