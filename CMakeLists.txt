@@ -14,6 +14,8 @@ option(VIDET_BUILD_TESTS "Build the tests" ON)
 option(VIDET_BUILD_BENCH "Build the benchmarks" ON)
 set(VIDET_OPENCV "AUTO" CACHE STRING "Build the OpenCV adapter and the tools that need it: AUTO, ON or OFF")
 
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
 add_compile_options(-Wall -Wextra)
 if(VIDET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
