@@ -4,6 +4,10 @@ add_library(videt STATIC
   image/image.cpp
   image/atomic_file.cpp
   image/image_io.cpp
+  eval/middlebury.cpp
+  eval/scene.cpp
+  eval/scene_benchmark.cpp
+  eval/background_fill.cpp
 )
 target_include_directories(videt PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG nlohmann_json::nlohmann_json)

@@ -13,3 +13,7 @@ endfunction()
 
 videt_test(test_image_io)
 videt_test(test_thread_pool)
+videt_test(test_middlebury)
+videt_test(test_scene)
+videt_test(test_scene_benchmark)
+videt_test(test_background_fill)
