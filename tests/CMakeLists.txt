@@ -12,6 +12,7 @@ function(videt_test name)
 endfunction()
 
 videt_test(test_image_io)
+target_link_libraries(test_image_io PRIVATE PNG::PNG)  # an independent reader of what we write
 videt_test(test_thread_pool)
 videt_test(test_middlebury)
 videt_test(test_scene)

@@ -3,6 +3,7 @@
 #include <png.h>
 
 #include <bit>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <csetjmp>
@@ -35,6 +36,23 @@ void check_size(const std::string& path, long long width, long long height) {
     if (width > kMaxImageSide || height > kMaxImageSide || width * height > kMaxImagePixels)
         throw Error(path + ": image size " + std::to_string(width) + "x" + std::to_string(height) +
                     " exceeds the limit (" + std::to_string(kMaxImageSide) + " px a side, 2^28 pixels)");
+}
+
+// Bytes left in the file from the current position (the file is left where it was).
+long long remaining_bytes(std::FILE* f) {
+    const long here = std::ftell(f);
+    if (here < 0 || std::fseek(f, 0, SEEK_END) != 0) return -1;
+    const long end = std::ftell(f);
+    std::fseek(f, here, SEEK_SET);
+    return end < 0 ? -1 : end - here;
+}
+
+// Data shorter than the header declares is refused before the image is allocated.
+void check_data_length(const std::string& path, std::FILE* f, long long needed_bytes, const char* format) {
+    const long long left = remaining_bytes(f);
+    if (left >= 0 && left < needed_bytes)
+        throw Error(path + ": truncated " + format + " data (" + std::to_string(left) + " bytes, the header declares " +
+                    std::to_string(needed_bytes) + ")");
 }
 
 // ---------------------------------------------------------------- PNG
@@ -79,7 +97,21 @@ bool png_read_rows(png_structp png, png_bytepp rows) {
     return true;
 }
 
+// The size declared in the IHDR chunk, which the PNG specification requires first: checked
+// before libpng starts, so an absurd size gets a clear message and no allocation.
+void check_png_header_size(const std::string& path, std::FILE* f) {
+    unsigned char head[24];
+    const bool got = std::fread(head, 1, sizeof head, f) == sizeof head;
+    std::rewind(f);
+    if (!got || std::memcmp(head + 12, "IHDR", 4) != 0) return;  // libpng reports the problem
+    const auto be32 = [](const unsigned char* p) {
+        return (static_cast<long long>(p[0]) << 24) | (p[1] << 16) | (p[2] << 8) | p[3];
+    };
+    check_size(path, be32(head + 16), be32(head + 20));
+}
+
 DecodedImage read_png(const std::string& path, std::FILE* f) {
+    check_png_header_size(path, f);
     PngContext ctx;
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &ctx, png_error_handler, png_warning_handler);
     if (!png) throw Error(path + ": out of memory");
@@ -160,8 +192,9 @@ class PnmParser {
 public:
     PnmParser(const std::string& path, std::FILE* f) : path_(path), f_(f) {}
 
-    // Next header integer, skipping whitespace and '#' comments.
-    long long header_int(const char* what) {
+    // Next integer, skipping whitespace and '#' comments; `section` ("header" or "data") names
+    // the part of the file in error messages.
+    long long next_int(const char* what, const char* section = "header") {
         int c = std::fgetc(f_);
         for (;;) {
             while (c != EOF && std::isspace(c)) c = std::fgetc(f_);
@@ -171,12 +204,12 @@ public:
             }
             break;
         }
-        if (c == EOF) throw Error(path_ + ": truncated PNM header (missing " + what + ")");
-        if (!std::isdigit(c)) throw Error(path_ + ": corrupt PNM header (bad " + std::string(what) + ")");
+        if (c == EOF) throw Error(path_ + ": truncated PNM " + section + " (missing " + what + ")");
+        if (!std::isdigit(c)) throw Error(path_ + ": corrupt PNM " + section + " (bad " + std::string(what) + ")");
         long long v = 0;
         while (c != EOF && std::isdigit(c)) {
             v = v * 10 + (c - '0');
-            if (v > (1LL << 40)) throw Error(path_ + ": corrupt PNM header (" + what + " too large)");
+            if (v > (1LL << 40)) throw Error(path_ + ": corrupt PNM " + section + " (" + what + " too large)");
             c = std::fgetc(f_);
         }
         last_ = c;
@@ -197,12 +230,15 @@ DecodedImage read_pnm(const std::string& path, std::FILE* f) {
     const bool ascii = kind == '2' || kind == '3';
     const int channels = (kind == '3' || kind == '6') ? 3 : 1;
     PnmParser parser(path, f);
-    const long long w = parser.header_int("width");
-    const long long h = parser.header_int("height");
-    const long long maxval = parser.header_int("maxval");
+    const long long w = parser.next_int("width");
+    const long long h = parser.next_int("height");
+    const long long maxval = parser.next_int("maxval");
     check_size(path, w, h);
     if (maxval < 1 || maxval > 65535) throw Error(path + ": invalid PNM maxval " + std::to_string(maxval));
     if (!std::isspace(parser.last_char())) throw Error(path + ": corrupt PNM header");
+    const long long samples = w * h * channels;
+    // Binary: 1 or 2 bytes a sample; text: at least a digit and a separator for each but the last.
+    check_data_length(path, f, ascii ? 2 * samples - 1 : samples * (maxval > 255 ? 2 : 1), "PNM");
     DecodedImage out;
     out.bit_depth = maxval > 255 ? 16 : 8;
     out.samples.resize(static_cast<int>(w), static_cast<int>(h), channels);
@@ -210,7 +246,7 @@ DecodedImage read_pnm(const std::string& path, std::FILE* f) {
     std::uint16_t* dst = out.samples.data();
     if (ascii) {
         for (std::size_t i = 0; i < n; ++i) {
-            long long v = parser.header_int("sample");
+            long long v = parser.next_int("sample", "data");
             if (v > maxval) throw Error(path + ": PNM sample " + std::to_string(v) + " exceeds maxval");
             dst[i] = static_cast<std::uint16_t>(v);
         }
@@ -235,8 +271,11 @@ void write_pnm_samples(const std::string& path, const Image<T>& image, int maxva
     const bool binary = encoding == PnmEncoding::binary;
     const char kind = image.channels() == 3 ? (binary ? '6' : '3') : (binary ? '5' : '2');
     AtomicFile file(path);
-    file.write("P" + std::string(1, kind) + "\n" + std::to_string(image.width()) + " " +
-               std::to_string(image.height()) + "\n" + std::to_string(maxval) + "\n");
+    // Appended piece by piece: g++ 12 warns falsely (-Wrestrict) on "P" + std::string(1, kind).
+    std::string header{'P', kind, '\n'};
+    header += std::to_string(image.width()) + " " + std::to_string(image.height()) + "\n";
+    header += std::to_string(maxval) + "\n";
+    file.write(header);
     const std::size_t n = image.size();
     if (binary) {
         std::vector<unsigned char> buf;
@@ -265,6 +304,7 @@ DecodedImage read_image(const std::string& path) {
     FilePtr f = open_for_reading(path);
     unsigned char sig[8] = {};
     const std::size_t got = std::fread(sig, 1, 8, f.get());
+    if (got == 0 && std::ferror(f.get())) throw Error(path + ": cannot read: " + std::strerror(errno));
     if (got == 0) throw Error(path + ": empty file");
     std::rewind(f.get());
     if (got == 8 && png_sig_cmp(sig, 0, 8) == 0) return read_png(path, f.get());
@@ -316,6 +356,7 @@ ImageF32 read_pfm(const std::string& path) {
     check_size(path, w, h);
     if (scale == 0 || !std::isfinite(scale)) throw Error(path + ": invalid PFM scale");
     const bool little = scale < 0;
+    check_data_length(path, f.get(), w * h * channels * 4, "PFM");
     ImageF32 out(static_cast<int>(w), static_cast<int>(h), channels);
     const std::size_t per_row = out.stride();
     std::vector<std::uint32_t> row(per_row);
