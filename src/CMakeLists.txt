@@ -4,6 +4,15 @@ add_library(videt STATIC
   image/image.cpp
   image/atomic_file.cpp
   image/image_io.cpp
+  stereo/params.cpp
+  stereo/preprocess.cpp
+  stereo/sad.cpp
+  stereo/validate.cpp
+  stereo/subpixel.cpp
+  stereo/median.cpp
+  stereo/fill.cpp
+  stereo/matcher.cpp
+  stereo/preview.cpp
   eval/middlebury.cpp
   eval/scene.cpp
   eval/scene_benchmark.cpp
