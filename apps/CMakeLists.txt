@@ -11,3 +11,11 @@ set_target_properties(videt_cli PROPERTIES OUTPUT_NAME videt RUNTIME_OUTPUT_DIRE
 target_compile_definitions(videt_cli PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}")
 target_link_libraries(videt_cli PRIVATE videt videt_eval_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
                       spdlog::spdlog)
+
+# OpenCV baselines (DESIGN.md §6): a separate tool, so the core library and `videt` never link OpenCV.
+if(VIDET_HAVE_OPENCV)
+  add_executable(videt_baseline baseline_opencv.cpp)
+  set_target_properties(videt_baseline PROPERTIES OUTPUT_NAME videt-baseline RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  target_link_libraries(videt_baseline PRIVATE videt videt_eval_report ${OpenCV_LIBS} CLI11::CLI11
+                        nlohmann_json::nlohmann_json fmt::fmt)
+endif()
