@@ -14,18 +14,15 @@ add_library(videt STATIC
   stereo/fill.cpp
   stereo/matcher.cpp
   stereo/preview.cpp
-<<<<<<< HEAD
   stereo/kernels/kernels_scalar.cpp
   stereo/kernels/kernels_sse2.cpp
   stereo/kernels/kernels_avx2.cpp
   stereo/kernels/kernels_avx512.cpp
   core/simd.cpp
-=======
   eval/middlebury.cpp
   eval/scene.cpp
   eval/scene_benchmark.cpp
   eval/background_fill.cpp
->>>>>>> eval
 )
 # Each SIMD level's kernels are compiled for its own instruction set and chosen at run time.
 set_source_files_properties(stereo/kernels/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
