@@ -17,6 +17,7 @@ inline void add_stereo_params(CLI::App& cmd, stereo::StereoParams& p, bool with_
     cmd.add_option("--lr-tolerance", p.left_right_tolerance_px, "Left-right check tolerance, px")->capture_default_str();
     cmd.add_option("--texture-variance", p.texture_min_variance, "Texture check: minimum window variance, gray levels^2")->capture_default_str();
     cmd.add_option("--median", p.median_window, "Median filter side (0 or 1: off)")->capture_default_str();
+    cmd.add_option("--smooth", p.smooth_window, "Separable median of the dense map after the fill, taps (0 or 1: off)")->capture_default_str();
     cmd.add_option("--fill-gradient", p.fill_max_gradient, "Largest disparity gradient interpolated across a hole, px/px")->capture_default_str();
     cmd.add_flag("!--no-lr-check", p.left_right_check, "Disable the left-right consistency check");
     cmd.add_flag("!--no-texture-check", p.texture_check, "Disable the texture check");

@@ -12,6 +12,7 @@ add_library(videt STATIC
   stereo/subpixel.cpp
   stereo/median.cpp
   stereo/fill.cpp
+  stereo/smooth.cpp
   stereo/matcher.cpp
   stereo/preview.cpp
   stereo/kernels/kernels_scalar.cpp

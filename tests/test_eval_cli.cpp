@@ -93,9 +93,11 @@ TEST(EvalCli, RunsTheMatcherOverSceneFolders) {
         EXPECT_EQ(dense["density_percent"].get<double>(), 100.0);
         EXPECT_GT(semi["density_percent"].get<double>(), 50.0);
         EXPECT_LT(semi["density_percent"].get<double>(), 100.0);
-        // A working matcher on these easy scenes: most pixels right, fewer errors where it is sure.
+        // A working matcher on these easy scenes: most pixels right; the semi-dense map's holes
+        // count as bad in bad_percent but not in bad_valid_percent.
         EXPECT_LT(dense["bad_percent"]["1"].get<double>(), 25.0);
-        EXPECT_LT(semi["bad_valid_percent"]["1"].get<double>(), dense["bad_percent"]["1"].get<double>());
+        EXPECT_LT(semi["bad_valid_percent"]["1"].get<double>(), 10.0);
+        EXPECT_LT(semi["bad_valid_percent"]["1"].get<double>(), semi["bad_percent"]["1"].get<double>());
     }
     const double mean = j["mean"]["dense"]["all"]["bad_percent"]["1"].get<double>();
     const double a = j["scenes"][0]["dense"]["all"]["bad_percent"]["1"].get<double>();

@@ -23,6 +23,7 @@ const char* stage_name(Stage stage) {
         case Stage::subpixel: return "subpixel";
         case Stage::median: return "median";
         case Stage::fill: return "fill";
+        case Stage::smooth: return "smooth";
         case Stage::count: break;
     }
     return "?";
@@ -56,7 +57,7 @@ struct StereoMatcher::Impl {
     ThreadPool& pool;
     const kernels::Kernels& kernels;
     ImageU8 left_norm, right_norm, left_texture, right_texture;
-    DisparityQ semi, regular;
+    DisparityQ semi, regular, smoothed;
     std::vector<Band> bands;
 
     Impl(const StereoParams& p, int w, int h, ThreadPool& tp)
@@ -67,6 +68,7 @@ struct StereoMatcher::Impl {
         right_texture.resize(w, h);
         semi.resize(w, h);
         regular.resize(w, h);
+        smoothed.resize(w, h);
         const int band_count = std::clamp(pool.size(), 1, h);
         bands.resize(static_cast<std::size_t>(band_count));
         for (int b = 0; b < band_count; ++b) {
@@ -74,7 +76,7 @@ struct StereoMatcher::Impl {
             band.y_begin = h * b / band_count;
             band.y_end = h * (b + 1) / band_count;
             band.sad.configure(w, h, p.min_disparity, p.max_disparity, p.window, p.simd);
-            band.median_scratch.resize(static_cast<std::size_t>(3 * w));
+            band.median_scratch.resize(static_cast<std::size_t>(3 * w + 16));
             band.winner_scratch.resize(static_cast<std::size_t>(2 * band.sad.stride() / 32));
             band.left_d.resize(static_cast<std::size_t>(w));
             band.right_d.resize(static_cast<std::size_t>(w));
@@ -187,12 +189,27 @@ struct StereoMatcher::Impl {
             });
             fill_empty_rows(regular);
         }
+        stage(Stage::fill) = ms_since(t0);
+
+        t0 = Clock::now();
+        const int smooth = params.smooth_window;
+        if (smooth > 1) {
+            pool.parallel_for(band_count, [&](int b) {
+                const Band& band = bands[static_cast<std::size_t>(b)];
+                vertical_median_rows(regular, smooth, band.y_begin, band.y_end, smoothed, params.simd);
+            });
+            pool.parallel_for(band_count, [&](int b) {
+                Band& band = bands[static_cast<std::size_t>(b)];
+                horizontal_median_rows(smoothed, smooth, band.y_begin, band.y_end, regular, band.median_scratch.data(),
+                                       params.simd);
+            });
+        }
         for (int y = 0; y < height; ++y) {
             const std::int16_t* q = regular.row(y);
             float* out = result.disparity.row(y);
             for (int x = 0; x < width; ++x) out[x] = q[x] == kInvalidDisparity ? kInf : static_cast<float>(q[x]) * 0.25f;
         }
-        stage(Stage::fill) = ms_since(t0);
+        stage(Stage::smooth) = ms_since(t0);
     }
 };
 

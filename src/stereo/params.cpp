@@ -27,6 +27,8 @@ void StereoParams::validate(int width, int height) const {
     require(std::isfinite(texture_min_variance) && texture_min_variance >= 0, "--texture-variance: must be >= 0");
     require(median_window == 0 || median_window == 1 || odd_in(median_window, 3, 15),
             "--median: " + std::to_string(median_window) + " must be 0, 1 or odd from 3 to 15");
+    require(smooth_window == 0 || smooth_window == 1 || odd_in(smooth_window, 3, 15),
+            "--smooth: " + std::to_string(smooth_window) + " must be 0, 1 or odd from 3 to 15");
     require(simd_supported(simd), std::string("--simd: ") + simd_name(simd) + " is not supported by this CPU");
     require(std::isfinite(fill_max_gradient) && fill_max_gradient >= 0, "--fill-gradient: must be >= 0");
 }

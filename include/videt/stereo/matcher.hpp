@@ -15,7 +15,7 @@ namespace videt::stereo {
 // Why a pixel of the semi-dense map has no disparity (kept per pixel).
 enum class Rejection : std::uint8_t { none = 0, border = 1, texture = 2, left_right = 3, uniqueness = 4 };
 
-enum class Stage : int { preprocess, match, validate, subpixel, median, fill, count };
+enum class Stage : int { preprocess, match, validate, subpixel, median, fill, smooth, count };
 const char* stage_name(Stage stage);
 
 struct StereoResult {

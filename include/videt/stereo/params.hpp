@@ -24,6 +24,7 @@ struct StereoParams {
     int median_window = 3;      // 0 or 1 disables; odd
     bool fill = true;           // gradient-constrained propagation into unmatched pixels
     double fill_max_gradient = 0.25;  // largest disparity step (px per px) still interpolated
+    int smooth_window = 15;     // separable median of the dense map after the fill; 0 or 1 disables; odd
 
     SimdLevel simd = SimdLevel::best;  // kernels used; every level gives identical maps
 

@@ -26,6 +26,16 @@ void median_filter_rows(const DisparityQ& in, int window, int y_begin, int y_end
 // its one known neighbour. A row with no known pixel is left unknown.
 void fill_row(std::int16_t* disparity, int width, double max_gradient);
 
+// Final smoothing of the dense map: a separable median of `window` taps (odd, 3..15; 0 or 1:
+// copy), borders replicated — the vertical pass over rows [y_begin, y_end) into `out`, then the
+// horizontal pass. It levels the row-to-row streaks that a scanline fill leaves and the residual
+// matching noise, while a straight depth edge (a step) passes through a median unchanged.
+// scratch: width + window values.
+void vertical_median_rows(const DisparityQ& in, int window, int y_begin, int y_end, DisparityQ& out,
+                          SimdLevel level = SimdLevel::best);
+void horizontal_median_rows(const DisparityQ& in, int window, int y_begin, int y_end, DisparityQ& out,
+                            std::int16_t* scratch, SimdLevel level = SimdLevel::best);
+
 // Rows that fill_row left entirely unknown take the nearest filled row above or below
 // (the nearer one; the smaller disparity when both are as near).
 void fill_empty_rows(DisparityQ& disparity);

@@ -61,12 +61,23 @@ struct Median3Row {
     std::int16_t* scratch = nullptr;
 };
 
+// Median of n (odd, <= 15) taps for every x: out[x] = median of sources[i][x], i < n. A
+// vertical median passes n row pointers; a horizontal one n shifted pointers into a padded row.
+struct MedianTaps {
+    static constexpr int kMaxTaps = 15;
+    const std::int16_t* sources[kMaxTaps] = {};
+    int taps = 0;
+    int width = 0;
+    std::int16_t* out = nullptr;
+};
+
 struct Kernels {
     SimdLevel level;
     void (*sad_step)(const SadStep&);
     void (*winners)(const WinnerJob&);
     void (*preprocess_row)(const PreprocessRow&);
     void (*median3_row)(const Median3Row&);
+    void (*median_taps)(const MedianTaps&);
 };
 
 // The kernels of a level (best resolved to the widest supported). The caller checks support.

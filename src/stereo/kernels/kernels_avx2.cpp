@@ -2,6 +2,7 @@
 #include <immintrin.h>
 
 #include "kernels.hpp"
+#include "median_network.inc"
 #include "row_kernels.inc"
 #include "simd_kernels.inc"
 
@@ -47,11 +48,24 @@ struct OpsAvx2 {
     }
 };
 
+// Signed 16-bit min/max for the median network.
+struct MedianOpsAvx2 {
+    using V = __m256i;
+    using Scalar = ScalarMedianOps;
+    static constexpr int lanes = 16;
+    static V load(const std::int16_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+    static void store(std::int16_t* p, V v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v); }
+    static V set1(std::int16_t v) { return _mm256_set1_epi16(v); }
+    static V min(V a, V b) { return _mm256_min_epi16(a, b); }
+    static V max(V a, V b) { return _mm256_max_epi16(a, b); }
+};
+
 }  // namespace
 
 const Kernels& avx2_kernels() {
     static const Kernels k{SimdLevel::avx2, sad_step_simd<OpsAvx2>, winners_simd<OpsAvx2>, preprocess_row_impl,
-                           median3_row_impl};
+                           median3_row_impl,
+                           median_taps_impl<MedianOpsAvx2>};
     return k;
 }
 

@@ -2,6 +2,7 @@
 #include <immintrin.h>
 
 #include "kernels.hpp"
+#include "median_network.inc"
 #include "row_kernels.inc"
 #include "simd_kernels.inc"
 
@@ -53,11 +54,24 @@ struct OpsAvx512 {
     }
 };
 
+// Signed 16-bit min/max for the median network.
+struct MedianOpsAvx512 {
+    using V = __m512i;
+    using Scalar = ScalarMedianOps;
+    static constexpr int lanes = 32;
+    static V load(const std::int16_t* p) { return _mm512_loadu_si512(p); }
+    static void store(std::int16_t* p, V v) { _mm512_storeu_si512(p, v); }
+    static V set1(std::int16_t v) { return _mm512_set1_epi16(v); }
+    static V min(V a, V b) { return _mm512_min_epi16(a, b); }
+    static V max(V a, V b) { return _mm512_max_epi16(a, b); }
+};
+
 }  // namespace
 
 const Kernels& avx512_kernels() {
     static const Kernels k{SimdLevel::avx512, sad_step_simd<OpsAvx512>, winners_simd<OpsAvx512>, preprocess_row_impl,
-                           median3_row_impl};
+                           median3_row_impl,
+                           median_taps_impl<MedianOpsAvx512>};
     return k;
 }
 

@@ -2,6 +2,7 @@
 #include <cstdlib>
 
 #include "kernels.hpp"
+#include "median_network.inc"
 #include "row_kernels.inc"
 #include "videt/stereo/validate.hpp"
 
@@ -48,7 +49,8 @@ void winners_scalar(const WinnerJob& j) {
 }  // namespace
 
 const Kernels& scalar_kernels() {
-    static const Kernels k{SimdLevel::scalar, sad_step_scalar, winners_scalar, preprocess_row_impl, median3_row_impl};
+    static const Kernels k{SimdLevel::scalar,  sad_step_scalar,  winners_scalar,
+                           preprocess_row_impl, median3_row_impl, median_taps_impl<ScalarMedianOps>};
     return k;
 }
 

@@ -2,6 +2,7 @@
 #include <emmintrin.h>
 
 #include "kernels.hpp"
+#include "median_network.inc"
 #include "row_kernels.inc"
 #include "simd_kernels.inc"
 
@@ -44,11 +45,24 @@ struct OpsSse2 {
     static V16 shift_up(V16 cur, V16 below) { return _mm_or_si128(_mm_slli_si128(cur, 2), _mm_srli_si128(below, 14)); }
 };
 
+// Signed 16-bit min/max for the median network.
+struct MedianOpsSse2 {
+    using V = __m128i;
+    using Scalar = ScalarMedianOps;
+    static constexpr int lanes = 8;
+    static V load(const std::int16_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+    static void store(std::int16_t* p, V v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+    static V set1(std::int16_t v) { return _mm_set1_epi16(v); }
+    static V min(V a, V b) { return _mm_min_epi16(a, b); }
+    static V max(V a, V b) { return _mm_max_epi16(a, b); }
+};
+
 }  // namespace
 
 const Kernels& sse2_kernels() {
     static const Kernels k{SimdLevel::sse2, sad_step_simd<OpsSse2>, winners_simd<OpsSse2>, preprocess_row_impl,
-                           median3_row_impl};
+                           median3_row_impl,
+                           median_taps_impl<MedianOpsSse2>};
     return k;
 }
 
