@@ -5,6 +5,7 @@ target_link_libraries(videt_eval_report PUBLIC videt nlohmann_json::nlohmann_jso
 add_executable(videt_cli
   main.cpp
   stereo.cpp
+  demo.cpp
   eval.cpp
 )
 set_target_properties(videt_cli PROPERTIES OUTPUT_NAME videt RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -11,6 +11,7 @@ namespace videt::cli {
 using Action = std::function<int()>;
 
 void add_stereo_command(CLI::App& app, Action& action);
+void add_demo_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
 
 
