@@ -9,7 +9,6 @@ add_library(videt STATIC
   stereo/preprocess.cpp
   stereo/sad.cpp
   stereo/validate.cpp
-  stereo/subpixel.cpp
   stereo/median.cpp
   stereo/fill.cpp
   stereo/smooth.cpp

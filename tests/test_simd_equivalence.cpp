@@ -52,21 +52,33 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
         for (auto& c : costs) c = static_cast<std::uint16_t>(cost(rng));
         struct alignas(64) Block { std::uint16_t v[32]; };
         std::vector<Block> scratch(static_cast<std::size_t>(2 * stride / 32));
-        auto winners = [&](const kernels::Kernels& k, std::vector<std::int16_t>& ld, std::vector<std::uint16_t>& lc,
-                           std::vector<std::int16_t>& rd) {
-            ld.assign(w, 99);
-            lc.assign(w, 99);
-            rd.assign(w, 99);
-            kernels::WinnerJob j{costs.data(), w, stride, min_d, count, ld.data(), lc.data(), rd.data(), scratch.data()->v};
-            k.winners(j);
+        struct Out {
+            std::vector<std::int16_t> left_d, right_d;
+            std::vector<std::uint16_t> left_cost;
+            std::vector<std::int8_t> left_offset;
         };
-        std::vector<std::int16_t> ld0, rd0, ld1, rd1;
-        std::vector<std::uint16_t> lc0, lc1;
-        winners(kernels::scalar_kernels(), ld0, lc0, rd0);
-        winners(kernels::kernels_for(GetParam()), ld1, lc1, rd1);
-        EXPECT_EQ(ld0, ld1) << w << " " << count;
-        EXPECT_EQ(lc0, lc1);
-        EXPECT_EQ(rd0, rd1) << w << " " << count;
+        auto winners = [&](const kernels::Kernels& k) {
+            Out o{std::vector<std::int16_t>(w, 99), std::vector<std::int16_t>(w, 99), std::vector<std::uint16_t>(w, 99),
+                  std::vector<std::int8_t>(w, 99)};
+            kernels::WinnerJob j;
+            j.cost = costs.data();
+            j.width = w;
+            j.stride = stride;
+            j.min_disparity = min_d;
+            j.disparity_count = count;
+            j.left_d = o.left_d.data();
+            j.left_cost = o.left_cost.data();
+            j.left_offset = o.left_offset.data();
+            j.right_d = o.right_d.data();
+            j.scratch = scratch.data()->v;
+            k.winners(j);
+            return o;
+        };
+        const Out a = winners(kernels::scalar_kernels()), b = winners(kernels::kernels_for(GetParam()));
+        EXPECT_EQ(a.left_d, b.left_d) << w << " " << count;
+        EXPECT_EQ(a.left_cost, b.left_cost);
+        EXPECT_EQ(a.left_offset, b.left_offset);
+        EXPECT_EQ(a.right_d, b.right_d) << w << " " << count;
     }
 }
 

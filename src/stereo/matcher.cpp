@@ -10,7 +10,6 @@
 #include "videt/stereo/preprocess.hpp"
 #include "videt/stereo/regularise.hpp"
 #include "videt/stereo/sad.hpp"
-#include "videt/stereo/subpixel.hpp"
 #include "videt/stereo/validate.hpp"
 
 namespace videt::stereo {
@@ -43,6 +42,7 @@ struct Band {
     BoxSumRows box;
     SadRowCost sad;
     std::vector<std::int16_t> left_d, right_d;
+    std::vector<std::int8_t> left_offset;
     std::vector<std::uint16_t> left_cost, claimed_cost;
     std::vector<std::int32_t> claimed_by;
     std::vector<std::int16_t> median_scratch;
@@ -79,6 +79,7 @@ struct StereoMatcher::Impl {
             band.median_scratch.resize(static_cast<std::size_t>(3 * w + 16));
             band.winner_scratch.resize(static_cast<std::size_t>(2 * band.sad.stride() / 32));
             band.left_d.resize(static_cast<std::size_t>(w));
+            band.left_offset.resize(static_cast<std::size_t>(w));
             band.right_d.resize(static_cast<std::size_t>(w));
             band.left_cost.resize(static_cast<std::size_t>(w));
             band.claimed_cost.resize(static_cast<std::size_t>(w));
@@ -94,25 +95,19 @@ struct StereoMatcher::Impl {
     void match_band(Band& band, StereoResult& result) {
         band.match_ms = band.validate_ms = band.subpixel_ms = 0;
         const StereoParams& p = params;
+        WinnerRow winners;
+        winners.left_d = band.left_d.data();
+        winners.left_cost = band.left_cost.data();
+        winners.left_offset = p.subpixel ? band.left_offset.data() : nullptr;
+        winners.right_d = p.left_right_check ? band.right_d.data() : nullptr;
+        winners.scratch = band.winner_scratch.data()->v;
         for (int y = band.y_begin; y < band.y_end; ++y) {
             auto t0 = Clock::now();
-            if (y == band.y_begin) band.sad.start(left_norm, right_norm, y); else band.sad.next();
-            const CostRow row{band.sad.cost(0), width, band.sad.stride(), p.min_disparity, band.sad.disparity_count()};
+            if (y == band.y_begin) band.sad.start(left_norm, right_norm, y, &winners); else band.sad.next(&winners);
             band.match_ms += ms_since(t0);
 
             t0 = Clock::now();
             std::uint8_t* reason = result.rejection.row(y);
-            kernels::WinnerJob winners;
-            winners.cost = row.costs;
-            winners.width = width;
-            winners.stride = row.stride;
-            winners.min_disparity = p.min_disparity;
-            winners.disparity_count = row.disparity_count;
-            winners.left_d = band.left_d.data();
-            winners.left_cost = band.left_cost.data();
-            winners.right_d = p.left_right_check ? band.right_d.data() : nullptr;
-            winners.scratch = band.winner_scratch.data()->v;
-            kernels.winners(winners);
             reject_border_and_texture(width, band.left_d.data(), p.texture_check ? left_texture.row(y) : nullptr, reason);
             if (p.left_right_check)
                 left_right_check(width, band.left_d.data(), band.right_d.data(), p.left_right_tolerance_px, reason);
@@ -122,24 +117,22 @@ struct StereoMatcher::Impl {
             band.validate_ms += ms_since(t0);
 
             t0 = Clock::now();
-            std::int16_t* q = semi.row(y);
-            float* out = result.semi_dense.row(y);
-            for (int x = 0; x < width; ++x) {
-                if (reason[x] != to_byte(Rejection::none)) {
-                    q[x] = kInvalidDisparity;
-                    out[x] = kInf;
-                    continue;
-                }
-                const int d = band.left_d[static_cast<std::size_t>(x)];
-                int quarters = 4 * d;
-                if (p.subpixel && d > p.min_disparity && d < row.max_disparity_at(x)) {
-                    const std::uint16_t* c = row.at(x) + (d - p.min_disparity);
-                    quarters += subpixel_offset_quarters(c[-1], c[0], c[1]);
-                }
-                q[x] = static_cast<std::int16_t>(quarters);
-                out[x] = static_cast<float>(quarters) * 0.25f;
-            }
+            write_semi_dense_row(band, reason, semi.row(y), result.semi_dense.row(y));
             band.subpixel_ms += ms_since(t0);
+        }
+    }
+
+    // Quarter-pixel disparities of the accepted pixels (integer winner + refinement offset),
+    // kInvalidDisparity / +inf elsewhere.
+    void write_semi_dense_row(const Band& band, const std::uint8_t* reason, std::int16_t* q, float* out) const {
+        const std::int16_t* d = band.left_d.data();
+        const std::int8_t* offset = band.left_offset.data();
+        const bool refine = params.subpixel;
+        for (int x = 0; x < width; ++x) {
+            const int quarters = 4 * d[x] + (refine ? offset[x] : 0);
+            const bool ok = reason[x] == to_byte(Rejection::none);
+            q[x] = ok ? static_cast<std::int16_t>(quarters) : kInvalidDisparity;
+            out[x] = ok ? static_cast<float>(quarters) * 0.25f : kInf;
         }
     }
 

@@ -51,17 +51,14 @@ void BoxSumRows::horizontal_pass() {
     // One add per pixel for the prefix, then a difference that vectorises.
     const int w = image_->width();
     const int r = radius_;
-    const int padded = w + 2 * r;
-    // prefix_[i] = sum of col(clamp(j - r)) for j in [0, i)   (i in [0, padded])
+    // prefix_[i] = sum of col(clamp(j - r)) for j in [0, i), i in [0, w + 2r]
     std::uint32_t s = 0, s2 = 0;
     prefix_[0] = prefix_sq_[0] = 0;
-    for (int i = 0; i < padded; ++i) {
-        const int c = i < r ? 0 : (i - r >= w ? w - 1 : i - r);
-        s += col_sum_[c];
-        s2 += col_sum_sq_[c];
-        prefix_[i + 1] = s;
-        prefix_sq_[i + 1] = s2;
-    }
+    std::uint32_t* p = prefix_.data() + 1;
+    std::uint32_t* p2 = prefix_sq_.data() + 1;
+    for (int i = 0; i < r; ++i, ++p, ++p2) *p = s += col_sum_[0], *p2 = s2 += col_sum_sq_[0];
+    for (int c = 0; c < w; ++c, ++p, ++p2) *p = s += col_sum_[c], *p2 = s2 += col_sum_sq_[c];
+    for (int i = 0; i < r; ++i, ++p, ++p2) *p = s += col_sum_[w - 1], *p2 = s2 += col_sum_sq_[w - 1];
     const int window = 2 * r + 1;
     for (int x = 0; x < w; ++x) {
         sum_[x] = prefix_[x + window] - prefix_[x];

@@ -51,7 +51,7 @@ void SadRowCost::load_row(int image_row, std::uint8_t* left_row, std::uint8_t* r
     for (; j < n; ++j) right_row[j] = r[0];
 }
 
-void SadRowCost::step(int row_in, int row_out, bool with_cost) {
+void SadRowCost::step(int row_in, int row_out, bool with_cost, const WinnerRow* winners) {
     load_row(row_in, left_in_.data(), right_in_.data());
     kernels::SadStep s;
     s.left_in = left_in_.data();
@@ -67,19 +67,38 @@ void SadRowCost::step(int row_in, int row_out, bool with_cost) {
     s.radius = radius_;
     s.stride = stride_;
     s.right_offset = right_offset_;
-    kernels_of(kernels_).sad_step(s);
+    const kernels::Kernels& k = kernels_of(kernels_);
+    if (!winners) {
+        k.sad_step(s);
+        return;
+    }
+    kernels::WinnerJob j;
+    j.cost = cost_.data();
+    j.width = width_;
+    j.stride = stride_;
+    j.min_disparity = min_d_;
+    j.disparity_count = count_;
+    j.left_d = winners->left_d;
+    j.left_cost = winners->left_cost;
+    j.left_offset = winners->left_offset;
+    j.right_d = winners->right_d;
+    j.scratch = winners->scratch;
+    if (k.sad_step_winners(s, j)) return;
+    k.sad_step(s);
+    k.winners(j);
 }
 
-void SadRowCost::start(const ImageU8& left, const ImageU8& right, int y) {
+void SadRowCost::start(const ImageU8& left, const ImageU8& right, int y, const WinnerRow* winners) {
     left_ = &left;
     right_ = &right;
     y_ = y;
     std::fill(column_.begin(), column_.end(), 0);
-    for (int j = -radius_; j <= radius_; ++j) step(clamp_index(y + j, height_), -1, j == radius_);
+    for (int j = -radius_; j <= radius_; ++j)
+        step(clamp_index(y + j, height_), -1, j == radius_, j == radius_ ? winners : nullptr);
 }
 
-void SadRowCost::next() {
-    step(clamp_index(y_ + radius_ + 1, height_), clamp_index(y_ - radius_, height_), true);
+void SadRowCost::next(const WinnerRow* winners) {
+    step(clamp_index(y_ + radius_ + 1, height_), clamp_index(y_ - radius_, height_), true, winners);
     ++y_;
 }
 

@@ -15,6 +15,9 @@ namespace videt::stereo {
 // Why a pixel of the semi-dense map has no disparity (kept per pixel).
 enum class Rejection : std::uint8_t { none = 0, border = 1, texture = 2, left_right = 3, uniqueness = 4 };
 
+// Stages as timed: match = SAD, winner selection and the sub-pixel fit (one fused pass);
+// validate = border, texture, left-right and uniqueness checks; subpixel = applying the
+// refinement to the accepted pixels.
 enum class Stage : int { preprocess, match, validate, subpixel, median, fill, smooth, count };
 const char* stage_name(Stage stage);
 

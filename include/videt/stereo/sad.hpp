@@ -13,6 +13,18 @@
 
 namespace videt::stereo {
 
+// Where SadRowCost writes the winners of each row when asked (validate.hpp gives their meaning):
+// left winner and its cost per pixel, its quarter-pixel offset (subpixel.hpp; may be null) and
+// the right view's winners (may be null). scratch: 2 * padded_disparities() 16-bit values,
+// 64-byte aligned.
+struct WinnerRow {
+    std::int16_t* left_d = nullptr;
+    std::uint16_t* left_cost = nullptr;
+    std::int8_t* left_offset = nullptr;
+    std::int16_t* right_d = nullptr;
+    std::uint16_t* scratch = nullptr;
+};
+
 class SadRowCost {
 public:
     // Disparity lanes per pixel in the cost row: (max_d - min_d + 1) rounded up to 32, so that
@@ -23,8 +35,10 @@ public:
     void configure(int width, int height, int min_disparity, int max_disparity, int window,
                    SimdLevel level = SimdLevel::best);
     // Start at row y of the normalised pair (O(width * disparities * window)).
-    void start(const ImageU8& left, const ImageU8& right, int y);
-    void next();  // advance to row y + 1 (O(width * disparities))
+    // With `winners`, the row's winners are written there too — in the same pass where the SIMD
+    // level allows, and the cost row (cost()) is then not kept.
+    void start(const ImageU8& left, const ImageU8& right, int y, const WinnerRow* winners = nullptr);
+    void next(const WinnerRow* winners = nullptr);  // advance to row y + 1 (O(width * disparities))
     int y() const { return y_; }
 
     // Costs of pixel x of the current row: padded_disparities() values, lane k = disparity
@@ -36,7 +50,7 @@ public:
 
 private:
     void load_row(int image_row, std::uint8_t* left_row, std::uint8_t* right_row) const;
-    void step(int row_in, int row_out, bool with_cost);
+    void step(int row_in, int row_out, bool with_cost, const WinnerRow* winners);
 
     const ImageU8* left_ = nullptr;
     const ImageU8* right_ = nullptr;

@@ -8,7 +8,16 @@
 namespace videt::stereo {
 
 // Offset of the true minimum from d, in quarter pixels (-2..2), from the costs at d-1, d, d+1
-// (cost_at_d is the minimum of the three). Equiangular fit: offset = (c- - c+) / (2 (max(c-, c+) - c0)).
-int subpixel_offset_quarters(int cost_before, int cost_at_d, int cost_after);
+// (cost_at_d is the minimum of the three). Equiangular fit: offset = (c- - c+) / (2 (max(c-, c+) - c0)),
+// rounded to the nearest quarter (halves away from zero) by comparisons instead of a division:
+// with t = 4 (c- - c+) and den = 2 (max - c0), |round(t / den)| = [2|t| >= den] + [2|t| >= 3 den].
+constexpr int subpixel_offset_quarters(int cost_before, int cost_at_d, int cost_after) {
+    const int den = 2 * ((cost_before > cost_after ? cost_before : cost_after) - cost_at_d);
+    if (den <= 0) return 0;  // flat: no information
+    const int t = 4 * (cost_before - cost_after);
+    const int twice = 2 * (t < 0 ? -t : t);
+    const int magnitude = (twice >= den) + (twice >= 3 * den);
+    return t < 0 ? -magnitude : magnitude;
+}
 
 }  // namespace videt::stereo

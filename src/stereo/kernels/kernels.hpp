@@ -26,13 +26,15 @@ struct SadStep {
 };
 
 // Winner selection on one cost row (cost[x * stride + k], k = d - min_d): left winners as
-// select_left_winners, and right winners as select_right_winners when right_d is set.
-// scratch: 2 * stride 16-bit values, 64-byte aligned.
+// select_left_winners, with their sub-pixel offset (subpixel_offset_quarters, 0 where d is at
+// either end of its range) when left_offset is set, and right winners as select_right_winners
+// when right_d is set. scratch: 2 * stride 16-bit values, 64-byte aligned.
 struct WinnerJob {
     const std::uint16_t* cost = nullptr;
     int width = 0, stride = 0, min_disparity = 0, disparity_count = 0;
     std::int16_t* left_d = nullptr;
     std::uint16_t* left_cost = nullptr;
+    std::int8_t* left_offset = nullptr;
     std::int16_t* right_d = nullptr;
     std::uint16_t* scratch = nullptr;
 };
@@ -75,6 +77,9 @@ struct Kernels {
     SimdLevel level;
     void (*sad_step)(const SadStep&);
     void (*winners)(const WinnerJob&);
+    // The SAD step and the winners of the row it completes in one pass, the cost row not
+    // stored; returns false (and does nothing) where the level has no such kernel for the stride.
+    bool (*sad_step_winners)(const SadStep&, const WinnerJob&);
     void (*preprocess_row)(const PreprocessRow&);
     void (*median3_row)(const Median3Row&);
     void (*median_taps)(const MedianTaps&);

@@ -16,14 +16,23 @@ void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
     // quotients are exact in float. Checked exhaustively in test_preprocess.
     const float inv = 1.0f / float(2 * n);
     const double nd = n;
-    for (int x = 0; x < job.width; ++x) {
-        const float q = float(2 * job.sum[x] + std::uint32_t(n)) * inv;
+    // Window sums fit signed 32 bits (sum < 2^18, sum_sq < 2^26), which converts faster.
+    // Locals with __restrict: byte stores could otherwise alias the job and block vectorising.
+    const auto* __restrict sum = reinterpret_cast<const std::int32_t*>(job.sum);
+    const auto* __restrict sum_sq = reinterpret_cast<const std::int32_t*>(job.sum_sq);
+    const std::uint8_t* __restrict src = job.src;
+    std::uint8_t* __restrict normalised = job.normalised;
+    std::uint8_t* __restrict texture_ok = job.texture_ok;
+    const double min_scaled = job.min_scaled;
+    const int width = job.width;
+    for (int x = 0; x < width; ++x) {
+        const float q = float(2 * sum[x] + n) * inv;
         const int mean = static_cast<int>(q);
-        const int v = std::clamp(int(job.src[x]) - mean + 128, 0, 255);
-        job.normalised[x] = static_cast<std::uint8_t>(v);
-        const double s = job.sum[x];
-        const double var_scaled = nd * double(job.sum_sq[x]) - s * s;  // exact: < 2^53
-        job.texture_ok[x] = var_scaled >= job.min_scaled ? 1 : 0;
+        const int v = std::clamp(int(src[x]) - mean + 128, 0, 255);
+        normalised[x] = static_cast<std::uint8_t>(v);
+        const double s = sum[x];
+        const double var_scaled = nd * double(sum_sq[x]) - s * s;  // exact: < 2^53
+        texture_ok[x] = var_scaled >= min_scaled ? 1 : 0;
     }
 }
 
@@ -39,18 +48,26 @@ inline std::int16_t median3(std::int16_t a, std::int16_t b, std::int16_t c) {
     return std::max(std::min(a, b), std::min(std::max(a, b), c));
 }
 
-void median3_row_impl(const videt::stereo::kernels::Median3Row& job) {
-    const int w = job.width;
-    std::int16_t* lo = job.scratch;
-    std::int16_t* mid = job.scratch + w;
-    std::int16_t* hi = job.scratch + 2 * w;
-    for (int x = 0; x < w; ++x) {  // sort each column of three
-        std::int16_t a = job.above[x], b = job.row[x], c = job.below[x];
+// Sorts each column of three (restrict parameters: GCC honours them on parameters only).
+void sort_columns(const std::int16_t* __restrict above, const std::int16_t* __restrict row,
+                  const std::int16_t* __restrict below, std::int16_t* __restrict lo, std::int16_t* __restrict mid,
+                  std::int16_t* __restrict hi, int w) {
+    for (int x = 0; x < w; ++x) {
+        std::int16_t a = above[x], b = row[x], c = below[x];
         sort3(a, b, c);
         lo[x] = a;
         mid[x] = b;
         hi[x] = c;
     }
+}
+
+void median3_row_impl(const videt::stereo::kernels::Median3Row& job) {
+    const int w = job.width;
+    std::int16_t* __restrict lo = job.scratch;
+    std::int16_t* __restrict mid = job.scratch + w;
+    std::int16_t* __restrict hi = job.scratch + 2 * w;
+    std::int16_t* __restrict out = job.out;
+    sort_columns(job.above, job.row, job.below, lo, mid, hi, w);
     // Median of 9 from sorted columns: med(max of lows, med of mids, min of highs).
     auto at = [&](const std::int16_t* v, int x) { return v[std::clamp(x, 0, w - 1)]; };
     auto one = [&](int x) {
@@ -68,7 +85,7 @@ void median3_row_impl(const videt::stereo::kernels::Median3Row& job) {
         const std::int16_t max_lo = std::max(std::max(lo[x - 1], lo[x]), lo[x + 1]);
         const std::int16_t med_mid = median3(mid[x - 1], mid[x], mid[x + 1]);
         const std::int16_t min_hi = std::min(std::min(hi[x - 1], hi[x]), hi[x + 1]);
-        job.out[x] = median3(max_lo, med_mid, min_hi);
+        out[x] = median3(max_lo, med_mid, min_hi);
     }
     one(w - 1);
 }

@@ -2,39 +2,59 @@
 // instantiated by kernels_sse2.cpp, kernels_avx2.cpp and kernels_avx512.cpp. Disparities run
 // across the 16-bit lanes (L lanes per vector); all arithmetic is integer, so each level gives
 // exactly the scalar reference's results.
+#include <algorithm>
 #include <bit>
 #include <cstdint>
+
+#include "videt/stereo/subpixel.hpp"
 
 namespace {
 
 using videt::stereo::kernels::SadStep;
 using videt::stereo::kernels::WinnerJob;
 
-template <class Ops>
-void sad_step_simd(const SadStep& s) {
+// Adds the entering row's |L - R| to padded column u's sums and takes the leaving row's out;
+// returns nothing, the column is updated in memory (it is read again 2r + 1 columns later).
+// (Vector stores may alias anything, so the caller passes plain values, not the job.)
+template <class Ops, int Chunks>
+[[gnu::always_inline]] inline void update_column(std::uint8_t left_in, std::uint8_t left_out, int chunks,
+                                                 std::uint16_t* col, const std::uint8_t* r_in,
+                                                 const std::uint8_t* r_out, typename Ops::V16* out) {
+    constexpr int L = Ops::lanes;
+    const auto l_in = Ops::broadcast8(left_in);
+    if (r_out) {
+        const auto l_out = Ops::broadcast8(left_out);
+        for (int c = 0; c < chunks; ++c) {
+            auto v = Ops::load(col + c * L);
+            v = Ops::add(v, Ops::absdiff_widen(l_in, r_in + c * L));
+            v = Ops::sub(v, Ops::absdiff_widen(l_out, r_out + c * L));
+            Ops::store(col + c * L, v);
+            if (Chunks) out[c] = v;
+        }
+    } else {
+        for (int c = 0; c < chunks; ++c) {
+            const auto v = Ops::add(Ops::load(col + c * L), Ops::absdiff_widen(l_in, r_in + c * L));
+            Ops::store(col + c * L, v);
+            if (Chunks) out[c] = v;
+        }
+    }
+}
+
+// One SAD row step (kernels.hpp) that stores the cost row, for `Chunks` vectors per column
+// (0: any number).
+template <class Ops, int Chunks>
+void sad_step_n(const SadStep& s) {
     using V = typename Ops::V16;
     constexpr int L = Ops::lanes;
-    const int chunks = s.stride / L;
+    const int chunks = Chunks > 0 ? Chunks : s.stride / L;
     const int columns = s.width + 2 * s.radius;
     const int span = 2 * s.radius;  // cost(x) sums columns x .. x + span
     const std::size_t stride = static_cast<std::size_t>(s.stride);
-    for (int u = 0; u < columns; ++u) {
-        std::uint16_t* col = s.column + u * stride;
-        const std::uint8_t* r_in = s.right_in + s.right_offset - u;
-        const auto l_in = Ops::broadcast8(s.left_in[u]);
-        if (s.left_out) {
-            const std::uint8_t* r_out = s.right_out + s.right_offset - u;
-            const auto l_out = Ops::broadcast8(s.left_out[u]);
-            for (int c = 0; c < chunks; ++c) {
-                V v = Ops::load(col + c * L);
-                v = Ops::add(v, Ops::absdiff_widen(l_in, r_in + c * L));
-                v = Ops::sub(v, Ops::absdiff_widen(l_out, r_out + c * L));
-                Ops::store(col + c * L, v);
-            }
-        } else {
-            for (int c = 0; c < chunks; ++c)
-                Ops::store(col + c * L, Ops::add(Ops::load(col + c * L), Ops::absdiff_widen(l_in, r_in + c * L)));
-        }
+    std::uint16_t* col = s.column;
+    const std::uint8_t* r_in = s.right_in + s.right_offset;
+    const std::uint8_t* r_out = s.right_out ? s.right_out + s.right_offset : nullptr;
+    for (int u = 0; u < columns; ++u, col += stride, --r_in, r_out = r_out ? r_out - 1 : nullptr) {
+        update_column<Ops, 0>(s.left_in[u], r_out ? s.left_out[u] : 0, chunks, col, r_in, r_out, nullptr);
         if (!s.cost || u < span) continue;
         const int x = u - span;
         std::uint16_t* cur = s.cost + x * stride;
@@ -46,7 +66,7 @@ void sad_step_simd(const SadStep& s) {
             }
         } else {
             const std::uint16_t* prev = cur - stride;
-            const std::uint16_t* leaving = s.column + (x - 1) * stride;
+            const std::uint16_t* leaving = col - (span + 1) * stride;
             for (int c = 0; c < chunks; ++c)
                 Ops::store(cur + c * L, Ops::sub(Ops::add(Ops::load(prev + c * L), Ops::load(col + c * L)),
                                                  Ops::load(leaving + c * L)));
@@ -54,120 +74,129 @@ void sad_step_simd(const SadStep& s) {
     }
 }
 
-// Winner selection for a cost row of `Chunks` vectors per pixel (0: any number, the rolling
-// state held in scratch memory; 1..4: held in registers). The rolling right-view state keeps, in
-// lane k, the best cost so far of right pixel xr = x - min_d - k and its lane; each new pixel
-// shifts it up one lane and takes the pixel's costs.
-template <class Ops, int Chunks>
-void winners_simd_n(const WinnerJob& j) {
+template <class Ops>
+void sad_step_simd(const SadStep& s) {
+    switch (s.stride / Ops::lanes) {
+        case 1: return sad_step_n<Ops, 1>(s);
+        case 2: return sad_step_n<Ops, 2>(s);
+        case 4: return sad_step_n<Ops, 4>(s);
+        default: return sad_step_n<Ops, 0>(s);
+    }
+}
+
+// Winner selection, pixel by pixel in x order, on `Chunks` vectors of costs per pixel, all state in
+// registers. source(x, raw) supplies pixel x's raw costs (from a stored cost row, or straight from
+// the running SAD sum). Left winner: the smallest lane of minimum cost over lanes [0, last],
+// last = min(count - 1, x - min_d), with its quarter-pixel offset. Right winners: the rolling
+// state keeps, in lane k, the best cost so far of right pixel xr = x - min_d - k and its lane;
+// each new pixel shifts it up one lane and takes the pixel's costs; right pixel xr is final once
+// lane count - 1 has held it.
+template <class Ops, int Chunks, class Source>
+void winners_row(const WinnerJob& job, Source&& source) {
     using V = typename Ops::V16;
     constexpr int L = Ops::lanes;
-    constexpr int kRegs = Chunks > 0 ? Chunks : 1;
-    const int chunks = Chunks > 0 ? Chunks : j.stride / L;
-    const std::size_t stride = static_cast<std::size_t>(j.stride);
-    const int count = j.disparity_count;
+    // Job fields in locals: stores through the output pointers may not alias them.
+    const int width = job.width, min_d = job.min_disparity, count = job.disparity_count;
+    std::int16_t* const left_d = job.left_d;
+    std::uint16_t* const left_cost = job.left_cost;
+    std::int8_t* const left_offset = job.left_offset;
+    std::int16_t* const right_d = job.right_d;
     const V ones = Ops::set1(0xFFFF);
     const V last_lane = Ops::set1(static_cast<std::uint16_t>(count - 1));
-    std::uint16_t* best_mem = j.scratch;
-    std::uint16_t* best_k_mem = j.scratch + stride;
-    V best[kRegs], best_k[kRegs], idx[kRegs], v[kRegs];
-    typename Ops::M padding[kRegs];
-    for (int c = 0; c < kRegs; ++c) {
-        best[c] = best_k[c] = v[c] = ones;
+    V best[Chunks], best_k[Chunks], idx[Chunks];
+    typename Ops::M padding[Chunks];
+    for (int c = 0; c < Chunks; ++c) {
+        best[c] = best_k[c] = ones;
         idx[c] = Ops::iota(c * L);
         padding[c] = Ops::gt_i16(idx[c], last_lane);  // lanes past the disparity range
     }
-    for (int c = 0; c < chunks; ++c) {
-        Ops::store(best_mem + c * L, ones);
-        Ops::store(best_k_mem + c * L, ones);
-    }
-    // The costs of pixel x's chunk c, lanes past the range set to 0xFFFF.
-    auto costs = [&](const std::uint16_t* cx, int c) {
-        return Chunks ? Ops::or_mask(Ops::load(cx + c * L), padding[c])
-                      : Ops::or_mask(Ops::load(cx + c * L), Ops::gt_i16(Ops::iota(c * L), last_lane));
-    };
+    alignas(64) std::uint16_t lanes[Chunks * L];
     auto emit_right = [&](int xr, std::uint16_t k) {
-        j.right_d[xr] = static_cast<std::int16_t>(k == 0xFFFF ? -1 : j.min_disparity + k);
+        right_d[xr] = static_cast<std::int16_t>(k == 0xFFFF ? -1 : min_d + k);
     };
-    alignas(64) std::uint16_t lanes_out[L];
-    for (int x = 0; x < j.width; ++x) {
-        const std::uint16_t* cx = j.cost + x * stride;
-        // Left winner over lanes [0, last]: the smallest lane of minimum cost.
-        const int last = std::min(count - 1, x - j.min_disparity);
-        if (last < 0) {
-            j.left_d[x] = -1;
-            j.left_cost[x] = 0xFFFF;
-        } else if (Chunks && last == count - 1) {  // the usual case: every lane in range
-            V m = v[0] = costs(cx, 0);
-            for (int c = 1; c < chunks; ++c) m = Ops::min(m, v[c] = costs(cx, c));
+    for (int x = 0; x < width; ++x) {
+        V raw[Chunks], v[Chunks];
+        source(x, raw);
+        for (int c = 0; c < Chunks; ++c) v[c] = Ops::or_mask(raw[c], padding[c]);
+        const int last = std::min(count - 1, x - min_d);
+        int k = -1;
+        if (last == count - 1) {  // the usual case: every lane in range
+            V m = v[0];
+            for (int c = 1; c < Chunks; ++c) m = Ops::min(m, v[c]);
             const std::uint16_t mn = Ops::hmin(m);
             const V target = Ops::set1(mn);
-            int k = 1 << 30;
-            for (int c = chunks - 1; c >= 0; --c) {  // branch-free: keep the lowest chunk holding the minimum
+            k = 1 << 30;
+            for (int c = Chunks - 1; c >= 0; --c) {  // branch-free: the lowest chunk holding the minimum
                 const int lane = Ops::first_equal(v[c], target);
                 k = lane >= 0 ? c * L + lane : k;
             }
-            j.left_d[x] = static_cast<std::int16_t>(j.min_disparity + k);
-            j.left_cost[x] = mn;
-        } else {
+            left_d[x] = static_cast<std::int16_t>(min_d + k);
+            left_cost[x] = mn;
+        } else if (last < 0) {
+            left_d[x] = -1;
+            left_cost[x] = 0xFFFF;
+        } else {  // near the left border: lanes past `last` have no right pixel
             const V limit = Ops::set1(static_cast<std::uint16_t>(last));
-            const int used = last / L + 1;
+            V w[Chunks];
             V m = ones;
-            for (int c = 0; c < used; ++c)
-                m = Ops::min(m, Ops::or_mask(Ops::load(cx + c * L), Ops::gt_i16(Ops::iota(c * L), limit)));
+            for (int c = 0; c < Chunks; ++c) m = Ops::min(m, w[c] = Ops::or_mask(v[c], Ops::gt_i16(idx[c], limit)));
             const std::uint16_t mn = Ops::hmin(m);
             const V target = Ops::set1(mn);
-            int k = -1;
-            for (int c = 0; c < used && k < 0; ++c) {
-                const V w = Ops::or_mask(Ops::load(cx + c * L), Ops::gt_i16(Ops::iota(c * L), limit));
-                const int lane = Ops::first_equal(w, target);
-                if (lane >= 0) k = c * L + lane;
+            k = 1 << 30;
+            for (int c = Chunks - 1; c >= 0; --c) {
+                const int lane = Ops::first_equal(w[c], target);
+                k = lane >= 0 ? c * L + lane : k;
             }
-            j.left_d[x] = static_cast<std::int16_t>(j.min_disparity + k);
-            j.left_cost[x] = mn;
-            if (Chunks)
-                for (int c = 0; c < chunks; ++c) v[c] = costs(cx, c);
+            left_d[x] = static_cast<std::int16_t>(min_d + k);
+            left_cost[x] = mn;
         }
-        if (!j.right_d) continue;
+        if (left_offset) {
+            std::int8_t offset = 0;
+            if (k > 0 && k < last) {
+                for (int c = 0; c < Chunks; ++c) Ops::store(lanes + c * L, raw[c]);
+                offset = static_cast<std::int8_t>(
+                    videt::stereo::subpixel_offset_quarters(lanes[k - 1], lanes[k], lanes[k + 1]));
+            }
+            left_offset[x] = offset;
+        }
+        if (!right_d) continue;
         V carry_best = ones, carry_k = ones;
-        for (int c = 0; c < chunks; ++c) {
-            const V b = Chunks ? best[c] : Ops::load(best_mem + c * L);
-            const V bk = Chunks ? best_k[c] : Ops::load(best_k_mem + c * L);
-            const V shifted = Ops::shift_up(b, carry_best);
-            V nk = Ops::shift_up(bk, carry_k);
-            carry_best = b;
-            carry_k = bk;
-            const V w = Chunks ? v[c] : costs(cx, c);
-            const V nb = Ops::min(w, shifted);
-            nk = Ops::select_where_changed(nb, shifted, Chunks ? idx[c] : Ops::iota(c * L), nk);
-            if (Chunks) {
-                best[c] = nb;
-                best_k[c] = nk;
-            } else {
-                Ops::store(best_mem + c * L, nb);
-                Ops::store(best_k_mem + c * L, nk);
-            }
+        for (int c = 0; c < Chunks; ++c) {
+            const V shifted = Ops::shift_up(best[c], carry_best);
+            const V shifted_k = Ops::shift_up(best_k[c], carry_k);
+            carry_best = best[c];
+            carry_k = best_k[c];
+            best[c] = Ops::min(v[c], shifted);
+            best_k[c] = Ops::select_where_changed(best[c], shifted, idx[c], shifted_k);
         }
-        const int xr = x - j.min_disparity - (count - 1);
+        const int xr = x - min_d - (count - 1);
         if (xr >= 0) {
-            if (Chunks) {
-                Ops::store(lanes_out, best_k[(count - 1) / L]);
-                emit_right(xr, lanes_out[(count - 1) % L]);
-            } else {
-                emit_right(xr, best_k_mem[count - 1]);
-            }
+            Ops::store(lanes, best_k[(count - 1) / L]);
+            emit_right(xr, lanes[(count - 1) % L]);
         }
     }
-    if (!j.right_d) return;
-    if (Chunks)
-        for (int c = 0; c < chunks; ++c) Ops::store(best_k_mem + c * L, best_k[c]);
+    if (!right_d) return;
+    // The right pixels still in flight, then those with no candidate at all.
+    for (int c = 0; c < Chunks; ++c) Ops::store(lanes + c * L, best_k[c]);
     for (int k = 0; k < count - 1; ++k) {
-        const int xr = j.width - 1 - j.min_disparity - k;
-        if (xr >= 0) emit_right(xr, best_k_mem[k]);
+        const int xr = width - 1 - min_d - k;
+        if (xr >= 0) emit_right(xr, lanes[k]);
     }
-    for (int xr = std::max(0, j.width - j.min_disparity); xr < j.width; ++xr) j.right_d[xr] = -1;
+    for (int xr = std::max(0, width - min_d); xr < width; ++xr) right_d[xr] = -1;
 }
 
+template <class Ops, int Chunks>
+void winners_simd_n(const WinnerJob& j) {
+    constexpr int L = Ops::lanes;
+    const std::uint16_t* cost = j.cost;
+    const std::size_t stride = static_cast<std::size_t>(j.stride);
+    winners_row<Ops, Chunks>(j, [&](int x, typename Ops::V16* raw) {
+        for (int c = 0; c < Chunks; ++c) raw[c] = Ops::load(cost + x * stride + c * L);
+    });
+}
+
+// Rolling state for up to 8 vectors in registers (spilled to the stack beyond what the
+// level has); larger disparity ranges use the scalar reference.
 template <class Ops>
 void winners_simd(const WinnerJob& j) {
     switch (j.stride / Ops::lanes) {
@@ -175,7 +204,55 @@ void winners_simd(const WinnerJob& j) {
         case 2: return winners_simd_n<Ops, 2>(j);
         case 3: return winners_simd_n<Ops, 3>(j);
         case 4: return winners_simd_n<Ops, 4>(j);
-        default: return winners_simd_n<Ops, 0>(j);
+        case 6: return winners_simd_n<Ops, 6>(j);
+        case 8: return winners_simd_n<Ops, 8>(j);
+        default: return videt::stereo::kernels::scalar_kernels().winners(j);
+    }
+}
+
+// The SAD row step and the winner selection in one pass: each pixel's costs stay in registers
+// from the running sum to the winner, and the cost row is never stored.
+template <class Ops, int Chunks>
+void sad_step_winners_n(const SadStep& s, const WinnerJob& j) {
+    using V = typename Ops::V16;
+    constexpr int L = Ops::lanes;
+    const int span = 2 * s.radius;
+    const std::size_t stride = static_cast<std::size_t>(s.stride);
+    std::uint16_t* const column = s.column;
+    const std::uint8_t* const r_in0 = s.right_in + s.right_offset;
+    const std::uint8_t* const r_out0 = s.right_out ? s.right_out + s.right_offset : nullptr;
+    const std::uint8_t* const left_in = s.left_in;
+    const std::uint8_t* const left_out = s.left_out;
+    V fresh[Chunks], cost[Chunks];
+    auto update = [&](int u) {  // column u to this row; its new sums in `fresh`
+        update_column<Ops, Chunks>(left_in[u], r_out0 ? left_out[u] : 0, Chunks, column + u * stride, r_in0 - u,
+                                   r_out0 ? r_out0 - u : nullptr, fresh);
+    };
+    for (int u = 0; u < span; ++u) update(u);
+    winners_row<Ops, Chunks>(j, [&](int x, V* raw) {
+        update(x + span);
+        if (x == 0) {
+            for (int c = 0; c < Chunks; ++c) {
+                V acc = Ops::load(column + c * L);
+                for (int i = 1; i <= span; ++i) acc = Ops::add(acc, Ops::load(column + i * stride + c * L));
+                cost[c] = acc;
+            }
+        } else {
+            const std::uint16_t* leaving = column + (x - 1) * stride;
+            for (int c = 0; c < Chunks; ++c) cost[c] = Ops::sub(Ops::add(cost[c], fresh[c]), Ops::load(leaving + c * L));
+        }
+        for (int c = 0; c < Chunks; ++c) raw[c] = cost[c];
+    });
+}
+
+template <class Ops>
+bool sad_step_winners_simd(const SadStep& s, const WinnerJob& j) {
+    switch (s.stride / Ops::lanes) {
+        case 1: return sad_step_winners_n<Ops, 1>(s, j), true;
+        case 2: return sad_step_winners_n<Ops, 2>(s, j), true;
+        case 3: return sad_step_winners_n<Ops, 3>(s, j), true;
+        case 4: return sad_step_winners_n<Ops, 4>(s, j), true;
+        default: return false;  // the caller stores the cost row and runs winners()
     }
 }
 

@@ -1,0 +1,241 @@
+// bench_stereo: videt's full VSA against OpenCV StereoBM (9x9, 15x15) and StereoSGBM (3x3), in
+// one process, on the same synthetic textured pairs, with the same thread counts.
+// Prints per configuration: time per frame (median), frames per second, pixel-disparities per
+// second and the speed ratio to StereoBM 9x9; optionally writes JSON and an SVG plot of time per
+// frame against resolution.
+//
+//   bench_stereo [--repeat N] [--threads-all N] [--json FILE] [--plot FILE.svg] [--quick]
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "videt/simd.hpp"
+#include "videt/stereo/matcher.hpp"
+#include "videt/synthetic.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Config {
+    int width, height, disparities;  // search 0 .. disparities - 1
+};
+
+struct Measurement {
+    std::string method;
+    Config config;
+    int threads;
+    double ms_median, ms_min;
+    std::map<std::string, double> stage_ms;  // VSA only
+};
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Times `run` (after two warm-up calls) `repeat` times.
+std::pair<double, double> time_it(int repeat, const std::function<void()>& run) {
+    run();
+    run();
+    std::vector<double> ms;
+    for (int i = 0; i < repeat; ++i) {
+        const auto t0 = Clock::now();
+        run();
+        ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    return {median(ms), *std::min_element(ms.begin(), ms.end())};
+}
+
+std::string cpu_name() {
+    std::ifstream f("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(f, line))
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown CPU";
+}
+
+void write_plot(const std::string& path, const std::vector<Measurement>& all, const std::vector<Config>& configs,
+                const std::vector<int>& thread_counts) {
+    // Log-log axes: x = pixels per frame, y = ms per frame.
+    const double W = 760, H = 480, left = 70, right = 200, top = 40, bottom = 60;
+    double ymin = 1e9, ymax = 0;
+    for (const auto& m : all) {
+        ymin = std::min(ymin, m.ms_median);
+        ymax = std::max(ymax, m.ms_median);
+    }
+    const double ly0 = std::floor(std::log10(ymin)), ly1 = std::ceil(std::log10(ymax));
+    const double px0 = std::log10(double(configs.front().width) * configs.front().height) - 0.1;
+    const double px1 = std::log10(double(configs.back().width) * configs.back().height) + 0.1;
+    auto X = [&](double pixels) { return left + (std::log10(pixels) - px0) / (px1 - px0) * (W - left - right); };
+    auto Y = [&](double ms) { return H - bottom - (std::log10(ms) - ly0) / (ly1 - ly0) * (H - top - bottom); };
+    std::string svg = "<svg xmlns='http://www.w3.org/2000/svg' width='" + std::to_string(int(W)) + "' height='" +
+                      std::to_string(int(H)) + "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
+    svg += "<text x='" + std::to_string(int(left)) + "' y='22' font-size='15'>Time per frame against resolution (" +
+           cpu_name() + ")</text>\n";
+    for (double e = ly0; e <= ly1; e += 1) {
+        for (double m : {1.0, 2.0, 5.0}) {
+            const double v = m * std::pow(10.0, e);
+            if (std::log10(v) > ly1 + 1e-9) continue;
+            const double y = Y(v);
+            svg += "<line x1='" + std::to_string(left) + "' x2='" + std::to_string(W - right) + "' y1='" + std::to_string(y) +
+                   "' y2='" + std::to_string(y) + "' stroke='#ddd'/>\n<text x='" + std::to_string(left - 8) + "' y='" +
+                   std::to_string(y + 4) + "' text-anchor='end'>" + (v < 1 ? std::to_string(v).substr(0, 3) : std::to_string(int(v))) +
+                   " ms</text>\n";
+        }
+    }
+    for (const auto& c : configs) {
+        const double x = X(double(c.width) * c.height);
+        svg += "<line x1='" + std::to_string(x) + "' x2='" + std::to_string(x) + "' y1='" + std::to_string(top) + "' y2='" +
+               std::to_string(H - bottom) + "' stroke='#eee'/>\n<text x='" + std::to_string(x) + "' y='" +
+               std::to_string(H - bottom + 18) + "' text-anchor='middle'>" + std::to_string(c.width) + "x" +
+               std::to_string(c.height) + "/" + std::to_string(c.disparities) + "</text>\n";
+    }
+    const std::map<std::string, std::string> colours{{"videt VSA", "#d62728"},
+                                                     {"StereoBM 9x9", "#1f77b4"},
+                                                     {"StereoBM 15x15", "#17becf"},
+                                                     {"StereoSGBM 3x3", "#2ca02c"}};
+    int legend = 0;
+    for (const auto& [method, colour] : colours) {
+        for (int t : thread_counts) {
+            std::string points;
+            for (const auto& m : all)
+                if (m.method == method && m.threads == t)
+                    points += std::to_string(X(double(m.config.width) * m.config.height)) + "," +
+                              std::to_string(Y(m.ms_median)) + " ";
+            if (points.empty()) continue;
+            const std::string dash = t == thread_counts.front() ? "" : " stroke-dasharray='6,4'";
+            svg += "<polyline fill='none' stroke='" + colour + "' stroke-width='2'" + dash + " points='" + points + "'/>\n";
+            const double ly = top + 20 + 18 * legend++;
+            svg += "<line x1='" + std::to_string(W - right + 15) + "' x2='" + std::to_string(W - right + 45) + "' y1='" +
+                   std::to_string(ly) + "' y2='" + std::to_string(ly) + "' stroke='" + colour + "' stroke-width='2'" + dash +
+                   "/>\n<text x='" + std::to_string(W - right + 50) + "' y='" + std::to_string(ly + 4) + "'>" + method + ", " +
+                   std::to_string(t) + " thr</text>\n";
+        }
+    }
+    svg += "<text x='" + std::to_string((left + W - right) / 2) + "' y='" + std::to_string(H - 15) +
+           "' text-anchor='middle'>image size / disparities (log pixels)</text>\n</svg>\n";
+    std::ofstream(path) << svg;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int repeat = 30;
+    int threads_all = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::string json_path, plot_path;
+    bool quick = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "bench_stereo: error: %s needs a value\n", a.c_str());
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--repeat") repeat = std::atoi(value().c_str());
+        else if (a == "--threads-all") threads_all = std::atoi(value().c_str());
+        else if (a == "--json") json_path = value();
+        else if (a == "--plot") plot_path = value();
+        else if (a == "--quick") quick = true;
+        else {
+            std::fprintf(stderr, "bench_stereo: error: unknown option %s\n", a.c_str());
+            return 2;
+        }
+    }
+    if (repeat < 1 || threads_all < 1) {
+        std::fprintf(stderr, "bench_stereo: error: --repeat and --threads-all must be >= 1\n");
+        return 2;
+    }
+    std::vector<Config> configs{{320, 240, 32}, {640, 480, 64}, {1280, 720, 128}};
+    if (quick) configs = {{640, 480, 64}};
+    std::vector<int> thread_counts{1};
+    if (threads_all > 1) thread_counts.push_back(threads_all);
+
+    std::printf("CPU: %s; VSA kernels: %s; OpenCV %s\n", cpu_name().c_str(),
+                videt::simd_name(videt::resolve_simd(videt::SimdLevel::best)), CV_VERSION);
+    std::printf("%-16s %-14s %3s %10s %9s %8s %12s %9s\n", "method", "size/disp", "thr", "ms/frame", "ms (min)", "fps",
+                "Mpd/s", "vs BM9x9");
+    std::vector<Measurement> all;
+    for (const Config& c : configs) {
+        const videt::SyntheticFrame frame =
+            videt::render_synthetic(videt::textured_planes_scene(c.width, c.height, c.disparities - 1));
+        const cv::Mat left(c.height, c.width, CV_8UC1, const_cast<std::uint8_t*>(frame.left.data()));
+        const cv::Mat right(c.height, c.width, CV_8UC1, const_cast<std::uint8_t*>(frame.right.data()));
+        for (int threads : thread_counts) {
+            cv::setNumThreads(threads);
+            std::vector<Measurement> rows;
+            cv::Mat out;
+            for (int block : {9, 15}) {
+                auto bm = cv::StereoBM::create(c.disparities, block);
+                auto [med, mn] = time_it(repeat, [&] { bm->compute(left, right, out); });
+                rows.push_back({"StereoBM " + std::to_string(block) + "x" + std::to_string(block), c, threads, med, mn, {}});
+            }
+            {
+                auto sgbm = cv::StereoSGBM::create(0, c.disparities, 3, 8 * 9, 32 * 9);
+                auto [med, mn] = time_it(std::max(3, repeat / 5), [&] { sgbm->compute(left, right, out); });
+                rows.push_back({"StereoSGBM 3x3", c, threads, med, mn, {}});
+            }
+            {
+                videt::ThreadPool pool(threads);
+                videt::stereo::StereoParams p;
+                p.max_disparity = c.disparities - 1;
+                videt::stereo::StereoMatcher matcher(p, c.width, c.height, pool);
+                videt::stereo::StereoResult result;
+                std::map<std::string, std::vector<double>> stages;
+                auto [med, mn] = time_it(repeat, [&] {
+                    matcher.compute(frame.left, frame.right, result);
+                    for (int s = 0; s < static_cast<int>(videt::stereo::Stage::count); ++s)
+                        stages[videt::stereo::stage_name(static_cast<videt::stereo::Stage>(s))].push_back(result.stage_ms[s]);
+                });
+                Measurement m{"videt VSA", c, threads, med, mn, {}};
+                for (auto& [name, v] : stages) m.stage_ms[name] = median(v);
+                rows.push_back(m);
+            }
+            const double bm9 = rows[0].ms_median;
+            for (const auto& m : rows) {
+                const double pd = double(c.width) * c.height * c.disparities;
+                std::printf("%-16s %4dx%-4d/%-3d %3d %10.2f %9.2f %8.1f %12.0f %8.2fx\n", m.method.c_str(), c.width, c.height,
+                            c.disparities, threads, m.ms_median, m.ms_min, 1000.0 / m.ms_median, pd / m.ms_median / 1e3,
+                            bm9 / m.ms_median);
+                all.push_back(m);
+            }
+            const auto& vsa = rows.back();
+            std::printf("  VSA stages (ms, median):");
+            for (const auto& [name, ms] : vsa.stage_ms) std::printf(" %s %.2f", name.c_str(), ms);
+            std::printf("\n");
+        }
+    }
+    if (!json_path.empty()) {
+        nlohmann::json j;
+        j["cpu"] = cpu_name();
+        j["simd"] = videt::simd_name(videt::resolve_simd(videt::SimdLevel::best));
+        j["opencv"] = CV_VERSION;
+        for (const auto& m : all) {
+            nlohmann::json r{{"method", m.method},  {"width", m.config.width}, {"height", m.config.height},
+                             {"disparities", m.config.disparities}, {"threads", m.threads}, {"ms_median", m.ms_median},
+                             {"ms_min", m.ms_min}};
+            if (!m.stage_ms.empty()) r["stage_ms"] = m.stage_ms;
+            j["runs"].push_back(r);
+        }
+        std::ofstream(json_path) << j.dump(2) << "\n";
+    }
+    if (!plot_path.empty()) write_plot(plot_path, all, configs, thread_counts);
+    return 0;
+}
