@@ -1,5 +1,6 @@
 add_executable(videt_cli
   main.cpp
+  relief.cpp
 )
 set_target_properties(videt_cli PROPERTIES OUTPUT_NAME videt RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(videt_cli PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}")

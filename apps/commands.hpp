@@ -10,5 +10,6 @@ namespace videt::cli {
 
 using Action = std::function<int()>;
 
+void add_relief_command(CLI::App& app, Action& action);  // apps/relief.cpp
 
 }  // namespace videt::cli

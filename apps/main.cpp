@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     videt::cli::Action action;
     // Subcommands, one file each in apps/.
+    videt::cli::add_relief_command(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

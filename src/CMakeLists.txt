@@ -4,6 +4,18 @@ add_library(videt STATIC
   image/image.cpp
   image/atomic_file.cpp
   image/image_io.cpp
+  relief/height_mapping.cpp
+  relief/relief_model.cpp
+  relief/relief_queries.cpp
+  relief/mesh_arrays.cpp
+  relief/png_memory.cpp
+  relief/export.cpp
+  relief/export_vrml.cpp
+  relief/export_gltf.cpp
+  relief/export_ply.cpp
+  relief/export_obj.cpp
+  relief/export_stl.cpp
+  relief/render.cpp
 )
 target_include_directories(videt PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
