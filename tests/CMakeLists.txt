@@ -13,3 +13,6 @@ endfunction()
 
 videt_test(test_image_io)
 videt_test(test_thread_pool)
+
+# Relief model, queries, exports (independent readers where installed) and pictures.
+videt_test(test_relief_model)

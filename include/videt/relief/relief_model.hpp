@@ -30,6 +30,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products on Vec3
 
 #include "videt/image.hpp"
 #include "videt/relief/height_mapping.hpp"
