@@ -16,3 +16,4 @@ videt_test(test_thread_pool)
 
 # Relief model, queries, exports (independent readers where installed) and pictures.
 videt_test(test_relief_model)
+videt_test(test_relief_queries)
