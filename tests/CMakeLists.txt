@@ -17,3 +17,10 @@ videt_test(test_thread_pool)
 # Relief model, queries, exports (independent readers where installed) and pictures.
 videt_test(test_relief_model)
 videt_test(test_relief_queries)
+videt_test(test_relief_export)
+target_compile_definitions(test_relief_export PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_package(tinyobjloader CONFIG QUIET)  # Debian libtinyobjloader-dev: the independent OBJ reader
+if(tinyobjloader_FOUND)
+  target_link_libraries(test_relief_export PRIVATE tinyobjloader::tinyobjloader)
+  target_compile_definitions(test_relief_export PRIVATE VIDET_HAVE_TINYOBJLOADER=1)
+endif()
