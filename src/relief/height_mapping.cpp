@@ -44,16 +44,4 @@ HeightCurve::HeightCurve(HeightMapKind kind, double disparity_min_px, double dis
     if (kind_ == HeightMapKind::compressed) log_norm_ = static_cast<float>(1.0 / std::log1p(k_));
 }
 
-float HeightCurve::height_mm(float disparity_px) const {
-    if (flat_) return 0.0f;
-    float x = disparity_px;
-    if (kind_ == HeightMapKind::depth) {
-        if (!(disparity_px > static_cast<float>(d_min_))) return 0.0f;
-        x = -1.0f / disparity_px;
-    }
-    float t = std::clamp((x - x0_) * scale_, 0.0f, 1.0f);
-    if (kind_ == HeightMapKind::compressed) t = std::log1p(static_cast<float>(k_) * t) * log_norm_;
-    return std::min(t, 1.0f) * static_cast<float>(height_mm_);
-}
-
 }  // namespace videt::relief

@@ -3,6 +3,7 @@
 // exporter and the renderer consume), plus small helpers the exporters share.
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -26,10 +27,12 @@ struct MeshArrays {
 // Vertices used by valid triangles, in grid order, and the valid triangles.
 MeshArrays mesh_arrays(const ReliefModel& model);
 
-// Position of grid vertex (i, j) as the floats every writer stores (identical for shared vertices).
+// Position of grid vertex (i, j) as the floats every writer stores (identical for shared
+// vertices); an invalid vertex (NaN height) is put at z = 0, the relief's floor.
 inline std::array<float, 3> vertex_position_f(const ReliefModel& model, int i, int j) {
+    const double z = model.vertex_height_mm(i, j);
     return {static_cast<float>(i * model.spacing_mm()), static_cast<float>((model.rows() - 1 - j) * model.spacing_mm()),
-            static_cast<float>(model.vertex_height_mm(i, j))};
+            std::isnan(z) ? 0.0f : static_cast<float>(z)};
 }
 
 // Throws videt::Error (naming `path`) for an empty model, and for a texture that is not 1- or

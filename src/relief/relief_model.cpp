@@ -64,6 +64,12 @@ void ReliefParams::validate() const {
 }
 
 ReliefModel ReliefModel::build(const ImageF32& disparity_px, const ReliefParams& params) {
+    ReliefModel m;
+    m.rebuild(disparity_px, params);
+    return m;
+}
+
+void ReliefModel::rebuild(const ImageF32& disparity_px, const ReliefParams& params) {
     params.validate();
     if (disparity_px.channels() != 1)
         throw Error("disparity map: must have 1 channel (has " + std::to_string(disparity_px.channels()) + ")");
@@ -74,7 +80,11 @@ ReliefModel ReliefModel::build(const ImageF32& disparity_px, const ReliefParams&
         throw Error("disparity map: " + std::to_string(width) + "x" + std::to_string(height) +
                     " is too small for --step " + std::to_string(step) + " (needs 2x2 samples)");
 
-    ReliefModel m;
+    // Everything is checked: from here on only this model changes. Its vectors keep their
+    // storage when the size is unchanged, so rebuilding a model allocates nothing.
+    ReliefModel& m = *this;
+    m.stats_ = ReliefStats{};
+    m.bounds_ = Bounds{};
     m.columns_ = (width - 1) / step + 1;
     m.rows_ = (height - 1) / step + 1;
     m.step_px_ = step;
@@ -111,27 +121,27 @@ ReliefModel ReliefModel::build(const ImageF32& disparity_px, const ReliefParams&
     }
     stats.invalid_samples = invalid;
 
-    m.height_mm_.assign(n, 0.0f);
-    m.normal_.assign(3 * n, 0.0f);
-    m.vertex_used_.assign(n, 0);
     const int cx = cols - 1, cy = rows - 1;
-    const std::size_t cells = static_cast<std::size_t>(cx) * cy;
-    m.cell_valid_.assign(cells, 0);
-    m.cell_z_range_.assign(2 * cells, 0.0f);
-    if (invalid == stats.samples) {
-        stats.dropped_cells = static_cast<std::int64_t>(cells);
+    const std::int64_t cells = static_cast<std::int64_t>(cx) * cy;
+    constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+    m.height_mm_.resize(n);
+    if (invalid == stats.samples) {  // no valid disparity at all: an empty model
+        std::fill(m.height_mm_.begin(), m.height_mm_.end(), kNaN);
+        stats.dropped_cells = cells;
         m.curve_ = HeightCurve(params.mapping.kind, 0.0, 0.0, params.height_mm, params.mapping.compression);
-        return m;  // empty: no valid disparity at all
+        return;
     }
 
+    std::int64_t still_invalid = invalid;
     if (invalid > 0 && params.invalid == InvalidSamples::fill_background) {
         float* d = m.disparity_px_.data();
         for (int j = 0; j < rows; ++j) stats.filled_samples += fill_line(d + static_cast<std::size_t>(j) * cols, cols, 1);
         if (stats.filled_samples < invalid)  // whole rows were invalid: fill them along columns
             for (int i = 0; i < cols; ++i) stats.filled_samples += fill_line(d + i, rows, cols);
+        still_invalid = invalid - stats.filled_samples;
     }
 
-    // Disparity → height.
+    // Disparity → height; NaN marks the vertices left invalid.
     double range_min = d_min, range_max = d_max;
     if (params.mapping.fixed_range) {
         range_min = params.mapping.disparity_min_px;
@@ -140,81 +150,94 @@ ReliefModel ReliefModel::build(const ImageF32& disparity_px, const ReliefParams&
     if (params.mapping.kind == HeightMapKind::depth && !(range_min > 0.0))
         range_min = d_min_positive < kInvalid ? d_min_positive : 0.0;
     m.curve_ = HeightCurve(params.mapping.kind, range_min, range_max, params.height_mm, params.mapping.compression);
-    for (std::size_t k = 0; k < n; ++k) {
-        const float d = m.disparity_px_[k];
-        if (d < kInvalid) m.height_mm_[k] = m.curve_.height_mm(d);
-    }
-
-    // Cells: validity, z range, and area-weighted face normals summed into the vertices.
-    // Upper-right triangle (TL, BR, TR): n ∝ (hTL − hTR, hBR − hTR, s);
-    // lower-left triangle (TL, BL, BR): n ∝ (hBL − hBR, hBL − hTL, s) — |n| ∝ area.
-    const float s = static_cast<float>(m.spacing_mm_);
-    const float* h = m.height_mm_.data();
     const float* d = m.disparity_px_.data();
-    float* nrm = m.normal_.data();
-    std::int64_t kept = 0;
-    for (int j = 0; j < cy; ++j) {
-        const std::size_t top = static_cast<std::size_t>(j) * cols;
-        const std::size_t bottom = top + cols;
-        std::uint8_t* valid_row = m.cell_valid_.data() + static_cast<std::size_t>(j) * cx;
-        float* range_row = m.cell_z_range_.data() + 2 * static_cast<std::size_t>(j) * cx;
-        for (int i = 0; i < cx; ++i) {
-            const std::size_t tl = top + i, tr = tl + 1, bl = bottom + i, br = bl + 1;
-            if (!(d[tl] < kInvalid && d[tr] < kInvalid && d[bl] < kInvalid && d[br] < kInvalid)) continue;
-            valid_row[i] = 1;
-            ++kept;
-            const float htl = h[tl], htr = h[tr], hbl = h[bl], hbr = h[br];
-            range_row[2 * i] = std::min(std::min(htl, htr), std::min(hbl, hbr));
-            range_row[2 * i + 1] = std::max(std::max(htl, htr), std::max(hbl, hbr));
-            const float ur_x = htl - htr, ur_y = hbr - htr;
-            const float ll_x = hbl - hbr, ll_y = hbl - htl;
-            float* ntl = nrm + 3 * tl;
-            float* ntr = nrm + 3 * tr;
-            float* nbl = nrm + 3 * bl;
-            float* nbr = nrm + 3 * br;
-            ntl[0] += ur_x + ll_x, ntl[1] += ur_y + ll_y, ntl[2] += 2 * s;
-            nbr[0] += ur_x + ll_x, nbr[1] += ur_y + ll_y, nbr[2] += 2 * s;
-            ntr[0] += ur_x, ntr[1] += ur_y, ntr[2] += s;
-            nbl[0] += ll_x, nbl[1] += ll_y, nbl[2] += s;
+    float* h = m.height_mm_.data();
+    float z_lo = kInvalid, z_hi = -kInvalid;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (d[k] < kInvalid) {
+            const float z = m.curve_.height_mm(d[k]);
+            h[k] = z;
+            z_lo = std::min(z_lo, z);
+            z_hi = std::max(z_hi, z);
+        } else {
+            h[k] = kNaN;
         }
     }
-    stats.dropped_cells = static_cast<std::int64_t>(cells) - kept;
-    stats.triangles = 2 * kept;
 
-    // Normalise vertex normals; a vertex is used when some valid triangle touched it (z > 0).
+    if (still_invalid == 0) {  // every cell is valid and every vertex used
+        stats.triangles = 2 * cells;
+        stats.vertices = stats.samples;
+        m.bounds_.min_mm = Vec3(0.0, 0.0, z_lo);
+        m.bounds_.max_mm = Vec3(m.extent_x_mm(), m.extent_y_mm(), z_hi);
+        return;
+    }
+
+    // Some cells are dropped: count them, and find the vertices still used and their extent.
+    std::int64_t kept = 0;
+    for (int j = 0; j < cy; ++j)
+        for (int i = 0; i < cx; ++i) kept += m.cell_valid(i, j);
+    stats.dropped_cells = cells - kept;
+    stats.triangles = 2 * kept;
+    if (kept == 0) return;
     std::int64_t used = 0;
-    float z_lo = kInvalid, z_hi = -kInvalid;
+    z_lo = kInvalid, z_hi = -kInvalid;
     int i_lo = cols, i_hi = -1, j_lo = rows, j_hi = -1;
     for (int j = 0; j < rows; ++j) {
         for (int i = 0; i < cols; ++i) {
-            const std::size_t k = static_cast<std::size_t>(j) * cols + i;
-            float* v = nrm + 3 * k;
-            if (!(v[2] > 0.0f)) continue;
-            const float inv = 1.0f / std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-            v[0] *= inv, v[1] *= inv, v[2] *= inv;
-            m.vertex_used_[k] = 1;
+            if (!m.vertex_valid(i, j)) continue;
             ++used;
-            z_lo = std::min(z_lo, h[k]);
-            z_hi = std::max(z_hi, h[k]);
+            const float z = h[static_cast<std::size_t>(j) * cols + i];
+            z_lo = std::min(z_lo, z);
+            z_hi = std::max(z_hi, z);
             i_lo = std::min(i_lo, i), i_hi = std::max(i_hi, i);
             j_lo = std::min(j_lo, j), j_hi = std::max(j_hi, j);
         }
     }
     stats.vertices = used;
-    if (used > 0) {
-        m.bounds_.min_mm = Vec3(i_lo * m.spacing_mm_, (rows - 1 - j_hi) * m.spacing_mm_, z_lo);
-        m.bounds_.max_mm = Vec3(i_hi * m.spacing_mm_, (rows - 1 - j_lo) * m.spacing_mm_, z_hi);
+    m.bounds_.min_mm = Vec3(i_lo * m.spacing_mm_, (rows - 1 - j_hi) * m.spacing_mm_, z_lo);
+    m.bounds_.max_mm = Vec3(i_hi * m.spacing_mm_, (rows - 1 - j_lo) * m.spacing_mm_, z_hi);
+}
+
+bool ReliefModel::vertex_valid(int i, int j) const {
+    if (std::isnan(height_mm_[index(i, j)])) return false;
+    const int cx = cells_x(), cy = cells_y();
+    return (i < cx && j < cy && cell_valid(i, j)) || (i > 0 && j < cy && cell_valid(i - 1, j)) ||
+           (i < cx && j > 0 && cell_valid(i, j - 1)) || (i > 0 && j > 0 && cell_valid(i - 1, j - 1));
+}
+
+// Sum of the area-weighted normals of the valid triangles around the vertex:
+// upper-right triangle (TL, BR, TR): n ∝ (hTL − hTR, hBR − hTR, s);
+// lower-left triangle (TL, BL, BR): n ∝ (hBL − hBR, hBL − hTL, s); |n| ∝ area.
+Vec3 ReliefModel::vertex_normal(int i, int j) const {
+    const double s = spacing_mm_;
+    Vec3 sum = Vec3::Zero();
+    auto heights = [&](int ci, int cj, double& tl, double& tr, double& bl, double& br) {
+        const float* h = height_mm_.data() + index(ci, cj);
+        tl = h[0], tr = h[1], bl = h[columns_], br = h[columns_ + 1];
+    };
+    double tl, tr, bl, br;
+    const int cx = cells_x(), cy = cells_y();
+    if (i < cx && j < cy && cell_valid(i, j)) {  // the vertex is this cell's top-left: both triangles
+        heights(i, j, tl, tr, bl, br);
+        sum += Vec3(tl - tr + bl - br, br - tr + bl - tl, 2 * s);
     }
-    return m;
+    if (i > 0 && j < cy && cell_valid(i - 1, j)) {  // top-right: upper-right triangle
+        heights(i - 1, j, tl, tr, bl, br);
+        sum += Vec3(tl - tr, br - tr, s);
+    }
+    if (i < cx && j > 0 && cell_valid(i, j - 1)) {  // bottom-left: lower-left triangle
+        heights(i, j - 1, tl, tr, bl, br);
+        sum += Vec3(bl - br, bl - tl, s);
+    }
+    if (i > 0 && j > 0 && cell_valid(i - 1, j - 1)) {  // bottom-right: both triangles
+        heights(i - 1, j - 1, tl, tr, bl, br);
+        sum += Vec3(tl - tr + bl - br, br - tr + bl - tl, 2 * s);
+    }
+    return sum.z() > 0 ? Vec3(sum.normalized()) : Vec3::Zero();
 }
 
 Vec3 ReliefModel::vertex_mm(int i, int j) const {
     return Vec3(i * spacing_mm_, (rows_ - 1 - j) * spacing_mm_, height_mm_[index(i, j)]);
-}
-
-Vec3 ReliefModel::vertex_normal(int i, int j) const {
-    const float* v = normal_.data() + 3 * index(i, j);
-    return Vec3(v[0], v[1], v[2]);
 }
 
 Triangle ReliefModel::triangle(int t) const {

@@ -52,6 +52,16 @@ double segment_triangle(const Vec3& from, const Vec3& dir, const Vec3& a, const 
 
 double sq(double v) { return v * v; }
 
+// The four corner heights of a cell (h points at its top-left vertex) and their range.
+struct CellHeights {
+    double tl, tr, bl, br, lo, hi;
+    bool valid;
+    CellHeights(const float* h, int columns)
+        : tl(h[0]), tr(h[1]), bl(h[columns]), br(h[columns + 1]),
+          lo(std::min(std::min(tl, tr), std::min(bl, br))), hi(std::max(std::max(tl, tr), std::max(bl, br))),
+          valid(!std::isnan(tl + tr + bl + br)) {}
+};
+
 }  // namespace
 
 void ReliefModel::locate(double x_mm, double y_mm, int& ci, int& cj, double& fx, double& fy) const {
@@ -69,9 +79,9 @@ std::optional<double> ReliefModel::height_at(double x_mm, double y_mm) const {
     int ci, cj;
     double fx, fy;
     locate(x_mm, y_mm, ci, cj, fx, fy);
-    if (!cell_valid_[cell_index(ci, cj)]) return std::nullopt;
-    const double htl = height_mm_[index(ci, cj)], htr = height_mm_[index(ci + 1, cj)];
-    const double hbl = height_mm_[index(ci, cj + 1)], hbr = height_mm_[index(ci + 1, cj + 1)];
+    const float* h = height_mm_.data() + index(ci, cj);
+    const double htl = h[0], htr = h[1], hbl = h[columns_], hbr = h[columns_ + 1];
+    if (std::isnan(htl + htr + hbl + hbr)) return std::nullopt;  // a dropped cell
     if (fx >= fy) return htl + fx * (htr - htl) + fy * (hbr - htr);  // upper right (TL, BR, TR)
     return htl + fy * (hbl - htl) + fx * (hbr - hbl);                // lower left (TL, BL, BR)
 }
@@ -83,21 +93,19 @@ std::optional<HeightSample> ReliefModel::sample_at(double x_mm, double y_mm) con
     double fx, fy;
     locate(x_mm, y_mm, ci, cj, fx, fy);
     const std::size_t c = cell_index(ci, cj);
-    if (!cell_valid_[c]) return std::nullopt;
-    const std::size_t tl = index(ci, cj), tr = tl + 1, bl = tl + columns_, br = bl + 1;
-    const double htl = height_mm_[tl], htr = height_mm_[tr], hbl = height_mm_[bl], hbr = height_mm_[br];
-    const float* n = normal_.data();
-    auto vn = [n](std::size_t k) { return Vec3(n[3 * k], n[3 * k + 1], n[3 * k + 2]); };
+    const float* h = height_mm_.data() + index(ci, cj);
+    const double htl = h[0], htr = h[1], hbl = h[columns_], hbr = h[columns_ + 1];
+    if (std::isnan(htl + htr + hbl + hbr)) return std::nullopt;  // a dropped cell
     HeightSample out;
     if (fx >= fy) {
         out.height_mm = htl + fx * (htr - htl) + fy * (hbr - htr);
         out.normal = Vec3(htl - htr, hbr - htr, spacing_mm_).normalized();
-        out.smooth_normal = ((1.0 - fx) * vn(tl) + (fx - fy) * vn(tr) + fy * vn(br)).normalized();
+        out.smooth_normal = ((1.0 - fx) * vertex_normal(ci, cj) + (fx - fy) * vertex_normal(ci + 1, cj) + fy * vertex_normal(ci + 1, cj + 1)).normalized();
         out.triangle = static_cast<int>(2 * c);
     } else {
         out.height_mm = htl + fy * (hbl - htl) + fx * (hbr - hbl);
         out.normal = Vec3(hbl - hbr, hbl - htl, spacing_mm_).normalized();
-        out.smooth_normal = ((1.0 - fy) * vn(tl) + (fy - fx) * vn(bl) + fx * vn(br)).normalized();
+        out.smooth_normal = ((1.0 - fy) * vertex_normal(ci, cj) + (fy - fx) * vertex_normal(ci, cj + 1) + fx * vertex_normal(ci + 1, cj + 1)).normalized();
         out.triangle = static_cast<int>(2 * c + 1);
     }
     return out;
@@ -125,14 +133,14 @@ std::optional<SurfacePoint> ReliefModel::closest_point(const Vec3& p, double rad
     const double top_y = (rows_ - 1) * s;
     auto visit = [&](int i, int j) {
         const std::size_t c = cell_index(i, j);
-        if (!cell_valid_[c]) return;
+        const CellHeights h(height_mm_.data() + index(i, j), columns_);
+        if (!h.valid) return;
         const double x0 = i * s, x1 = x0 + s, y1 = top_y - j * s, y0 = y1 - s;
-        const double z0 = cell_z_range_[2 * c], z1 = cell_z_range_[2 * c + 1];
+        const double z0 = h.lo, z1 = h.hi;
         const double box2 = sq(std::max({x0 - p.x(), 0.0, p.x() - x1})) + sq(std::max({y0 - p.y(), 0.0, p.y() - y1})) +
                             sq(std::max({z0 - p.z(), 0.0, p.z() - z1}));
         if (box2 > best2) return;
-        const Vec3 tl(x0, y1, height_mm_[index(i, j)]), tr(x1, y1, height_mm_[index(i + 1, j)]);
-        const Vec3 bl(x0, y0, height_mm_[index(i, j + 1)]), br(x1, y0, height_mm_[index(i + 1, j + 1)]);
+        const Vec3 tl(x0, y1, h.tl), tr(x1, y1, h.tr), bl(x0, y0, h.bl), br(x1, y0, h.br);
         const Vec3 q0 = closest_on_triangle(p, tl, br, tr);
         const double d0 = (q0 - p).squaredNorm();
         if (d0 <= best2) best2 = d0, best_t = static_cast<int>(2 * c), best_point = q0;
@@ -187,9 +195,10 @@ int ReliefModel::triangles_within(const Vec3& p, double radius_mm, std::vector<i
         const double far_y2 = std::max(sq(p.y() - y0), sq(p.y() - y1));
         for (int i = i_lo; i <= i_hi; ++i) {
             const std::size_t c = cell_index(i, j);
-            if (!cell_valid_[c]) continue;
+            const CellHeights h(height_mm_.data() + index(i, j), columns_);
+            if (!h.valid) continue;
             const double x0 = i * s, x1 = x0 + s;
-            const double z0 = cell_z_range_[2 * c], z1 = cell_z_range_[2 * c + 1];
+            const double z0 = h.lo, z1 = h.hi;
             const double near2 = sq(std::max({x0 - p.x(), 0.0, p.x() - x1})) + near_y2 +
                                  sq(std::max({z0 - p.z(), 0.0, p.z() - z1}));
             if (near2 > r2) continue;
@@ -201,8 +210,7 @@ int ReliefModel::triangles_within(const Vec3& p, double radius_mm, std::vector<i
                 out.push_back(t0 + 1);
                 continue;
             }
-            const Vec3 tl(x0, y1, height_mm_[index(i, j)]), tr(x1, y1, height_mm_[index(i + 1, j)]);
-            const Vec3 bl(x0, y0, height_mm_[index(i, j + 1)]), br(x1, y0, height_mm_[index(i + 1, j + 1)]);
+            const Vec3 tl(x0, y1, h.tl), tr(x1, y1, h.tr), bl(x0, y0, h.bl), br(x1, y0, h.br);
             if ((closest_on_triangle(p, tl, br, tr) - p).squaredNorm() <= r2) out.push_back(t0);
             if ((closest_on_triangle(p, tl, bl, br) - p).squaredNorm() <= r2) out.push_back(t0 + 1);
         }
@@ -248,13 +256,13 @@ std::optional<SurfacePoint> ReliefModel::first_hit(const Vec3& from, const Vec3&
     while (true) {
         const double t_leave = std::min({next_x, next_y, t_out});
         const std::size_t c = cell_index(ix, iy);
-        if (cell_valid_[c]) {
+        const CellHeights h(height_mm_.data() + index(ix, iy), columns_);
+        if (h.valid) {
             const double za = from.z() + dir.z() * t_cell, zb = from.z() + dir.z() * t_leave;
-            const double z0 = cell_z_range_[2 * c], z1 = cell_z_range_[2 * c + 1];
+            const double z0 = h.lo, z1 = h.hi;
             if (std::max(za, zb) >= z0 - slack && std::min(za, zb) <= z1 + slack) {
                 const double x0 = ix * s, x1 = x0 + s, y1 = top_y - iy * s, y0 = y1 - s;
-                const Vec3 tl(x0, y1, height_mm_[index(ix, iy)]), tr(x1, y1, height_mm_[index(ix + 1, iy)]);
-                const Vec3 bl(x0, y0, height_mm_[index(ix, iy + 1)]), br(x1, y0, height_mm_[index(ix + 1, iy + 1)]);
+                const Vec3 tl(x0, y1, h.tl), tr(x1, y1, h.tr), bl(x0, y0, h.bl), br(x1, y0, h.br);
                 const double ta = segment_triangle(from, dir, tl, br, tr);
                 const double tb = segment_triangle(from, dir, tl, bl, br);
                 if (ta >= 0.0 || tb >= 0.0) {

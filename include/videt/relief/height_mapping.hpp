@@ -3,6 +3,8 @@
 // The curve maps the disparity range [d_min, d_max] onto heights [0, height_mm]; disparities
 // outside the range are clamped to it. The range comes from the valid data unless fixed by the
 // caller (fix it for video, so that a frame's heights do not depend on what else is in view).
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace videt::relief {
@@ -46,7 +48,17 @@ public:
                 double height_mm, double compression = 4.0);
 
     // Height in mm in [0, height_range_mm()] of a finite disparity in px.
-    float height_mm(float disparity_px) const;
+    float height_mm(float disparity_px) const {
+        if (flat_) return 0.0f;
+        float x = disparity_px;
+        if (kind_ == HeightMapKind::depth) {
+            if (!(disparity_px > static_cast<float>(d_min_))) return 0.0f;
+            x = -1.0f / disparity_px;
+        }
+        float t = std::clamp((x - x0_) * scale_, 0.0f, 1.0f);
+        if (kind_ == HeightMapKind::compressed) t = std::min(std::log1p(static_cast<float>(k_) * t) * log_norm_, 1.0f);
+        return t * static_cast<float>(height_mm_);
+    }
 
     HeightMapKind kind() const { return kind_; }
     double disparity_min_px() const { return d_min_; }

@@ -25,6 +25,7 @@
 // nothing (triangles_within appends to a vector the caller reuses) and are const and
 // thread-safe: a built model is immutable, so any number of threads may read it (publish it as
 // std::shared_ptr<const ReliefModel>).
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -100,6 +101,10 @@ public:
     // Throws videt::Error when params are out of range or the map is not 1-channel. A map
     // with no valid sample gives an empty model.
     static ReliefModel build(const ImageF32& disparity_px, const ReliefParams& params);
+    // The same, into this model, reusing its storage: nothing is allocated when the grid size is
+    // unchanged (for video: recycle a model no reader holds any more). Not while others read it.
+    // On a throw the model is unchanged.
+    void rebuild(const ImageF32& disparity_px, const ReliefParams& params);
 
     bool empty() const { return stats_.triangles == 0; }
 
@@ -119,18 +124,24 @@ public:
     double extent_y_mm() const { return spacing_mm_ * (rows_ > 0 ? rows_ - 1 : 0); }
 
     // Vertex (i, j) of the grid; i < columns(), j < rows().
+    // Height in mm; NaN where the vertex has no valid disparity (dropped, not filled).
     double vertex_height_mm(int i, int j) const { return height_mm_[index(i, j)]; }
     Vec3 vertex_mm(int i, int j) const;
     Vec3 vertex_normal(int i, int j) const;  // unit; zero where no valid triangle uses it
-    bool vertex_valid(int i, int j) const { return vertex_used_[index(i, j)] != 0; }
+    bool vertex_valid(int i, int j) const;   // used by at least one valid triangle
     // Sampled disparity of vertex (i, j) after filling, px (+inf where invalid and unfilled).
     float vertex_disparity_px(int i, int j) const { return disparity_px_[index(i, j)]; }
 
     // Cell (i, j), i < columns() − 1, j < rows() − 1: are its two triangles valid?
-    bool cell_valid(int i, int j) const { return cell_valid_[cell_index(i, j)] != 0; }
+    bool cell_valid(int i, int j) const {
+        const float* h = height_mm_.data() + index(i, j);
+        return !std::isnan(h[0] + h[1] + h[columns_] + h[columns_ + 1]);  // NaN marks an invalid corner
+    }
     int triangle_slots() const { return 2 * cells_x() * cells_y(); }  // valid or not
-    bool triangle_valid(int t) const { return t >= 0 && t < triangle_slots() && cell_valid_[t >> 1]; }
-    Triangle triangle(int t) const;  // any slot t < triangle_slots()
+    bool triangle_valid(int t) const {
+        return t >= 0 && t < triangle_slots() && cell_valid((t >> 1) % cells_x(), (t >> 1) / cells_x());
+    }
+    Triangle triangle(int t) const;  // any slot t < triangle_slots() (NaN heights where not valid)
 
     // --- queries for the haptic side (all in mm, relief frame) --------------------------
     // Height of the surface under (x, y); nullopt outside the grid or over a dropped cell.
@@ -160,12 +171,10 @@ private:
     HeightCurve curve_;
     ReliefStats stats_;
     Bounds bounds_;
-    std::vector<float> height_mm_;       // per vertex, row-major
-    std::vector<float> disparity_px_;    // per vertex, after filling
-    std::vector<float> normal_;          // per vertex, 3 floats
-    std::vector<std::uint8_t> vertex_used_;
-    std::vector<std::uint8_t> cell_valid_;
-    std::vector<float> cell_z_range_;    // per cell: min, max height of its corners
+    // The whole model is these two grids; cell validity, cell height ranges and vertex
+    // normals are derived from height_mm_ where needed (cheaper than storing them).
+    std::vector<float> height_mm_;       // per vertex, row-major; NaN = invalid
+    std::vector<float> disparity_px_;    // per vertex, after filling; +inf = invalid
 };
 
 }  // namespace videt::relief
