@@ -3,6 +3,8 @@
 // Targets (issue 4): build < 20 ms on one core, every query < 1 µs.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include <fstream>
 #include <limits>
 #include <random>
@@ -40,7 +42,7 @@ const ReliefModel& vga_model() {
     return model;
 }
 
-// Points over the model, `above_lo`..`above_hi` mm above the surface.
+// Random points over the model (every query a cache miss away from the last), `above_lo`..`above_hi` mm above the surface.
 std::vector<Vec3> near_surface_points(double above_lo, double above_hi) {
     const ReliefModel& m = vga_model();
     std::mt19937 rng(7);
@@ -49,6 +51,26 @@ std::vector<Vec3> near_surface_points(double above_lo, double above_hi) {
     for (Vec3& p : points) {
         const double x = ux(rng), y = uy(rng);
         p = Vec3(x, y, m.height_at(x, y).value() + uz(rng));
+    }
+    return points;
+}
+
+// A finger's path: 4096 points 0.05 mm apart on a Lissajous curve across the model (1 kHz at
+// 50 mm/s), `above_lo`..`above_hi` mm above the surface. Consecutive queries touch
+// neighbouring cells, as in the haptic loop.
+std::vector<Vec3> finger_path(double above_lo, double above_hi) {
+    const ReliefModel& m = vga_model();
+    std::vector<Vec3> points;
+    const double cx = 0.5 * m.extent_x_mm(), cy = 0.5 * m.extent_y_mm();
+    double t = 0.0;
+    Vec3 last(cx, cy, 0.0);
+    while (points.size() < 4096) {
+        t += 1e-5;
+        const double x = cx + 0.45 * m.extent_x_mm() * std::sin(t), y = cy + 0.45 * m.extent_y_mm() * std::sin(1.3 * t);
+        if (std::hypot(x - last.x(), y - last.y()) < 0.05) continue;
+        const double above = above_lo + (above_hi - above_lo) * (0.5 + 0.5 * std::sin(37.0 * t));
+        last = Vec3(x, y, m.height_at(x, y).value() + above);
+        points.push_back(last);
     }
     return points;
 }
@@ -124,6 +146,15 @@ void BM_ClosestPoint(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosestPoint)->Arg(2)->Arg(10);
 
+void BM_ClosestPointAlongPath(benchmark::State& state) {
+    const ReliefModel& m = vga_model();
+    const auto points = finger_path(0.0, 1.0);
+    const double radius = static_cast<double>(state.range(0));
+    std::size_t k = 0;
+    for (auto _ : state) benchmark::DoNotOptimize(m.closest_point(points[k++ & 4095], radius));
+}
+BENCHMARK(BM_ClosestPointAlongPath)->Arg(2);
+
 // Triangles within radius/4 mm of a point 0..0.25 mm above the surface (cells are 0.25 mm).
 void BM_TrianglesWithin(benchmark::State& state) {
     const ReliefModel& m = vga_model();
@@ -140,6 +171,22 @@ void BM_TrianglesWithin(benchmark::State& state) {
     state.counters["triangles/query"] = static_cast<double>(found) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_TrianglesWithin)->Arg(1)->Arg(2)->Arg(4);
+
+void BM_TrianglesWithinAlongPath(benchmark::State& state) {
+    const ReliefModel& m = vga_model();
+    const auto points = finger_path(0.0, 0.25);
+    const double radius = state.range(0) / 4.0;
+    std::vector<int> out;
+    out.reserve(1 << 16);
+    std::size_t k = 0, found = 0;
+    for (auto _ : state) {
+        out.clear();
+        found += m.triangles_within(points[k++ & 4095], radius, out);
+        benchmark::DoNotOptimize(out.data());
+    }
+    state.counters["triangles/query"] = static_cast<double>(found) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_TrianglesWithinAlongPath)->Arg(1)->Arg(2)->Arg(4);
 
 // One haptic tick's move: from 0.5 mm above the surface to 0.5 mm below it, 0.3 mm sideways.
 void BM_FirstHit(benchmark::State& state) {

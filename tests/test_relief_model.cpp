@@ -275,3 +275,30 @@ TEST(ReliefModel, BadParametersThrowNamingTheOption) {
     EXPECT_THROW(parse_height_map_kind("cubic"), Error);
     EXPECT_EQ(parse_height_map_kind("depth"), HeightMapKind::depth);
 }
+
+TEST(ReliefModel, RebuildEqualsBuildAndKeepsTheModelOnError) {
+    const ImageF32 teddy = relief_test::load_gt_disparity("teddy");
+    const ImageF32 cones = relief_test::load_gt_disparity("cones");
+    ReliefParams p;
+    p.step_px = 4;
+    ReliefModel m = ReliefModel::build(teddy, p);
+    p.invalid = InvalidSamples::drop_cells;
+    m.rebuild(cones, p);  // same size, other data and options
+    const ReliefModel fresh = ReliefModel::build(cones, p);
+    EXPECT_EQ(m.stats().triangles, fresh.stats().triangles);
+    EXPECT_EQ(m.stats().dropped_cells, fresh.stats().dropped_cells);
+    EXPECT_EQ(m.bounds().max_mm, fresh.bounds().max_mm);
+    for (int j = 0; j < m.rows(); ++j)
+        for (int i = 0; i < m.columns(); ++i) {
+            const double a = m.vertex_height_mm(i, j), b = fresh.vertex_height_mm(i, j);
+            ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b)));
+        }
+    p.step_px = 1;
+    m.rebuild(ImageF32(20, 10, 1, 3.0f), p);  // another size
+    EXPECT_EQ(m.columns(), 20);
+    EXPECT_EQ(m.stats().triangles, 2 * 19 * 9);
+    p.width_mm = -1;
+    EXPECT_THROW(m.rebuild(teddy, p), Error);
+    EXPECT_EQ(m.columns(), 20);  // unchanged
+    EXPECT_EQ(m.stats().triangles, 2 * 19 * 9);
+}

@@ -132,27 +132,40 @@ std::optional<SurfacePoint> ReliefModel::closest_point(const Vec3& p, double rad
     Vec3 best_point = Vec3::Zero();
     const double top_y = (rows_ - 1) * s;
     auto visit = [&](int i, int j) {
+        const double x0 = i * s, x1 = x0 + s, y1 = top_y - j * s, y0 = y1 - s;
+        const double xy2 = sq(std::max({x0 - p.x(), 0.0, p.x() - x1})) + sq(std::max({y0 - p.y(), 0.0, p.y() - y1}));
+        if (xy2 > best2) return;  // too far in plan: no need to read its heights
         const std::size_t c = cell_index(i, j);
         const CellHeights h(height_mm_.data() + index(i, j), columns_);
         if (!h.valid) return;
-        const double x0 = i * s, x1 = x0 + s, y1 = top_y - j * s, y0 = y1 - s;
-        const double z0 = h.lo, z1 = h.hi;
-        const double box2 = sq(std::max({x0 - p.x(), 0.0, p.x() - x1})) + sq(std::max({y0 - p.y(), 0.0, p.y() - y1})) +
-                            sq(std::max({z0 - p.z(), 0.0, p.z() - z1}));
-        if (box2 > best2) return;
+        if (xy2 + sq(std::max({h.lo - p.z(), 0.0, p.z() - h.hi})) > best2) return;
         const Vec3 tl(x0, y1, h.tl), tr(x1, y1, h.tr), bl(x0, y0, h.bl), br(x1, y0, h.br);
-        const Vec3 q0 = closest_on_triangle(p, tl, br, tr);
-        const double d0 = (q0 - p).squaredNorm();
-        if (d0 <= best2) best2 = d0, best_t = static_cast<int>(2 * c), best_point = q0;
-        const Vec3 q1 = closest_on_triangle(p, tl, bl, br);
-        const double d1 = (q1 - p).squaredNorm();
-        if (d1 < best2 || (d1 == best2 && best_t < 0))
-            best2 = d1, best_t = static_cast<int>(2 * c + 1), best_point = q1;
+        // Each triangle is at least as far as its plane (normal n through tl): skip it if that
+        // is already farther than the best; n·(p − tl) and |n|² need no square root.
+        const double px = p.x() - x0, py = p.y() - y1, pz = p.z() - h.tl;
+        const double ur_x = h.tl - h.tr, ur_y = h.br - h.tr, ll_x = h.bl - h.br, ll_y = h.bl - h.tl;
+        const double ur_dot = ur_x * px + ur_y * py + s * pz, ll_dot = ll_x * px + ll_y * py + s * pz;
+        if (sq(ur_dot) <= best2 * (sq(ur_x) + sq(ur_y) + s * s)) {
+            const Vec3 q0 = closest_on_triangle(p, tl, br, tr);
+            const double d0 = (q0 - p).squaredNorm();
+            if (d0 <= best2) best2 = d0, best_t = static_cast<int>(2 * c), best_point = q0;
+        }
+        if (sq(ll_dot) <= best2 * (sq(ll_x) + sq(ll_y) + s * s)) {
+            const Vec3 q1 = closest_on_triangle(p, tl, bl, br);
+            const double d1 = (q1 - p).squaredNorm();
+            if (d1 < best2 || (d1 == best2 && best_t < 0))
+                best2 = d1, best_t = static_cast<int>(2 * c + 1), best_point = q1;
+        }
     };
-    // Rings of cells around p's cell, nearest first; ring k is at least (k − 1)·s away in xy.
+    // Rings of cells around p's cell, nearest first. Ring k is at least (k − 1 + m)·s away in
+    // plan, m = p's distance to the nearest side of its cell in cell units (0 if p is off it).
+    const double fx_in = gx - ci, fy_in = gy - cj;
+    const double m = (fx_in >= 0 && fx_in <= 1 && fy_in >= 0 && fy_in <= 1)
+                         ? std::min({fx_in, 1.0 - fx_in, fy_in, 1.0 - fy_in})
+                         : 0.0;
     const int k_max = std::max({ci - i_lo, i_hi - ci, cj - j_lo, j_hi - cj});
     for (int k = 0; k <= k_max; ++k) {
-        if (k >= 2 && sq((k - 1) * s) > best2) break;
+        if (k >= 1 && sq((k - 1 + m) * s) > best2) break;
         if (k == 0) {
             visit(ci, cj);
             continue;
@@ -192,27 +205,28 @@ int ReliefModel::triangles_within(const Vec3& p, double radius_mm, std::vector<i
     for (int j = j_lo; j <= j_hi; ++j) {
         const double y1 = top_y - j * s, y0 = y1 - s;
         const double near_y2 = sq(std::max({y0 - p.y(), 0.0, p.y() - y1}));
-        const double far_y2 = std::max(sq(p.y() - y0), sq(p.y() - y1));
+        if (near_y2 > r2) continue;
+        const double dy0 = sq(p.y() - y0), dy1 = sq(p.y() - y1);
         for (int i = i_lo; i <= i_hi; ++i) {
-            const std::size_t c = cell_index(i, j);
+            const double x0 = i * s, x1 = x0 + s;
+            const double near_xy2 = sq(std::max({x0 - p.x(), 0.0, p.x() - x1})) + near_y2;
+            if (near_xy2 > r2) continue;
             const CellHeights h(height_mm_.data() + index(i, j), columns_);
             if (!h.valid) continue;
-            const double x0 = i * s, x1 = x0 + s;
-            const double z0 = h.lo, z1 = h.hi;
-            const double near2 = sq(std::max({x0 - p.x(), 0.0, p.x() - x1})) + near_y2 +
-                                 sq(std::max({z0 - p.z(), 0.0, p.z() - z1}));
-            if (near2 > r2) continue;
-            const double far2 = std::max(sq(p.x() - x0), sq(p.x() - x1)) + far_y2 +
-                                std::max(sq(p.z() - z0), sq(p.z() - z1));
-            const int t0 = static_cast<int>(2 * c);
-            if (far2 <= r2) {  // the whole box is within the radius
+            if (near_xy2 + sq(std::max({h.lo - p.z(), 0.0, p.z() - h.hi})) > r2) continue;
+            // A triangle with a vertex inside the sphere is within it; one with every vertex
+            // outside may still cross it: test those exactly.
+            const double dx0 = sq(p.x() - x0), dx1 = sq(p.x() - x1);
+            const double d_tl = dx0 + dy1 + sq(p.z() - h.tl), d_tr = dx1 + dy1 + sq(p.z() - h.tr);
+            const double d_bl = dx0 + dy0 + sq(p.z() - h.bl), d_br = dx1 + dy0 + sq(p.z() - h.br);
+            const int t0 = static_cast<int>(2 * cell_index(i, j));
+            const bool shared_in = std::min(d_tl, d_br) <= r2;  // the diagonal's ends
+            if (shared_in || d_tr <= r2 ||
+                (closest_on_triangle(p, Vec3(x0, y1, h.tl), Vec3(x1, y0, h.br), Vec3(x1, y1, h.tr)) - p).squaredNorm() <= r2)
                 out.push_back(t0);
+            if (shared_in || d_bl <= r2 ||
+                (closest_on_triangle(p, Vec3(x0, y1, h.tl), Vec3(x0, y0, h.bl), Vec3(x1, y0, h.br)) - p).squaredNorm() <= r2)
                 out.push_back(t0 + 1);
-                continue;
-            }
-            const Vec3 tl(x0, y1, h.tl), tr(x1, y1, h.tr), bl(x0, y0, h.bl), br(x1, y0, h.br);
-            if ((closest_on_triangle(p, tl, br, tr) - p).squaredNorm() <= r2) out.push_back(t0);
-            if ((closest_on_triangle(p, tl, bl, br) - p).squaredNorm() <= r2) out.push_back(t0 + 1);
         }
     }
     return static_cast<int>(out.size() - before);
