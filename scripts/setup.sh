@@ -14,6 +14,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # OpenCV adapter, baseline comparison and benchmarks (the core library never links it)
   libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  # independent readers the relief export tests run: ADMesh (STL), tovrmlx3d (VRML), tinyobjloader (OBJ)
+  admesh view3dscene libtinyobjloader-dev
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -25,6 +27,18 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+
+# --- relief export tests: the Khronos glTF validator (npm gltf-validator) into tools/gltf ---
+# Optional: without node/npm the glTF validator test skips with a message.
+if command -v npm >/dev/null 2>&1; then
+  if [ ! -f tools/gltf/node_modules/gltf-validator/package.json ]; then
+    npm install --prefix tools/gltf gltf-validator@2.0.0-dev.3.10 --no-audit --no-fund >/dev/null 2>&1 ||
+      echo "setup: npm could not install gltf-validator; the glTF validator test will be skipped" >&2
+  fi
+else
+  echo "setup: npm not found; the glTF validator test will be skipped" >&2
+fi
+# --- end relief block ---
 
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIDET_OPENCV=ON >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"
