@@ -8,7 +8,6 @@
 
 #include <cstring>
 #include <map>
-#include <regex>
 #include <tuple>
 
 #include "relief_support.hpp"
@@ -197,10 +196,11 @@ TEST(ReliefExport, StlPassesAdmesh) {
         ASSERT_EQ(r.exit_code, 0) << r.err;
         // "Name : original final" rows of ADMesh's report; the original column must be clean.
         auto value = [&](const std::string& label) {
-            const std::regex row(label + R"(\s*:\s*(-?[0-9]+))");
-            std::smatch match;
-            if (!std::regex_search(r.out, match, row)) return -1;
-            return std::stoi(match[1]);
+            const std::size_t at = r.out.find(label);
+            if (at == std::string::npos) return -1;
+            const std::size_t colon = r.out.find(':', at + label.size());
+            if (colon == std::string::npos) return -1;
+            return std::atoi(r.out.c_str() + colon + 1);  // skips the spaces before the number
         };
         EXPECT_EQ(value("Number of parts"), 1) << r.out;
         EXPECT_EQ(value("Facets with 1 disconnected edge"), 0) << r.out;  // a hole's rim
