@@ -14,5 +14,6 @@ void add_stereo_command(CLI::App& app, Action& action);
 void add_demo_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
 
+void add_relief_command(CLI::App& app, Action& action);  // apps/relief.cpp
 
 }  // namespace videt::cli

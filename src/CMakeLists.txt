@@ -23,6 +23,18 @@ add_library(videt STATIC
   eval/scene.cpp
   eval/scene_benchmark.cpp
   eval/background_fill.cpp
+  relief/height_mapping.cpp
+  relief/relief_model.cpp
+  relief/relief_queries.cpp
+  relief/mesh_arrays.cpp
+  relief/png_memory.cpp
+  relief/export.cpp
+  relief/export_vrml.cpp
+  relief/export_gltf.cpp
+  relief/export_ply.cpp
+  relief/export_obj.cpp
+  relief/export_stl.cpp
+  relief/render.cpp
 )
 # Each SIMD level's kernels are compiled for its own instruction set and chosen at run time.
 set_source_files_properties(stereo/kernels/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
