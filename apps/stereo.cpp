@@ -13,13 +13,15 @@
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
 #include "videt/stereo/matcher.hpp"
+#include "videt/relief/export.hpp"
+#include "videt/relief/relief_model.hpp"
 #include "videt/stereo/preview.hpp"
 
 namespace videt::cli {
 namespace {
 
 struct StereoOptions {
-    std::string left, right, output, semi_dense, preview, preview_color, reasons;
+    std::string left, right, output, semi_dense, preview, preview_color, reasons, relief;
     stereo::StereoParams params;
     int threads = 0;
     int repeat = 1;
@@ -35,7 +37,9 @@ double density(const ImageF32& d) {
 int run_stereo(const StereoOptions& o) {
     if (o.repeat < 1) throw Error("--repeat: must be at least 1");
     if (o.threads < 0) throw Error("--threads: must be >= 0 (0 = all cores)");
-    const ImageU8 left = read_gray8(o.left);
+    if (!o.relief.empty()) relief::format_from_path(o.relief);  // a bad extension fails before any work
+    const ImageU8 left_image = read_image8(o.left);  // kept in colour as the relief's texture
+    const ImageU8 left = to_gray(left_image);
     const ImageU8 right = read_gray8(o.right);
     if (!left.same_size(right))
         throw Error(o.right + ": size " + std::to_string(right.width()) + "x" + std::to_string(right.height()) +
@@ -64,6 +68,8 @@ int run_stereo(const StereoOptions& o) {
     if (!o.preview_color.empty()) write_png(o.preview_color, stereo::disparity_preview_color(result.disparity, lo, hi));
     if (!o.reasons.empty())
         write_png(o.reasons, stereo::rejection_preview(result.semi_dense, result.rejection, lo, hi));
+    if (!o.relief.empty())  // the relief defaults (160 mm wide, 30 mm high), the left image as texture
+        relief::write_relief(o.relief, relief::ReliefModel::build(result.disparity, relief::ReliefParams{}), left_image);
 
     const double median_ms = median_of(total_ms);
     if (o.json) {
@@ -104,6 +110,7 @@ void add_stereo_command(CLI::App& app, Action& action) {
     cmd->add_option("--preview", o->preview, "Disparity picture, PNG (255 gray levels, brighter = closer, 0 = invalid)");
     cmd->add_option("--preview-color", o->preview_color, "Colour-mapped disparity picture, PNG");
     cmd->add_option("--reasons", o->reasons, "Semi-dense map with rejected pixels coloured by reason, PNG");
+    cmd->add_option("--relief", o->relief, "Bas-relief model of the final map: .wrl, .glb, .ply, .obj or .stl");
     add_stereo_params(*cmd, o->params);
     cmd->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "Match the loaded pair N times (timing)")->capture_default_str();

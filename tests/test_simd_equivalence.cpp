@@ -55,11 +55,11 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
         struct Out {
             std::vector<std::int16_t> left_d, right_d;
             std::vector<std::uint16_t> left_cost;
-            std::vector<std::int8_t> left_offset;
+            std::vector<std::uint16_t> cost_before, cost_after;
         };
         auto winners = [&](const kernels::Kernels& k) {
             Out o{std::vector<std::int16_t>(w, 99), std::vector<std::int16_t>(w, 99), std::vector<std::uint16_t>(w, 99),
-                  std::vector<std::int8_t>(w, 99)};
+                  std::vector<std::uint16_t>(w, 99), std::vector<std::uint16_t>(w, 99)};
             kernels::WinnerJob j;
             j.cost = costs.data();
             j.width = w;
@@ -68,7 +68,8 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
             j.disparity_count = count;
             j.left_d = o.left_d.data();
             j.left_cost = o.left_cost.data();
-            j.left_offset = o.left_offset.data();
+            j.cost_before = o.cost_before.data();
+            j.cost_after = o.cost_after.data();
             j.right_d = o.right_d.data();
             j.scratch = scratch.data()->v;
             k.winners(j);
@@ -77,7 +78,8 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
         const Out a = winners(kernels::scalar_kernels()), b = winners(kernels::kernels_for(GetParam()));
         EXPECT_EQ(a.left_d, b.left_d) << w << " " << count;
         EXPECT_EQ(a.left_cost, b.left_cost);
-        EXPECT_EQ(a.left_offset, b.left_offset);
+        EXPECT_EQ(a.cost_before, b.cost_before);
+        EXPECT_EQ(a.cost_after, b.cost_after);
         EXPECT_EQ(a.right_d, b.right_d) << w << " " << count;
     }
 }

@@ -103,3 +103,19 @@ TEST(StereoCli, UnwritableOutputIsAnErrorWithNoPartialFile) {
     EXPECT_EQ(r.err_lines(), 1) << r.err;
     EXPECT_NE(r.err.find("d.pfm"), std::string::npos) << r.err;
 }
+
+TEST(StereoCli, WritesTheReliefModelOfThePairAndRefusesAnUnknownFormat) {
+    const fs::path dir = temp_dir("stereo-relief");
+    CliResult r = run_cli("stereo " + kLeft + " " + kRight + " --max-disparity 15 -o " + (dir / "d.pfm").string() +
+                              " --relief " + (dir / "m.ply").string(),
+                          dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_text(dir / "m.ply").substr(0, 4), "ply\n");
+    r = run_cli("stereo " + kLeft + " " + kRight + " --max-disparity 15 -o " + (dir / "e.pfm").string() + " --relief " +
+                    (dir / "m.xyz").string(),
+                dir);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("m.xyz"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "e.pfm"));
+}

@@ -115,3 +115,32 @@ TEST(Validate, UniquenessKeepsTheBetterOfTwoClaimsOnOneRightPixel) {
     d[12] = 4;
     EXPECT_EQ(run(90, 40), std::pair(kNone, kNone));
 }
+
+TEST(Validate, OnePassEqualsTheChecksInSequence) {
+    std::mt19937 rng(8);
+    for (int trial = 0; trial < 200; ++trial) {
+        const int w = 50 + trial % 17;
+        std::uniform_int_distribution<int> disp(-1, 12), cost(0, 30), bit(0, 5);
+        std::vector<std::int16_t> d(w), dr(w);
+        std::vector<std::uint16_t> c(w);
+        std::vector<std::uint8_t> tex(w);
+        for (int x = 0; x < w; ++x) {
+            d[x] = static_cast<std::int16_t>(std::min(disp(rng), x));
+            dr[x] = static_cast<std::int16_t>(disp(rng));
+            c[x] = static_cast<std::uint16_t>(cost(rng));
+            tex[x] = bit(rng) != 0;
+        }
+        for (int variant = 0; variant < 4; ++variant) {
+            const bool lr = variant & 1, unique = variant & 2;
+            std::vector<std::uint8_t> a(w), b(w);
+            std::vector<std::int32_t> claimed(w);
+            std::vector<std::uint16_t> claimed_cost(w);
+            reject_border_and_texture(w, d.data(), tex.data(), a.data());
+            if (lr) left_right_check(w, d.data(), dr.data(), 1, a.data());
+            if (unique) uniqueness_check(w, d.data(), c.data(), a.data(), claimed.data(), claimed_cost.data());
+            validate_row(w, d.data(), c.data(), tex.data(), lr ? dr.data() : nullptr, 1, unique ? claimed.data() : nullptr,
+                         claimed_cost.data(), b.data());
+            ASSERT_EQ(a, b) << "trial " << trial << " variant " << variant;
+        }
+    }
+}

@@ -10,6 +10,7 @@
 #include "videt/stereo/preprocess.hpp"
 #include "videt/stereo/regularise.hpp"
 #include "videt/stereo/sad.hpp"
+#include "videt/stereo/subpixel.hpp"
 #include "videt/stereo/validate.hpp"
 
 namespace videt::stereo {
@@ -42,7 +43,7 @@ struct Band {
     BoxSumRows box;
     SadRowCost sad;
     std::vector<std::int16_t> left_d, right_d;
-    std::vector<std::int8_t> left_offset;
+    std::vector<std::uint16_t> cost_before, cost_after;
     std::vector<std::uint16_t> left_cost, claimed_cost;
     std::vector<std::int32_t> claimed_by;
     std::vector<std::int16_t> median_scratch;
@@ -79,7 +80,8 @@ struct StereoMatcher::Impl {
             band.median_scratch.resize(static_cast<std::size_t>(3 * w + 16));
             band.winner_scratch.resize(static_cast<std::size_t>(2 * band.sad.stride() / 32));
             band.left_d.resize(static_cast<std::size_t>(w));
-            band.left_offset.resize(static_cast<std::size_t>(w));
+            band.cost_before.resize(static_cast<std::size_t>(w));
+            band.cost_after.resize(static_cast<std::size_t>(w));
             band.right_d.resize(static_cast<std::size_t>(w));
             band.left_cost.resize(static_cast<std::size_t>(w));
             band.claimed_cost.resize(static_cast<std::size_t>(w));
@@ -98,7 +100,8 @@ struct StereoMatcher::Impl {
         WinnerRow winners;
         winners.left_d = band.left_d.data();
         winners.left_cost = band.left_cost.data();
-        winners.left_offset = p.subpixel ? band.left_offset.data() : nullptr;
+        winners.cost_before = p.subpixel ? band.cost_before.data() : nullptr;
+        winners.cost_after = p.subpixel ? band.cost_after.data() : nullptr;
         winners.right_d = p.left_right_check ? band.right_d.data() : nullptr;
         winners.scratch = band.winner_scratch.data()->v;
         for (int y = band.y_begin; y < band.y_end; ++y) {
@@ -108,12 +111,9 @@ struct StereoMatcher::Impl {
 
             t0 = Clock::now();
             std::uint8_t* reason = result.rejection.row(y);
-            reject_border_and_texture(width, band.left_d.data(), p.texture_check ? left_texture.row(y) : nullptr, reason);
-            if (p.left_right_check)
-                left_right_check(width, band.left_d.data(), band.right_d.data(), p.left_right_tolerance_px, reason);
-            if (p.uniqueness_check)
-                uniqueness_check(width, band.left_d.data(), band.left_cost.data(), reason, band.claimed_by.data(),
-                                 band.claimed_cost.data());
+            validate_row(width, band.left_d.data(), band.left_cost.data(), p.texture_check ? left_texture.row(y) : nullptr,
+                         p.left_right_check ? band.right_d.data() : nullptr, p.left_right_tolerance_px,
+                         p.uniqueness_check ? band.claimed_by.data() : nullptr, band.claimed_cost.data(), reason);
             band.validate_ms += ms_since(t0);
 
             t0 = Clock::now();
@@ -122,18 +122,20 @@ struct StereoMatcher::Impl {
         }
     }
 
-    // Quarter-pixel disparities of the accepted pixels (integer winner + refinement offset),
+    // Quarter-pixel disparities of the accepted pixels (integer winner + sub-pixel offset),
     // kInvalidDisparity / +inf elsewhere.
     void write_semi_dense_row(const Band& band, const std::uint8_t* reason, std::int16_t* q, float* out) const {
-        const std::int16_t* d = band.left_d.data();
-        const std::int8_t* offset = band.left_offset.data();
-        const bool refine = params.subpixel;
-        for (int x = 0; x < width; ++x) {
-            const int quarters = 4 * d[x] + (refine ? offset[x] : 0);
-            const bool ok = reason[x] == to_byte(Rejection::none);
-            q[x] = ok ? static_cast<std::int16_t>(quarters) : kInvalidDisparity;
-            out[x] = ok ? static_cast<float>(quarters) * 0.25f : kInf;
-        }
+        kernels::SemiDenseRow job;
+        job.disparity = band.left_d.data();
+        job.cost_before = band.cost_before.data();
+        job.cost_at = band.left_cost.data();
+        job.cost_after = band.cost_after.data();
+        job.reason = reason;
+        job.refine = params.subpixel;
+        job.width = width;
+        job.quarters = q;
+        job.pixels = out;
+        kernels.semi_dense_row(job);
     }
 
     void compute(const ImageU8& left, const ImageU8& right, StereoResult& result) {

@@ -80,7 +80,8 @@ void SadRowCost::step(int row_in, int row_out, bool with_cost, const WinnerRow* 
     j.disparity_count = count_;
     j.left_d = winners->left_d;
     j.left_cost = winners->left_cost;
-    j.left_offset = winners->left_offset;
+    j.cost_before = winners->cost_before;
+    j.cost_after = winners->cost_after;
     j.right_d = winners->right_d;
     j.scratch = winners->scratch;
     if (k.sad_step_winners(s, j)) return;

@@ -14,13 +14,15 @@
 namespace videt::stereo {
 
 // Where SadRowCost writes the winners of each row when asked (validate.hpp gives their meaning):
-// left winner and its cost per pixel, its quarter-pixel offset (subpixel.hpp; may be null) and
-// the right view's winners (may be null). scratch: 2 * padded_disparities() 16-bit values,
-// 64-byte aligned.
+// left winner and its cost per pixel; the costs at the winner's d - 1 and d + 1 for the
+// sub-pixel fit (subpixel.hpp; kNoNeighbourCost where d is at an end of its range; may be
+// null); the right view's winners (may be null). scratch: 2 * padded_disparities() 16-bit
+// values, 64-byte aligned.
 struct WinnerRow {
     std::int16_t* left_d = nullptr;
     std::uint16_t* left_cost = nullptr;
-    std::int8_t* left_offset = nullptr;
+    std::uint16_t* cost_before = nullptr;
+    std::uint16_t* cost_after = nullptr;
     std::int16_t* right_d = nullptr;
     std::uint16_t* scratch = nullptr;
 };

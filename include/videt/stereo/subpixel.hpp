@@ -11,6 +11,10 @@ namespace videt::stereo {
 // (cost_at_d is the minimum of the three). Equiangular fit: offset = (c- - c+) / (2 (max(c-, c+) - c0)),
 // rounded to the nearest quarter (halves away from zero) by comparisons instead of a division:
 // with t = 4 (c- - c+) and den = 2 (max - c0), |round(t / den)| = [2|t| >= den] + [2|t| >= 3 den].
+// Stands for "no cost at this neighbour" (the winner is at an end of its range): real window
+// costs stay below 255 * 15^2 < 0xFFFF.
+inline constexpr std::uint16_t kNoNeighbourCost = 0xFFFF;
+
 constexpr int subpixel_offset_quarters(int cost_before, int cost_at_d, int cost_after) {
     const int den = 2 * ((cost_before > cost_after ? cost_before : cost_after) - cost_at_d);
     if (den <= 0) return 0;  // flat: no information

@@ -26,15 +26,17 @@ struct SadStep {
 };
 
 // Winner selection on one cost row (cost[x * stride + k], k = d - min_d): left winners as
-// select_left_winners, with their sub-pixel offset (subpixel_offset_quarters, 0 where d is at
-// either end of its range) when left_offset is set, and right winners as select_right_winners
-// when right_d is set. scratch: 2 * stride 16-bit values, 64-byte aligned.
+// select_left_winners; when cost_before/cost_after are set, the winner's neighbours' costs at
+// d - 1 and d + 1 for the sub-pixel fit (kNoNeighbourCost where d is at either end of its
+// range); right winners as select_right_winners when right_d is set.
+// scratch: 2 * stride 16-bit values, 64-byte aligned.
 struct WinnerJob {
     const std::uint16_t* cost = nullptr;
     int width = 0, stride = 0, min_disparity = 0, disparity_count = 0;
     std::int16_t* left_d = nullptr;
     std::uint16_t* left_cost = nullptr;
-    std::int8_t* left_offset = nullptr;
+    std::uint16_t* cost_before = nullptr;
+    std::uint16_t* cost_after = nullptr;
     std::int16_t* right_d = nullptr;
     std::uint16_t* scratch = nullptr;
 };
@@ -73,6 +75,21 @@ struct MedianTaps {
     std::int16_t* out = nullptr;
 };
 
+// One row of the semi-dense map: accepted pixels (reason 0) get 4 d + the sub-pixel offset from
+// the costs before / at / after the winner (0 when refine is off or a neighbour is
+// kNoNeighbourCost) in quarter pixels, and that / 4 in px; the others -1 and +inf.
+struct SemiDenseRow {
+    const std::int16_t* disparity = nullptr;
+    const std::uint16_t* cost_before = nullptr;
+    const std::uint16_t* cost_at = nullptr;
+    const std::uint16_t* cost_after = nullptr;
+    const std::uint8_t* reason = nullptr;
+    bool refine = true;
+    int width = 0;
+    std::int16_t* quarters = nullptr;
+    float* pixels = nullptr;
+};
+
 struct Kernels {
     SimdLevel level;
     void (*sad_step)(const SadStep&);
@@ -83,6 +100,7 @@ struct Kernels {
     void (*preprocess_row)(const PreprocessRow&);
     void (*median3_row)(const Median3Row&);
     void (*median_taps)(const MedianTaps&);
+    void (*semi_dense_row)(const SemiDenseRow&);
 };
 
 // The kernels of a level (best resolved to the widest supported). The caller checks support.

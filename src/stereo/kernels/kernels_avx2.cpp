@@ -13,10 +13,18 @@ struct OpsAvx2 {
     using V16 = __m256i;
     using M = __m256i;
     static constexpr int lanes = 16;
+    static constexpr bool pair_absdiff = true;
     static __m128i broadcast8(std::uint8_t v) { return _mm_set1_epi8(static_cast<char>(v)); }
     static V16 absdiff_widen(__m128i l, const std::uint8_t* r) {
         const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r));
         return _mm256_cvtepu8_epi16(_mm_or_si128(_mm_subs_epu8(l, v), _mm_subs_epu8(v, l)));
+    }
+    static __m256i broadcast_pair8(std::uint8_t v) { return _mm256_set1_epi8(static_cast<char>(v)); }
+    static void absdiff_widen_pair(__m256i l, const std::uint8_t* r, V16& lo, V16& hi) {
+        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r));
+        const __m256i d = _mm256_or_si256(_mm256_subs_epu8(l, v), _mm256_subs_epu8(v, l));
+        lo = _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d));
+        hi = _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d, 1));
     }
     static V16 load(const std::uint16_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
     static void store(std::uint16_t* p, V16 v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v); }
@@ -65,7 +73,7 @@ struct MedianOpsAvx2 {
 const Kernels& avx2_kernels() {
     static const Kernels k{SimdLevel::avx2, sad_step_simd<OpsAvx2>, winners_simd<OpsAvx2>, sad_step_winners_simd<OpsAvx2>, preprocess_row_impl,
                            median3_row_impl,
-                           median_taps_impl<MedianOpsAvx2>};
+                           median_taps_impl<MedianOpsAvx2>, semi_dense_row_impl};
     return k;
 }
 

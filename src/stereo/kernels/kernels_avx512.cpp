@@ -13,10 +13,18 @@ struct OpsAvx512 {
     using V16 = __m512i;
     using M = __mmask32;
     static constexpr int lanes = 32;
+    static constexpr bool pair_absdiff = false;  // measured: 512-bit byte ops are slower here (Zen 4 splits them)
     static __m256i broadcast8(std::uint8_t v) { return _mm256_set1_epi8(static_cast<char>(v)); }
     static V16 absdiff_widen(__m256i l, const std::uint8_t* r) {
         const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r));
         return _mm512_cvtepu8_epi16(_mm256_or_si256(_mm256_subs_epu8(l, v), _mm256_subs_epu8(v, l)));
+    }
+    static __m512i broadcast_pair8(std::uint8_t v) { return _mm512_set1_epi8(static_cast<char>(v)); }
+    static void absdiff_widen_pair(__m512i l, const std::uint8_t* r, V16& lo, V16& hi) {
+        const __m512i v = _mm512_loadu_si512(r);
+        const __m512i d = _mm512_or_si512(_mm512_subs_epu8(l, v), _mm512_subs_epu8(v, l));
+        lo = _mm512_cvtepu8_epi16(_mm512_castsi512_si256(d));
+        hi = _mm512_cvtepu8_epi16(_mm512_extracti64x4_epi64(d, 1));
     }
     static V16 load(const std::uint16_t* p) { return _mm512_loadu_si512(p); }
     static void store(std::uint16_t* p, V16 v) { _mm512_storeu_si512(p, v); }
@@ -71,7 +79,7 @@ struct MedianOpsAvx512 {
 const Kernels& avx512_kernels() {
     static const Kernels k{SimdLevel::avx512, sad_step_simd<OpsAvx512>, winners_simd<OpsAvx512>, sad_step_winners_simd<OpsAvx512>, preprocess_row_impl,
                            median3_row_impl,
-                           median_taps_impl<MedianOpsAvx512>};
+                           median_taps_impl<MedianOpsAvx512>, semi_dense_row_impl};
     return k;
 }
 

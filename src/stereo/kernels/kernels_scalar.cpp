@@ -44,15 +44,13 @@ void sad_step_scalar(const SadStep& s) {
 void winners_scalar(const WinnerJob& j) {
     const CostRow row{j.cost, j.width, j.stride, j.min_disparity, j.disparity_count};
     select_left_winners(row, j.left_d, j.left_cost);
-    if (j.left_offset)
+    if (j.cost_before)
         for (int x = 0; x < j.width; ++x) {
             const int d = j.left_d[x];
-            std::int8_t offset = 0;
-            if (d > j.min_disparity && d < row.max_disparity_at(x)) {
-                const std::uint16_t* c = row.at(x) + (d - j.min_disparity);
-                offset = static_cast<std::int8_t>(subpixel_offset_quarters(c[-1], c[0], c[1]));
-            }
-            j.left_offset[x] = offset;
+            const bool inside = d > j.min_disparity && d < row.max_disparity_at(x);
+            const std::uint16_t* c = row.at(x) + (d - j.min_disparity);
+            j.cost_before[x] = inside ? c[-1] : kNoNeighbourCost;
+            j.cost_after[x] = inside ? c[1] : kNoNeighbourCost;
         }
     if (j.right_d) select_right_winners(row, j.right_d);
 }
@@ -63,7 +61,7 @@ bool no_fused_step(const SadStep&, const WinnerJob&) { return false; }
 
 const Kernels& scalar_kernels() {
     static const Kernels k{SimdLevel::scalar,  sad_step_scalar,  winners_scalar, no_fused_step,
-                           preprocess_row_impl, median3_row_impl, median_taps_impl<ScalarMedianOps>};
+                           preprocess_row_impl, median3_row_impl, median_taps_impl<ScalarMedianOps>, semi_dense_row_impl};
     return k;
 }
 

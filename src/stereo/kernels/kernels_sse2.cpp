@@ -13,11 +13,19 @@ struct OpsSse2 {
     using V16 = __m128i;
     using M = __m128i;
     static constexpr int lanes = 8;
+    static constexpr bool pair_absdiff = true;
     static __m128i broadcast8(std::uint8_t v) { return _mm_set1_epi8(static_cast<char>(v)); }
     static V16 absdiff_widen(__m128i l, const std::uint8_t* r) {
         const __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(r));
         const __m128i d = _mm_or_si128(_mm_subs_epu8(l, v), _mm_subs_epu8(v, l));
         return _mm_unpacklo_epi8(d, _mm_setzero_si128());
+    }
+    static __m128i broadcast_pair8(std::uint8_t v) { return _mm_set1_epi8(static_cast<char>(v)); }
+    static void absdiff_widen_pair(__m128i l, const std::uint8_t* r, V16& lo, V16& hi) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r));
+        const __m128i d = _mm_or_si128(_mm_subs_epu8(l, v), _mm_subs_epu8(v, l));
+        lo = _mm_unpacklo_epi8(d, _mm_setzero_si128());
+        hi = _mm_unpackhi_epi8(d, _mm_setzero_si128());
     }
     static V16 load(const std::uint16_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
     static void store(std::uint16_t* p, V16 v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
@@ -62,7 +70,7 @@ struct MedianOpsSse2 {
 const Kernels& sse2_kernels() {
     static const Kernels k{SimdLevel::sse2, sad_step_simd<OpsSse2>, winners_simd<OpsSse2>, sad_step_winners_simd<OpsSse2>, preprocess_row_impl,
                            median3_row_impl,
-                           median_taps_impl<MedianOpsSse2>};
+                           median_taps_impl<MedianOpsSse2>, semi_dense_row_impl};
     return k;
 }
 

@@ -5,6 +5,9 @@
 // gives the same bits.
 #include <algorithm>
 #include <cstdint>
+#include <limits>
+
+#include "videt/stereo/subpixel.hpp"
 
 namespace {
 
@@ -34,6 +37,27 @@ void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
         const double var_scaled = nd * double(sum_sq[x]) - s * s;  // exact: < 2^53
         texture_ok[x] = var_scaled >= min_scaled ? 1 : 0;
     }
+}
+
+void semi_dense_row_body(const std::int16_t* __restrict d, const std::uint16_t* __restrict before,
+                         const std::uint16_t* __restrict at, const std::uint16_t* __restrict after,
+                         const std::uint8_t* __restrict reason, bool refine, int width, std::int16_t* __restrict q,
+                         float* __restrict out) {
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    for (int x = 0; x < width; ++x) {
+        const int b = before[x], a = after[x];
+        const bool inside = refine && b != videt::stereo::kNoNeighbourCost && a != videt::stereo::kNoNeighbourCost;
+        const int offset = inside ? videt::stereo::subpixel_offset_quarters(b, at[x], a) : 0;
+        const int quarters = 4 * d[x] + offset;
+        const bool ok = reason[x] == 0;
+        q[x] = ok ? static_cast<std::int16_t>(quarters) : std::int16_t{-1};
+        out[x] = ok ? static_cast<float>(quarters) * 0.25f : inf;
+    }
+}
+
+void semi_dense_row_impl(const videt::stereo::kernels::SemiDenseRow& j) {
+    semi_dense_row_body(j.disparity, j.cost_before, j.cost_at, j.cost_after, j.reason, j.refine, j.width, j.quarters,
+                        j.pixels);
 }
 
 inline void sort3(std::int16_t& a, std::int16_t& b, std::int16_t& c) {

@@ -20,23 +20,36 @@ template <class Ops, int Chunks>
 [[gnu::always_inline]] inline void update_column(std::uint8_t left_in, std::uint8_t left_out, int chunks,
                                                  std::uint16_t* col, const std::uint8_t* r_in,
                                                  const std::uint8_t* r_out, typename Ops::V16* out) {
+    using V = typename Ops::V16;
     constexpr int L = Ops::lanes;
-    const auto l_in = Ops::broadcast8(left_in);
-    if (r_out) {
-        const auto l_out = Ops::broadcast8(left_out);
-        for (int c = 0; c < chunks; ++c) {
-            auto v = Ops::load(col + c * L);
-            v = Ops::add(v, Ops::absdiff_widen(l_in, r_in + c * L));
-            v = Ops::sub(v, Ops::absdiff_widen(l_out, r_out + c * L));
-            Ops::store(col + c * L, v);
-            if (Chunks) out[c] = v;
+    const auto l_in = Ops::broadcast_pair8(left_in);
+    const auto l_out = Ops::broadcast_pair8(left_out);
+    int c = 0;
+    // Two chunks per byte vector (|L - R| of 2L lanes at once) where the level gains by it.
+    for (; Ops::pair_absdiff && c + 2 <= chunks; c += 2) {
+        V in_lo, in_hi;
+        Ops::absdiff_widen_pair(l_in, r_in + c * L, in_lo, in_hi);
+        V a = Ops::add(Ops::load(col + c * L), in_lo);
+        V b = Ops::add(Ops::load(col + (c + 1) * L), in_hi);
+        if (r_out) {
+            V out_lo, out_hi;
+            Ops::absdiff_widen_pair(l_out, r_out + c * L, out_lo, out_hi);
+            a = Ops::sub(a, out_lo);
+            b = Ops::sub(b, out_hi);
         }
-    } else {
-        for (int c = 0; c < chunks; ++c) {
-            const auto v = Ops::add(Ops::load(col + c * L), Ops::absdiff_widen(l_in, r_in + c * L));
-            Ops::store(col + c * L, v);
-            if (Chunks) out[c] = v;
+        Ops::store(col + c * L, a);
+        Ops::store(col + (c + 1) * L, b);
+        if (Chunks) {
+            out[c] = a;
+            out[c + 1] = b;
         }
+    }
+    for (; c < chunks; ++c) {  // one chunk at a time (or an odd last chunk)
+        const auto l1 = Ops::broadcast8(left_in);
+        V v = Ops::add(Ops::load(col + c * L), Ops::absdiff_widen(l1, r_in + c * L));
+        if (r_out) v = Ops::sub(v, Ops::absdiff_widen(Ops::broadcast8(left_out), r_out + c * L));
+        Ops::store(col + c * L, v);
+        if (Chunks) out[c] = v;
     }
 }
 
@@ -99,7 +112,8 @@ void winners_row(const WinnerJob& job, Source&& source) {
     const int width = job.width, min_d = job.min_disparity, count = job.disparity_count;
     std::int16_t* const left_d = job.left_d;
     std::uint16_t* const left_cost = job.left_cost;
-    std::int8_t* const left_offset = job.left_offset;
+    std::uint16_t* const cost_before = job.cost_before;
+    std::uint16_t* const cost_after = job.cost_after;
     std::int16_t* const right_d = job.right_d;
     const V ones = Ops::set1(0xFFFF);
     const V last_lane = Ops::set1(static_cast<std::uint16_t>(count - 1));
@@ -150,14 +164,12 @@ void winners_row(const WinnerJob& job, Source&& source) {
             left_d[x] = static_cast<std::int16_t>(min_d + k);
             left_cost[x] = mn;
         }
-        if (left_offset) {
-            std::int8_t offset = 0;
-            if (k > 0 && k < last) {
-                for (int c = 0; c < Chunks; ++c) Ops::store(lanes + c * L, raw[c]);
-                offset = static_cast<std::int8_t>(
-                    videt::stereo::subpixel_offset_quarters(lanes[k - 1], lanes[k], lanes[k + 1]));
-            }
-            left_offset[x] = offset;
+        if (cost_before) {  // the neighbours' costs; the fit itself runs vectorised over the row later
+            for (int c = 0; c < Chunks; ++c) Ops::store(lanes + c * L, raw[c]);
+            const bool inside = k > 0 && k < last;
+            const int at = std::clamp(k, 1, Chunks * L - 2);
+            cost_before[x] = inside ? lanes[at - 1] : videt::stereo::kNoNeighbourCost;
+            cost_after[x] = inside ? lanes[at + 1] : videt::stereo::kNoNeighbourCost;
         }
         if (!right_d) continue;
         V carry_best = ones, carry_k = ones;
@@ -211,7 +223,8 @@ void winners_simd(const WinnerJob& j) {
 }
 
 // The SAD row step and the winner selection in one pass: each pixel's costs stay in registers
-// from the running sum to the winner, and the cost row is never stored.
+// from the running sum to the winner, and the cost row is never stored. (Tried and slower on
+// Zen 4: 256-bit running sums feeding 512-bit winners.)
 template <class Ops, int Chunks>
 void sad_step_winners_n(const SadStep& s, const WinnerJob& j) {
     using V = typename Ops::V16;
