@@ -199,11 +199,7 @@ struct StereoMatcher::Impl {
                                        params.simd);
             });
         }
-        for (int y = 0; y < height; ++y) {
-            const std::int16_t* q = regular.row(y);
-            float* out = result.disparity.row(y);
-            for (int x = 0; x < width; ++x) out[x] = q[x] == kInvalidDisparity ? kInf : static_cast<float>(q[x]) * 0.25f;
-        }
+        for (int y = 0; y < height; ++y) kernels.quarters_to_pixels(regular.row(y), width, result.disparity.row(y));
         stage(Stage::smooth) = ms_since(t0);
     }
 };

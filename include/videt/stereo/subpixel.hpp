@@ -16,12 +16,13 @@ namespace videt::stereo {
 inline constexpr std::uint16_t kNoNeighbourCost = 0xFFFF;
 
 constexpr int subpixel_offset_quarters(int cost_before, int cost_at_d, int cost_after) {
+    // Written without early returns so that a loop calling it vectorises.
     const int den = 2 * ((cost_before > cost_after ? cost_before : cost_after) - cost_at_d);
-    if (den <= 0) return 0;  // flat: no information
     const int t = 4 * (cost_before - cost_after);
     const int twice = 2 * (t < 0 ? -t : t);
     const int magnitude = (twice >= den) + (twice >= 3 * den);
-    return t < 0 ? -magnitude : magnitude;
+    const int offset = t < 0 ? -magnitude : magnitude;
+    return den > 0 ? offset : 0;  // den <= 0: flat, no information
 }
 
 }  // namespace videt::stereo

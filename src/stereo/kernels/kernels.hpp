@@ -101,6 +101,8 @@ struct Kernels {
     void (*median3_row)(const Median3Row&);
     void (*median_taps)(const MedianTaps&);
     void (*semi_dense_row)(const SemiDenseRow&);
+    // px = quarters / 4 for a row of quarter-pixel disparities, +inf where -1.
+    void (*quarters_to_pixels)(const std::int16_t* quarters, int width, float* pixels);
 };
 
 // The kernels of a level (best resolved to the widest supported). The caller checks support.

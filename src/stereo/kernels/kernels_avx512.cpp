@@ -79,7 +79,7 @@ struct MedianOpsAvx512 {
 const Kernels& avx512_kernels() {
     static const Kernels k{SimdLevel::avx512, sad_step_simd<OpsAvx512>, winners_simd<OpsAvx512>, sad_step_winners_simd<OpsAvx512>, preprocess_row_impl,
                            median3_row_impl,
-                           median_taps_impl<MedianOpsAvx512>, semi_dense_row_impl};
+                           median_taps_impl<MedianOpsAvx512>, semi_dense_row_impl, quarters_to_pixels_impl};
     return k;
 }
 

@@ -5,6 +5,7 @@
 // gives the same bits.
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "videt/stereo/subpixel.hpp"
@@ -39,25 +40,43 @@ void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
     }
 }
 
-void semi_dense_row_body(const std::int16_t* __restrict d, const std::uint16_t* __restrict before,
-                         const std::uint16_t* __restrict at, const std::uint16_t* __restrict after,
-                         const std::uint8_t* __restrict reason, bool refine, int width, std::int16_t* __restrict q,
-                         float* __restrict out) {
-    constexpr float inf = std::numeric_limits<float>::infinity();
+// px = quarters / 4, +inf where quarters is -1 (unknown). The select is done on the float's
+// bits: a conditional float expression would keep GCC from vectorising (trapping math).
+void quarters_to_pixels_body(const std::int16_t* __restrict q, int width, float* __restrict out) {
+    const float inf = std::numeric_limits<float>::infinity();
+    std::uint32_t inf_bits;
+    std::memcpy(&inf_bits, &inf, 4);
+    for (int x = 0; x < width; ++x) {
+        const auto known = static_cast<std::uint32_t>(-static_cast<int>(q[x] != -1));  // all ones where known
+        const float f = static_cast<float>(q[x]) * 0.25f;
+        std::uint32_t bits;
+        std::memcpy(&bits, &f, 4);
+        bits = (bits & known) | (inf_bits & ~known);
+        std::memcpy(&out[x], &bits, 4);
+    }
+}
+
+void quarters_to_pixels_impl(const std::int16_t* q, int width, float* out) { quarters_to_pixels_body(q, width, out); }
+
+void semi_dense_quarters_body(const std::int16_t* __restrict d, const std::uint16_t* __restrict before,
+                              const std::uint16_t* __restrict at, const std::uint16_t* __restrict after,
+                              const std::uint8_t* __restrict reason, bool refine, int width,
+                              std::int16_t* __restrict q) {
+    constexpr int none = videt::stereo::kNoNeighbourCost;
+    const int use_offset = refine ? -1 : 0;  // all ones: keep the offset (no branch in the loop)
     for (int x = 0; x < width; ++x) {
         const int b = before[x], a = after[x];
-        const bool inside = refine && b != videt::stereo::kNoNeighbourCost && a != videt::stereo::kNoNeighbourCost;
-        const int offset = inside ? videt::stereo::subpixel_offset_quarters(b, at[x], a) : 0;
-        const int quarters = 4 * d[x] + offset;
-        const bool ok = reason[x] == 0;
-        q[x] = ok ? static_cast<std::int16_t>(quarters) : std::int16_t{-1};
-        out[x] = ok ? static_cast<float>(quarters) * 0.25f : inf;
+        const int inside = -static_cast<int>((b != none) & (a != none)) & use_offset;
+        const int offset = videt::stereo::subpixel_offset_quarters(b, at[x], a) & inside;
+        const int accepted = -static_cast<int>(reason[x] == 0);
+        q[x] = static_cast<std::int16_t>(((4 * d[x] + offset) & accepted) | ~accepted);  // -1 where rejected
     }
 }
 
 void semi_dense_row_impl(const videt::stereo::kernels::SemiDenseRow& j) {
-    semi_dense_row_body(j.disparity, j.cost_before, j.cost_at, j.cost_after, j.reason, j.refine, j.width, j.quarters,
-                        j.pixels);
+    semi_dense_quarters_body(j.disparity, j.cost_before, j.cost_at, j.cost_after, j.reason, j.refine, j.width,
+                             j.quarters);
+    quarters_to_pixels_body(j.quarters, j.width, j.pixels);
 }
 
 inline void sort3(std::int16_t& a, std::int16_t& b, std::int16_t& c) {
