@@ -17,6 +17,9 @@ packages=(
   # independent readers the relief export tests run: ADMesh (STL), tovrmlx3d (VRML), tinyobjloader (OBJ)
   admesh view3dscene libtinyobjloader-dev
 )
+# Node.js and npm run the Khronos glTF validator in the relief export tests (a machine that
+# already has an npm keeps its own).
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -29,7 +32,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # --- relief export tests: the Khronos glTF validator (npm gltf-validator) into tools/gltf ---
-# Optional: without node/npm the glTF validator test skips with a message.
+# (Node.js and npm come from Debian, above, where the machine has no npm.) Without the npm
+# registry the glTF validator test skips with a message.
 if command -v npm >/dev/null 2>&1; then
   if [ ! -f tools/gltf/node_modules/gltf-validator/package.json ]; then
     npm install --prefix tools/gltf gltf-validator@2.0.0-dev.3.10 --no-audit --no-fund >/dev/null 2>&1 ||
