@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <vector>
 
 #include "kernels/kernels.hpp"
@@ -34,7 +33,6 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
-constexpr float kInf = std::numeric_limits<float>::infinity();
 }  // namespace
 
 // Work and scratch of one band of rows, owned by one task.
@@ -57,7 +55,8 @@ struct StereoMatcher::Impl {
     int width, height;
     ThreadPool& pool;
     const kernels::Kernels& kernels;
-    ImageU8 left_norm, right_norm, left_texture, right_texture;
+    ImageU8 left_norm, right_norm, left_texture;
+    ImageU8 right_texture;  // written by the preprocessing of the right image, not used
     DisparityQ semi, regular, smoothed;
     std::vector<Band> bands;
 
