@@ -13,7 +13,7 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # OpenCV adapter, baseline comparison and benchmarks (the core library never links it)
-  libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   # independent readers the relief export tests run: ADMesh (STL), tovrmlx3d (VRML), tinyobjloader (OBJ)
   admesh view3dscene libtinyobjloader-dev
 )

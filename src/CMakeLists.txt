@@ -35,6 +35,11 @@ add_library(videt STATIC
   relief/export_obj.cpp
   relief/export_stl.cpp
   relief/render.cpp
+  pipeline/source.cpp
+  pipeline/source_pairs.cpp
+  pipeline/source_still.cpp
+  pipeline/synthetic_scene.cpp
+  pipeline/metrics.cpp
 )
 # Each SIMD level's kernels are compiled for its own instruction set and chosen at run time.
 set_source_files_properties(stereo/kernels/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
@@ -46,3 +51,11 @@ set_source_files_properties(stereo/kernels/kernels_avx512.cpp PROPERTIES COMPILE
 target_include_directories(videt PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_features(videt PUBLIC cxx_std_20)
+
+# The OpenCV adapter: video files and cameras as stereo sources (only with OpenCV; the core
+# library above never links it).
+if(VIDET_HAVE_OPENCV)
+  add_library(videt_opencv STATIC opencv/video_sources.cpp)
+  target_link_libraries(videt_opencv PUBLIC videt PRIVATE ${OpenCV_LIBS})
+  target_include_directories(videt_opencv SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+endif()

@@ -48,3 +48,7 @@ endif()
 videt_test(test_relief_render)
 videt_test(test_relief_cli)
 add_dependencies(test_relief_cli videt_cli)
+
+# Real-time pipeline: sources, synthetic scene, latest-value publication.
+videt_test(test_synthetic_scene)
+videt_test(test_pipeline_sources)

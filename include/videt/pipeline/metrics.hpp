@@ -1,0 +1,86 @@
+#pragma once
+// What a pipeline run measured: stereo rate, frames dropped, latency from frame capture to the
+// relief the haptic loop uses, the haptic loop's period, forces and tensions. Times in ms unless
+// a name says otherwise; forces N; tensions N.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace videt::pipeline {
+
+// A histogram of fixed bins over [0, bins · bin_width): add() is O(1) and never allocates
+// (fit for the haptic loop); values past the range go to the last bin (max() stays exact).
+class FixedHistogram {
+public:
+    FixedHistogram(double bin_width, int bins) : bin_width_(bin_width), counts_(static_cast<std::size_t>(bins), 0) {}
+    void add(double value) {
+        if (!(value >= 0.0)) value = 0.0;
+        const double b = value / bin_width_;
+        const std::size_t i = b < static_cast<double>(counts_.size() - 1) ? static_cast<std::size_t>(b) : counts_.size() - 1;
+        ++counts_[i];
+        ++count_;
+        sum_ += value;
+        if (value > max_) max_ = value;
+    }
+    std::int64_t count() const { return count_; }
+    double max() const { return max_; }
+    double mean() const { return count_ ? sum_ / count_ : 0.0; }
+    // The q-quantile (q in [0, 1]) to within one bin (the bin's upper edge, capped at max()); 0 when empty.
+    double quantile(double q) const;
+
+private:
+    double bin_width_;
+    std::vector<std::int64_t> counts_;
+    std::int64_t count_ = 0;
+    double sum_ = 0.0;
+    double max_ = 0.0;
+};
+
+struct PipelineMetrics {
+    std::string source;
+    std::string clock;        // "real_time" or "simulated"
+    std::string end_reason;   // "time", "source_ended", "interrupted" or "error"
+    std::string error;        // the message when end_reason is "error"
+    int width = 0, height = 0, max_disparity = 0, stereo_threads = 1;
+    double seconds = 0.0;     // how long the run lasted (wall or simulated)
+
+    // Video side.
+    std::int64_t frames_captured = 0;   // taken from the source
+    std::int64_t frames = 0;            // through VSA and the relief
+    std::int64_t dropped_frames = 0;    // captured but replaced by a newer one before VSA took it
+    std::int64_t reliefs_unused = 0;    // published but replaced before the haptic loop took them
+    double stereo_fps = 0.0;            // frames / seconds
+    double stereo_ms_mean = 0.0, stereo_ms_p95 = 0.0, stereo_ms_max = 0.0;  // VSA per frame
+    double relief_ms_mean = 0.0, relief_ms_max = 0.0;                        // relief rebuild per frame
+    // Capture → the haptic tick that first renders that frame's relief.
+    std::int64_t latency_samples = 0;
+    double latency_ms_p50 = 0.0, latency_ms_p95 = 0.0, latency_ms_max = 0.0;
+
+    // Haptic side.
+    std::int64_t haptic_ticks = 0;
+    double haptic_rate_hz = 0.0;
+    double haptic_period_p99_dev_ms = 0.0;   // 99th percentile of |period − nominal|
+    double haptic_period_max_dev_ms = 0.0;
+    std::int64_t haptic_overruns_over_1ms = 0;  // ticks started more than 1 ms after their deadline
+    std::int64_t haptic_missed_ticks = 0;       // deadlines skipped after an overrun longer than a period
+    bool haptic_realtime_priority = false;      // SCHED_FIFO granted
+    int haptic_cpu = -1;                        // pinned to this CPU (−1: not pinned)
+    double contact_share = 0.0;
+    double max_force_n = 0.0;                   // largest |force the wires were told to make|
+    double max_force_rate_n_per_s = 0.0;        // largest |Δ force| / tick period
+    double tension_min_n = 0.0, tension_max_n = 0.0;    // measured tensions, over every wire and tick
+    double setpoint_min_n = 0.0, setpoint_max_n = 0.0;  // tension set-points
+    double tension_limit_min_n = 0.0, tension_limit_max_n = 0.0;
+    std::int64_t trace_rows = 0;
+    std::int64_t trace_rows_dropped = 0;  // real time: rows the writer could not keep up with
+
+    // Ground truth (synthetic sources): bad > 1 px of the dense map, mean over the frames scored.
+    std::int64_t frames_scored = 0;
+    double bad_1px_share_mean = 0.0;
+
+    std::string to_json(int indent = 2) const;
+    // One line for a terminal.
+    std::string status_line() const;
+};
+
+}  // namespace videt::pipeline

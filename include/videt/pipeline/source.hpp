@@ -1,0 +1,74 @@
+#pragma once
+// StereoSource: where rectified stereo pairs come from, behind one interface — a pair of image
+// sequences, a side-by-side image, a line-interlaced image (alternate rows from each camera, as
+// the STH-V1 stereo head delivers them), the built-in synthetic scene, and, through the
+// optional OpenCV adapter (videt_opencv), side-by-side or interlaced video files and live
+// cameras. Every source gives 8-bit gray pairs of one fixed size.
+//
+// Source specifications (videt run --source):
+//   synthetic:person                 the built-in scene (synthetic_scene.hpp), exact ground truth
+//   pairs:LEFT,RIGHT                 two image sequences: printf patterns ("l_%04d.png", from 0
+//                                    or 1) or folders (their PNG/PGM/PPM files in name order)
+//   sbs:FILE                         side-by-side: left half = left camera (image, or video via OpenCV)
+//   interlaced:FILE                  even rows = left camera, odd rows = right (image or video)
+//   camera:N[,M]                     OpenCV cameras: one side-by-side camera N, or the pair N, M
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "videt/image.hpp"
+
+namespace videt::pipeline {
+
+struct StereoFrame {
+    ImageU8 left, right;       // 8-bit gray, rectified, same size
+    ImageF32 ground_truth_px;  // exact left-referenced disparity (px) when the source knows it, else empty
+    std::int64_t index = 0;    // frame number in the source, from 0
+    double source_time_s = 0;  // the frame's time in the source's own timeline (index / rate)
+};
+
+class StereoSource {
+public:
+    virtual ~StereoSource() = default;
+    // One line for people: what is being read ("pairs l/%04d.png, r/%04d.png: 120 frames").
+    virtual std::string description() const = 0;
+    virtual int width() const = 0;   // of each view, px
+    virtual int height() const = 0;
+    // The rate frames are meant to be shown at, Hz (the pipeline paces files and synthetic
+    // frames to it); live() sources pace themselves (next() waits for the device).
+    virtual double frame_rate_hz() const = 0;
+    virtual bool live() const { return false; }
+    // Fills `frame` with the next pair, reusing its storage. Returns false at the end of the
+    // stream (a sequence or video that ends). Throws videt::Error naming the file or device on
+    // bad input (a missing or unreadable file, a size that differs from the first frame's).
+    virtual bool next(StereoFrame& frame) = 0;
+};
+
+struct SourceOptions {
+    double frame_rate_hz = 30.0;  // for files and the synthetic scene (live cameras give their own)
+    bool loop = false;            // start a finite sequence or video again at its end
+    std::uint32_t seed = 1;       // synthetic scene
+    int width = 640, height = 480, max_disparity = 64;  // synthetic scene
+};
+
+// Opens the source a specification names. Throws videt::Error naming the option, file or camera
+// when it cannot (an unknown kind, a missing file, a camera that is not there, unequal sizes,
+// a video kind while the OpenCV adapter is not linked).
+std::unique_ptr<StereoSource> open_source(const std::string& spec, const SourceOptions& options);
+
+// Hook for sources outside the core library (the OpenCV adapter registers video and cameras):
+// returns a source for (kind, argument), or null when it does not handle that combination.
+using SourceOpener = std::unique_ptr<StereoSource> (*)(const std::string& kind, const std::string& argument,
+                                                       const SourceOptions& options);
+void register_source_opener(SourceOpener opener);
+
+// The two views of a side-by-side frame (left half, right half; width must be even) and of a
+// line-interlaced frame (even rows left, odd rows right; height must be even), gray 8-bit,
+// reusing the outputs' storage. Throws videt::Error naming `what` on an odd size.
+void split_side_by_side(const ImageU8& frame, ImageU8& left, ImageU8& right, const std::string& what);
+void split_line_interlaced(const ImageU8& frame, ImageU8& left, ImageU8& right, const std::string& what);
+
+// Is the file name one of the still image formats the core reads (.png, .pgm, .ppm, .pnm)?
+bool is_image_file_name(const std::string& path);
+
+}  // namespace videt::pipeline

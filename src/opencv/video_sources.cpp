@@ -1,0 +1,167 @@
+// Video files and cameras through cv::VideoCapture, as StereoSources.
+#include "videt/opencv/video_sources.hpp"
+
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "videt/error.hpp"
+#include "videt/pipeline/source.hpp"
+
+namespace videt::opencv {
+namespace {
+
+using pipeline::SourceOptions;
+using pipeline::StereoFrame;
+using pipeline::StereoSource;
+
+enum class Layout { side_by_side, line_interlaced, pair };
+
+// A cv::Mat (gray or BGR) into an 8-bit gray image, reusing its storage.
+void to_gray(const cv::Mat& in, cv::Mat& gray_scratch, ImageU8& out) {
+    const cv::Mat* g = &in;
+    if (in.channels() == 3) {
+        cv::cvtColor(in, gray_scratch, cv::COLOR_BGR2GRAY);
+        g = &gray_scratch;
+    } else if (in.channels() == 4) {
+        cv::cvtColor(in, gray_scratch, cv::COLOR_BGRA2GRAY);
+        g = &gray_scratch;
+    }
+    if (g->depth() != CV_8U) throw Error("video frame is not 8-bit");
+    out.resize(g->cols, g->rows);
+    for (int y = 0; y < g->rows; ++y) std::copy_n(g->ptr<std::uint8_t>(y), g->cols, out.row(y));
+}
+
+int parse_camera_index(const std::string& text, const std::string& spec) {
+    try {
+        std::size_t used = 0;
+        const int n = std::stoi(text, &used);
+        if (used == text.size() && n >= 0) return n;
+    } catch (const std::exception&) {
+    }
+    throw Error("--source " + spec + ": expected camera:N or camera:N,M with camera numbers >= 0");
+}
+
+class CaptureSource final : public StereoSource {
+public:
+    CaptureSource(std::string name, Layout layout, bool live, double rate, bool loop)
+        : name_(std::move(name)), layout_(layout), live_(live), rate_(rate), loop_(loop) {}
+
+    cv::VideoCapture& first() { return first_; }
+    // The rate the file or camera declares, when it declares a sensible one.
+    void use_device_rate() {
+        const double fps = first_.get(cv::CAP_PROP_FPS);
+        if (fps > 0.0 && fps <= 1000.0) rate_ = fps;
+    }
+    cv::VideoCapture& second() { return second_; }
+
+    // Reads the first frame to learn the size (and fail at open when nothing comes).
+    void start() {
+        StereoFrame probe;
+        if (!read(probe)) throw Error(name_ + ": delivers no frame");
+        width_ = probe.left.width();
+        height_ = probe.left.height();
+        pending_ = std::move(probe);
+        have_pending_ = true;
+    }
+
+    std::string description() const override {
+        return name_ + " (" + std::to_string(width_) + "x" + std::to_string(height_) + " per view)";
+    }
+    int width() const override { return width_; }
+    int height() const override { return height_; }
+    double frame_rate_hz() const override { return rate_; }
+    bool live() const override { return live_; }
+    bool next(StereoFrame& frame) override {
+        if (have_pending_) {
+            std::swap(frame.left, pending_.left);
+            std::swap(frame.right, pending_.right);
+            have_pending_ = false;
+        } else if (!read(frame)) {
+            if (live_) throw Error(name_ + ": the camera stopped delivering frames");
+            return false;
+        }
+        if (frame.left.width() != width_ || frame.left.height() != height_)
+            throw Error(name_ + ": frame " + std::to_string(count_) + " changes size");
+        frame.ground_truth_px = ImageF32();
+        frame.index = count_;
+        frame.source_time_s = static_cast<double>(count_) / rate_;
+        ++count_;
+        return true;
+    }
+
+private:
+    bool read(StereoFrame& frame) {
+        if (layout_ == Layout::pair) {
+            if (!first_.grab() || !second_.grab()) return false;  // grab both first: closest in time
+            if (!first_.retrieve(mat_) || mat_.empty()) return false;
+            to_gray(mat_, gray_, frame.left);
+            if (!second_.retrieve(mat_) || mat_.empty()) return false;
+            to_gray(mat_, gray_, frame.right);
+            if (!frame.left.same_size(frame.right)) throw Error(name_ + ": the two cameras give different sizes");
+            return true;
+        }
+        if (!first_.read(mat_) || mat_.empty()) {
+            if (!loop_ || live_ || count_ == 0) return false;
+            first_.set(cv::CAP_PROP_POS_FRAMES, 0);
+            if (!first_.read(mat_) || mat_.empty()) return false;
+        }
+        to_gray(mat_, gray_, whole_);
+        if (layout_ == Layout::side_by_side)
+            pipeline::split_side_by_side(whole_, frame.left, frame.right, name_);
+        else
+            pipeline::split_line_interlaced(whole_, frame.left, frame.right, name_);
+        return true;
+    }
+
+    std::string name_;
+    Layout layout_;
+    bool live_;
+    double rate_;
+    bool loop_;
+    cv::VideoCapture first_, second_;
+    cv::Mat mat_, gray_;
+    ImageU8 whole_;
+    StereoFrame pending_;
+    bool have_pending_ = false;
+    int width_ = 0, height_ = 0;
+    long long count_ = 0;
+};
+
+std::unique_ptr<StereoSource> open(const std::string& kind, const std::string& argument, const SourceOptions& o) {
+    const std::string spec = kind + ":" + argument;
+    if (kind == "sbs" || kind == "interlaced") {
+        auto source = std::make_unique<CaptureSource>(
+            spec, kind == "sbs" ? Layout::side_by_side : Layout::line_interlaced, false, o.frame_rate_hz, o.loop);
+        if (!source->first().open(argument))
+            throw Error(argument + ": cannot open the video (missing, or not a video OpenCV reads)");
+        source->use_device_rate();
+        source->start();
+        return source;
+    }
+    if (kind == "camera") {
+        const auto comma = argument.find(',');
+        const int a = parse_camera_index(argument.substr(0, comma), spec);
+        const bool pair = comma != std::string::npos;
+        const int b = pair ? parse_camera_index(argument.substr(comma + 1), spec) : -1;
+        auto source = std::make_unique<CaptureSource>(spec, pair ? Layout::pair : Layout::side_by_side, true,
+                                                      o.frame_rate_hz, false);
+        if (!source->first().open(a))
+            throw Error("--source " + spec + ": camera " + std::to_string(a) + " is not there (cannot open it)");
+        if (pair && !source->second().open(b))
+            throw Error("--source " + spec + ": camera " + std::to_string(b) + " is not there (cannot open it)");
+        source->use_device_rate();
+        source->start();
+        return source;
+    }
+    return nullptr;
+}
+
+}  // namespace
+
+void register_opencv_sources() { pipeline::register_source_opener(&open); }
+
+}  // namespace videt::opencv

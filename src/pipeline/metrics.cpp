@@ -1,0 +1,83 @@
+// Histogram quantiles and the metrics' JSON and status line.
+#include "videt/pipeline/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+namespace videt::pipeline {
+
+double FixedHistogram::quantile(double q) const {
+    if (count_ == 0) return 0.0;
+    const auto rank = static_cast<std::int64_t>(std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(count_)));
+    std::int64_t seen = 0;
+    for (std::size_t i = 0; i < counts_.size(); ++i) {
+        seen += counts_[i];
+        if (seen >= std::max<std::int64_t>(rank, 1)) return std::min(max_, (static_cast<double>(i) + 1.0) * bin_width_);
+    }
+    return max_;
+}
+
+std::string PipelineMetrics::to_json(int indent) const {
+    nlohmann::json j = {
+        {"source", source},
+        {"clock", clock},
+        {"end_reason", end_reason},
+        {"width", width},
+        {"height", height},
+        {"max_disparity", max_disparity},
+        {"stereo_threads", stereo_threads},
+        {"seconds", seconds},
+        {"frames_captured", frames_captured},
+        {"frames", frames},
+        {"dropped_frames", dropped_frames},
+        {"reliefs_unused", reliefs_unused},
+        {"stereo_fps", stereo_fps},
+        {"stereo_ms_mean", stereo_ms_mean},
+        {"stereo_ms_p95", stereo_ms_p95},
+        {"stereo_ms_max", stereo_ms_max},
+        {"relief_ms_mean", relief_ms_mean},
+        {"relief_ms_max", relief_ms_max},
+        {"latency_samples", latency_samples},
+        {"latency_ms_p50", latency_ms_p50},
+        {"latency_ms_p95", latency_ms_p95},
+        {"latency_ms_max", latency_ms_max},
+        {"haptic_ticks", haptic_ticks},
+        {"haptic_rate_hz", haptic_rate_hz},
+        {"haptic_period_p99_dev_ms", haptic_period_p99_dev_ms},
+        {"haptic_period_max_dev_ms", haptic_period_max_dev_ms},
+        {"haptic_overruns_over_1ms", haptic_overruns_over_1ms},
+        {"haptic_missed_ticks", haptic_missed_ticks},
+        {"haptic_realtime_priority", haptic_realtime_priority},
+        {"haptic_cpu", haptic_cpu},
+        {"contact_share", contact_share},
+        {"max_force_n", max_force_n},
+        {"max_force_rate_n_per_s", max_force_rate_n_per_s},
+        {"tension_min_n", tension_min_n},
+        {"tension_max_n", tension_max_n},
+        {"setpoint_min_n", setpoint_min_n},
+        {"setpoint_max_n", setpoint_max_n},
+        {"tension_limits_n", {tension_limit_min_n, tension_limit_max_n}},
+        {"trace_rows", trace_rows},
+        {"trace_rows_dropped", trace_rows_dropped},
+        {"frames_scored", frames_scored},
+        {"bad_1px_share_mean", bad_1px_share_mean},
+    };
+    if (!error.empty()) j["error"] = error;
+    return j.dump(indent);
+}
+
+std::string PipelineMetrics::status_line() const {
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "%5.1f s | stereo %5.1f fps, %lld dropped | latency p95 %5.1f ms | haptic %6.1f Hz, p99 dev %.3f ms, "
+                  "%lld overruns | F %.2f N | T %.2f..%.2f N",
+                  seconds, stereo_fps, static_cast<long long>(dropped_frames), latency_ms_p95, haptic_rate_hz,
+                  haptic_period_p99_dev_ms, static_cast<long long>(haptic_overruns_over_1ms), max_force_n, tension_min_n,
+                  tension_max_n);
+    return line;
+}
+
+}  // namespace videt::pipeline
