@@ -70,12 +70,12 @@ TEST(Matcher, AnyThreadCountGivesTheSameMaps) {
 
 TEST(Matcher, RandomDotPairWithAConstantShiftIsRecoveredExactly) {
     const int w = 120, h = 80, shift = 9;
-    const ImageU8 base = test::random_image(w + shift, h, 77);
+    const ImageU8 base = test::random_image(w + 2 * shift, h, 77);
     ImageU8 l(w, h), r(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             l(x, y) = base(x + shift, y);
-            r(x, y) = base(x + 2 * shift, y) ;  // right(x) = left(x + shift)
+            r(x, y) = base(x + 2 * shift, y);  // right(x) = left(x + shift)
         }
     StereoParams p;
     p.max_disparity = 20;
