@@ -4,6 +4,13 @@ add_library(videt STATIC
   image/image.cpp
   image/atomic_file.cpp
   image/image_io.cpp
+  haptics/wire_device_config.cpp
+  haptics/wire_geometry.cpp
+  haptics/tension_distribution.cpp
+  haptics/wire_actuator.cpp
+  haptics/simulated_wire_device.cpp
+  haptics/tension_controller.cpp
+  haptics/surface.cpp
 )
 target_include_directories(videt PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
