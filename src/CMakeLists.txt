@@ -11,6 +11,13 @@ add_library(videt STATIC
   haptics/simulated_wire_device.cpp
   haptics/tension_controller.cpp
   haptics/surface.cpp
+  haptics/relief_surface.cpp
+  haptics/proxy_contact.cpp
+  haptics/force_safety.cpp
+  haptics/haptic_controller.cpp
+  haptics/exploration_path.cpp
+  haptics/virtual_user.cpp
+  haptics/explore_session.cpp
   relief/height_mapping.cpp
   relief/relief_model.cpp
   relief/relief_queries.cpp

@@ -13,3 +13,4 @@ endfunction()
 
 videt_test(test_image_io)
 videt_test(test_thread_pool)
+videt_test(test_tension_distribution)

@@ -28,6 +28,9 @@ WireDeviceConfig one_wire() {
     // ±12° of the vertical over the model.
     c.anchors_mm[0] = Vec3{80.0, 60.0, 400.0};
     c.direction_sensor.fitted = true;
+    // The wire's minimum tension is the free-space pull the user holds against: low (the
+    // paper's "very low non-zero tension"), with room for the dips of fast motions above slack.
+    c.tension_min_n = 0.25;
     return c;
 }
 
@@ -35,16 +38,22 @@ WireDeviceConfig three_wire() {
     WireDeviceConfig c;
     c.name = "three-wire";
     c.wire_count = 3;
-    // An equilateral triangle of radius 300 mm, 160 mm above the base, centred over the model.
-    // Seen from the model the wires rise at about 26°: the feasible cone (positive sums of the
-    // three directions) contains every direction within ≈46° of +z, so the normals of all but
-    // the steepest faces are feasible, and a pull toward any side is available for walls.
-    const double radius_mm = 300.0, height_mm = 160.0;
+    // An equilateral triangle of radius 300 mm, 100 mm above the base, centred over the model.
+    // Seen from the model the wires rise at 13–16°: the feasible cone (positive sums of the
+    // three directions) holds every direction within about 60° of +z, so the normals of all
+    // but near-vertical faces are feasible and even a wall gets most of its push (the
+    // workspace stays below the anchor plane, as trilateration needs).
+    const double radius_mm = 300.0, height_mm = 100.0;
     for (int i = 0; i < 3; ++i) {
         const double a = M_PI / 2.0 + i * 2.0 * M_PI / 3.0;
         c.anchors_mm[i] = Vec3{kReliefCentre.x() + radius_mm * std::cos(a),
                                kReliefCentre.y() + radius_mm * std::sin(a), height_mm};
     }
+    c.workspace_max_mm.z() = 60.0;
+    c.home_mm.z() = 45.0;
+    // All three wires pull upward, so their minimum tensions add up to the free-space pull
+    // (≈ 3 · t_min · sin 15°): 0.25 N keeps it near 0.2 N, with room for dips above slack.
+    c.tension_min_n = 0.25;
     return c;
 }
 

@@ -29,7 +29,7 @@ struct CableParams {
 // Strain-gauge tension sensor: first-order low-pass, white Gaussian noise, ADC resolution.
 struct TensionSensorParams {
     double noise_n = 0.02;        // standard deviation per reading
-    double bandwidth_hz = 500.0;  // −3 dB of the first-order low-pass
+    double bandwidth_hz = 1000.0; // −3 dB of the first-order low-pass
     double resolution_n = 0.005;  // quantisation step of the reading
 };
 
@@ -52,10 +52,10 @@ struct DirectionSensorParams {
 // step does not ring the motor-on-cable resonance), derivative on the measurement through a
 // first-order filter, integral clamped (anti-windup).
 struct TensionPidParams {
-    double setpoint_filter_hz = 50.0;   // prefilter natural frequency
+    double setpoint_filter_hz = 200.0;  // prefilter natural frequency
     double kp = 0.5;                    // N per N of error
-    double ki_per_s = 300.0;            // N per (N·s)
-    double kd_s = 0.002;                // N per (N/s)
+    double ki_per_s = 30.0;             // N per (N·s)
+    double kd_s = 0.003;                // N per (N/s)
     double derivative_cutoff_hz = 400.0;
     double integral_limit_n = 3.0;      // |ki·∫e| ≤ this
     bool feedforward = true;            // add the set-point itself (r · T_set)
@@ -66,7 +66,7 @@ struct WireDeviceConfig {
     int wire_count = 3;
     std::array<Vec3, kMaxWires> anchors_mm{};  // where each wire leaves the frame, relief frame
     double drum_radius_mm = 6.0;
-    double tension_min_n = 0.5;   // every wire stays taut (Springhead SPIDAR: 0.5 N)
+    double tension_min_n = 0.5;   // every wire stays taut (Springhead SPIDAR: 0.5 N; 0.25 N for 1 and 3 wires)
     double tension_max_n = 20.0;  // Springhead SPIDAR: 20 N
     MotorParams motor;
     CableParams cable;

@@ -1,0 +1,74 @@
+#pragma once
+// VirtualUser: a simulated person exploring the model — the fingertip (with the thimble) a
+// point mass, moved by the hand through the arm's compliance (a spring-damper from the hand
+// point to the finger) and by the device's cable force. Nothing here knows the surface:
+// contact, sliding and following come out of the physics.
+//  - Lateral: the hand point travels the exploration path at a steady speed — while the finger
+//    keeps up: as the arm's pull along the way (the resistance the finger meets) rises from
+//    lift_threshold_n to stall_load_n the hand slows to a stop (a person waits for the finger
+//    instead of dragging it). Sideways loads do not hold it back.
+//  - Vertical: the arm is a slow force regulator. It keeps a steady push of push_n toward the
+//    surface (−z) on the finger; when the finger meets resistance along its way (the arm's
+//    pull along the path above lift_threshold_n, as at a wall), the wanted push falls by
+//    lift_gain per newton of excess, down to lifting — the way a person lifts over an
+//    obstacle they feel. The hand height moves at most regulation_speed_mm_s.
+//  - Start: the hand holds the finger still for hold_s while the device ramps in, and learns
+//    the force the device pulls with in free space (the wires' minimum tensions), which the
+//    arm then carries, as it would the finger's weight.
+// Units: mm, N, s, kg. Semi-implicit Euler at the physics step.
+#include "videt/haptics/common.hpp"
+#include "videt/haptics/exploration_path.hpp"
+
+namespace videt::haptics {
+
+struct VirtualUserParams {
+    double finger_mass_kg = 0.02;               // fingertip and thimble
+    double push_n = 0.5;                        // steady push toward the surface
+    double speed_mm_s = 30.0;                   // hand speed along the path: careful exploration
+    double lateral_stiffness_n_per_mm = 0.3;    // arm compliance, horizontal
+    double lateral_damping_n_s_per_mm = 0.005;  // ≈ critical with the finger mass
+    double vertical_stiffness_n_per_mm = 0.2;
+    double vertical_damping_n_s_per_mm = 0.005; // arm damping ~5 N·s/m
+    double regulation_speed_mm_s = 300.0;       // how fast the hand height adapts (a quick lift)
+    double lift_threshold_n = 0.2;              // resistance along the way that starts a lift
+    double lift_gain = 8.0;                     // N of push given up per N of excess resistance
+    double stall_load_n = 0.5;                  // resistance at which the hand stops advancing
+    double hold_s = 0.5;                        // still at the start, learning the idle pull
+};
+
+class VirtualUser {
+public:
+    VirtualUser(const VirtualUserParams& params, const ExplorationPath& path);
+
+    // Finger and hand at (path start, start_z_mm), at rest, the arm already holding the
+    // finger against `initial_device_force_n` (the pull the device starts with); clock at 0.
+    void reset(double start_z_mm, const Vec3& initial_device_force_n = Vec3::Zero());
+
+    // Advances the finger by dt_s under `device_force_n` (the cables' pull on the thimble).
+    void step(double dt_s, const Vec3& device_force_n);
+
+    const Vec3& position_mm() const { return position_; }
+    const Vec3& velocity_mm_s() const { return velocity_; }
+    const Vec3& hand_force_n() const { return hand_force_; }
+    const Vec3& hand_mm() const { return hand_; }
+    double time_s() const { return time_s_; }
+    double travelled_mm() const { return travelled_mm_; }
+    double push_wanted_n() const { return push_wanted_; }
+    bool holding() const { return time_s_ < params_.hold_s; }
+    const VirtualUserParams& params() const { return params_; }
+
+private:
+    VirtualUserParams params_;
+    const ExplorationPath& path_;
+    Vec3 position_ = Vec3::Zero(), velocity_ = Vec3::Zero();
+    Vec3 hand_ = Vec3::Zero();
+    Vec3 hand_force_ = Vec3::Zero();
+    Vec3 idle_sum_n_ = Vec3::Zero();
+    long long idle_samples_ = 0;
+    Vec3 carried_n_ = Vec3::Zero();  // learned idle pull, carried by the arm
+    double time_s_ = 0.0;
+    double travelled_mm_ = 0.0;
+    double push_wanted_ = 0.0;
+};
+
+}  // namespace videt::haptics
