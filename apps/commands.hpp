@@ -10,6 +10,7 @@ namespace videt::cli {
 
 using Action = std::function<int()>;
 
-void add_relief_command(CLI::App& app, Action& action);  // apps/relief.cpp
+void add_relief_command(CLI::App& app, Action& action);   // apps/relief.cpp
+void add_explore_command(CLI::App& app, Action& action);  // apps/explore.cpp
 
 }  // namespace videt::cli

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
     videt::cli::Action action;
     // Subcommands, one file each in apps/.
     videt::cli::add_relief_command(app, action);
+    videt::cli::add_explore_command(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -18,6 +18,8 @@ add_library(videt STATIC
   haptics/exploration_path.cpp
   haptics/virtual_user.cpp
   haptics/explore_session.cpp
+  haptics/relief_input.cpp
+  haptics/trace_plot.cpp
   relief/height_mapping.cpp
   relief/relief_model.cpp
   relief/relief_queries.cpp

@@ -93,7 +93,7 @@ ExploreMetrics ExploreSession::run(std::FILE* trace) {
     const double inf = std::numeric_limits<double>::infinity();
     m.measured_tension_min_n = m.true_tension_min_n = m.setpoint_min_n = inf;
     m.measured_tension_max_n = m.true_tension_max_n = m.setpoint_max_n = -inf;
-    double sum_sq = 0.0, sum = 0.0, pos_sq = 0.0;
+    double sum_sq = 0.0, sum = 0.0, pos_sq = 0.0, dist_sq = 0.0;
     long long clipped = 0, clipped_contact = 0, idle = 0;
 
     HapticTick tick;
@@ -111,7 +111,13 @@ ExploreMetrics ExploreSession::run(std::FILE* trace) {
             sum += e;
             sum_sq += e * e;
             m.max_abs_z_error_mm = std::max(m.max_abs_z_error_mm, std::abs(e));
-            m.max_penetration_mm = std::max(m.max_penetration_mm, (tick.proxy_mm - x).norm());
+            const double depth = (tick.proxy_mm - x).norm();
+            m.max_penetration_mm = std::max(m.max_penetration_mm, depth);
+            // The proxy lies on the surface, so the nearest point is no farther than it.
+            double dist = surface_.distance_mm(x, depth + 0.05);
+            if (!std::isfinite(dist)) dist = depth;
+            dist_sq += dist * dist;
+            m.max_distance_mm = std::max(m.max_distance_mm, dist);
             if (tick.clipped) ++clipped_contact;
         }
         if (std::isfinite(surface_z)) m.max_below_surface_mm = std::max(m.max_below_surface_mm, surface_z - x.z());
@@ -172,6 +178,7 @@ ExploreMetrics ExploreSession::run(std::FILE* trace) {
     if (m.contact_ticks > 0) {
         m.rms_z_error_mm = std::sqrt(sum_sq / m.contact_ticks);
         m.mean_z_error_mm = sum / m.contact_ticks;
+        m.rms_distance_mm = std::sqrt(dist_sq / m.contact_ticks);
         m.clipped_share_in_contact = static_cast<double>(clipped_contact) / m.contact_ticks;
     }
     return m;
@@ -189,6 +196,8 @@ std::string to_json(const ExploreMetrics& m, int indent) {
         {"rms_z_minus_surface_in_contact_mm", m.rms_z_error_mm},
         {"max_abs_z_minus_surface_in_contact_mm", m.max_abs_z_error_mm},
         {"mean_z_minus_surface_in_contact_mm", m.mean_z_error_mm},
+        {"rms_distance_to_surface_in_contact_mm", m.rms_distance_mm},
+        {"max_distance_to_surface_in_contact_mm", m.max_distance_mm},
         {"max_penetration_mm", m.max_penetration_mm},
         {"max_below_surface_mm", m.max_below_surface_mm},
         {"clipped_share", m.clipped_share},

@@ -3,8 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "haptics/segment_walk.hpp"
+
+// relief_queries.cpp calls Vector3d::cross() without including <Eigen/Geometry>, so it relies
+// on another object file to define that template; make sure this library has one.
+template Eigen::MatrixBase<Eigen::Vector3d>::cross_product_return_type<Eigen::Vector3d>::type
+Eigen::MatrixBase<Eigen::Vector3d>::cross<Eigen::Vector3d>(const Eigen::MatrixBase<Eigen::Vector3d>&) const;
 
 namespace videt::haptics {
 namespace {
@@ -76,6 +82,12 @@ Vec3 ReliefSurface::normal(double x_mm, double y_mm) const {
     const relief::ReliefModel& m = *model_;
     const GridFrame g{m.spacing_mm(), 1.0 / m.spacing_mm(), m.columns(), m.rows()};
     return plane_under(m, g, g.u(x_mm), g.w(y_mm)).normal();
+}
+
+double ReliefSurface::distance_mm(const Vec3& p, double radius_mm) const {
+    if (empty()) return std::numeric_limits<double>::infinity();
+    const auto hit = model_->closest_point(p, radius_mm);
+    return hit ? hit->distance_mm : std::numeric_limits<double>::infinity();
 }
 
 bool ReliefSurface::first_entry(const Vec3& from, const Vec3& to, double tolerance, SurfaceEntry& out) const {

@@ -24,6 +24,11 @@ bool PlaneSurface::first_entry(const Vec3& from, const Vec3& to, double toleranc
         from, to, tolerance, [](double) { return detail::Break{}; }, [&](double) { return plane; }, out);
 }
 
+double PlaneSurface::distance_mm(const Vec3& p, double radius_mm) const {
+    const double d = std::abs((p.z() - height_mm(p.x(), p.y())) * normal_.z());
+    return d <= radius_mm ? d : std::numeric_limits<double>::infinity();
+}
+
 ProfileSurface::ProfileSurface(double x_start_mm, std::vector<Piece> pieces) : x_start_(x_start_mm), pieces_(std::move(pieces)) {
     if (pieces_.empty()) throw Error("ProfileSurface: no pieces");
     double x = x_start_;
@@ -78,6 +83,26 @@ Vec3 ProfileSurface::normal(double x_mm, double) const {
     const double x0 = k == 0 ? x_start_ : pieces_[k - 1].x_end_mm;
     const bool inside = x_mm >= x0 && x_mm <= pieces_[k].x_end_mm;
     return Vec3(inside ? -piece_slope(k) : 0.0, 0.0, 1.0).normalized();
+}
+
+double ProfileSurface::distance_mm(const Vec3& p, double radius_mm) const {
+    // The profile as a polyline in (x, z), walls included, extended flat past both ends.
+    auto segment = [&](double ax, double az, double bx, double bz) {
+        const double dx = bx - ax, dz = bz - az, len2 = dx * dx + dz * dz;
+        const double t = len2 > 0.0 ? std::clamp(((p.x() - ax) * dx + (p.z() - az) * dz) / len2, 0.0, 1.0) : 0.0;
+        return std::hypot(p.x() - (ax + t * dx), p.z() - (az + t * dz));
+    };
+    const double far = 1e9;
+    double best = segment(x_start_ - far, pieces_.front().begin_mm, x_start_, pieces_.front().begin_mm);
+    double x0 = x_start_;
+    for (std::size_t k = 0; k < pieces_.size(); ++k) {
+        const Piece& q = pieces_[k];
+        if (k > 0) best = std::min(best, segment(x0, pieces_[k - 1].end_mm, x0, q.begin_mm));  // wall
+        best = std::min(best, segment(x0, q.begin_mm, q.x_end_mm, q.end_mm));
+        x0 = q.x_end_mm;
+    }
+    best = std::min(best, segment(x0, pieces_.back().end_mm, x0 + far, pieces_.back().end_mm));
+    return best <= radius_mm ? best : std::numeric_limits<double>::infinity();
 }
 
 bool ProfileSurface::first_entry(const Vec3& from, const Vec3& to, double tolerance, SurfaceEntry& out) const {

@@ -45,6 +45,10 @@ struct ExploreMetrics {
     double rms_z_error_mm = 0.0;
     double max_abs_z_error_mm = 0.0;
     double mean_z_error_mm = 0.0;
+    // While in contact: Euclidean distance from the thimble to the nearest surface point, mm
+    // (unlike z − surface_z it does not count a wall's height when the thimble presses a wall).
+    double rms_distance_mm = 0.0;
+    double max_distance_mm = 0.0;
     // Penetration: |proxy − thimble| in contact (the god-object's depth), and the deepest the
     // thimble went below the surface under it.
     double max_penetration_mm = 0.0;

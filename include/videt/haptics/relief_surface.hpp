@@ -20,6 +20,8 @@ public:
     double height_mm(double x_mm, double y_mm) const override;
     Vec3 normal(double x_mm, double y_mm) const override;
     bool first_entry(const Vec3& from_mm, const Vec3& to_mm, double tolerance_mm, SurfaceEntry& out) const override;
+    // The model's closest_point (its triangles; holes and the border extension are not searched).
+    double distance_mm(const Vec3& p_mm, double radius_mm) const override;
 
     const relief::ReliefModel& model() const { return *model_; }
     const std::shared_ptr<const relief::ReliefModel>& model_ptr() const { return model_; }

@@ -34,6 +34,9 @@ public:
     // tolerance_mm; false if it stays on or above it. A segment that starts below enters at
     // fraction 0 with the normal of the face under its start.
     virtual bool first_entry(const Vec3& from_mm, const Vec3& to_mm, double tolerance_mm, SurfaceEntry& out) const = 0;
+    // Euclidean distance (mm) from p to the nearest point of the surface (walls included),
+    // looking no farther than radius_mm; +inf if nothing is that close. For evaluation.
+    virtual double distance_mm(const Vec3& p_mm, double radius_mm) const = 0;
 };
 
 // z = height_at_origin + slope_x · x + slope_y · y, everywhere.
@@ -44,6 +47,7 @@ public:
     double height_mm(double x_mm, double y_mm) const override;
     Vec3 normal(double x_mm, double y_mm) const override;
     bool first_entry(const Vec3& from_mm, const Vec3& to_mm, double tolerance_mm, SurfaceEntry& out) const override;
+    double distance_mm(const Vec3& p_mm, double radius_mm) const override;
 
 private:
     double h0_, sx_, sy_;
@@ -76,6 +80,7 @@ public:
     double height_mm(double x_mm, double y_mm) const override;
     Vec3 normal(double x_mm, double y_mm) const override;
     bool first_entry(const Vec3& from_mm, const Vec3& to_mm, double tolerance_mm, SurfaceEntry& out) const override;
+    double distance_mm(const Vec3& p_mm, double radius_mm) const override;
 
 private:
     int piece_at(double x_mm) const;  // piece whose interval holds x (clamped to the ends)

@@ -1,0 +1,162 @@
+// `videt explore`: a simulated person explores a bas-relief through a simulated wire device —
+// per-tick trace (CSV), metrics (text or JSON), optional picture (SVG) and the rendered relief
+// (PLY). Simulated time, faster than real time, deterministic for a seed.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "image/atomic_file.hpp"
+#include "videt/error.hpp"
+#include "videt/haptics/explore_session.hpp"
+#include "videt/haptics/relief_input.hpp"
+#include "videt/haptics/relief_surface.hpp"
+#include "videt/haptics/trace_plot.hpp"
+#include "videt/relief/export.hpp"
+
+namespace videt::cli {
+namespace {
+
+struct ExploreCliOptions {
+    std::string input;
+    std::string device = "three-wire";
+    std::string path = "raster";
+    std::string trace_path;
+    std::string export_path;
+    std::string plot_path;
+    std::string crop;
+    double gt_scale = 0.0;
+    double raster_spacing_mm = 20.0;
+    double margin_mm = 5.0;
+    haptics::ReliefInputOptions relief;
+    haptics::ExploreOptions explore;
+    bool json = false;
+};
+
+void check_positive(double v, const char* option) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw Error(std::string(option) + ": must be a positive number");
+}
+
+int run_explore(ExploreCliOptions& o) {
+    // Options first, so that a bad one fails before any work or output.
+    check_positive(o.explore.seconds, "--seconds");
+    if (o.explore.seconds > 3600.0) throw Error("--seconds: at most 3600 s of simulated time");
+    check_positive(o.explore.render.proxy.stiffness_n_per_mm, "--stiffness-n-per-mm");
+    check_positive(o.explore.user.push_n, "--push-n");
+    check_positive(o.raster_spacing_mm, "--raster-spacing-mm");
+    if (!(o.explore.user.speed_mm_s >= 0.0) || !std::isfinite(o.explore.user.speed_mm_s))
+        throw Error("--speed-mm-s: must be >= 0");
+    if (!(o.margin_mm >= 0.0) || !std::isfinite(o.margin_mm)) throw Error("--margin-mm: must be >= 0");
+    if (o.trace_path.empty()) throw Error("--trace: required (the per-tick CSV)");
+    if (!o.export_path.empty() && relief::format_from_path(o.export_path) != relief::ReliefFormat::ply)
+        throw Error("--export-relief " + o.export_path + ": must be a .ply file");
+    if (!o.crop.empty()) {
+        o.relief.crop = true;
+        o.relief.crop_px = haptics::parse_crop(o.crop, "--crop-px");
+    }
+    o.relief.gt_scale = o.gt_scale;
+    const haptics::WireDeviceConfig device = haptics::resolve_device_config(o.device, "--device");
+
+    const std::shared_ptr<const relief::ReliefModel> model = haptics::load_relief_input(o.input, o.relief);
+    if (model->empty()) throw Error(o.input + ": no valid disparity left to model");
+    const haptics::ReliefSurface surface(model);
+    const double ex = model->extent_x_mm(), ey = model->extent_y_mm();
+    if (2.0 * o.margin_mm >= ex || 2.0 * o.margin_mm >= ey)
+        throw Error("--margin-mm: " + std::to_string(o.margin_mm) + " mm leaves nothing of the relief to explore");
+    const haptics::ExplorationPath path = haptics::ExplorationPath::parse(
+        o.path, o.margin_mm, o.margin_mm, ex - o.margin_mm, ey - o.margin_mm, o.raster_spacing_mm, "--path");
+    // The path must stay where the device can measure the thimble.
+    for (const haptics::Vec2& p : path.points()) {
+        const haptics::Vec3& lo = device.workspace_min_mm;
+        const haptics::Vec3& hi = device.workspace_max_mm;
+        if (p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y()) {
+            char buf[256];
+            std::snprintf(buf, sizeof buf,
+                          "--path: point (%.1f, %.1f) mm lies outside the device workspace x %.0f..%.0f, y %.0f..%.0f mm "
+                          "(relief %.1f x %.1f mm)",
+                          p.x(), p.y(), lo.x(), hi.x(), lo.y(), hi.y(), ex, ey);
+            throw Error(buf);
+        }
+    }
+    if (model->bounds().max_mm.z() + 5.0 > device.workspace_max_mm.z())
+        throw Error("--height-mm: the relief rises too close to the top of the device workspace (" +
+                    std::to_string(device.workspace_max_mm.z()) + " mm)");
+
+    // Outputs open (as temporary files) before the run: a bad directory fails now.
+    AtomicFile trace(o.trace_path);
+    std::unique_ptr<AtomicFile> plot;
+    if (!o.plot_path.empty()) plot = std::make_unique<AtomicFile>(o.plot_path);
+
+    haptics::ExploreSession session(device, surface, path, o.explore);
+    const haptics::ExploreMetrics m = session.run(trace.stream());
+    if (std::ferror(trace.stream())) throw Error(o.trace_path + ": write failed");
+
+    if (plot) {
+        haptics::TracePlotOptions po;
+        char title[256];
+        std::snprintf(title, sizeof title, "videt explore %s: %s, %.0f s, RMS(z - surface) in contact %.2f mm",
+                      o.input.c_str(), device.name.c_str(), m.simulated_s, m.rms_z_error_mm);
+        po.title = title;
+        plot->write(haptics::trace_plot_svg(session.samples(), surface, ex, ey, po));
+    }
+    if (!o.export_path.empty()) relief::write_ply(o.export_path, *model);
+    if (plot) plot->commit();
+    trace.commit();
+
+    if (o.json) {
+        nlohmann::json j = nlohmann::json::parse(haptics::to_json(m));
+        j["input"] = o.input;
+        j["device"] = device.name;
+        j["seed"] = o.explore.seed;
+        j["relief_mm"] = {ex, ey, model->bounds().max_mm.z()};
+        j["triangles"] = model->stats().triangles;
+        j["trace"] = o.trace_path;
+        std::printf("%s\n", j.dump(2).c_str());
+    } else {
+        std::printf(
+            "videt explore: %s on %s, %lld ticks (%.1f s simulated, %.0fx real time): contact %.1f%%, "
+            "RMS(z - surface) in contact %.3f mm (max %.2f), max penetration %.2f mm, clipped %.1f%%, "
+            "tension %.3f..%.3f N (limits %.2f..%.2f)\n",
+            o.input.c_str(), device.name.c_str(), m.ticks, m.simulated_s, m.simulated_per_wall_s, 100.0 * m.contact_share,
+            m.rms_z_error_mm, m.max_abs_z_error_mm, m.max_penetration_mm, 100.0 * m.clipped_share, m.measured_tension_min_n,
+            m.measured_tension_max_n, m.tension_min_limit_n, m.tension_max_limit_n);
+    }
+    return 0;
+}
+
+}  // namespace
+
+void add_explore_command(CLI::App& app, Action& action) {
+    auto o = std::make_shared<ExploreCliOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "explore", "Simulate a person exploring a bas-relief through a wire-actuated haptic device (trace, metrics, plot)");
+    cmd->add_option("model_or_disparity", o->input,
+                    "Disparity map (PFM; PNG/PNM with --gt-scale) or a relief model saved as PLY by videt")
+        ->required();
+    cmd->add_option("--width-mm", o->relief.params.width_mm, "Relief width in mm (disparity input)")->capture_default_str();
+    cmd->add_option("--height-mm", o->relief.params.height_mm, "Relief height range in mm (disparity input)")
+        ->capture_default_str();
+    cmd->add_option("--gt-scale", o->gt_scale, "PNG/PNM disparity: disparity = value / scale, 0 = invalid (teddy: 4)");
+    cmd->add_option("--crop-px", o->crop, "Explore only this region of the disparity map: X,Y,WIDTH,HEIGHT in px");
+    cmd->add_option("--device", o->device, "one-wire, three-wire, four-wire or a JSON device file")->capture_default_str();
+    cmd->add_option("--path", o->path, "raster, line:X0,Y0,X1,Y1 (mm) or a file of 'x y' points (mm)")
+        ->capture_default_str();
+    cmd->add_option("--raster-spacing-mm", o->raster_spacing_mm, "Distance between raster lines, mm")->capture_default_str();
+    cmd->add_option("--margin-mm", o->margin_mm, "Raster inset from the relief's border, mm")->capture_default_str();
+    cmd->add_option("--speed-mm-s", o->explore.user.speed_mm_s, "Hand speed along the path, mm/s")->capture_default_str();
+    cmd->add_option("--push-n", o->explore.user.push_n, "The user's steady push toward the surface, N")->capture_default_str();
+    cmd->add_option("--stiffness-n-per-mm", o->explore.render.proxy.stiffness_n_per_mm, "Contact stiffness, N/mm")
+        ->capture_default_str();
+    cmd->add_option("--seconds", o->explore.seconds, "Simulated time, s")->capture_default_str();
+    cmd->add_option("--trace", o->trace_path, "Per-tick trace (CSV)")->required();
+    cmd->add_option("--export-relief", o->export_path, "Write the relief rendered, relief frame, as PLY");
+    cmd->add_option("--plot", o->plot_path, "Write the trace over the relief as a picture (SVG)");
+    cmd->add_option("--seed", o->explore.seed, "Sensor noise seed")->capture_default_str();
+    cmd->add_flag("--json", o->json, "Print the metrics as JSON");
+    cmd->callback([o, &action] { action = [o] { return run_explore(*o); }; });
+}
+
+}  // namespace videt::cli

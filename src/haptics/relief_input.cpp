@@ -1,0 +1,179 @@
+// Loading the relief to explore: disparity maps (PFM, PNG/PNM ground truth) or a saved PLY model.
+#include "videt/haptics/relief_input.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include "videt/error.hpp"
+#include "videt/image_io.hpp"
+
+namespace videt::haptics {
+namespace {
+
+enum class InputKind { pfm, ply, image };
+
+InputKind sniff(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open");
+    char magic[4] = {0, 0, 0, 0};
+    in.read(magic, 4);
+    if (magic[0] == 'P' && (magic[1] == 'f' || magic[1] == 'F')) return InputKind::pfm;
+    if (std::memcmp(magic, "ply\n", 4) == 0 || std::memcmp(magic, "ply\r", 4) == 0) return InputKind::ply;
+    return InputKind::image;
+}
+
+ImageF32 read_disparity(const std::string& path, InputKind kind, double gt_scale) {
+    if (kind == InputKind::pfm) {
+        ImageF32 map = read_pfm(path);
+        if (map.channels() != 1)
+            throw Error(path + ": the disparity map must have 1 channel (has " + std::to_string(map.channels()) + ")");
+        return map;
+    }
+    if (!(gt_scale > 0.0))
+        throw Error(path + ": not a PFM or PLY; a PNG/PNM disparity map needs --gt-scale (disparity = value / scale)");
+    const DecodedImage decoded = read_image(path);
+    if (decoded.samples.channels() != 1) throw Error(path + ": a PNG/PNM disparity map must be gray (1 channel)");
+    ImageF32 map(decoded.samples.width(), decoded.samples.height(), 1);
+    const double inv = 1.0 / gt_scale;
+    for (std::size_t k = 0; k < map.size(); ++k) {
+        const std::uint16_t v = decoded.samples.data()[k];
+        map.data()[k] = v == 0 ? std::numeric_limits<float>::infinity() : static_cast<float>(v * inv);
+    }
+    return map;
+}
+
+ImageF32 crop(const ImageF32& map, const std::array<int, 4>& r, const std::string& path) {
+    const int x = r[0], y = r[1], w = r[2], h = r[3];
+    if (x < 0 || y < 0 || w < 2 || h < 2 || x + w > map.width() || y + h > map.height())
+        throw Error("--crop-px: region " + std::to_string(x) + "," + std::to_string(y) + "," + std::to_string(w) + "," +
+                    std::to_string(h) + " does not fit in " + path + " (" + std::to_string(map.width()) + "x" +
+                    std::to_string(map.height()) + ", at least 2x2 px)");
+    ImageF32 out(w, h, 1);
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) out(i, j) = map(x + i, y + j);
+    return out;
+}
+
+// A binary little-endian PLY whose vertices lie on a regular grid (x = i·s, y = j·s): back to
+// the height grid, then through the model builder with an identity height curve.
+std::shared_ptr<const relief::ReliefModel> read_ply_relief(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open");
+    std::string line;
+    long long vertices = -1;
+    bool in_vertex = false, binary_le = false;
+    int stride = 0, ox = -1, oy = -1, oz = -1;
+    for (int guard = 0; guard < 200; ++guard) {
+        if (!std::getline(in, line)) throw Error(path + ": PLY header ends early");
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        std::istringstream f(line);
+        std::string word;
+        f >> word;
+        if (word == "format") {
+            std::string fmt;
+            f >> fmt;
+            binary_le = fmt == "binary_little_endian";
+        } else if (word == "element") {
+            std::string name;
+            long long count = 0;
+            f >> name >> count;
+            in_vertex = name == "vertex";
+            if (in_vertex) vertices = count;
+        } else if (word == "property" && in_vertex) {
+            std::string type, name;
+            f >> type >> name;
+            int size = 0;
+            if (type == "float" || type == "float32" || type == "int" || type == "uint" || type == "int32") size = 4;
+            else if (type == "double" || type == "float64") size = 8;
+            else if (type == "uchar" || type == "char" || type == "uint8" || type == "int8") size = 1;
+            else if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") size = 2;
+            else throw Error(path + ": unsupported PLY vertex property type '" + type + "'");
+            const bool is_float = type == "float" || type == "float32";
+            if (name == "x" || name == "y" || name == "z") {
+                if (!is_float) throw Error(path + ": PLY vertex " + name + " must be float");
+                (name == "x" ? ox : name == "y" ? oy : oz) = stride;
+            }
+            stride += size;
+        } else if (word == "end_header") {
+            break;
+        }
+    }
+    if (!binary_le) throw Error(path + ": only binary little-endian PLY relief models are read (as videt writes them)");
+    if (vertices <= 0 || ox < 0 || oy < 0 || oz < 0) throw Error(path + ": PLY without vertex x, y, z");
+    if (vertices > kMaxImagePixels) throw Error(path + ": too many vertices");
+    std::vector<unsigned char> raw(static_cast<std::size_t>(vertices) * stride);
+    in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()));
+    if (in.gcount() != static_cast<std::streamsize>(raw.size())) throw Error(path + ": PLY vertex data is truncated");
+    std::vector<float> xs(vertices), ys(vertices), zs(vertices);
+    for (long long v = 0; v < vertices; ++v) {
+        std::memcpy(&xs[v], raw.data() + v * stride + ox, 4);
+        std::memcpy(&ys[v], raw.data() + v * stride + oy, 4);
+        std::memcpy(&zs[v], raw.data() + v * stride + oz, 4);
+        if (!std::isfinite(xs[v]) || !std::isfinite(ys[v]) || !std::isfinite(zs[v]) || xs[v] < -1e-3f || ys[v] < -1e-3f)
+            throw Error(path + ": PLY vertex " + std::to_string(v) + " is not a relief grid point");
+    }
+    // Grid spacing: the smallest gap between distinct x (or y) values.
+    auto smallest_gap = [](std::vector<float> v) {
+        std::sort(v.begin(), v.end());
+        double gap = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 1; k < v.size(); ++k)
+            if (v[k] - v[k - 1] > 1e-4) gap = std::min(gap, static_cast<double>(v[k] - v[k - 1]));
+        return gap;
+    };
+    const double s = std::min(smallest_gap(xs), smallest_gap(ys));
+    if (!std::isfinite(s) || !(s > 0.0)) throw Error(path + ": PLY vertices do not form a relief grid");
+    const double max_x = *std::max_element(xs.begin(), xs.end()), max_y = *std::max_element(ys.begin(), ys.end());
+    const long long cols = std::llround(max_x / s) + 1, rows = std::llround(max_y / s) + 1;
+    if (cols < 2 || rows < 2 || cols > kMaxImageSide || rows > kMaxImageSide)
+        throw Error(path + ": PLY vertices do not form a relief grid");
+    ImageF32 heights(static_cast<int>(cols), static_cast<int>(rows), 1, std::numeric_limits<float>::infinity());
+    float top = 0.0f;
+    for (long long v = 0; v < vertices; ++v) {
+        const double fi = xs[v] / s, fj = ys[v] / s;
+        const long long i = std::llround(fi), j = std::llround(fj);
+        if (std::abs(fi - i) > 0.01 || std::abs(fj - j) > 0.01)
+            throw Error(path + ": PLY vertex " + std::to_string(v) + " is off the relief grid");
+        heights(static_cast<int>(i), static_cast<int>(rows - 1 - j)) = std::max(zs[v], 0.0f);
+        top = std::max(top, zs[v]);
+    }
+    relief::ReliefParams p;
+    p.step_px = 1;
+    p.width_mm = s * static_cast<double>(cols - 1);
+    p.height_mm = top > 0.0f ? top : 1.0;
+    p.mapping.kind = relief::HeightMapKind::linear;
+    p.mapping.fixed_range = true;
+    p.mapping.disparity_min_px = 0.0;
+    p.mapping.disparity_max_px = p.height_mm;  // height = disparity: the identity
+    p.invalid = relief::InvalidSamples::drop_cells;
+    return std::make_shared<const relief::ReliefModel>(relief::ReliefModel::build(heights, p));
+}
+
+}  // namespace
+
+std::array<int, 4> parse_crop(const std::string& text, const std::string& option) {
+    std::array<int, 4> r{};
+    char extra = 0;
+    if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &r[0], &r[1], &r[2], &r[3], &extra) != 4)
+        throw Error(option + ": expected X,Y,WIDTH,HEIGHT in pixels (got '" + text + "')");
+    return r;
+}
+
+std::shared_ptr<const relief::ReliefModel> load_relief_input(const std::string& path, const ReliefInputOptions& options) {
+    const InputKind kind = sniff(path);
+    if (kind == InputKind::ply) {
+        if (options.crop) throw Error("--crop-px: applies to disparity maps, not to a PLY model (" + path + ")");
+        return read_ply_relief(path);
+    }
+    options.params.validate();
+    ImageF32 map = read_disparity(path, kind, options.gt_scale);
+    if (options.crop) map = crop(map, options.crop_px, path);
+    return std::make_shared<const relief::ReliefModel>(relief::ReliefModel::build(map, options.params));
+}
+
+}  // namespace videt::haptics
