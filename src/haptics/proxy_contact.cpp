@@ -100,11 +100,18 @@ Vec3 ProxyContact::slide(const Surface& surface, const Vec3& goal, Vec3& normal,
     Vec3 p = proxy_;
     Vec3 target = goal;
     constraints = 0;
+    bool released = false;
     for (int step = 0; step < kMaxSteps; ++step) {
         SurfaceEntry entry;
         if (!surface.first_entry(p, target, params_.tolerance_mm, entry)) {
             p = target;
-            break;
+            // Reached a sub-goal on the planes met so far: the way to the thimble itself may
+            // be open from there (up a wall and over its top), so try it once without them.
+            if (released || target == goal) break;
+            released = true;
+            n = 0;
+            target = goal;
+            continue;
         }
         p = entry.point_mm;
         normal = entry.normal;

@@ -74,7 +74,13 @@ double ReliefSurface::height_mm(double x_mm, double y_mm) const {
     if (empty()) return 0.0;
     const relief::ReliefModel& m = *model_;
     const GridFrame g{m.spacing_mm(), 1.0 / m.spacing_mm(), m.columns(), m.rows()};
-    return plane_under(m, g, g.u(x_mm), g.w(y_mm)).at(x_mm, y_mm);
+    const double u = g.u(x_mm), w = g.w(y_mm);
+    double h = plane_under(m, g, u, w).at(x_mm, y_mm);
+    // Exactly on a grid line the cells on both sides meet; where a hole's wall stands there,
+    // the lower side counts (a point on the wall's face is on the surface).
+    if (u == std::floor(u) && u > 0.0) h = std::min(h, plane_under(m, g, u - 0.5, w).at(x_mm, y_mm));
+    if (w == std::floor(w) && w > 0.0) h = std::min(h, plane_under(m, g, u, w - 0.5).at(x_mm, y_mm));
+    return h;
 }
 
 Vec3 ReliefSurface::normal(double x_mm, double y_mm) const {
@@ -128,7 +134,10 @@ bool ReliefSurface::first_entry(const Vec3& from, const Vec3& to, double toleran
         return b;
     };
     auto plane_at = [&](double s) { return plane_under(m, g, u0 + s * du, w0 + s * dw); };
-    return detail::walk_segment(from, to, tolerance, next_break, plane_at, out);
+    const Vec3 start_wall = std::abs(du) >= std::abs(dw) ? Vec3(du > 0.0 ? -1.0 : 1.0, 0.0, 0.0)
+                                                         : Vec3(0.0, dw > 0.0 ? 1.0 : -1.0, 0.0);
+    return detail::walk_segment(from, to, tolerance, next_break, plane_at, out, height_mm(from.x(), from.y()),
+                                start_wall);
 }
 
 }  // namespace videt::haptics

@@ -26,10 +26,13 @@ struct Break {
 };
 
 // next_break(s) → Break with fraction > s (or 1 at the end); plane_at(s) → LocalPlane of the
-// piece containing fraction s (called at the middle of each piece).
+// piece containing fraction s (called at the middle of each piece). start_height is the
+// surface height at `from` as height_mm() reports it (the lower side of a wall standing
+// exactly there); a segment starting on a wall's face and heading into it enters that wall,
+// facing start_wall_normal.
 template <class NextBreak, class PlaneAt>
 bool walk_segment(const Vec3& from, const Vec3& to, double tolerance, NextBreak&& next_break, PlaneAt&& plane_at,
-                  SurfaceEntry& out) {
+                  SurfaceEntry& out, double start_height, const Vec3& start_wall_normal) {
     const Vec3 delta = to - from;
     auto pos = [&](double s) { return Vec3(from + s * delta); };
     double s = 0.0;
@@ -39,7 +42,8 @@ bool walk_segment(const Vec3& from, const Vec3& to, double tolerance, NextBreak&
     if (d_a < -tolerance) {
         out.fraction = 0.0;
         out.point_mm = from;
-        out.normal = plane.normal();
+        // On a wall's face (not below the surface there): the wall itself is entered.
+        out.normal = from.z() >= start_height - tolerance ? start_wall_normal : plane.normal();
         return true;
     }
     bool first = true;

@@ -21,7 +21,8 @@ bool PlaneSurface::first_entry(const Vec3& from, const Vec3& to, double toleranc
     if (!from.allFinite() || !to.allFinite()) return false;
     const detail::LocalPlane plane{h0_, sx_, sy_};
     return detail::walk_segment(
-        from, to, tolerance, [](double) { return detail::Break{}; }, [&](double) { return plane; }, out);
+        from, to, tolerance, [](double) { return detail::Break{}; }, [&](double) { return plane; }, out,
+        height_mm(from.x(), from.y()), Vec3::UnitX());
 }
 
 double PlaneSurface::distance_mm(const Vec3& p, double radius_mm) const {
@@ -76,7 +77,13 @@ double ProfileSurface::piece_slope(int k) const {
     return (pieces_[k].end_mm - pieces_[k].begin_mm) / (pieces_[k].x_end_mm - x0);
 }
 
-double ProfileSurface::height_mm(double x_mm, double) const { return piece_height(piece_at(x_mm), x_mm); }
+double ProfileSurface::height_mm(double x_mm, double) const {
+    // Exactly on a wall: the lower of its two sides (a point on the wall's face is on the surface).
+    const int n = static_cast<int>(pieces_.size());
+    for (int k = 0; k + 1 < n; ++k)
+        if (x_mm == pieces_[k].x_end_mm) return std::min(pieces_[k].end_mm, pieces_[k + 1].begin_mm);
+    return piece_height(piece_at(x_mm), x_mm);
+}
 
 Vec3 ProfileSurface::normal(double x_mm, double) const {
     const int k = piece_at(x_mm);
@@ -127,7 +134,9 @@ bool ProfileSurface::first_entry(const Vec3& from, const Vec3& to, double tolera
     };
     auto plane_at = [&](double s) {
         const double x = from.x() + s * dx;
-        const int k = piece_at(x);
+        int k = piece_at(x);
+        // A segment standing exactly on a wall (no motion across it) is on the wall's lower side.
+        if (dx == 0.0 && k > 0 && x == pieces_[k - 1].x_end_mm && pieces_[k - 1].end_mm < pieces_[k].begin_mm) --k;
         const double x0 = k == 0 ? x_start_ : pieces_[k - 1].x_end_mm;
         detail::LocalPlane plane;
         if (x < x0) {
@@ -140,7 +149,8 @@ bool ProfileSurface::first_entry(const Vec3& from, const Vec3& to, double tolera
         }
         return plane;
     };
-    return detail::walk_segment(from, to, tolerance, next_break, plane_at, out);
+    return detail::walk_segment(from, to, tolerance, next_break, plane_at, out, height_mm(from.x(), from.y()),
+                                Vec3(dx > 0.0 ? -1.0 : 1.0, 0.0, 0.0));
 }
 
 }  // namespace videt::haptics
