@@ -126,9 +126,11 @@ std::shared_ptr<const relief::ReliefModel> read_ply_relief(const std::string& pa
             if (v[k] - v[k - 1] > 1e-4) gap = std::min(gap, static_cast<double>(v[k] - v[k - 1]));
         return gap;
     };
-    const double s = std::min(smallest_gap(xs), smallest_gap(ys));
-    if (!std::isfinite(s) || !(s > 0.0)) throw Error(path + ": PLY vertices do not form a relief grid");
+    const double gap = std::min(smallest_gap(xs), smallest_gap(ys));
+    if (!std::isfinite(gap) || !(gap > 0.0)) throw Error(path + ": PLY vertices do not form a relief grid");
     const double max_x = *std::max_element(xs.begin(), xs.end()), max_y = *std::max_element(ys.begin(), ys.end());
+    // Refined over the whole width (a float gap alone drifts by a fraction of a cell across it).
+    const double s = max_x > gap ? max_x / std::round(max_x / gap) : gap;
     const long long cols = std::llround(max_x / s) + 1, rows = std::llround(max_y / s) + 1;
     if (cols < 2 || rows < 2 || cols > kMaxImageSide || rows > kMaxImageSide)
         throw Error(path + ": PLY vertices do not form a relief grid");
