@@ -65,7 +65,7 @@ std::string trace_plot_svg(const std::vector<TraceSample>& samples, const Surfac
     // Relief profiles, back (large y) to front, each filled white down to the base so that it
     // hides what lies behind it.
     const int profiles = std::max(2, options.profiles);
-    const int steps = 240;
+    const int steps = 200;
     svg += "<g stroke=\"#777\" stroke-width=\"0.7\" fill=\"white\">\n";
     for (int p = profiles - 1; p >= 0; --p) {
         const double y = extent_y_mm * p / (profiles - 1);

@@ -15,8 +15,8 @@ namespace videt::haptics {
 struct TracePlotOptions {
     std::string title;
     int width_px = 960;
-    int max_points = 6000;   // the trace is thinned to at most this many points
-    int profiles = 60;       // relief profiles drawn in the 3D view
+    int max_points = 4000;   // the trace is thinned to at most this many points
+    int profiles = 50;       // relief profiles drawn in the 3D view
 };
 
 std::string trace_plot_svg(const std::vector<TraceSample>& samples, const Surface& surface, double extent_x_mm,
