@@ -81,16 +81,19 @@ bool closest_in_halfspaces(const Plane* planes, int n, const Vec3& g, Vec3& out)
     return false;
 }
 
+// The surface is a height field: a point below it goes straight up onto it.
+void lift_onto(const Surface& surface, Vec3& p) {
+    const double h = surface.height_mm(p.x(), p.y());
+    if (std::isfinite(h) && p.z() < h) p.z() = h;
+}
+
 }  // namespace
 
 ProxyContact::ProxyContact(const ProxyParams& params) : params_(params) {}
 
 void ProxyContact::reset(const Surface* surface, const Vec3& thimble_mm) {
     proxy_ = thimble_mm.allFinite() ? thimble_mm : Vec3::Zero();
-    if (surface && !surface->empty()) {
-        const double h = surface->height_mm(proxy_.x(), proxy_.y());
-        if (std::isfinite(h) && proxy_.z() < h) proxy_.z() = h;
-    }
+    if (surface && !surface->empty()) lift_onto(*surface, proxy_);
     was_in_contact_ = false;
 }
 
@@ -158,21 +161,14 @@ void ProxyContact::update(const Surface* surface, const Vec3& thimble_mm, const 
         return;
     }
     // The surface may have changed under the proxy (a new model): lift it back on top.
-    {
-        const double h = surface->height_mm(proxy_.x(), proxy_.y());
-        if (std::isfinite(h) && proxy_.z() < h) proxy_.z() = h;
-    }
+    lift_onto(*surface, proxy_);
     Vec3 normal = Vec3::UnitZ();
     int constraints = 0;
     Vec3 p = slide(*surface, thimble_mm, normal, constraints);
-    // Never below the surface, whatever rounding did.
-    {
-        const double h = surface->height_mm(p.x(), p.y());
-        if (std::isfinite(h) && p.z() < h) p.z() = h;
-    }
-    bool contact = (p - thimble_mm).norm() > params_.tolerance_mm * 10.0;
+    lift_onto(*surface, p);  // never below the surface, whatever rounding did
+    const double contact_gap_mm = params_.tolerance_mm * 10.0;
     // Friction cone: with the proxy held where it was, is the tangential pull within μs·normal?
-    if (contact && was_in_contact_ && params_.static_friction > 0.0) {
+    if ((p - thimble_mm).norm() > contact_gap_mm && was_in_contact_ && params_.static_friction > 0.0) {
         const Vec3 depth = p - thimble_mm;           // frictionless spring direction ≈ normal
         const double normal_depth = depth.norm();
         const Vec3 n = depth / normal_depth;
@@ -183,12 +179,11 @@ void ProxyContact::update(const Surface* surface, const Vec3& thimble_mm, const 
             p = proxy_;  // stick
         } else if (params_.dynamic_friction > 0.0) {
             p += tangential * (params_.dynamic_friction * normal_depth / t);  // slide, dragged back
-            const double h = surface->height_mm(p.x(), p.y());
-            if (std::isfinite(h) && p.z() < h) p.z() = h;
+            lift_onto(*surface, p);
         }
     }
     proxy_ = p;
-    contact = (p - thimble_mm).norm() > params_.tolerance_mm * 10.0;
+    const bool contact = (p - thimble_mm).norm() > contact_gap_mm;
     out.proxy_mm = p;
     out.contact = contact;
     out.constraints = constraints;

@@ -47,7 +47,6 @@ std::string trace_plot_svg(const std::vector<TraceSample>& samples, const Surfac
                 z_top = std::max(z_top, surface.height_mm(extent_x_mm * i / grid, extent_y_mm * j / grid));
     const double view_w_mm = extent_x_mm + depth_x * extent_y_mm;
     const double scale = (width - 2 * margin) / view_w_mm;
-    const double view_h = scale * (depth_y * extent_y_mm + z_gain * (z_top + 10.0));
     const double top_y0 = margin + 10.0 + scale * (depth_y * extent_y_mm + z_gain * (z_top + 10.0));
     auto sx = [&](double x, double y) { return margin + scale * (x + depth_x * y); };
     auto sy = [&](double y, double z) { return top_y0 - scale * (depth_y * y + z_gain * z); };
@@ -60,7 +59,6 @@ std::string trace_plot_svg(const std::vector<TraceSample>& samples, const Surfac
            "\" viewBox=\"0 0 " + num(width) + " " + num(height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
     svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
     svg += "<text x=\"" + num(margin) + "\" y=\"24\" font-size=\"15\">" + escape(options.title) + "</text>\n";
-    (void)view_h;
 
     // Relief profiles, back (large y) to front, each filled white down to the base so that it
     // hides what lies behind it.
