@@ -13,6 +13,22 @@ endfunction()
 
 videt_test(test_image_io)
 videt_test(test_thread_pool)
+
+# Relief model, queries, exports (independent readers where installed) and pictures.
+videt_test(test_relief_model)
+videt_test(test_relief_queries)
+videt_test(test_relief_export)
+target_compile_definitions(test_relief_export PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_package(tinyobjloader CONFIG QUIET)  # Debian libtinyobjloader-dev: the independent OBJ reader
+if(tinyobjloader_FOUND)
+  target_link_libraries(test_relief_export PRIVATE tinyobjloader::tinyobjloader)
+  target_compile_definitions(test_relief_export PRIVATE VIDET_HAVE_TINYOBJLOADER=1)
+endif()
+videt_test(test_relief_render)
+videt_test(test_relief_cli)
+add_dependencies(test_relief_cli videt_cli)
+
+# Haptics: contact, devices, control, exploration.
 videt_test(test_tension_distribution)
 videt_test(test_wire_geometry)
 videt_test(test_wire_device)
@@ -23,3 +39,4 @@ videt_test(test_haptic_safety)
 videt_test(test_plane_stability)
 videt_test(test_exploration)
 videt_test(test_explore_cli)
+add_dependencies(test_explore_cli videt_cli)
