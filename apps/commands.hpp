@@ -13,7 +13,7 @@ using Action = std::function<int()>;
 void add_stereo_command(CLI::App& app, Action& action);
 void add_demo_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
-
-void add_relief_command(CLI::App& app, Action& action);  // apps/relief.cpp
+void add_relief_command(CLI::App& app, Action& action);   // apps/relief.cpp
+void add_explore_command(CLI::App& app, Action& action);  // apps/explore.cpp
 
 }  // namespace videt::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     videt::cli::add_demo_command(app, action);
     videt::cli::add_eval_command(app, action);
     videt::cli::add_relief_command(app, action);
+    videt::cli::add_explore_command(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -23,6 +23,22 @@ add_library(videt STATIC
   eval/scene.cpp
   eval/scene_benchmark.cpp
   eval/background_fill.cpp
+  haptics/wire_device_config.cpp
+  haptics/wire_geometry.cpp
+  haptics/tension_distribution.cpp
+  haptics/wire_actuator.cpp
+  haptics/simulated_wire_device.cpp
+  haptics/tension_controller.cpp
+  haptics/surface.cpp
+  haptics/relief_surface.cpp
+  haptics/proxy_contact.cpp
+  haptics/force_safety.cpp
+  haptics/haptic_controller.cpp
+  haptics/exploration_path.cpp
+  haptics/virtual_user.cpp
+  haptics/explore_session.cpp
+  haptics/relief_input.cpp
+  haptics/trace_plot.cpp
   relief/height_mapping.cpp
   relief/relief_model.cpp
   relief/relief_queries.cpp

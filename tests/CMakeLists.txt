@@ -49,6 +49,19 @@ videt_test(test_relief_render)
 videt_test(test_relief_cli)
 add_dependencies(test_relief_cli videt_cli)
 
+# Haptics: contact, devices, control, exploration.
+videt_test(test_tension_distribution)
+videt_test(test_wire_geometry)
+videt_test(test_wire_device)
+videt_test(test_tension_controller)
+videt_test(test_proxy_contact)
+videt_test(test_relief_surface)
+videt_test(test_haptic_safety)
+videt_test(test_plane_stability)
+videt_test(test_exploration)
+videt_test(test_explore_cli)
+add_dependencies(test_explore_cli videt_cli)
+
 # Real-time pipeline: sources, synthetic scene, latest-value publication.
 videt_test(test_synthetic_scene)
 videt_test(test_pipeline_sources)
