@@ -8,6 +8,7 @@ add_executable(videt_cli
   demo.cpp
   eval.cpp
   relief.cpp
+  run.cpp
   explore.cpp
 )
 set_target_properties(videt_cli PROPERTIES OUTPUT_NAME videt RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -15,6 +16,12 @@ target_include_directories(videt_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(videt_cli PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}")
 target_link_libraries(videt_cli PRIVATE videt videt_eval_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
                       spdlog::spdlog)
+
+# The OpenCV adapter (video files and cameras as stereo sources) when OpenCV is there.
+if(VIDET_HAVE_OPENCV)
+  target_link_libraries(videt_cli PRIVATE videt_opencv)
+  target_compile_definitions(videt_cli PRIVATE VIDET_HAVE_OPENCV=1)
+endif()
 
 # OpenCV baselines (DESIGN.md §6): a separate tool, so the core library and `videt` never link OpenCV.
 if(VIDET_HAVE_OPENCV)

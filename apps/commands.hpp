@@ -15,5 +15,6 @@ void add_demo_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
 void add_relief_command(CLI::App& app, Action& action);   // apps/relief.cpp
 void add_explore_command(CLI::App& app, Action& action);  // apps/explore.cpp
+void add_run_command(CLI::App& app, Action& action);      // apps/run.cpp
 
 }  // namespace videt::cli

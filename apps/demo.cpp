@@ -1,17 +1,25 @@
-// `videt demo`: the built-in default job. Runs the Videt Stereo Algorithm on the bundled
-// Middlebury teddy pair, writes the disparity map and its pictures, and prints its score
-// against the ground truth — no camera, no download.
-#include <chrono>
+// `videt demo`: the built-in default job — the whole system on the synthetic person scene with
+// its moving box (no camera, no data): VSA → bas-relief → the 1 kHz haptic loop through the
+// simulated three-wire device and the virtual user's finger, in real time for 10 s. Writes the
+// disparity preview, the VRML model, its picture, the exploration trace and its plot, and prints
+// the metrics.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 
 #include "commands.hpp"
-#include "eval_report.hpp"
+#include "image/atomic_file.hpp"
 #include "videt/error.hpp"
-#include "videt/eval/scene.hpp"
+#include "videt/haptics/relief_surface.hpp"
+#include "videt/haptics/trace_plot.hpp"
+#include "videt/haptics/wire_device_config.hpp"
 #include "videt/image_io.hpp"
-#include "videt/stereo/matcher.hpp"
+#include "videt/pipeline/pipeline.hpp"
+#include "videt/pipeline/source.hpp"
+#include "videt/relief/export.hpp"
+#include "videt/relief/render.hpp"
 #include "videt/stereo/preview.hpp"
 
 namespace videt::cli {
@@ -19,45 +27,65 @@ namespace {
 
 struct DemoOptions {
     std::string out = "videt-demo";
-    std::string scene = std::string(VIDET_DATA_DIR) + "/stereo/teddy";
-    int threads = 0;
+    double seconds = 10.0;
+    bool json = false;
 };
 
 int run_demo(const DemoOptions& o) {
     namespace fs = std::filesystem;
-    const eval::Scene scene = eval::read_scene(o.scene);
-    std::error_code ec;
-    fs::create_directories(o.out, ec);
-    if (ec) throw Error(o.out + ": cannot create the output folder: " + ec.message());
-    const ImageU8 left = read_gray8(scene.left.string());
-    const ImageU8 right = read_gray8(scene.right.string());
-    stereo::StereoParams params;
-    params.max_disparity = scene.max_disparity;
-    ThreadPool pool(o.threads);
-    stereo::StereoMatcher matcher(params, left.width(), left.height(), pool);
-    stereo::StereoResult result;
-    const auto t0 = std::chrono::steady_clock::now();
-    matcher.compute(left, right, result);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!(o.seconds > 0.0) || o.seconds > 3600.0) throw Error("--seconds: must be in (0, 3600]");
+    pipeline::SourceOptions so;  // 640x480, 64 disparities, 30 fps
+    const auto source = pipeline::open_source("synthetic:person", so);
+    pipeline::PipelineOptions po;
+    po.seconds = o.seconds;
+    po.stereo.max_disparity = so.max_disparity - 1;
+    po.device = haptics::default_device_config("three-wire");
+    po.record_dir = o.out;
+    po.record_every = 30;  // one disparity frame a second (disparity/frame_NNNNNN.pfm)
+    po.status = ::isatty(2) ? stderr : nullptr;
+    const pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
+    const pipeline::PipelineMetrics& m = r.metrics;
+    if (m.end_reason == "error") throw Error(m.error);
+    if (!r.last_relief || r.last_relief->empty()) throw Error("demo: no relief was built");
 
     const fs::path dir(o.out);
-    const float lo = 0, hi = static_cast<float>(params.max_disparity);
-    write_pfm((dir / "disparity.pfm").string(), result.disparity);
-    write_pfm((dir / "semi_dense.pfm").string(), result.semi_dense);
-    write_png((dir / "disparity.png").string(), stereo::disparity_preview(result.disparity, lo, hi));
-    write_png((dir / "disparity_color.png").string(), stereo::disparity_preview_color(result.disparity, lo, hi));
-    write_png((dir / "rejections.png").string(), stereo::rejection_preview(result.semi_dense, result.rejection, lo, hi));
-    const eval::GroundTruth gt = eval::load_ground_truth(scene);
-    write_png((dir / "errors.png").string(), stereo::error_preview(result.disparity, gt.disparity));
+    const float lo = 0, hi = static_cast<float>(po.stereo.max_disparity);
+    write_png((dir / "left.png").string(), r.last_left);
+    write_png((dir / "disparity.png").string(), stereo::disparity_preview(r.last_disparity, lo, hi));
+    write_png((dir / "disparity_color.png").string(), stereo::disparity_preview_color(r.last_disparity, lo, hi));
+    if (!r.last_ground_truth.empty())
+        write_png((dir / "ground_truth.png").string(), stereo::disparity_preview(r.last_ground_truth, lo, hi));
+    relief::write_vrml((dir / "relief.wrl").string(), *r.last_relief, r.last_left);
+    write_png((dir / "relief.png").string(), relief::render_relief(*r.last_relief, r.last_left));
+    const haptics::ReliefSurface surface(r.last_relief);
+    haptics::TracePlotOptions plot;
+    char title[256];
+    std::snprintf(title, sizeof title,
+                  "videt demo: synthetic person scene, three-wire device, %.0f s real time (relief of the last frame)",
+                  m.seconds);
+    plot.title = title;
+    AtomicFile svg((dir / "trace.svg").string());
+    svg.write(haptics::trace_plot_svg(r.samples, surface, r.last_relief->extent_x_mm(), r.last_relief->extent_y_mm(), plot));
+    svg.commit();
 
-    std::printf("videt demo: VSA on %s (%dx%d, disparities 0..%d), %d thread(s), %.1f ms\n", scene.name.c_str(),
-                left.width(), left.height(), params.max_disparity, pool.size(), ms);
-    std::printf("dense map against the Middlebury ground truth (bad = |d - gt| > threshold, holes count as bad):\n%s",
-                metrics_table(eval::evaluate_disparity(result.disparity, gt)).c_str());
-    std::printf("semi-dense map (after validation and sub-pixel):\n%s",
-                metrics_table(eval::evaluate_disparity(result.semi_dense, gt)).c_str());
-    std::printf("wrote %s: disparity.pfm, semi_dense.pfm, disparity.png, disparity_color.png, rejections.png, errors.png\n",
-                o.out.c_str());
+    if (o.json) {
+        std::printf("%s\n", m.to_json().c_str());
+    } else {
+        std::printf(
+            "videt demo: %s, three-wire device, %.1f s in real time\n"
+            "  stereo %.1f fps (%lld frames, %lld dropped), VSA %.1f ms per frame, bad > 1 px %.2f%% against the "
+            "exact disparity\n"
+            "  latency capture -> relief in the haptic loop: p50 %.1f ms, p95 %.1f ms, max %.1f ms\n"
+            "  haptic loop %.1f Hz, period deviation p99 %.3f ms, %lld overruns > 1 ms\n"
+            "  finger in contact %.0f%% of the time, max force %.2f N, tensions %.2f..%.2f N (limits %.2f..%.2f)\n"
+            "wrote %s: left.png, disparity.png, disparity_color.png, ground_truth.png, relief.wrl, relief.png, "
+            "trace.csv, trace.svg, frames.csv, metrics.json, disparity/\n",
+            m.source.c_str(), m.seconds, m.stereo_fps, static_cast<long long>(m.frames),
+            static_cast<long long>(m.dropped_frames), m.stereo_ms_mean, 100.0 * m.bad_1px_share_mean, m.latency_ms_p50,
+            m.latency_ms_p95, m.latency_ms_max, m.haptic_rate_hz, m.haptic_period_p99_dev_ms,
+            static_cast<long long>(m.haptic_overruns_over_1ms), 100.0 * m.contact_share, m.max_force_n, m.tension_min_n,
+            m.tension_max_n, m.tension_limit_min_n, m.tension_limit_max_n, o.out.c_str());
+    }
     return 0;
 }
 
@@ -65,10 +93,11 @@ int run_demo(const DemoOptions& o) {
 
 void add_demo_command(CLI::App& app, Action& action) {
     auto o = std::make_shared<DemoOptions>();
-    CLI::App* cmd = app.add_subcommand("demo", "The built-in default job: VSA on the bundled teddy pair, scored");
+    CLI::App* cmd = app.add_subcommand(
+        "demo", "The built-in default job: the synthetic person scene live through VSA, relief and the haptic loop");
     cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
-    cmd->add_option("--scene", o->scene, "Scene folder (left.png, right.png, gt.png, scene.json)")->capture_default_str();
-    cmd->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
+    cmd->add_option("--seconds", o->seconds, "Run length, s")->capture_default_str();
+    cmd->add_flag("--json", o->json, "Print the metrics as JSON");
     cmd->callback([o, &action] { action = [o] { return run_demo(*o); }; });
 }
 

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
     videt::cli::add_eval_command(app, action);
     videt::cli::add_relief_command(app, action);
     videt::cli::add_explore_command(app, action);
+    videt::cli::add_run_command(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -56,6 +56,8 @@ add_library(videt STATIC
   pipeline/source_still.cpp
   pipeline/synthetic_scene.cpp
   pipeline/metrics.cpp
+  pipeline/recorder.cpp
+  pipeline/pipeline.cpp
 )
 # Each SIMD level's kernels are compiled for its own instruction set and chosen at run time.
 set_source_files_properties(stereo/kernels/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")

@@ -65,3 +65,5 @@ add_dependencies(test_explore_cli videt_cli)
 # Real-time pipeline: sources, synthetic scene, latest-value publication.
 videt_test(test_synthetic_scene)
 videt_test(test_pipeline_sources)
+videt_test(test_pipeline_dynamic)
+videt_test(test_run_cli)

@@ -5,6 +5,7 @@
 #include <string>
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -162,6 +163,10 @@ std::unique_ptr<StereoSource> open(const std::string& kind, const std::string& a
 
 }  // namespace
 
-void register_opencv_sources() { pipeline::register_source_opener(&open); }
+void register_opencv_sources() {
+    // Our errors say what went wrong in one line; OpenCV's own warnings would only repeat it.
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    pipeline::register_source_opener(&open);
+}
 
 }  // namespace videt::opencv

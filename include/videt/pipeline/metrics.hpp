@@ -49,7 +49,7 @@ struct PipelineMetrics {
     std::int64_t frames = 0;            // through VSA and the relief
     std::int64_t dropped_frames = 0;    // captured but replaced by a newer one before VSA took it
     std::int64_t reliefs_unused = 0;    // published but replaced before the haptic loop took them
-    double stereo_fps = 0.0;            // frames / seconds
+    double stereo_fps = 0.0;            // sustained: (frames − 1) / time from the first frame's capture to the last's
     double stereo_ms_mean = 0.0, stereo_ms_p95 = 0.0, stereo_ms_max = 0.0;  // VSA per frame
     double relief_ms_mean = 0.0, relief_ms_max = 0.0;                        // relief rebuild per frame
     // Capture → the haptic tick that first renders that frame's relief.
@@ -63,6 +63,8 @@ struct PipelineMetrics {
     double haptic_period_max_dev_ms = 0.0;
     std::int64_t haptic_overruns_over_1ms = 0;  // ticks started more than 1 ms after their deadline
     std::int64_t haptic_missed_ticks = 0;       // deadlines skipped after an overrun longer than a period
+    double haptic_tick_ms_p99 = 0.0, haptic_tick_ms_max = 0.0;  // compute time of one tick (controller + simulated plant)
+    bool memory_locked = false;                 // mlockall granted (no page faults in the loop)
     bool haptic_realtime_priority = false;      // SCHED_FIFO granted
     int haptic_cpu = -1;                        // pinned to this CPU (−1: not pinned)
     double contact_share = 0.0;

@@ -1,0 +1,144 @@
+// `videt run`: the whole system live — a stereo source → VSA → bas-relief model, and the 1 kHz
+// haptic loop rendering the latest model through a wire device (simulated, with the virtual
+// user's finger), in real time or on a simulated clock; live status line, metrics, recording.
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "videt/error.hpp"
+#include "videt/haptics/wire_device_config.hpp"
+#include "videt/pipeline/pipeline.hpp"
+#include "videt/pipeline/source.hpp"
+#ifdef VIDET_HAVE_OPENCV
+#include "videt/opencv/video_sources.hpp"
+#endif
+
+namespace videt::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+struct RunOptions {
+    std::string source;
+    std::string device = "three-wire";
+    double seconds = 10.0;
+    std::string record_dir;
+    int record_every = 1;
+    bool json = false;
+    bool simulated = false;
+    double fps = 30.0;
+    bool loop = false;
+    std::uint32_t seed = 1;
+    int stereo_threads = 1;
+    int max_disparity = 63;
+    std::string path = "row:0.42";
+    bool no_pin = false;
+    bool no_realtime_priority = false;
+    double spin_us = 50.0;
+};
+
+void print_summary(const pipeline::PipelineMetrics& m) {
+    std::printf(
+        "videt run: %s, %s clock, %.1f s (%s)\n"
+        "  stereo: %lld frames, %.1f fps, %lld dropped, VSA %.1f ms mean (p95 %.1f), relief %.1f ms mean\n"
+        "  latency capture -> relief in the haptic loop: p50 %.1f ms, p95 %.1f ms, max %.1f ms\n"
+        "  haptic loop: %.1f Hz, period deviation p99 %.3f ms (max %.3f), %lld overruns > 1 ms, SCHED_FIFO %s\n"
+        "  contact %.1f%%, max force %.2f N, max force rate %.0f N/s, tensions %.2f..%.2f N (limits %.2f..%.2f)\n",
+        m.source.c_str(), m.clock.c_str(), m.seconds, m.end_reason.c_str(), static_cast<long long>(m.frames),
+        m.stereo_fps, static_cast<long long>(m.dropped_frames), m.stereo_ms_mean, m.stereo_ms_p95, m.relief_ms_mean,
+        m.latency_ms_p50, m.latency_ms_p95, m.latency_ms_max, m.haptic_rate_hz, m.haptic_period_p99_dev_ms,
+        m.haptic_period_max_dev_ms, static_cast<long long>(m.haptic_overruns_over_1ms),
+        m.haptic_realtime_priority ? "yes" : "no", 100.0 * m.contact_share, m.max_force_n, m.max_force_rate_n_per_s,
+        m.tension_min_n, m.tension_max_n, m.tension_limit_min_n, m.tension_limit_max_n);
+    if (m.frames_scored > 0)
+        std::printf("  ground truth: bad > 1 px %.2f%% (mean over %lld frames)\n", 100.0 * m.bad_1px_share_mean,
+                    static_cast<long long>(m.frames_scored));
+}
+
+int run(const RunOptions& o) {
+    pipeline::SourceOptions so;
+    so.frame_rate_hz = o.fps;
+    so.loop = o.loop;
+    so.seed = o.seed;
+    so.max_disparity = o.max_disparity + 1;
+    pipeline::PipelineOptions po;
+    po.clock = o.simulated ? pipeline::ClockMode::simulated : pipeline::ClockMode::real_time;
+    po.seconds = o.seconds;
+    po.stereo.max_disparity = o.max_disparity;
+    po.stereo_threads = o.stereo_threads;
+    po.device = haptics::resolve_device_config(o.device, "--device");
+    po.path = o.path;
+    po.seed = o.seed;
+    po.record_dir = o.record_dir;
+    po.record_every = o.record_every;
+    po.pin_threads = !o.no_pin;
+    po.realtime_priority = !o.no_realtime_priority;
+    if (!(o.spin_us >= 0.0 && o.spin_us <= 1000.0)) throw Error("--spin-us: must be in [0, 1000]");
+    po.haptic_spin_s = o.spin_us * 1e-6;
+    po.status = !o.simulated && ::isatty(2) ? stderr : nullptr;
+    po.stop = &g_stop;
+    const auto source = pipeline::open_source(o.source, so);
+
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
+    const pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+
+    const pipeline::PipelineMetrics& m = r.metrics;
+    if (o.json)
+        std::printf("%s\n", m.to_json().c_str());
+    else
+        print_summary(m);
+    if (m.end_reason == "error") {
+        std::fprintf(stderr, "videt: error: %s (stopped after %lld frames%s)\n", m.error.c_str(),
+                     static_cast<long long>(m.frames), o.record_dir.empty() ? "" : "; the recording is complete up to there");
+        return 1;
+    }
+    if (m.end_reason == "source_ended")
+        std::fprintf(stderr, "videt run: %s ended after %lld frames\n", o.source.c_str(),
+                     static_cast<long long>(m.frames_captured));
+    return m.end_reason == "interrupted" ? 130 : 0;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, Action& action) {
+#ifdef VIDET_HAVE_OPENCV
+    opencv::register_opencv_sources();
+#endif
+    auto o = std::make_shared<RunOptions>();
+    CLI::App* cmd = app.add_subcommand("run", "Run the whole system: stereo source -> VSA -> relief -> 1 kHz haptic loop");
+    cmd->add_option("--source", o->source,
+                    "synthetic:person | pairs:LEFT,RIGHT (printf patterns or folders) | sbs:FILE | interlaced:FILE | "
+                    "camera:N[,M]")
+        ->required();
+    cmd->add_option("--device", o->device, "one-wire, three-wire, four-wire or a JSON device file (simulated)")
+        ->capture_default_str();
+    cmd->add_option("--seconds", o->seconds, "Run length, s")->capture_default_str();
+    cmd->add_option("--record", o->record_dir, "Record disparity frames, frames.csv, trace.csv and metrics.json here");
+    cmd->add_option("--record-every", o->record_every, "Record every N-th disparity frame (0: none)")->capture_default_str();
+    cmd->add_flag("--json", o->json, "Print the metrics as JSON");
+    cmd->add_flag("--simulated", o->simulated, "Simulated clock: deterministic, as fast as the CPU allows");
+    cmd->add_option("--fps", o->fps, "Frame rate of files and the synthetic scene, Hz")->capture_default_str();
+    cmd->add_flag("--loop", o->loop, "Start a finite sequence or video again at its end");
+    cmd->add_option("--seed", o->seed, "Synthetic scene and sensor noise seed")->capture_default_str();
+    cmd->add_option("--stereo-threads", o->stereo_threads, "VSA threads (1 leaves a core to the haptic loop)")
+        ->capture_default_str();
+    cmd->add_option("--max-disparity", o->max_disparity, "Largest disparity searched, px")->capture_default_str();
+    cmd->add_option("--path", o->path, "The virtual user's path: row:F, raster, line:X0,Y0,X1,Y1 (mm) or a file")
+        ->capture_default_str();
+    cmd->add_flag("--no-pin", o->no_pin, "Do not pin the haptic thread to its own CPU");
+    cmd->add_option("--spin-us", o->spin_us, "The haptic thread spins this long before each deadline, us")
+        ->capture_default_str();
+    cmd->add_flag("--no-realtime-priority", o->no_realtime_priority, "Do not ask for SCHED_FIFO");
+    cmd->callback([o, &action] { action = [o] { return run(*o); }; });
+}
+
+}  // namespace videt::cli

@@ -1,0 +1,175 @@
+// `videt run` and `videt demo` from the outside: bad sources give one clear line and a non-zero
+// exit with no recording; a source that ends stops cleanly with complete recordings; --json
+// carries the metrics the issue names.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "videt/image_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+    int code;
+    std::string out, err;
+};
+
+Result run(const std::string& args) {
+    const fs::path dir = fs::temp_directory_path();
+    const std::string out = (dir / ("videt_run_out_" + std::to_string(::getpid()))).string();
+    const std::string err = (dir / ("videt_run_err_" + std::to_string(::getpid()))).string();
+    const int status = std::system((std::string(VIDET_CLI) + " " + args + " >" + out + " 2>" + err).c_str());
+    auto slurp = [](const std::string& p) {
+        std::ifstream in(p);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    };
+    Result r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+}
+
+int lines(const std::string& text) {
+    int n = 0;
+    for (char c : text) n += c == '\n';
+    return n;
+}
+
+fs::path fresh_dir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("videt_runcli_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+videt::ImageU8 noise_image(int w, int h, int shift) {
+    videt::ImageU8 im(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            std::uint32_t v = static_cast<std::uint32_t>((x + shift) * 2654435761u ^ y * 40503u);
+            v ^= v >> 13;
+            im(x, y) = static_cast<std::uint8_t>(v * 2246822519u >> 24);
+        }
+    return im;
+}
+
+}  // namespace
+
+TEST(RunCli, MissingFilesGiveOneLineAndNoRecording) {
+    const fs::path d = fresh_dir("missing");
+    const Result r = run("run --source pairs:" + (d / "l_%03d.png").string() + "," + (d / "r_%03d.png").string() +
+                         " --seconds 1 --record " + (d / "rec").string());
+    EXPECT_NE(r.code, 0);
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("l_%03d.png"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(d / "rec"));
+    fs::remove_all(d);
+}
+
+TEST(RunCli, UnequalSizesNameTheFile) {
+    const fs::path d = fresh_dir("sizes");
+    videt::write_png((d / "l_0.png").string(), noise_image(64, 48, 0));
+    videt::write_png((d / "r_0.png").string(), noise_image(60, 48, 0));
+    const Result r = run("run --source pairs:" + (d / "l_%d.png").string() + "," + (d / "r_%d.png").string() +
+                         " --seconds 1");
+    EXPECT_NE(r.code, 0);
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("r_0.png"), std::string::npos) << r.err;
+    fs::remove_all(d);
+}
+
+TEST(RunCli, ACameraThatIsNotThere) {
+    const Result r = run("run --source camera:57 --seconds 1");
+    EXPECT_NE(r.code, 0);
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("camera"), std::string::npos) << r.err;
+}
+
+TEST(RunCli, BadOptionsAreNamed) {
+    Result r = run("run --source tv:1");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.err.find("--source"), std::string::npos) << r.err;
+    r = run("run --source synthetic:person --seconds -1");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.err.find("--seconds"), std::string::npos) << r.err;
+    r = run("run --source synthetic:person --device nowhere.json");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.err.find("nowhere.json"), std::string::npos) << r.err;
+}
+
+TEST(RunCli, ASequenceThatEndsStopsCleanlyWithCompleteRecordings) {
+    const fs::path d = fresh_dir("ends");
+    for (int k = 0; k < 4; ++k) {
+        videt::write_png((d / ("l_" + std::to_string(k) + ".png")).string(), noise_image(160, 120, 10 + k));
+        videt::write_png((d / ("r_" + std::to_string(k) + ".png")).string(), noise_image(160, 120, 0 + k));
+    }
+    const fs::path rec = d / "rec";
+    const Result r = run("run --simulated --source pairs:" + (d / "l_%d.png").string() + "," +
+                         (d / "r_%d.png").string() + " --max-disparity 31 --seconds 5 --json --record " + rec.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("ended after 4 frames"), std::string::npos) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["end_reason"], "source_ended");
+    EXPECT_EQ(j["frames"], 4);
+    // Every recorded file is whole: the disparity frames, the frame table, the trace, the metrics.
+    for (int k = 0; k < 4; ++k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%06d.pfm", k);
+        const videt::ImageF32 disparity = videt::read_pfm((rec / "disparity" / name).string());
+        EXPECT_EQ(disparity.width(), 160);
+    }
+    std::ifstream frames(rec / "frames.csv");
+    std::string line;
+    int frame_rows = -1;
+    while (std::getline(frames, line)) ++frame_rows;
+    EXPECT_EQ(frame_rows, 4);
+    std::ifstream trace(rec / "trace.csv");
+    std::getline(trace, line);
+    EXPECT_EQ(line.rfind("t_s,x_mm,y_mm,z_mm,proxy_x_mm", 0), 0u);
+    const auto columns = std::count(line.begin(), line.end(), ',') + 1;
+    int rows = 0;
+    while (std::getline(trace, line)) {
+        ++rows;
+        ASSERT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns);
+    }
+    EXPECT_EQ(rows, j["haptic_ticks"].get<int>());
+    std::ifstream metrics(rec / "metrics.json");
+    EXPECT_EQ(nlohmann::json::parse(metrics)["frames"], 4);
+    fs::remove_all(d);
+}
+
+TEST(RunCli, JsonCarriesTheNamedMetrics) {
+    const Result r = run("run --source synthetic:person --simulated --seconds 0.3 --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    for (const char* key : {"stereo_fps", "frames", "dropped_frames", "latency_ms_p50", "latency_ms_p95",
+                            "latency_ms_max", "haptic_rate_hz", "haptic_period_p99_dev_ms", "haptic_overruns_over_1ms"})
+        EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["frames"], 9);  // 0.3 s at 30 fps
+    EXPECT_LT(j["bad_1px_share_mean"].get<double>(), 0.05);
+}
+
+TEST(RunCli, RealTimeRunAndDemoWriteTheirOutputs) {
+    // A short real-time run: numbers are reported, not asserted (this machine is shared).
+    const fs::path d = fresh_dir("demo");
+    const Result r = run("demo --seconds 1.5 --out " + d.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"left.png", "disparity.png", "relief.wrl", "relief.png", "trace.csv", "trace.svg", "metrics.json"})
+        EXPECT_TRUE(fs::exists(d / f)) << f;
+    std::ifstream metrics(d / "metrics.json");
+    const nlohmann::json j = nlohmann::json::parse(metrics);
+    EXPECT_GT(j["frames"].get<int>(), 0);
+    EXPECT_GT(j["haptic_ticks"].get<int>(), 1000);
+    fs::remove_all(d);
+}
