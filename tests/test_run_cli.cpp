@@ -3,7 +3,9 @@
 // carries the metrics the issue names.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -171,5 +173,38 @@ TEST(RunCli, RealTimeRunAndDemoWriteTheirOutputs) {
     const nlohmann::json j = nlohmann::json::parse(metrics);
     EXPECT_GT(j["frames"].get<int>(), 0);
     EXPECT_GT(j["haptic_ticks"].get<int>(), 1000);
+    fs::remove_all(d);
+}
+
+TEST(RunCli, CtrlCLeavesCompleteRecordings) {
+    const fs::path d = fresh_dir("sigint");
+    const fs::path rec = d / "rec", pid_file = d / "pid";
+    const std::string cmd = std::string(VIDET_CLI) + " run --source synthetic:person --seconds 30 --record-every 5 --record " +
+                            rec.string() + " >/dev/null 2>/dev/null & echo $! > " + pid_file.string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    std::ifstream pid_in(pid_file);
+    int pid = 0;
+    pid_in >> pid;
+    ASSERT_GT(pid, 0);
+    // Wait for the recording to start, then interrupt as Ctrl-C would.
+    for (int i = 0; i < 100 && !fs::exists(rec / "metrics.json"); ++i) ::usleep(50000);
+    ::kill(pid, SIGINT);
+    for (int i = 0; i < 200 && ::kill(pid, 0) == 0; ++i) ::usleep(50000);
+    ASSERT_NE(::kill(pid, 0), 0) << "videt run did not stop on SIGINT";
+    std::ifstream metrics(rec / "metrics.json");
+    const nlohmann::json j = nlohmann::json::parse(metrics);
+    EXPECT_EQ(j["end_reason"], "interrupted");
+    std::ifstream trace(rec / "trace.csv");
+    std::string line;
+    std::getline(trace, line);
+    const auto columns = std::count(line.begin(), line.end(), ',') + 1;
+    int rows = 0;
+    while (std::getline(trace, line)) {
+        ++rows;
+        ASSERT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns);
+    }
+    EXPECT_EQ(rows, j["trace_rows"].get<int>());
+    for (const auto& entry : fs::directory_iterator(rec / "disparity"))  // no temporary file left behind
+        EXPECT_EQ(entry.path().extension(), ".pfm") << entry.path();
     fs::remove_all(d);
 }
