@@ -500,16 +500,19 @@ PipelineResult run_pipeline(StereoSource& source, const PipelineOptions& o) {
 
     std::thread capture([&] {
         try {
+            // Frame k is due k / rate after frame 0 arrived (its first rendering or decoding
+            // may take longer than the others: it does not make the next ones come early).
             const double rate = source.frame_rate_hz();
-            const double start = now_s();
+            double start = 0.0;
             for (std::int64_t k = 0; !stop_video.load(); ++k) {
-                if (!source.live()) {
+                if (!source.live() && k > 0) {
                     const double due = start + static_cast<double>(k) / rate;
                     if (now_s() < due) sleep_until_s(due);
                 }
                 FrameSlot& slot = frames.write_slot();
                 if (!source.next(slot.frame)) break;
                 slot.capture_s = now_s();
+                if (k == 0) start = slot.capture_s;
                 if (frames.publish()) dropped.fetch_add(1);
                 captured.fetch_add(1);
                 frame_sequence.fetch_add(1);
