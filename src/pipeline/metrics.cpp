@@ -44,6 +44,7 @@ std::string PipelineMetrics::to_json(int indent) const {
         {"latency_ms_p50", latency_ms_p50},
         {"latency_ms_p95", latency_ms_p95},
         {"latency_ms_max", latency_ms_max},
+        {"latency_ms_last", latency_ms_last},
         {"haptic_ticks", haptic_ticks},
         {"haptic_rate_hz", haptic_rate_hz},
         {"haptic_period_p99_dev_ms", haptic_period_p99_dev_ms},
@@ -75,11 +76,10 @@ std::string PipelineMetrics::to_json(int indent) const {
 std::string PipelineMetrics::status_line() const {
     char line[256];
     std::snprintf(line, sizeof line,
-                  "%5.1f s | stereo %5.1f fps, %lld dropped | latency p95 %5.1f ms | haptic %6.1f Hz, p99 dev %.3f ms, "
-                  "%lld overruns | F %.2f N | T %.2f..%.2f N",
-                  seconds, stereo_fps, static_cast<long long>(dropped_frames), latency_ms_p95, haptic_rate_hz,
-                  haptic_period_p99_dev_ms, static_cast<long long>(haptic_overruns_over_1ms), max_force_n, tension_min_n,
-                  tension_max_n);
+                  "%5.1f s | stereo %5.1f fps, %lld dropped | latency %5.1f ms | haptic %6.1f Hz, %lld overruns > 1 ms "
+                  "| force %.2f N",
+                  seconds, stereo_fps, static_cast<long long>(dropped_frames), latency_ms_last, haptic_rate_hz,
+                  static_cast<long long>(haptic_overruns_over_1ms), max_force_n);
     return line;
 }
 

@@ -117,6 +117,22 @@ haptics::ExplorationPath make_path(const PipelineOptions& o, const relief::Relie
     return haptics::ExplorationPath::parse(o.path, m, m, ex - m, ey - m, 20.0, "--path");
 }
 
+// The virtual user's path and the relief must lie where the device can measure the thimble.
+void check_workspace(const PipelineOptions& o, const relief::ReliefModel& shape) {
+    if (o.hardware) return;
+    const haptics::ExplorationPath path = make_path(o, shape);
+    const Vec3& lo = o.device.workspace_min_mm;
+    const Vec3& hi = o.device.workspace_max_mm;
+    for (const haptics::Vec2& p : path.points())
+        if (p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y())
+            throw Error("--path: point (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) +
+                        ") mm lies outside the workspace of device " + o.device.name);
+    if (o.relief.height_mm + 10.0 > hi.z())
+        throw Error("--device " + o.device.name + ": the relief (" + std::to_string(o.relief.height_mm) +
+                    " mm high) and the finger's start above it do not fit under the workspace top (" +
+                    std::to_string(hi.z()) + " mm)");
+}
+
 double bad_share(const ImageF32& disparity, const ImageF32& gt) {
     if (gt.empty() || !gt.same_size(disparity)) return std::numeric_limits<double>::quiet_NaN();
     std::int64_t n = 0, bad = 0;
@@ -165,7 +181,9 @@ public:
         if (reliefs_.refresh()) {
             const ReliefSlot& s = reliefs_.read_slot();
             controller_.set_surface(s.surface.get());
-            latency_ms_.add((clock_s - s.capture_s) * 1e3);
+            const double latency_ms = (clock_s - s.capture_s) * 1e3;
+            latency_ms_.add(latency_ms);
+            last_latency_ms_.store(latency_ms, std::memory_order_relaxed);
         }
         controller_.tick(*device_, tick_);
         const haptics::Surface* surface = controller_.surface();
@@ -202,6 +220,7 @@ public:
                 static_cast<float>(x.z()), static_cast<float>(tick_.proxy_mm.z()), static_cast<float>(surface_z),
                 tick_.contact});
         ++ticks_;
+        ticks_shared_.store(ticks_, std::memory_order_relaxed);
         last_force_n_.store(force, std::memory_order_relaxed);
         if (sim_)
             for (int s = 0; s < substeps_; ++s) {
@@ -230,8 +249,9 @@ public:
 
     const haptics::WireDeviceConfig& config() const { return config_; }
     FixedHistogram& period_deviation_ms() { return period_dev_ms_; }
-    std::int64_t ticks() const { return ticks_; }
+    std::int64_t ticks() const { return ticks_shared_.load(std::memory_order_relaxed); }  // any thread
     double last_force_n() const { return last_force_n_.load(std::memory_order_relaxed); }
+    double last_latency_ms() const { return last_latency_ms_.load(std::memory_order_relaxed); }
     std::vector<haptics::TraceSample>& samples() { return samples_; }
 
 private:
@@ -255,6 +275,8 @@ private:
     double tension_min_ = std::numeric_limits<double>::infinity(), tension_max_ = -std::numeric_limits<double>::infinity();
     double setpoint_min_ = std::numeric_limits<double>::infinity(), setpoint_max_ = -std::numeric_limits<double>::infinity();
     std::atomic<double> last_force_n_{0.0};
+    std::atomic<std::int64_t> ticks_shared_{0};  // ticks_, for other threads
+    std::atomic<double> last_latency_ms_{0.0};
 };
 
 // The video side after capture: VSA, relief rebuild into the free slot, publication, recording.
@@ -285,6 +307,7 @@ public:
         if (frames_ == 0) first_capture_s_ = f.capture_s;
         last_capture_s_ = f.capture_s;
         ++frames_;
+        frames_shared_.store(frames_, std::memory_order_relaxed);
         const double stereo_ms = (t1 - t0) * 1e3, relief_ms = (t2 - t1) * 1e3;
         if (stereo_ms_.size() < stereo_ms_.capacity()) stereo_ms_.push_back(stereo_ms);
         relief_ms_sum_ += relief_ms;
@@ -323,7 +346,7 @@ public:
     }
 
     const stereo::StereoResult& result() const { return result_; }
-    std::int64_t frames() const { return frames_; }
+    std::int64_t frames() const { return frames_shared_.load(std::memory_order_relaxed); }  // any thread
     const relief::ReliefParams& relief_params() const { return relief_params_; }
 
 private:
@@ -339,6 +362,7 @@ private:
     std::vector<double> stereo_ms_;
     double relief_ms_sum_ = 0.0, relief_ms_max_ = 0.0, bad_sum_ = 0.0;
     double first_capture_s_ = 0.0, last_capture_s_ = 0.0;
+    std::atomic<std::int64_t> frames_shared_{0};  // frames_, for other threads
 };
 
 void check_options(const PipelineOptions& o, const StereoSource& source) {
@@ -361,6 +385,7 @@ void set_affinity(pthread_t t, int first_cpu, int last_cpu) {
 void finish_metrics(PipelineMetrics& m, const HapticSide& haptic, const VideoSide& video) {
     haptic.fill(m);
     video.fill(m);
+    m.latency_ms_last = haptic.last_latency_ms();
 }
 
 PipelineResult collect(PipelineMetrics m, HapticSide& haptic, const VideoSide& video, const StereoFrame& last_frame,
@@ -418,6 +443,7 @@ PipelineResult run_pipeline(StereoSource& source, const PipelineOptions& o) {
     const relief::ReliefModel shape =
         relief::ReliefModel::build(ImageF32(source.width(), source.height(), 1, static_cast<float>(o.stereo.max_disparity)),
                                    video_relief_params(o));
+    check_workspace(o, shape);
     std::unique_ptr<Recorder> recorder;
     if (!o.record_dir.empty()) recorder = std::make_unique<Recorder>(o.record_dir, o.device.wire_count);
 
@@ -616,6 +642,7 @@ PipelineResult run_pipeline(StereoSource& source, const PipelineOptions& o) {
         s.haptic_rate_hz = span > 0 && s.haptic_ticks > 1 ? (s.haptic_ticks - 1) / span : 0.0;
         s.haptic_overruns_over_1ms = overruns.load();
         s.max_force_n = haptic.last_force_n();
+        s.latency_ms_last = haptic.last_latency_ms();
         s.end_reason = "running";
         return s;
     };

@@ -55,6 +55,7 @@ struct PipelineMetrics {
     // Capture → the haptic tick that first renders that frame's relief.
     std::int64_t latency_samples = 0;
     double latency_ms_p50 = 0.0, latency_ms_p95 = 0.0, latency_ms_max = 0.0;
+    double latency_ms_last = 0.0;  // of the newest relief taken
 
     // Haptic side.
     std::int64_t haptic_ticks = 0;
@@ -81,7 +82,9 @@ struct PipelineMetrics {
     double bad_1px_share_mean = 0.0;
 
     std::string to_json(int indent = 2) const;
-    // One line for a terminal.
+    // One line for a terminal, from the counters kept live during a run (seconds, stereo_fps,
+    // dropped_frames, latency_ms_last, haptic_rate_hz, haptic_overruns_over_1ms, max_force_n as
+    // the current force).
     std::string status_line() const;
 };
 
