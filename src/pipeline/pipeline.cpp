@@ -519,6 +519,15 @@ PipelineResult run_pipeline(StereoSource& source, const PipelineOptions& o) {
         stop_video = true;
     };
 
+    // The haptic thread gets the last CPU to itself: every other thread of the run keeps to the
+    // others — this one (it writes the recordings) and, as they inherit it, the capture and
+    // video threads and the VSA pool's workers.
+    const int cpus = static_cast<int>(std::thread::hardware_concurrency());
+    cpu_set_t caller_cpus;
+    const bool restore_caller = pthread_getaffinity_np(pthread_self(), sizeof caller_cpus, &caller_cpus) == 0;
+    const bool pinned = o.pin_threads && cpus >= 2;
+    if (pinned) set_affinity(pthread_self(), 0, cpus - 2);
+
     HapticSide haptic(o, reliefs, shape, sample_capacity);
     VideoSide video(o, source.width(), source.height(), reliefs, recorder.get(), origin);
     TraceRing ring(1 << 14);
@@ -609,16 +618,8 @@ PipelineResult run_pipeline(StereoSource& source, const PipelineOptions& o) {
         }
     });
 
-    // The haptic thread gets the last CPU to itself: every other thread of the run, this one
-    // included (it writes the recordings), keeps to the others.
-    const int cpus = static_cast<int>(std::thread::hardware_concurrency());
-    cpu_set_t caller_cpus;
-    const bool restore_caller = pthread_getaffinity_np(pthread_self(), sizeof caller_cpus, &caller_cpus) == 0;
-    if (o.pin_threads && cpus >= 2) {
+    if (pinned) {
         set_affinity(haptic_thread.native_handle(), cpus - 1, cpus - 1);
-        set_affinity(capture.native_handle(), 0, cpus - 2);
-        set_affinity(processing.native_handle(), 0, cpus - 2);
-        set_affinity(pthread_self(), 0, cpus - 2);
         m.haptic_cpu = cpus - 1;
     }
 
@@ -709,7 +710,7 @@ PipelineResult run_pipeline(StereoSource& source, const PipelineOptions& o) {
     m.haptic_tick_ms_p99 = haptic_tick_ms.quantile(0.99);
     m.haptic_tick_ms_max = haptic_tick_ms.max();
     if (m.memory_locked) munlockall();
-    if (o.pin_threads && cpus >= 2 && restore_caller) pthread_setaffinity_np(pthread_self(), sizeof caller_cpus, &caller_cpus);
+    if (pinned && restore_caller) pthread_setaffinity_np(pthread_self(), sizeof caller_cpus, &caller_cpus);
     m.haptic_realtime_priority = fifo.load();
     m.trace_rows = trace_rows;
     m.trace_rows_dropped = ring_dropped.load();
