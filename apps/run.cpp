@@ -38,6 +38,7 @@ struct RunOptions {
     int stereo_threads = 1;
     int max_disparity = 63;
     std::string path = "row:0.42";
+    std::string synthetic_size = "640x480";
     bool no_pin = false;
     bool no_realtime_priority = false;
     double spin_us = 50.0;
@@ -67,6 +68,20 @@ int run(const RunOptions& o) {
     so.loop = o.loop;
     so.seed = o.seed;
     so.max_disparity = o.max_disparity + 1;
+    {
+        const auto x = o.synthetic_size.find('x');
+        try {
+            if (x == std::string::npos) throw std::invalid_argument("no x");
+            std::size_t used_w = 0, used_h = 0;
+            so.width = std::stoi(o.synthetic_size.substr(0, x), &used_w);
+            so.height = std::stoi(o.synthetic_size.substr(x + 1), &used_h);
+            if (used_w != x || used_h != o.synthetic_size.size() - x - 1) throw std::invalid_argument("trailing");
+        } catch (const std::exception&) {
+            throw Error("--synthetic-size " + o.synthetic_size + ": expected WIDTHxHEIGHT, e.g. 640x480");
+        }
+        if (so.width < 64 || so.height < 48 || so.width > 4096 || so.height > 4096)
+            throw Error("--synthetic-size " + o.synthetic_size + ": from 64x48 to 4096x4096");
+    }
     pipeline::PipelineOptions po;
     po.clock = o.simulated ? pipeline::ClockMode::simulated : pipeline::ClockMode::real_time;
     po.seconds = o.seconds;
@@ -132,6 +147,8 @@ void add_run_command(CLI::App& app, Action& action) {
     cmd->add_option("--stereo-threads", o->stereo_threads, "VSA threads (1 leaves a core to the haptic loop)")
         ->capture_default_str();
     cmd->add_option("--max-disparity", o->max_disparity, "Largest disparity searched, px")->capture_default_str();
+    cmd->add_option("--synthetic-size", o->synthetic_size, "Size of the synthetic scene, WIDTHxHEIGHT")
+        ->capture_default_str();
     cmd->add_option("--path", o->path, "The virtual user's path: row:F, raster, line:X0,Y0,X1,Y1 (mm) or a file")
         ->capture_default_str();
     cmd->add_flag("--no-pin", o->no_pin, "Do not pin the haptic thread to its own CPU");

@@ -208,3 +208,15 @@ TEST(RunCli, CtrlCLeavesCompleteRecordings) {
         EXPECT_EQ(entry.path().extension(), ".pfm") << entry.path();
     fs::remove_all(d);
 }
+
+TEST(RunCli, SyntheticSceneSize) {
+    Result r = run("run --source synthetic:person --synthetic-size 320x240 --max-disparity 31 --simulated --seconds 0.2 --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["width"], 320);
+    EXPECT_EQ(j["height"], 240);
+    EXPECT_LT(j["bad_1px_share_mean"].get<double>(), 0.05);
+    r = run("run --source synthetic:person --synthetic-size 320by240");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.err.find("--synthetic-size"), std::string::npos) << r.err;
+}
