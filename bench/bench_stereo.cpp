@@ -1,5 +1,6 @@
 // bench_stereo: videt's full VSA against OpenCV StereoBM (9x9, 15x15) and StereoSGBM (3x3), in
-// one process, on the same synthetic textured pairs, with the same thread counts.
+// one process, on the same synthetic textured pairs, with the same thread counts, the methods
+// timed in interleaved rounds.
 // Prints per configuration: time per frame (median), frames per second, pixel-disparities per
 // second and the speed ratio to StereoBM 9x9; optionally writes JSON and an SVG plot of time per
 // frame against resolution.
@@ -47,19 +48,6 @@ struct Measurement {
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-// Times `run` (after two warm-up calls) `repeat` times.
-std::pair<double, double> time_it(int repeat, const std::function<void()>& run) {
-    run();
-    run();
-    std::vector<double> ms;
-    for (int i = 0; i < repeat; ++i) {
-        const auto t0 = Clock::now();
-        run();
-        ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    }
-    return {median(ms), *std::min_element(ms.begin(), ms.end())};
 }
 
 std::string cpu_name() {
@@ -180,40 +168,53 @@ int main(int argc, char** argv) {
         const cv::Mat right(c.height, c.width, CV_8UC1, const_cast<std::uint8_t*>(frame.right.data()));
         for (int threads : thread_counts) {
             cv::setNumThreads(threads);
-            std::vector<Measurement> rows;
             cv::Mat out;
-            for (int block : {9, 15}) {
-                auto bm = cv::StereoBM::create(c.disparities, block);
-                auto [med, mn] = time_it(repeat, [&] { bm->compute(left, right, out); });
-                rows.push_back({"StereoBM " + std::to_string(block) + "x" + std::to_string(block), c, threads, med, mn, {}});
-            }
-            {
-                auto sgbm = cv::StereoSGBM::create(0, c.disparities, 3, 8 * 9, 32 * 9);
-                auto [med, mn] = time_it(std::max(3, repeat / 5), [&] { sgbm->compute(left, right, out); });
-                rows.push_back({"StereoSGBM 3x3", c, threads, med, mn, {}});
-            }
-            {
-                videt::ThreadPool pool(threads);
-                videt::stereo::StereoParams p;
-                p.max_disparity = c.disparities - 1;
-                videt::stereo::StereoMatcher matcher(p, c.width, c.height, pool);
-                videt::stereo::StereoResult result;
-                std::map<std::string, std::vector<double>> stages;
-                auto [med, mn] = time_it(repeat, [&] {
-                    matcher.compute(frame.left, frame.right, result);
-                    for (int s = 0; s < static_cast<int>(videt::stereo::Stage::count); ++s)
-                        stages[videt::stereo::stage_name(static_cast<videt::stereo::Stage>(s))].push_back(result.stage_ms[s]);
-                });
-                Measurement m{"videt VSA", c, threads, med, mn, {}};
-                for (auto& [name, v] : stages) m.stage_ms[name] = median(v);
-                rows.push_back(m);
-            }
-            const double bm9 = rows[0].ms_median;
+            auto bm9 = cv::StereoBM::create(c.disparities, 9);
+            auto bm15 = cv::StereoBM::create(c.disparities, 15);
+            auto sgbm = cv::StereoSGBM::create(0, c.disparities, 3, 8 * 9, 32 * 9);
+            videt::ThreadPool pool(threads);
+            videt::stereo::StereoParams p;
+            p.max_disparity = c.disparities - 1;
+            videt::stereo::StereoMatcher matcher(p, c.width, c.height, pool);
+            videt::stereo::StereoResult result;
+            std::map<std::string, std::vector<double>> stages;
+            struct Method {
+                std::string name;
+                std::function<void()> run;
+                int every;  // timed on every `every`-th round (SGBM is slow)
+            };
+            std::vector<Method> methods{
+                {"StereoBM 9x9", [&] { bm9->compute(left, right, out); }, 1},
+                {"StereoBM 15x15", [&] { bm15->compute(left, right, out); }, 1},
+                {"StereoSGBM 3x3", [&] { sgbm->compute(left, right, out); }, 5},
+                {"videt VSA",
+                 [&] {
+                     matcher.compute(frame.left, frame.right, result);
+                     for (int s = 0; s < static_cast<int>(videt::stereo::Stage::count); ++s)
+                         stages[videt::stereo::stage_name(static_cast<videt::stereo::Stage>(s))].push_back(result.stage_ms[s]);
+                 },
+                 1},
+            };
+            // Rounds interleave the methods, so that each sees the same machine conditions.
+            std::vector<std::vector<double>> ms(methods.size());
+            for (auto& m : methods) m.run();  // warm-up: first-frame allocations, caches
+            for (int round = 0; round < repeat; ++round)
+                for (std::size_t i = 0; i < methods.size(); ++i) {
+                    if (round % methods[i].every) continue;
+                    const auto t0 = Clock::now();
+                    methods[i].run();
+                    ms[i].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+                }
+            std::vector<Measurement> rows;
+            for (std::size_t i = 0; i < methods.size(); ++i)
+                rows.push_back({methods[i].name, c, threads, median(ms[i]), *std::min_element(ms[i].begin(), ms[i].end()), {}});
+            for (auto& [name, v] : stages) rows.back().stage_ms[name] = median(v);
+            const double bm9_ms = rows[0].ms_median;
             for (const auto& m : rows) {
                 const double pd = double(c.width) * c.height * c.disparities;
                 std::printf("%-16s %4dx%-4d/%-3d %3d %10.2f %9.2f %8.1f %12.0f %8.2fx\n", m.method.c_str(), c.width, c.height,
                             c.disparities, threads, m.ms_median, m.ms_min, 1000.0 / m.ms_median, pd / m.ms_median / 1e3,
-                            bm9 / m.ms_median);
+                            bm9_ms / m.ms_median);
                 all.push_back(m);
             }
             const auto& vsa = rows.back();

@@ -6,7 +6,7 @@
 set -euo pipefail
 build=${1:-build}
 out=${2:-out/haptics}
-data=$(cd "$(dirname "$0")/.." && pwd)/data/stereo
+data=$(realpath --relative-to="$PWD" "$(dirname "$0")/../data/stereo")  # relative: it appears in the plot titles
 mkdir -p "$out"
 scenes=("teddy|$data/teddy/gt.png --gt-scale 4"
         "baby1 upper body|$data/baby1/gt.png --gt-scale 3 --crop-px 85,0,240,180")
