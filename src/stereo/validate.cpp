@@ -63,24 +63,29 @@ void left_right_check(int width, const std::int16_t* disparity, const std::int16
     }
 }
 
+namespace {
+// Left pixel x (accepted so far) claims right pixel xr: a holder with a strictly worse cost is
+// evicted, otherwise x itself is rejected.
+inline void claim(int x, int xr, const std::uint16_t* cost, std::uint8_t* reason, std::int32_t* claimed_by,
+                  std::uint16_t* claimed_cost) {
+    const int holder = claimed_by[xr];
+    if (holder >= 0) {
+        if (cost[x] >= claimed_cost[xr]) {
+            reason[x] = to_byte(Rejection::uniqueness);
+            return;
+        }
+        reason[holder] = to_byte(Rejection::uniqueness);
+    }
+    claimed_by[xr] = x;
+    claimed_cost[xr] = cost[x];
+}
+}  // namespace
+
 void uniqueness_check(int width, const std::int16_t* disparity, const std::uint16_t* cost, std::uint8_t* reason,
                       std::int32_t* claimed_by, std::uint16_t* claimed_cost) {
     std::fill(claimed_by, claimed_by + width, -1);
-    for (int x = 0; x < width; ++x) {
-        if (reason[x] != to_byte(Rejection::none)) continue;
-        const int xr = x - disparity[x];
-        const int holder = claimed_by[xr];
-        if (holder >= 0) {
-            if (cost[x] < claimed_cost[xr]) {
-                reason[holder] = to_byte(Rejection::uniqueness);
-            } else {
-                reason[x] = to_byte(Rejection::uniqueness);
-                continue;
-            }
-        }
-        claimed_by[xr] = x;
-        claimed_cost[xr] = cost[x];
-    }
+    for (int x = 0; x < width; ++x)
+        if (reason[x] == to_byte(Rejection::none)) claim(x, x - disparity[x], cost, reason, claimed_by, claimed_cost);
 }
 
 void validate_row(int width, const std::int16_t* disparity, const std::uint16_t* cost, const std::uint8_t* texture_ok,
@@ -107,18 +112,7 @@ void validate_row(int width, const std::int16_t* disparity, const std::uint16_t*
             }
         }
         reason[x] = kNone;
-        if (!claimed_by) continue;
-        const int holder = claimed_by[xr];
-        if (holder >= 0) {
-            if (cost[x] < claimed_cost[xr]) {
-                reason[holder] = to_byte(Rejection::uniqueness);
-            } else {
-                reason[x] = to_byte(Rejection::uniqueness);
-                continue;
-            }
-        }
-        claimed_by[xr] = x;
-        claimed_cost[xr] = cost[x];
+        if (claimed_by) claim(x, xr, cost, reason, claimed_by, claimed_cost);
     }
 }
 
