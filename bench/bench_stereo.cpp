@@ -5,7 +5,8 @@
 // second and the speed ratio to StereoBM 9x9; optionally writes JSON and an SVG plot of time per
 // frame against resolution.
 //
-//   bench_stereo [--repeat N] [--threads-all N] [--json FILE] [--plot FILE.svg] [--quick]
+//   bench_stereo [--repeat N] [--threads-all N] [--json FILE] [--plot FILE.svg] [--quick] [--levels]
+// --levels: instead, VSA at 640x480/64 on one thread with each SIMD level the CPU has.
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -19,6 +20,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -121,13 +123,48 @@ void write_plot(const std::string& path, const std::vector<Measurement>& all, co
     std::ofstream(path) << svg;
 }
 
+// VSA at 640x480/64, one thread, every SIMD level the CPU has, in interleaved rounds.
+int time_simd_levels(int repeat) {
+    const videt::SyntheticFrame frame = videt::render_synthetic(videt::textured_planes_scene(640, 480, 63));
+    videt::ThreadPool pool(1);
+    struct Level {
+        videt::SimdLevel level;
+        std::unique_ptr<videt::stereo::StereoMatcher> matcher;
+        std::vector<double> ms, match_ms;
+    };
+    std::vector<Level> levels;
+    for (auto l : {videt::SimdLevel::scalar, videt::SimdLevel::sse2, videt::SimdLevel::avx2, videt::SimdLevel::avx512}) {
+        if (!videt::simd_supported(l)) continue;
+        videt::stereo::StereoParams p;
+        p.max_disparity = 63;
+        p.simd = l;
+        levels.push_back({l, std::make_unique<videt::stereo::StereoMatcher>(p, 640, 480, pool), {}, {}});
+    }
+    videt::stereo::StereoResult result;
+    for (auto& l : levels) l.matcher->compute(frame.left, frame.right, result);  // warm-up
+    for (int round = 0; round < repeat; ++round)
+        for (auto& l : levels) {
+            const auto t0 = Clock::now();
+            l.matcher->compute(frame.left, frame.right, result);
+            l.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+            l.match_ms.push_back(result.stage_ms[static_cast<int>(videt::stereo::Stage::match)]);
+        }
+    std::printf("CPU: %s; VSA at 640x480/64, 1 thread\n%-8s %10s %10s %10s\n", cpu_name().c_str(), "level", "ms/frame",
+                "match ms", "vs scalar");
+    const double scalar = median(levels.front().ms);
+    for (const auto& l : levels)
+        std::printf("%-8s %10.2f %10.2f %9.1fx\n", videt::simd_name(l.level), median(l.ms), median(l.match_ms),
+                    scalar / median(l.ms));
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     int repeat = 30;
     int threads_all = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     std::string json_path, plot_path;
-    bool quick = false;
+    bool quick = false, levels = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&]() -> std::string {
@@ -142,6 +179,7 @@ int main(int argc, char** argv) {
         else if (a == "--json") json_path = value();
         else if (a == "--plot") plot_path = value();
         else if (a == "--quick") quick = true;
+        else if (a == "--levels") levels = true;
         else {
             std::fprintf(stderr, "bench_stereo: error: unknown option %s\n", a.c_str());
             return 2;
@@ -151,6 +189,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "bench_stereo: error: --repeat and --threads-all must be >= 1\n");
         return 2;
     }
+    if (levels) return time_simd_levels(repeat);
     std::vector<Config> configs{{320, 240, 32}, {640, 480, 64}, {1280, 720, 128}};
     if (quick) configs = {{640, 480, 64}};
     std::vector<int> thread_counts{1};
