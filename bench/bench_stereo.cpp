@@ -1,10 +1,12 @@
 // bench_stereo: videt's full VSA against OpenCV StereoBM (9x9, 15x15) and StereoSGBM (3x3), in
-// one process, on the same synthetic textured pairs, with the same thread counts.
+// one process, on the same synthetic textured pairs, with the same thread counts, the methods
+// timed in interleaved rounds.
 // Prints per configuration: time per frame (median), frames per second, pixel-disparities per
 // second and the speed ratio to StereoBM 9x9; optionally writes JSON and an SVG plot of time per
 // frame against resolution.
 //
-//   bench_stereo [--repeat N] [--threads-all N] [--json FILE] [--plot FILE.svg] [--quick]
+//   bench_stereo [--repeat N] [--threads-all N] [--json FILE] [--plot FILE.svg] [--quick] [--levels]
+// --levels: instead, VSA at 640x480/64 on one thread with each SIMD level the CPU has.
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -18,6 +20,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -47,19 +50,6 @@ struct Measurement {
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-// Times `run` (after two warm-up calls) `repeat` times.
-std::pair<double, double> time_it(int repeat, const std::function<void()>& run) {
-    run();
-    run();
-    std::vector<double> ms;
-    for (int i = 0; i < repeat; ++i) {
-        const auto t0 = Clock::now();
-        run();
-        ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    }
-    return {median(ms), *std::min_element(ms.begin(), ms.end())};
 }
 
 std::string cpu_name() {
@@ -133,13 +123,48 @@ void write_plot(const std::string& path, const std::vector<Measurement>& all, co
     std::ofstream(path) << svg;
 }
 
+// VSA at 640x480/64, one thread, every SIMD level the CPU has, in interleaved rounds.
+int time_simd_levels(int repeat) {
+    const videt::SyntheticFrame frame = videt::render_synthetic(videt::textured_planes_scene(640, 480, 63));
+    videt::ThreadPool pool(1);
+    struct Level {
+        videt::SimdLevel level;
+        std::unique_ptr<videt::stereo::StereoMatcher> matcher;
+        std::vector<double> ms, match_ms;
+    };
+    std::vector<Level> levels;
+    for (auto l : {videt::SimdLevel::scalar, videt::SimdLevel::sse2, videt::SimdLevel::avx2, videt::SimdLevel::avx512}) {
+        if (!videt::simd_supported(l)) continue;
+        videt::stereo::StereoParams p;
+        p.max_disparity = 63;
+        p.simd = l;
+        levels.push_back({l, std::make_unique<videt::stereo::StereoMatcher>(p, 640, 480, pool), {}, {}});
+    }
+    videt::stereo::StereoResult result;
+    for (auto& l : levels) l.matcher->compute(frame.left, frame.right, result);  // warm-up
+    for (int round = 0; round < repeat; ++round)
+        for (auto& l : levels) {
+            const auto t0 = Clock::now();
+            l.matcher->compute(frame.left, frame.right, result);
+            l.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+            l.match_ms.push_back(result.stage_ms[static_cast<int>(videt::stereo::Stage::match)]);
+        }
+    std::printf("CPU: %s; VSA at 640x480/64, 1 thread\n%-8s %10s %10s %10s\n", cpu_name().c_str(), "level", "ms/frame",
+                "match ms", "vs scalar");
+    const double scalar = median(levels.front().ms);
+    for (const auto& l : levels)
+        std::printf("%-8s %10.2f %10.2f %9.1fx\n", videt::simd_name(l.level), median(l.ms), median(l.match_ms),
+                    scalar / median(l.ms));
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     int repeat = 30;
     int threads_all = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     std::string json_path, plot_path;
-    bool quick = false;
+    bool quick = false, levels = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&]() -> std::string {
@@ -154,6 +179,7 @@ int main(int argc, char** argv) {
         else if (a == "--json") json_path = value();
         else if (a == "--plot") plot_path = value();
         else if (a == "--quick") quick = true;
+        else if (a == "--levels") levels = true;
         else {
             std::fprintf(stderr, "bench_stereo: error: unknown option %s\n", a.c_str());
             return 2;
@@ -163,6 +189,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "bench_stereo: error: --repeat and --threads-all must be >= 1\n");
         return 2;
     }
+    if (levels) return time_simd_levels(repeat);
     std::vector<Config> configs{{320, 240, 32}, {640, 480, 64}, {1280, 720, 128}};
     if (quick) configs = {{640, 480, 64}};
     std::vector<int> thread_counts{1};
@@ -180,40 +207,53 @@ int main(int argc, char** argv) {
         const cv::Mat right(c.height, c.width, CV_8UC1, const_cast<std::uint8_t*>(frame.right.data()));
         for (int threads : thread_counts) {
             cv::setNumThreads(threads);
-            std::vector<Measurement> rows;
             cv::Mat out;
-            for (int block : {9, 15}) {
-                auto bm = cv::StereoBM::create(c.disparities, block);
-                auto [med, mn] = time_it(repeat, [&] { bm->compute(left, right, out); });
-                rows.push_back({"StereoBM " + std::to_string(block) + "x" + std::to_string(block), c, threads, med, mn, {}});
-            }
-            {
-                auto sgbm = cv::StereoSGBM::create(0, c.disparities, 3, 8 * 9, 32 * 9);
-                auto [med, mn] = time_it(std::max(3, repeat / 5), [&] { sgbm->compute(left, right, out); });
-                rows.push_back({"StereoSGBM 3x3", c, threads, med, mn, {}});
-            }
-            {
-                videt::ThreadPool pool(threads);
-                videt::stereo::StereoParams p;
-                p.max_disparity = c.disparities - 1;
-                videt::stereo::StereoMatcher matcher(p, c.width, c.height, pool);
-                videt::stereo::StereoResult result;
-                std::map<std::string, std::vector<double>> stages;
-                auto [med, mn] = time_it(repeat, [&] {
-                    matcher.compute(frame.left, frame.right, result);
-                    for (int s = 0; s < static_cast<int>(videt::stereo::Stage::count); ++s)
-                        stages[videt::stereo::stage_name(static_cast<videt::stereo::Stage>(s))].push_back(result.stage_ms[s]);
-                });
-                Measurement m{"videt VSA", c, threads, med, mn, {}};
-                for (auto& [name, v] : stages) m.stage_ms[name] = median(v);
-                rows.push_back(m);
-            }
-            const double bm9 = rows[0].ms_median;
+            auto bm9 = cv::StereoBM::create(c.disparities, 9);
+            auto bm15 = cv::StereoBM::create(c.disparities, 15);
+            auto sgbm = cv::StereoSGBM::create(0, c.disparities, 3, 8 * 9, 32 * 9);
+            videt::ThreadPool pool(threads);
+            videt::stereo::StereoParams p;
+            p.max_disparity = c.disparities - 1;
+            videt::stereo::StereoMatcher matcher(p, c.width, c.height, pool);
+            videt::stereo::StereoResult result;
+            std::map<std::string, std::vector<double>> stages;
+            struct Method {
+                std::string name;
+                std::function<void()> run;
+                int every;  // timed on every `every`-th round (SGBM is slow)
+            };
+            std::vector<Method> methods{
+                {"StereoBM 9x9", [&] { bm9->compute(left, right, out); }, 1},
+                {"StereoBM 15x15", [&] { bm15->compute(left, right, out); }, 1},
+                {"StereoSGBM 3x3", [&] { sgbm->compute(left, right, out); }, 5},
+                {"videt VSA",
+                 [&] {
+                     matcher.compute(frame.left, frame.right, result);
+                     for (int s = 0; s < static_cast<int>(videt::stereo::Stage::count); ++s)
+                         stages[videt::stereo::stage_name(static_cast<videt::stereo::Stage>(s))].push_back(result.stage_ms[s]);
+                 },
+                 1},
+            };
+            // Rounds interleave the methods, so that each sees the same machine conditions.
+            std::vector<std::vector<double>> ms(methods.size());
+            for (auto& m : methods) m.run();  // warm-up: first-frame allocations, caches
+            for (int round = 0; round < repeat; ++round)
+                for (std::size_t i = 0; i < methods.size(); ++i) {
+                    if (round % methods[i].every) continue;
+                    const auto t0 = Clock::now();
+                    methods[i].run();
+                    ms[i].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+                }
+            std::vector<Measurement> rows;
+            for (std::size_t i = 0; i < methods.size(); ++i)
+                rows.push_back({methods[i].name, c, threads, median(ms[i]), *std::min_element(ms[i].begin(), ms[i].end()), {}});
+            for (auto& [name, v] : stages) rows.back().stage_ms[name] = median(v);
+            const double bm9_ms = rows[0].ms_median;
             for (const auto& m : rows) {
                 const double pd = double(c.width) * c.height * c.disparities;
                 std::printf("%-16s %4dx%-4d/%-3d %3d %10.2f %9.2f %8.1f %12.0f %8.2fx\n", m.method.c_str(), c.width, c.height,
                             c.disparities, threads, m.ms_median, m.ms_min, 1000.0 / m.ms_median, pd / m.ms_median / 1e3,
-                            bm9 / m.ms_median);
+                            bm9_ms / m.ms_median);
                 all.push_back(m);
             }
             const auto& vsa = rows.back();
