@@ -4,19 +4,12 @@
 #include <cmath>
 #include <random>
 
+#include "hash.hpp"
+
 namespace videt {
 namespace {
 
-std::uint32_t hash(std::int32_t x, std::int32_t y, std::uint32_t seed) {
-    std::uint32_t h = seed * 0x9E3779B9u ^ static_cast<std::uint32_t>(x) * 0x85EBCA6Bu ^
-                      static_cast<std::uint32_t>(y) * 0xC2B2AE35u;
-    h ^= h >> 16;
-    h *= 0x7FEB352Du;
-    h ^= h >> 15;
-    h *= 0x846CA68Bu;
-    h ^= h >> 16;
-    return h;
-}
+using detail::hash_point;
 
 // Value noise in [0, 1]: random values on a grid of `cell` px, bilinearly interpolated.
 double value_noise(double x, double y, double cell, std::uint32_t seed) {
@@ -24,7 +17,7 @@ double value_noise(double x, double y, double cell, std::uint32_t seed) {
     const double fx = std::floor(gx), fy = std::floor(gy);
     const auto ix = static_cast<std::int32_t>(fx), iy = static_cast<std::int32_t>(fy);
     const double tx = gx - fx, ty = gy - fy;
-    auto v = [&](int dx, int dy) { return (hash(ix + dx, iy + dy, seed) >> 8) / double(1 << 24); };
+    auto v = [&](int dx, int dy) { return (hash_point(ix + dx, iy + dy, seed) >> 8) / double(1 << 24); };
     const double top = v(0, 0) * (1 - tx) + v(1, 0) * tx;
     const double bottom = v(0, 1) * (1 - tx) + v(1, 1) * tx;
     return top * (1 - ty) + bottom * ty;

@@ -6,6 +6,7 @@
 #include <random>
 #include <utility>
 
+#include "core/hash.hpp"
 #include "videt/error.hpp"
 
 namespace videt::pipeline {
@@ -14,19 +15,8 @@ namespace {
 constexpr int kTile = 512;  // texture tile side, px (textures repeat beyond it: far past any disparity)
 constexpr int kNoiseTable = 1 << 16;
 
-std::uint32_t mix(std::uint32_t h) {
-    h ^= h >> 16;
-    h *= 0x7FEB352Du;
-    h ^= h >> 15;
-    h *= 0x846CA68Bu;
-    h ^= h >> 16;
-    return h;
-}
-
-std::uint32_t hash(std::int32_t x, std::int32_t y, std::uint32_t seed) {
-    return mix(seed * 0x9E3779B9u ^ static_cast<std::uint32_t>(x) * 0x85EBCA6Bu ^
-               static_cast<std::uint32_t>(y) * 0xC2B2AE35u);
-}
+using detail::hash_point;
+constexpr std::uint32_t mix(std::uint32_t h) { return detail::mix_bits(h); }
 
 // Value noise on a grid of `cell` px, periodic over kTile (cell divides kTile or nearly).
 double value_noise(int x, int y, int cell, std::uint32_t seed) {
@@ -35,7 +25,7 @@ double value_noise(int x, int y, int cell, std::uint32_t seed) {
     const int ix = static_cast<int>(std::floor(gx)), iy = static_cast<int>(std::floor(gy));
     const double tx = gx - ix, ty = gy - iy;
     auto v = [&](int dx, int dy) {
-        return (hash((ix + dx) % cells, (iy + dy) % cells, seed) >> 8) / double(1 << 24);
+        return (hash_point((ix + dx) % cells, (iy + dy) % cells, seed) >> 8) / double(1 << 24);
     };
     const double top = v(0, 0) * (1 - tx) + v(1, 0) * tx;
     const double bottom = v(0, 1) * (1 - tx) + v(1, 1) * tx;
