@@ -2,14 +2,16 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test program per unit; each is registered with CTest test by test.
+# videt_test(name [ENVIRONMENT VAR=VALUE ...]): one test program, its tests registered one by one.
 function(videt_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "ENVIRONMENT")
+  add_executable(${name} ${name}.cpp ${arg_UNPARSED_ARGUMENTS})
   add_dependencies(${name} videt_cli)
   target_link_libraries(${name} PRIVATE videt GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}"
                              VIDET_CLI="$<TARGET_FILE:videt_cli>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${arg_ENVIRONMENT}")
 endfunction()
 
 videt_test(test_image_io)
@@ -66,7 +68,15 @@ add_dependencies(test_explore_cli videt_cli)
 videt_test(test_synthetic_scene)
 videt_test(test_pipeline_sources)
 videt_test(test_pipeline_dynamic)
-videt_test(test_run_cli)
+# Under the sanitizers: OpenCV's camera probing (for `camera:N`) leaks inside libgphoto2 and
+# libusb, which LeakSanitizer would report at the CLI's exit; lsan.supp names those libraries
+# (full unwinding, so that the frames of the since-unloaded camera plugin are seen).
+if(VIDET_SANITIZE)
+  videt_test(test_run_cli ENVIRONMENT
+             "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0")
+else()
+  videt_test(test_run_cli)
+endif()
 if(VIDET_HAVE_OPENCV)
   videt_test(test_opencv_sources)
   target_link_libraries(test_opencv_sources PRIVATE videt_opencv ${OpenCV_LIBS})
