@@ -2,6 +2,7 @@
 #include <array>
 
 #include "kernels/kernels.hpp"
+#include "copy_rows.hpp"
 #include "videt/stereo/regularise.hpp"
 
 namespace videt::stereo {
@@ -13,10 +14,7 @@ void median_filter_rows(const DisparityQ& in, int window, int y_begin, int y_end
                         std::int16_t* scratch, SimdLevel level) {
     const int w = in.width();
     const int h = in.height();
-    if (window <= 1) {
-        for (int y = y_begin; y < y_end; ++y) std::copy(in.row(y), in.row(y) + w, out.row(y));
-        return;
-    }
+    if (window <= 1) return copy_rows(in, y_begin, y_end, out);
     if (window == 3) {  // the default: sorted columns, vectorised per SIMD level
         const kernels::Kernels& k = kernels::kernels_for(level);
         kernels::Median3Row job;

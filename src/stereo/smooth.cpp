@@ -2,6 +2,7 @@
 #include <cstring>
 
 #include "kernels/kernels.hpp"
+#include "copy_rows.hpp"
 #include "videt/stereo/regularise.hpp"
 
 namespace videt::stereo {
@@ -9,10 +10,7 @@ namespace videt::stereo {
 void vertical_median_rows(const DisparityQ& in, int window, int y_begin, int y_end, DisparityQ& out,
                           SimdLevel level) {
     const int w = in.width(), h = in.height();
-    if (window <= 1) {
-        for (int y = y_begin; y < y_end; ++y) std::copy(in.row(y), in.row(y) + w, out.row(y));
-        return;
-    }
+    if (window <= 1) return copy_rows(in, y_begin, y_end, out);
     const kernels::Kernels& k = kernels::kernels_for(level);
     kernels::MedianTaps job;
     job.taps = window;
@@ -28,10 +26,7 @@ void vertical_median_rows(const DisparityQ& in, int window, int y_begin, int y_e
 void horizontal_median_rows(const DisparityQ& in, int window, int y_begin, int y_end, DisparityQ& out,
                             std::int16_t* scratch, SimdLevel level) {
     const int w = in.width();
-    if (window <= 1) {
-        for (int y = y_begin; y < y_end; ++y) std::copy(in.row(y), in.row(y) + w, out.row(y));
-        return;
-    }
+    if (window <= 1) return copy_rows(in, y_begin, y_end, out);
     const kernels::Kernels& k = kernels::kernels_for(level);
     kernels::MedianTaps job;
     job.taps = window;
