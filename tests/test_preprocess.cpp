@@ -53,7 +53,7 @@ TEST(Preprocess, NormalisedIsGrayMinusRoundedMeanAndTextureIsVarianceThreshold) 
     ImageU8 norm(33, 19), tex(33, 19);
     BoxSumRows box;
     const double threshold = 5000.0;  // near the median variance of uniform noise (~5461)
-    preprocess_rows(img, 7, threshold, 0, 19, box, norm, tex);
+    preprocess_rows(img, 7, threshold, 0, 19, box, norm, &tex);
     int textured = 0;
     for (int y = 0; y < 19; ++y)
         for (int x = 0; x < 33; ++x) {
@@ -74,7 +74,7 @@ TEST(Preprocess, NormalisedIsGrayMinusRoundedMeanAndTextureIsVarianceThreshold) 
 TEST(Preprocess, FlatImageHasNoTextureAndZeroNormalisedLevel) {
     ImageU8 img(20, 10, 1, 77), norm(20, 10), tex(20, 10);
     BoxSumRows box;
-    preprocess_rows(img, 9, 0.5, 0, 10, box, norm, tex);
+    preprocess_rows(img, 9, 0.5, 0, 10, box, norm, &tex);
     for (std::size_t i = 0; i < img.size(); ++i) {
         EXPECT_EQ(norm.data()[i], 128);
         EXPECT_EQ(tex.data()[i], 0);

@@ -89,19 +89,23 @@ TEST_P(SimdEquivalence, PreprocessingMatchesScalar) {
         const ImageU8 img = test::random_image(w, h, 5u + w);
         ImageU8 n0(w, h), t0(w, h), n1(w, h), t1(w, h);
         BoxSumRows box;
-        preprocess_rows(img, window, 1000.0, 0, h, box, n0, t0, SimdLevel::scalar);
-        preprocess_rows(img, window, 1000.0, 0, h, box, n1, t1, GetParam());
+        preprocess_rows(img, window, 1000.0, 0, h, box, n0, &t0, SimdLevel::scalar);
+        preprocess_rows(img, window, 1000.0, 0, h, box, n1, &t1, GetParam());
         EXPECT_TRUE(n0 == n1);
         EXPECT_TRUE(t0 == t1);
     }
 }
 
 TEST_P(SimdEquivalence, MatcherOnRandomPairsOfOddSizes) {
-    for (auto [w, h, max_d, window] : {std::tuple{97, 31, 40, 9}, {33, 17, 31, 3}, {211, 45, 100, 15}, {64, 9, 63, 7}}) {
+    // Ranges of 32 and 64 disparities exactly (no padding lanes), padded ones, and one whose right
+    // winners are still in flight when the row ends.
+    for (auto [w, h, min_d, max_d, window] :
+         {std::tuple{97, 31, 8, 40, 9}, {33, 17, 6, 31, 3}, {211, 45, 20, 100, 15}, {64, 9, 12, 63, 7},
+          {70, 12, 0, 63, 9}, {50, 11, 0, 31, 5}, {48, 10, 0, 47, 9}, {81, 13, 17, 48, 11}}) {
         const ImageU8 l = test::random_image(w, h, 100u + w), r = test::random_image(w, h, 200u + w);
         StereoParams p;
         p.max_disparity = max_d;
-        p.min_disparity = max_d / 5;
+        p.min_disparity = min_d;
         p.window = window;
         expect_same(run(l, r, p, SimdLevel::scalar), run(l, r, p, GetParam(), 2),
                     std::to_string(w) + "x" + std::to_string(h));

@@ -55,8 +55,7 @@ struct StereoMatcher::Impl {
     int width, height;
     ThreadPool& pool;
     const kernels::Kernels& kernels;
-    ImageU8 left_norm, right_norm, left_texture;
-    ImageU8 right_texture;  // written by the preprocessing of the right image, not used
+    ImageU8 left_norm, right_norm, left_texture;  // texture: the left view's only (validation)
     DisparityQ semi, regular, smoothed;
     std::vector<Band> bands;
 
@@ -65,7 +64,6 @@ struct StereoMatcher::Impl {
         left_norm.resize(w, h);
         right_norm.resize(w, h);
         left_texture.resize(w, h);
-        right_texture.resize(w, h);
         semi.resize(w, h);
         regular.resize(w, h);
         smoothed.resize(w, h);
@@ -153,9 +151,9 @@ struct StereoMatcher::Impl {
         pool.parallel_for(band_count, [&](int b) {
             Band& band = bands[static_cast<std::size_t>(b)];
             preprocess_rows(left, params.norm_window, params.texture_min_variance, band.y_begin, band.y_end, band.box,
-                            left_norm, left_texture, params.simd);
+                            left_norm, params.texture_check ? &left_texture : nullptr, params.simd);
             preprocess_rows(right, params.norm_window, params.texture_min_variance, band.y_begin, band.y_end, band.box,
-                            right_norm, right_texture, params.simd);
+                            right_norm, nullptr, params.simd);
         });
         stage(Stage::preprocess) = ms_since(t0);
 

@@ -41,9 +41,24 @@ struct WinnerJob {
     std::uint16_t* scratch = nullptr;
 };
 
+// One row step of the box sums (preprocess.hpp). Column sums are stored with `radius` entries
+// of padding on each side: col_sum[radius + x] belongs to image column x. They take the
+// entering row and give back the leaving one (when set); then, when sum is set, the padding
+// replicates the end columns and sum[x] = col_sum[x] + ... + col_sum[x + 2 radius]. The
+// squares are handled likewise when col_sum_sq is set. Exact unsigned 32-bit arithmetic.
+struct BoxRowStep {
+    const std::uint8_t* in = nullptr;
+    const std::uint8_t* out = nullptr;
+    std::uint32_t* col_sum = nullptr;
+    std::uint32_t* col_sum_sq = nullptr;
+    int width = 0, radius = 0;
+    std::uint32_t* sum = nullptr;
+    std::uint32_t* sum_sq = nullptr;
+};
+
 // One row of preprocessing from its window sums (see preprocess.hpp):
 //   normalised = clamp(src - round_half_up(sum / area) + 128, 0, 255)
-//   texture_ok = area * sum_sq - sum^2 >= min_scaled
+//   texture_ok = area * sum_sq - sum^2 >= min_scaled   (when texture_ok is set)
 struct PreprocessRow {
     const std::uint8_t* src = nullptr;
     const std::uint32_t* sum = nullptr;
@@ -97,6 +112,7 @@ struct Kernels {
     // The SAD step and the winners of the row it completes in one pass, the cost row not
     // stored; returns false (and does nothing) where the level has no such kernel for the stride.
     bool (*sad_step_winners)(const SadStep&, const WinnerJob&);
+    void (*box_row_step)(const BoxRowStep&);
     void (*preprocess_row)(const PreprocessRow&);
     void (*median3_row)(const Median3Row&);
     void (*median_taps)(const MedianTaps&);

@@ -12,6 +12,47 @@
 
 namespace {
 
+// Restrict parameters: GCC honours them on parameters only.
+void add_row(const std::uint8_t* __restrict in, std::uint32_t* __restrict col, int width) {
+    for (int x = 0; x < width; ++x) col[x] += in[x];
+}
+void add_squares(const std::uint8_t* __restrict in, std::uint32_t* __restrict col, int width) {
+    for (int x = 0; x < width; ++x) col[x] += std::uint32_t{in[x]} * in[x];
+}
+void replace_row(const std::uint8_t* __restrict in, const std::uint8_t* __restrict out, std::uint32_t* __restrict col,
+                 int width) {
+    for (int x = 0; x < width; ++x) col[x] += std::uint32_t{in[x]} - out[x];
+}
+void replace_squares(const std::uint8_t* __restrict in, const std::uint8_t* __restrict out,
+                     std::uint32_t* __restrict col, int width) {
+    for (int x = 0; x < width; ++x) {
+        const std::uint16_t a = in[x], b = out[x];
+        col[x] += std::uint32_t{static_cast<std::uint16_t>(a * a)} - std::uint32_t{static_cast<std::uint16_t>(b * b)};
+    }
+}
+// sum[x] = col[x] + ... + col[x + span], one pass per tap (vectorises; the rows stay in L1).
+void window_sums(const std::uint32_t* __restrict col, int width, int span, std::uint32_t* __restrict sum) {
+    for (int x = 0; x < width; ++x) sum[x] = col[x];
+    for (int i = 1; i <= span; ++i)
+        for (int x = 0; x < width; ++x) sum[x] += col[x + i];
+}
+
+void box_columns(const std::uint8_t* in, const std::uint8_t* out, std::uint32_t* col, int width, int radius,
+                 bool squares, std::uint32_t* sum) {
+    std::uint32_t* body = col + radius;
+    if (!out) squares ? add_squares(in, body, width) : add_row(in, body, width);
+    else squares ? replace_squares(in, out, body, width) : replace_row(in, out, body, width);
+    if (!sum) return;
+    std::fill(col, body, body[0]);
+    std::fill(body + width, body + width + radius, body[width - 1]);
+    window_sums(col, width, 2 * radius, sum);
+}
+
+void box_row_step_impl(const videt::stereo::kernels::BoxRowStep& s) {
+    box_columns(s.in, s.out, s.col_sum, s.width, s.radius, false, s.sum);
+    if (s.col_sum_sq) box_columns(s.in, s.out, s.col_sum_sq, s.width, s.radius, true, s.sum_sq);
+}
+
 void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
     const int n = job.area;
     // round_half_up(s / n) = floor((2 s + n) / (2 n)). The float quotient truncates exactly:
@@ -29,6 +70,13 @@ void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
     std::uint8_t* __restrict texture_ok = job.texture_ok;
     const double min_scaled = job.min_scaled;
     const int width = job.width;
+    if (!texture_ok) {
+        for (int x = 0; x < width; ++x) {
+            const int mean = static_cast<int>(float(2 * sum[x] + n) * inv);
+            normalised[x] = static_cast<std::uint8_t>(std::clamp(int(src[x]) - mean + 128, 0, 255));
+        }
+        return;
+    }
     for (int x = 0; x < width; ++x) {
         const float q = float(2 * sum[x] + n) * inv;
         const int mean = static_cast<int>(q);
