@@ -41,7 +41,7 @@ struct RunOptions {
     std::string synthetic_size = "640x480";
     bool no_pin = false;
     bool no_realtime_priority = false;
-    double spin_us = 50.0;
+    double spin_us = 850.0;
 };
 
 void print_summary(const pipeline::PipelineMetrics& m) {
@@ -152,7 +152,8 @@ void add_run_command(CLI::App& app, Action& action) {
     cmd->add_option("--path", o->path, "The virtual user's path: row:F, raster, line:X0,Y0,X1,Y1 (mm) or a file")
         ->capture_default_str();
     cmd->add_flag("--no-pin", o->no_pin, "Do not pin the haptic thread to its own CPU");
-    cmd->add_option("--spin-us", o->spin_us, "The haptic thread spins this long before each deadline, us")
+    cmd->add_option("--spin-us", o->spin_us,
+                    "The haptic thread spins this long before each deadline (at most 90% of the period), us")
         ->capture_default_str();
     cmd->add_flag("--no-realtime-priority", o->no_realtime_priority, "Do not ask for SCHED_FIFO");
     cmd->callback([o, &action] { action = [o] { return run(*o); }; });

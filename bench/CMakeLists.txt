@@ -14,3 +14,8 @@ target_link_libraries(bench_haptic_tick PRIVATE videt benchmark::benchmark)
 add_executable(bench_relief bench_relief.cpp)
 target_link_libraries(bench_relief PRIVATE videt benchmark::benchmark nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_relief PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}")
+
+# How long the machine takes a CPU away from a spinning real-time thread (the floor under the
+# haptic loop's timing, issue 6). Run by hand: build/bench/bench_cpu_gaps --seconds 60.
+add_executable(bench_cpu_gaps bench_cpu_gaps.cpp)
+target_link_libraries(bench_cpu_gaps PRIVATE Threads::Threads)

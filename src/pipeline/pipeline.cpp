@@ -589,7 +589,7 @@ PipelineResult run_pipeline(StereoSource& source, const PipelineOptions& o) {
             p.sched_priority = 80;
             fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
         }
-        const double spin_s = std::clamp(o.haptic_spin_s, 0.0, period);
+        const double spin_s = std::clamp(o.haptic_spin_s, 0.0, 0.9 * period);
         TraceRow row{};
         FixedHistogram& deviation = haptic.period_deviation_ms();
         FixedHistogram& tick_ms = haptic_tick_ms;

@@ -62,8 +62,12 @@ struct PipelineOptions {
     // for SCHED_FIFO; both are best effort (reported in the metrics).
     bool pin_threads = true;
     bool realtime_priority = true;
-    // The haptic thread sleeps until this long before each deadline, then spins to it (s).
-    double haptic_spin_s = 50e-6;
+    // The haptic thread sleeps until this long before each deadline, then spins to it (s); at
+    // most 90% of the control period, so that a SCHED_FIFO thread stays under the kernel's
+    // real-time throttling budget (950 ms per second). Waking from a sleep is what is late on a
+    // busy or virtual machine; spinning most of the period hides it (docs/realtime.md), at the
+    // cost of that share of one CPU.
+    double haptic_spin_s = 850e-6;
     std::FILE* status = nullptr;               // live status line (a terminal), null: none
     const std::atomic<bool>* stop = nullptr;   // set (by a signal handler) to end the run early
     // Simulated clock: keep every trace row in memory too (PipelineResult::rows), for tests.
