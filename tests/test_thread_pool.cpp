@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <stdexcept>
 #include <vector>
 
@@ -50,4 +52,22 @@ TEST(ThreadPool, UsesMoreThanOneThreadWhenGiven) {
         --inside;
     });
     EXPECT_EQ(max_inside.load(), 2);
+}
+
+TEST(ThreadPool, WakesWorkersThatStoppedSpinning) {
+    // Idle workers spin for 200 us, then block: jobs posted after longer pauses still run on
+    // every thread, and a pool destroyed while its workers block or spin joins them.
+    ThreadPool pool(3);
+    for (int round = 0; round < 5; ++round) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(round % 2 == 0 ? 5 : 0));
+        std::vector<std::atomic<int>> hits(64);
+        pool.parallel_for(64, [&](int i) { hits[static_cast<std::size_t>(i)]++; });
+        for (auto& h : hits) ASSERT_EQ(h.load(), 1) << "round " << round;
+    }
+    { ThreadPool spinning(2); spinning.parallel_for(2, [](int) {}); }  // destroyed mid-spin
+    {
+        ThreadPool blocked(2);
+        blocked.parallel_for(2, [](int) {});
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
 }

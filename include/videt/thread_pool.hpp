@@ -2,7 +2,11 @@
 // ThreadPool: a fixed set of persistent worker threads that run an indexed job in parallel.
 // parallel_for(n, fn) calls fn(i) for every i in [0, n) and returns when all are done; the
 // calling thread takes part, so a pool of size 1 runs everything inline. Exceptions thrown by
-// fn are rethrown (the first one) in the caller. Nothing is allocated per call.
+// fn are rethrown (the first one) in the caller. Nothing is allocated per call. Idle workers
+// and the waiting caller spin for up to 200 us before they block: the stages of one frame
+// follow each other within microseconds, and waking a blocked thread can take longer than a
+// stage (tens to hundreds of microseconds on a virtual machine).
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -49,9 +53,9 @@ private:
     const std::function<void(int)>* job_ = nullptr;
     int task_count_ = 0;
     int next_task_ = 0;
-    int tasks_done_ = 0;
-    std::size_t generation_ = 0;
-    bool stopping_ = false;
+    std::atomic<int> tasks_done_{0};
+    std::atomic<std::size_t> generation_{0};  // changed under mutex_; read without it while spinning
+    std::atomic<bool> stopping_{false};
     std::exception_ptr error_;
 };
 

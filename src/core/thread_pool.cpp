@@ -1,8 +1,26 @@
 #include "videt/thread_pool.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 namespace videt {
+namespace {
+
+// Busy-waits until done() or for at most 200 us; returns done().
+template <class Done>
+bool spin_until(Done&& done) {
+    using Clock = std::chrono::steady_clock;
+    const auto until = Clock::now() + std::chrono::microseconds(200);
+    for (int i = 1;; ++i) {
+        if (done()) return true;
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+        if (i % 64 == 0 && Clock::now() > until) return done();
+    }
+}
+
+}  // namespace
 
 int ThreadPool::hardware_threads() {
     return std::max(1u, std::thread::hardware_concurrency());
@@ -45,6 +63,11 @@ void ThreadPool::worker_loop() {
     std::unique_lock lock(mutex_);
     std::size_t seen = 0;  // generation_ at construction: a job posted before this thread starts still runs here
     for (;;) {
+        if (!stopping_ && generation_ == seen) {
+            lock.unlock();
+            spin_until([&] { return stopping_ || generation_ != seen; });
+            lock.lock();
+        }
         wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
         if (stopping_) return;
         seen = generation_;
@@ -62,6 +85,11 @@ void ThreadPool::run(int n, const std::function<void(int)>& job) {
     ++generation_;
     wake_.notify_all();
     execute_tasks(lock);
+    if (tasks_done_ != n) {
+        lock.unlock();
+        spin_until([&] { return tasks_done_ == n; });
+        lock.lock();
+    }
     done_.wait(lock, [&] { return tasks_done_ == task_count_; });
     job_ = nullptr;
     task_count_ = 0;
