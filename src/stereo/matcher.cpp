@@ -47,7 +47,7 @@ struct Band {
     std::vector<std::int16_t> median_scratch;
     struct alignas(64) Block { std::uint16_t v[32]; };
     std::vector<Block> winner_scratch;  // 2 * stride 16-bit values, 64-byte aligned
-    double match_ms = 0, validate_ms = 0, subpixel_ms = 0;
+    double match_ms = 0, validate_ms = 0, subpixel_ms = 0, median_ms = 0, fill_ms = 0, smooth_ms = 0;
 };
 
 struct StereoMatcher::Impl {
@@ -165,39 +165,46 @@ struct StereoMatcher::Impl {
             stage(Stage::subpixel) = std::max(stage(Stage::subpixel), band.subpixel_ms);
         }
 
-        t0 = Clock::now();
-        const int median = params.median_window;
+        // Regularisation in two passes over the bands: median and fill of each band's rows, then
+        // (after the rows no band could fill are taken from their neighbours) both smoothing
+        // passes and the conversion to pixels. The horizontal pass writes `semi`, free by then,
+        // so that no band overwrites rows another band's vertical pass still reads.
         pool.parallel_for(band_count, [&](int b) {
             Band& band = bands[static_cast<std::size_t>(b)];
-            median_filter_rows(semi, median, band.y_begin, band.y_end, regular, band.median_scratch.data(), params.simd);
-        });
-        stage(Stage::median) = ms_since(t0);
-
-        t0 = Clock::now();
-        if (params.fill) {
-            pool.parallel_for(band_count, [&](int b) {
-                const Band& band = bands[static_cast<std::size_t>(b)];
+            auto t = Clock::now();
+            median_filter_rows(semi, params.median_window, band.y_begin, band.y_end, regular,
+                               band.median_scratch.data(), params.simd);
+            band.median_ms = ms_since(t);
+            t = Clock::now();
+            if (params.fill)
                 for (int y = band.y_begin; y < band.y_end; ++y) fill_row(regular.row(y), width, params.fill_max_gradient);
-            });
-            fill_empty_rows(regular);
-        }
-        stage(Stage::fill) = ms_since(t0);
-
+            band.fill_ms = ms_since(t);
+        });
         t0 = Clock::now();
+        if (params.fill) fill_empty_rows(regular);
+        const double empty_rows_ms = ms_since(t0);
         const int smooth = params.smooth_window;
-        if (smooth > 1) {
-            pool.parallel_for(band_count, [&](int b) {
-                const Band& band = bands[static_cast<std::size_t>(b)];
+        pool.parallel_for(band_count, [&](int b) {
+            Band& band = bands[static_cast<std::size_t>(b)];
+            const auto t = Clock::now();
+            const DisparityQ* dense = &regular;
+            if (smooth > 1) {
                 vertical_median_rows(regular, smooth, band.y_begin, band.y_end, smoothed, params.simd);
-            });
-            pool.parallel_for(band_count, [&](int b) {
-                Band& band = bands[static_cast<std::size_t>(b)];
-                horizontal_median_rows(smoothed, smooth, band.y_begin, band.y_end, regular, band.median_scratch.data(),
+                horizontal_median_rows(smoothed, smooth, band.y_begin, band.y_end, semi, band.median_scratch.data(),
                                        params.simd);
-            });
+                dense = &semi;
+            }
+            for (int y = band.y_begin; y < band.y_end; ++y)
+                kernels.quarters_to_pixels(dense->row(y), width, result.disparity.row(y));
+            band.smooth_ms = ms_since(t);
+        });
+        stage(Stage::median) = stage(Stage::fill) = stage(Stage::smooth) = 0;
+        for (const Band& band : bands) {
+            stage(Stage::median) = std::max(stage(Stage::median), band.median_ms);
+            stage(Stage::fill) = std::max(stage(Stage::fill), band.fill_ms);
+            stage(Stage::smooth) = std::max(stage(Stage::smooth), band.smooth_ms);
         }
-        for (int y = 0; y < height; ++y) kernels.quarters_to_pixels(regular.row(y), width, result.disparity.row(y));
-        stage(Stage::smooth) = ms_since(t0);
+        stage(Stage::fill) += empty_rows_ms;
     }
 };
 
