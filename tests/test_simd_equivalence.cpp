@@ -50,8 +50,7 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
         std::uniform_int_distribution<int> cost(0, 40);  // small range: many ties
         std::vector<std::uint16_t> costs(static_cast<std::size_t>(w) * stride);
         for (auto& c : costs) c = static_cast<std::uint16_t>(cost(rng));
-        struct alignas(64) Block { std::uint16_t v[32]; };
-        std::vector<Block> scratch(static_cast<std::size_t>(2 * stride / 32));
+        std::vector<std::uint32_t> records(2 * static_cast<std::size_t>(w));
         struct Out {
             std::vector<std::int16_t> left_d, right_d;
             std::vector<std::uint16_t> left_cost;
@@ -71,7 +70,7 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
             j.cost_before = o.cost_before.data();
             j.cost_after = o.cost_after.data();
             j.right_d = o.right_d.data();
-            j.scratch = scratch.data()->v;
+            j.records = records.data();
             k.winners(j);
             return o;
         };

@@ -45,8 +45,6 @@ struct Band {
     std::vector<std::uint16_t> left_cost, claimed_cost;
     std::vector<std::int32_t> claimed_by;
     std::vector<std::int16_t> median_scratch;
-    struct alignas(64) Block { std::uint16_t v[32]; };
-    std::vector<Block> winner_scratch;  // 2 * stride 16-bit values, 64-byte aligned
     double match_ms = 0, validate_ms = 0, subpixel_ms = 0, median_ms = 0, fill_ms = 0, smooth_ms = 0;
 };
 
@@ -75,7 +73,6 @@ struct StereoMatcher::Impl {
             band.y_end = h * (b + 1) / band_count;
             band.sad.configure(w, h, p.min_disparity, p.max_disparity, p.window, p.simd);
             band.median_scratch.resize(static_cast<std::size_t>(3 * w + 16));
-            band.winner_scratch.resize(static_cast<std::size_t>(2 * band.sad.stride() / 32));
             band.left_d.resize(static_cast<std::size_t>(w));
             band.cost_before.resize(static_cast<std::size_t>(w));
             band.cost_after.resize(static_cast<std::size_t>(w));
@@ -100,7 +97,6 @@ struct StereoMatcher::Impl {
         winners.cost_before = p.subpixel ? band.cost_before.data() : nullptr;
         winners.cost_after = p.subpixel ? band.cost_after.data() : nullptr;
         winners.right_d = p.left_right_check ? band.right_d.data() : nullptr;
-        winners.scratch = band.winner_scratch.data()->v;
         for (int y = band.y_begin; y < band.y_end; ++y) {
             auto t0 = Clock::now();
             if (y == band.y_begin) band.sad.start(left_norm, right_norm, y, &winners); else band.sad.next(&winners);

@@ -30,6 +30,7 @@ void SadRowCost::configure(int width, int height, int min_disparity, int max_dis
     for (auto* row : {&right_in_, &right_out_}) row->assign(columns + stride_, 0);
     column_.assign(columns * stride_, 0);
     cost_.assign(static_cast<std::size_t>(width) * stride_, 0xFFFF);
+    records_.assign(2 * static_cast<std::size_t>(width), 0);
 }
 
 void SadRowCost::load_row(int image_row, std::uint8_t* left_row, std::uint8_t* right_row) const {
@@ -83,7 +84,7 @@ void SadRowCost::step(int row_in, int row_out, bool with_cost, const WinnerRow* 
     j.cost_before = winners->cost_before;
     j.cost_after = winners->cost_after;
     j.right_d = winners->right_d;
-    j.scratch = winners->scratch;
+    j.records = records_.data();
     if (k.sad_step_winners(s, j)) return;
     k.sad_step(s);
     k.winners(j);

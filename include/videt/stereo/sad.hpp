@@ -16,15 +16,13 @@ namespace videt::stereo {
 // Where SadRowCost writes the winners of each row when asked (validate.hpp gives their meaning):
 // left winner and its cost per pixel; the costs at the winner's d - 1 and d + 1 for the
 // sub-pixel fit (subpixel.hpp; kNoNeighbourCost where d is at an end of its range; may be
-// null); the right view's winners (may be null). scratch: 2 * padded_disparities() 16-bit
-// values, 64-byte aligned.
+// null); the right view's winners (may be null).
 struct WinnerRow {
     std::int16_t* left_d = nullptr;
     std::uint16_t* left_cost = nullptr;
     std::uint16_t* cost_before = nullptr;
     std::uint16_t* cost_after = nullptr;
     std::int16_t* right_d = nullptr;
-    std::uint16_t* scratch = nullptr;
 };
 
 class SadRowCost {
@@ -64,6 +62,7 @@ private:
     std::vector<std::uint8_t> left_in_, right_in_, left_out_, right_out_;
     std::vector<std::uint16_t> column_;  // (width + 2r) x stride: column sums of |L - R|
     std::vector<std::uint16_t> cost_;    // width x stride: window costs of the current row
+    std::vector<std::uint32_t> records_; // 2 x width: scratch of the winner kernels
 };
 
 }  // namespace videt::stereo

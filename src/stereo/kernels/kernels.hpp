@@ -29,7 +29,8 @@ struct SadStep {
 // select_left_winners; when cost_before/cost_after are set, the winner's neighbours' costs at
 // d - 1 and d + 1 for the sub-pixel fit (kNoNeighbourCost where d is at either end of its
 // range); right winners as select_right_winners when right_d is set.
-// scratch: 2 * stride 16-bit values, 64-byte aligned.
+// records: 2 * width 32-bit values of scratch, which a level's fused kernel may use (the AVX-512
+// one writes each pixel's results there as one record and spreads them out after the row).
 struct WinnerJob {
     const std::uint16_t* cost = nullptr;
     int width = 0, stride = 0, min_disparity = 0, disparity_count = 0;
@@ -38,7 +39,7 @@ struct WinnerJob {
     std::uint16_t* cost_before = nullptr;
     std::uint16_t* cost_after = nullptr;
     std::int16_t* right_d = nullptr;
-    std::uint16_t* scratch = nullptr;
+    std::uint32_t* records = nullptr;
 };
 
 // One row step of the box sums (preprocess.hpp). Column sums are stored with `radius` entries

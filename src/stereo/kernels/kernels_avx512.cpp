@@ -66,6 +66,21 @@ struct OpsAvx512 {
 // for up to 64 disparities (C = 1 or 2 vectors), with every value in registers: lanes are read
 // out with permutes instead of through memory, and the leaving row is always present (the
 // caller passes rows of zeros for the first row of a band). Same results, bit for bit.
+// The records of fused_sad_winners to the output rows (vectorised by the compiler).
+void spread_records(const std::uint32_t* __restrict records, int width, int min_d, std::int16_t* __restrict left_d,
+                    std::uint16_t* __restrict left_cost, std::uint16_t* __restrict before,
+                    std::uint16_t* __restrict after) {
+    for (int x = 0; x < width; ++x) {
+        left_d[x] = static_cast<std::int16_t>(static_cast<std::uint16_t>(records[2 * x]) + min_d);
+        left_cost[x] = static_cast<std::uint16_t>(records[2 * x] >> 16);
+    }
+    if (!before) return;
+    for (int x = 0; x < width; ++x) {
+        before[x] = static_cast<std::uint16_t>(records[2 * x + 1]);
+        after[x] = static_cast<std::uint16_t>(records[2 * x + 1] >> 16);
+    }
+}
+
 template <int C, bool Padded, bool Sub, bool Right>
 void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
     static_assert(C == 1 || C == 2);
@@ -77,10 +92,11 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
     const std::uint8_t* const left_in = s.left_in;
     const std::uint8_t* const left_out = s.left_out;
     const int width = j.width, min_d = j.min_disparity, count = j.disparity_count;
-    std::int16_t* const left_d = j.left_d;
-    std::uint16_t* const left_cost = j.left_cost;
-    std::uint16_t* const cost_before = j.cost_before;
-    std::uint16_t* const cost_after = j.cost_after;
+    // Per pixel x, two 32-bit records: [2x] = lane of the left winner | its cost << 16,
+    // [2x + 1] = the costs before | after it << 16; spread into the output rows after the row
+    // (one pointer and two stores per pixel instead of four of each: the loop is bound by the
+    // instructions it issues). Right winners are stored as lanes, min_d added after the row.
+    std::uint32_t* const records = j.records;
     std::int16_t* const right_d = j.right_d;
 
     const __m512i ones = _mm512_set1_epi16(-1);
@@ -135,10 +151,8 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
     auto neighbours = [&](int x) {
         const __m512i pick = _mm512_set1_epi32(held_pick);
         const __m512i both = C == 2 ? _mm512_permutex2var_epi16(held[0], pick, held[C - 1]) : _mm512_permutexvar_epi16(pick, held[0]);
-        const unsigned pair = static_cast<unsigned>(_mm_cvtsi128_si32(_mm512_castsi512_si128(both))) | ~held_keep;
         static_assert(videt::stereo::kNoNeighbourCost == 0xFFFF);  // what ~keep gives outside [1, last)
-        cost_before[x] = static_cast<std::uint16_t>(pair);
-        cost_after[x] = static_cast<std::uint16_t>(pair >> 16);
+        records[2 * x + 1] = static_cast<unsigned>(_mm_cvtsi128_si32(_mm512_castsi512_si128(both))) | ~held_keep;
     };
 
     // Winners of pixel x from its costs (cost[]); Full: every lane has a right pixel.
@@ -146,10 +160,7 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
         __m512i v[C];
         for (int c = 0; c < C; ++c) v[c] = Padded ? _mm512_mask_blend_epi16(padding[c], cost[c], ones) : cost[c];
         const int last = Full ? count - 1 : std::min(count - 1, x - min_d);
-        if (!Full && last < 0) {
-            left_d[x] = -1;
-            left_cost[x] = 0xFFFF;
-        }
+        if (!Full && last < 0) records[2 * x] = static_cast<std::uint16_t>(-1 - min_d) | 0xFFFF0000u;  // d = -1
         int k = 0;
         if (Full || last >= 0) {
             __m512i w[C];
@@ -167,13 +178,12 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
                 C == 2 ? _cvtmask64_u64(_mm512_kunpackd(_mm512_cmpeq_epi16_mask(w[C - 1], target), hits_lo))
                        : _cvtmask32_u32(hits_lo);
             k = __builtin_ctzll(hits);  // hits is never 0: some lane holds the minimum
-            left_d[x] = static_cast<std::int16_t>(min_d + k);
-            left_cost[x] = static_cast<std::uint16_t>(_mm_cvtsi128_si32(mn));
+            records[2 * x] = static_cast<unsigned>(k) | static_cast<unsigned>(_mm_cvtsi128_si32(mn)) << 16;
         }
         if constexpr (Sub) {  // lanes k - 1 and k + 1: read out by one permute, one pixel later
             if (x > 0) neighbours(x - 1);
             held_keep = 0u - static_cast<unsigned>(static_cast<unsigned>(k - 1) < static_cast<unsigned>(last - 1));
-            const int at = std::min(std::max(k, 1), 32 * C - 2);
+            const int at = k + (k < 1) - (k > 32 * C - 2);  // clamp to [1, 32 C - 2] without a branch
             held_pick = static_cast<int>(static_cast<unsigned>(at + 1) << 16 | static_cast<unsigned>(at - 1));
             for (int c = 0; c < C; ++c) held[c] = cost[c];
         }
@@ -192,7 +202,7 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
             const __m512i lane = C == 2 ? _mm512_permutex2var_epi16(best_k[0], emit_lane, best_k[C - 1])
                                         : _mm512_permutexvar_epi16(emit_lane, best_k[0]);
             const auto kr = static_cast<std::uint16_t>(_mm_cvtsi128_si32(_mm512_castsi512_si128(lane)));
-            right_d[x - min_d - (count - 1)] = static_cast<std::int16_t>(min_d + kr);
+            right_d[x - min_d - (count - 1)] = static_cast<std::int16_t>(kr);
         }
     };
 
@@ -214,7 +224,9 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
     }
     if constexpr (Sub)
         if (width > 0) neighbours(width - 1);
+    spread_records(records, width, min_d, j.left_d, j.left_cost, Sub ? j.cost_before : nullptr, Sub ? j.cost_after : nullptr);
     if constexpr (!Right) return;
+    for (int xr = 0; xr < width - full_begin; ++xr) right_d[xr] = static_cast<std::int16_t>(right_d[xr] + min_d);
     // The right pixels still in flight, then those with no candidate at all.
     alignas(64) std::uint16_t lanes[32 * C];
     for (int c = 0; c < C; ++c) _mm512_store_si512(lanes + 32 * c, best_k[c]);
@@ -235,7 +247,7 @@ void fused_sad_winners_for(const SadStep& s, const WinnerJob& j) {
 }
 
 bool sad_step_winners_avx512(const SadStep& s, const WinnerJob& j) {
-    if (!s.right_out) return sad_step_winners_simd<OpsAvx512>(s, j);
+    if (!s.right_out || !j.records) return sad_step_winners_simd<OpsAvx512>(s, j);
     const bool padded = j.disparity_count != s.stride;
     switch (s.stride) {
         case 32: return padded ? fused_sad_winners_for<1, true>(s, j) : fused_sad_winners_for<1, false>(s, j), true;
