@@ -22,6 +22,7 @@ void BoxSumRows::start(const ImageU8& image, int radius, int y, bool squares, Si
     col_sum_sq_.assign(squares ? padded : 0, 0);
     sum_.resize(w);
     sum_sq_.resize(squares ? w : 0);
+    runs_.resize(static_cast<std::size_t>(kernels::box_run_rows(radius)) * padded);
     for (int j = -radius; j <= radius; ++j) step(clamp_index(y + j, image.height()), -1, j == radius);
 }
 
@@ -41,6 +42,7 @@ void BoxSumRows::step(int row_in, int row_out, bool with_sums) {
     s.radius = radius_;
     s.sum = with_sums ? sum_.data() : nullptr;
     s.sum_sq = with_sums && squares_ ? sum_sq_.data() : nullptr;
+    s.runs = runs_.data();
     static_cast<const kernels::Kernels*>(kernels_)->box_row_step(s);
 }
 

@@ -30,7 +30,7 @@ private:
     int y_ = 0;
     bool squares_ = true;
     // Column sums with `radius` padding entries on each side; window sums of the current row.
-    std::vector<std::uint32_t> col_sum_, col_sum_sq_, sum_, sum_sq_;
+    std::vector<std::uint32_t> col_sum_, col_sum_sq_, sum_, sum_sq_, runs_;
 };
 
 // Offset added to the mean-subtracted gray level so it fits an unsigned byte (saturated).

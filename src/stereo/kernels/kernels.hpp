@@ -47,6 +47,7 @@ struct WinnerJob {
 // entering row and give back the leaving one (when set); then, when sum is set, the padding
 // replicates the end columns and sum[x] = col_sum[x] + ... + col_sum[x + 2 radius]. The
 // squares are handled likewise when col_sum_sq is set. Exact unsigned 32-bit arithmetic.
+// runs: scratch of box_run_rows(radius) * (width + 2 radius) values.
 struct BoxRowStep {
     const std::uint8_t* in = nullptr;
     const std::uint8_t* out = nullptr;
@@ -55,7 +56,14 @@ struct BoxRowStep {
     int width = 0, radius = 0;
     std::uint32_t* sum = nullptr;
     std::uint32_t* sum_sq = nullptr;
+    std::uint32_t* runs = nullptr;
 };
+// Rows of BoxRowStep::runs scratch for a radius: the doubling runs 2, 4, ... <= window.
+constexpr int box_run_rows(int radius) {
+    int rows = 0;
+    for (int length = 2; length <= 2 * radius + 1; length *= 2) ++rows;
+    return rows;
+}
 
 // One row of preprocessing from its window sums (see preprocess.hpp):
 //   normalised = clamp(src - round_half_up(sum / area) + 128, 0, 255)

@@ -30,27 +30,54 @@ void replace_squares(const std::uint8_t* __restrict in, const std::uint8_t* __re
         col[x] += std::uint32_t{static_cast<std::uint16_t>(a * a)} - std::uint32_t{static_cast<std::uint16_t>(b * b)};
     }
 }
-// sum[x] = col[x] + ... + col[x + span], one pass per tap (vectorises; the rows stay in L1).
-void window_sums(const std::uint32_t* __restrict col, int width, int span, std::uint32_t* __restrict sum) {
-    for (int x = 0; x < width; ++x) sum[x] = col[x];
-    for (int i = 1; i <= span; ++i)
-        for (int x = 0; x < width; ++x) sum[x] += col[x + i];
+void add_shifted(const std::uint32_t* __restrict a, const std::uint32_t* __restrict b, int n,
+                 std::uint32_t* __restrict out) {
+    for (int x = 0; x < n; ++x) out[x] = a[x] + b[x];
+}
+void accumulate(const std::uint32_t* __restrict a, int n, std::uint32_t* __restrict out) {
+    for (int x = 0; x < n; ++x) out[x] += a[x];
+}
+
+// sum[x] = col[x] + ... + col[x + span] by doubling: runs of 2, 4, 8, ... columns, each one pass
+// over the row from the previous, then the window as the sum of the runs its length's bits
+// name (7 = 4 + 2 + 1): O(log window) vectorised passes. runs: (log2(span + 1) - 1) rows of
+// width + span values.
+void window_sums(const std::uint32_t* col, int width, int span, std::uint32_t* sum, std::uint32_t* runs) {
+    const int window = span + 1;
+    const int row = width + span;
+    const std::uint32_t* run = col;  // runs of length `length` starting at each x
+    bool started = false;
+    int offset = 0;                  // columns of the window already summed into `sum`
+    for (int length = 1;; length *= 2) {
+        if (window & length) {
+            if (!started) std::copy(run + offset, run + offset + width, sum);
+            else accumulate(run + offset, width, sum);
+            started = true;
+            offset += length;
+        }
+        if (2 * length > window) break;
+        std::uint32_t* next = runs;
+        runs += row;
+        const int n = row - (2 * length - 1);  // runs of 2 * length that fit
+        add_shifted(run, run + length, n, next);
+        run = next;
+    }
 }
 
 void box_columns(const std::uint8_t* in, const std::uint8_t* out, std::uint32_t* col, int width, int radius,
-                 bool squares, std::uint32_t* sum) {
+                 bool squares, std::uint32_t* sum, std::uint32_t* runs) {
     std::uint32_t* body = col + radius;
     if (!out) squares ? add_squares(in, body, width) : add_row(in, body, width);
     else squares ? replace_squares(in, out, body, width) : replace_row(in, out, body, width);
     if (!sum) return;
     std::fill(col, body, body[0]);
     std::fill(body + width, body + width + radius, body[width - 1]);
-    window_sums(col, width, 2 * radius, sum);
+    window_sums(col, width, 2 * radius, sum, runs);
 }
 
 void box_row_step_impl(const videt::stereo::kernels::BoxRowStep& s) {
-    box_columns(s.in, s.out, s.col_sum, s.width, s.radius, false, s.sum);
-    if (s.col_sum_sq) box_columns(s.in, s.out, s.col_sum_sq, s.width, s.radius, true, s.sum_sq);
+    box_columns(s.in, s.out, s.col_sum, s.width, s.radius, false, s.sum, s.runs);
+    if (s.col_sum_sq) box_columns(s.in, s.out, s.col_sum_sq, s.width, s.radius, true, s.sum_sq, s.runs);
 }
 
 void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
