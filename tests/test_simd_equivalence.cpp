@@ -13,6 +13,7 @@
 #include "videt/stereo/matcher.hpp"
 #include "videt/stereo/preprocess.hpp"
 #include "videt/stereo/sad.hpp"
+#include "videt/stereo/validate.hpp"
 
 using namespace videt;
 using namespace videt::stereo;
@@ -125,6 +126,44 @@ TEST_P(SimdEquivalence, MatcherOnEveryMiddleburyScene) {
         ++scenes;
     }
     EXPECT_EQ(scenes, 13);
+}
+
+TEST_P(SimdEquivalence, OwnChecksAndClaimsEqualTheOnePassValidation) {
+    // The matcher's validation (own checks of the level, then the claims of the accepted pixels)
+    // against validate_row, on random rows with many ties, rejections and conflicts.
+    std::mt19937 rng(5);
+    for (int trial = 0; trial < 300; ++trial) {
+        const int w = 17 + trial % 53;
+        std::uniform_int_distribution<int> disp(-1, 12), cost(0, 30), bit(0, 5);
+        std::vector<std::int16_t> d(w), dr(w + 1, -1);
+        std::vector<std::uint16_t> c(w);
+        std::vector<std::uint8_t> tex(w);
+        for (int x = 0; x < w; ++x) {
+            d[x] = static_cast<std::int16_t>(std::min(disp(rng), x));
+            dr[x] = static_cast<std::int16_t>(disp(rng));
+            c[x] = static_cast<std::uint16_t>(cost(rng));
+            tex[x] = bit(rng) != 0;
+        }
+        for (int variant = 0; variant < 8; ++variant) {
+            const bool lr = variant & 1, unique = variant & 2, texture = variant & 4;
+            std::vector<std::uint8_t> expected(w), got(w);
+            std::vector<std::int32_t> claimed(w), accepted(w + 16);
+            std::vector<std::uint16_t> claimed_cost(w);
+            validate_row(w, d.data(), c.data(), texture ? tex.data() : nullptr, lr ? dr.data() : nullptr, 1,
+                         unique ? claimed.data() : nullptr, claimed_cost.data(), expected.data());
+            kernels::OwnChecksRow own;
+            own.disparity = d.data();
+            own.texture_ok = texture ? tex.data() : nullptr;
+            own.right_d = lr ? dr.data() : nullptr;
+            own.tolerance = 1;
+            own.width = w;
+            own.reason = got.data();
+            own.accepted = accepted.data();
+            const int n = kernels::kernels_for(GetParam()).own_checks_row(own);
+            if (unique) claim_accepted(accepted.data(), n, w, d.data(), c.data(), got.data(), claimed.data(), claimed_cost.data());
+            ASSERT_EQ(expected, got) << "trial " << trial << " variant " << variant;
+        }
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Levels, SimdEquivalence, ::testing::ValuesIn(kVectorLevels),

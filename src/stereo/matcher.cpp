@@ -43,7 +43,7 @@ struct Band {
     std::vector<std::int16_t> left_d, right_d;
     std::vector<std::uint16_t> cost_before, cost_after;
     std::vector<std::uint16_t> left_cost, claimed_cost;
-    std::vector<std::int32_t> claimed_by;
+    std::vector<std::int32_t> claimed_by, accepted;
     std::vector<std::int16_t> median_scratch;
     double match_ms = 0, validate_ms = 0, subpixel_ms = 0, median_ms = 0, fill_ms = 0, smooth_ms = 0;
 };
@@ -76,10 +76,11 @@ struct StereoMatcher::Impl {
             band.left_d.resize(static_cast<std::size_t>(w));
             band.cost_before.resize(static_cast<std::size_t>(w));
             band.cost_after.resize(static_cast<std::size_t>(w));
-            band.right_d.resize(static_cast<std::size_t>(w));
+            band.right_d.resize(static_cast<std::size_t>(w) + 1, -1);  // one past: kernels may read it
             band.left_cost.resize(static_cast<std::size_t>(w));
             band.claimed_cost.resize(static_cast<std::size_t>(w));
             band.claimed_by.resize(static_cast<std::size_t>(w));
+            band.accepted.resize(static_cast<std::size_t>(w) + 16);
         }
     }
 
@@ -104,9 +105,20 @@ struct StereoMatcher::Impl {
 
             t0 = Clock::now();
             std::uint8_t* reason = result.rejection.row(y);
-            validate_row(width, band.left_d.data(), band.left_cost.data(), p.texture_check ? left_texture.row(y) : nullptr,
-                         p.left_right_check ? band.right_d.data() : nullptr, p.left_right_tolerance_px,
-                         p.uniqueness_check ? band.claimed_by.data() : nullptr, band.claimed_cost.data(), reason);
+            // validate_row, in two steps: each pixel's own checks (vectorised), then the
+            // uniqueness claims of the pixels they accepted.
+            kernels::OwnChecksRow own;
+            own.disparity = band.left_d.data();
+            own.texture_ok = p.texture_check ? left_texture.row(y) : nullptr;
+            own.right_d = p.left_right_check ? band.right_d.data() : nullptr;
+            own.tolerance = p.left_right_tolerance_px;
+            own.width = width;
+            own.reason = reason;
+            own.accepted = band.accepted.data();
+            const int accepted = kernels.own_checks_row(own);
+            if (p.uniqueness_check)
+                claim_accepted(band.accepted.data(), accepted, width, band.left_d.data(), band.left_cost.data(), reason,
+                               band.claimed_by.data(), band.claimed_cost.data());
             band.validate_ms += ms_since(t0);
 
             t0 = Clock::now();

@@ -88,6 +88,27 @@ void uniqueness_check(int width, const std::int16_t* disparity, const std::uint1
         if (reason[x] == to_byte(Rejection::none)) claim(x, x - disparity[x], cost, reason, claimed_by, claimed_cost);
 }
 
+void claim_accepted(const std::int32_t* accepted, int count, int width, const std::int16_t* disparity,
+                    const std::uint16_t* cost, std::uint8_t* reason, std::int32_t* claimed_by,
+                    std::uint16_t* claimed_cost) {
+    std::fill(claimed_by, claimed_by + width, -1);
+    // A right pixel beyond every one claimed so far is free: take it without reading it back
+    // (on surfaces x - d grows along the row, so reading back would tie each claim to the
+    // previous one's store).
+    int furthest = -1;
+    for (int i = 0; i < count; ++i) {
+        const int x = accepted[i];
+        const int xr = x - disparity[x];
+        if (xr > furthest) {
+            furthest = xr;
+            claimed_by[xr] = x;
+            claimed_cost[xr] = cost[x];
+        } else {
+            claim(x, xr, cost, reason, claimed_by, claimed_cost);
+        }
+    }
+}
+
 void validate_row(int width, const std::int16_t* disparity, const std::uint16_t* cost, const std::uint8_t* texture_ok,
                   const std::int16_t* right_disparity, int tolerance_px, std::int32_t* claimed_by,
                   std::uint16_t* claimed_cost, std::uint8_t* reason) {

@@ -53,6 +53,12 @@ void validate_row(int width, const std::int16_t* disparity, const std::uint16_t*
                   const std::int16_t* right_disparity, int tolerance_px, std::int32_t* claimed_by,
                   std::uint16_t* claimed_cost, std::uint8_t* reason);
 
+// The uniqueness claims of uniqueness_check, taken only by the pixels listed in `accepted` (in
+// x order: those that passed every other check), so that no branch looks at the others.
+void claim_accepted(const std::int32_t* accepted, int count, int width, const std::int16_t* disparity,
+                    const std::uint16_t* cost, std::uint8_t* reason, std::int32_t* claimed_by,
+                    std::uint16_t* claimed_cost);
+
 constexpr std::uint8_t to_byte(Rejection r) { return static_cast<std::uint8_t>(r); }
 
 }  // namespace videt::stereo

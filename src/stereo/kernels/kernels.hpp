@@ -114,6 +114,21 @@ struct SemiDenseRow {
     float* pixels = nullptr;
 };
 
+// The checks of one row that look at each pixel alone (validate.hpp): reason[x] = border where
+// disparity is -1, else texture where texture_ok (if set) is 0, else left_right where the right
+// view's winner right_d[x - d] (if set) is -1 or more than `tolerance` px from d, else none. The
+// accepted x are written to `accepted` in order; returns their count. right_d must be readable
+// one entry past width; accepted needs width + 16 entries.
+struct OwnChecksRow {
+    const std::int16_t* disparity = nullptr;
+    const std::uint8_t* texture_ok = nullptr;
+    const std::int16_t* right_d = nullptr;
+    int tolerance = 0;
+    int width = 0;
+    std::uint8_t* reason = nullptr;
+    std::int32_t* accepted = nullptr;
+};
+
 struct Kernels {
     SimdLevel level;
     void (*sad_step)(const SadStep&);
@@ -128,6 +143,7 @@ struct Kernels {
     void (*semi_dense_row)(const SemiDenseRow&);
     // px = quarters / 4 for a row of quarter-pixel disparities, +inf where -1.
     void (*quarters_to_pixels)(const std::int16_t* quarters, int width, float* pixels);
+    int (*own_checks_row)(const OwnChecksRow&);
 };
 
 // The kernels of a level (best resolved to the widest supported). The caller checks support.

@@ -73,7 +73,7 @@ struct MedianOpsAvx2 {
 const Kernels& avx2_kernels() {
     static const Kernels k{SimdLevel::avx2, sad_step_simd<OpsAvx2>, winners_simd<OpsAvx2>, sad_step_winners_simd<OpsAvx2>, box_row_step_impl, preprocess_row_impl,
                            median3_row_impl,
-                           median_taps_impl<MedianOpsAvx2>, semi_dense_row_impl, quarters_to_pixels_impl};
+                           median_taps_impl<MedianOpsAvx2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl};
     return k;
 }
 

@@ -256,6 +256,41 @@ bool sad_step_winners_avx512(const SadStep& s, const WinnerJob& j) {
     }
 }
 
+// own_checks_row (kernels.hpp) 16 pixels at a time, without branches: the right view's winner
+// by a gather (32-bit words at 2-byte steps, hence one readable entry past the row), the
+// accepted pixels compressed into the list in a register and stored whole.
+int own_checks_row_avx512(const OwnChecksRow& j) {
+    const int width = j.width;
+    const __m512i step = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512i tolerance = _mm512_set1_epi32(j.tolerance);
+    const __m512i zero = _mm512_setzero_si512();
+    int n = 0, x = 0;
+    for (; x + 16 <= width; x += 16) {
+        const __m512i d = _mm512_cvtepi16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.disparity + x)));
+        const __m512i xs = _mm512_add_epi32(_mm512_set1_epi32(x), step);
+        const __mmask16 border = _mm512_cmplt_epi32_mask(d, zero);
+        __mmask16 textureless = 0, inconsistent = 0;
+        if (j.texture_ok)
+            textureless = _mm512_cmpeq_epi32_mask(
+                _mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(j.texture_ok + x))), zero);
+        if (j.right_d) {
+            const __m512i xr = _mm512_mask_sub_epi32(xs, static_cast<__mmask16>(~border), xs, d);  // x - d, or x
+            const __m512i words = _mm512_i32gather_epi32(xr, j.right_d, 2);
+            const __m512i dr = _mm512_srai_epi32(_mm512_slli_epi32(words, 16), 16);
+            inconsistent = _mm512_cmplt_epi32_mask(dr, zero) |
+                           _mm512_cmpgt_epi32_mask(_mm512_abs_epi32(_mm512_sub_epi32(dr, d)), tolerance);
+        }
+        __m512i r = _mm512_maskz_mov_epi32(inconsistent, _mm512_set1_epi32(3));
+        r = _mm512_mask_mov_epi32(r, textureless, _mm512_set1_epi32(2));
+        r = _mm512_mask_mov_epi32(r, border, _mm512_set1_epi32(1));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(j.reason + x), _mm512_cvtepi32_epi8(r));
+        const __mmask16 accepted = _mm512_cmpeq_epi32_mask(r, zero);
+        _mm512_storeu_si512(j.accepted + n, _mm512_maskz_compress_epi32(accepted, xs));
+        n += __builtin_popcount(accepted);
+    }
+    return own_checks_from(j, x, n);  // the last pixels as the reference does them
+}
+
 // Signed 16-bit min/max for the median network.
 struct MedianOpsAvx512 {
     using V = __m512i;
@@ -273,7 +308,8 @@ struct MedianOpsAvx512 {
 const Kernels& avx512_kernels() {
     static const Kernels k{SimdLevel::avx512, sad_step_simd<OpsAvx512>, winners_simd<OpsAvx512>, sad_step_winners_avx512, box_row_step_impl, preprocess_row_impl,
                            median3_row_impl,
-                           median_taps_impl<MedianOpsAvx512>, semi_dense_row_impl, quarters_to_pixels_impl};
+                           median_taps_impl<MedianOpsAvx512>, semi_dense_row_impl, quarters_to_pixels_impl,
+                           own_checks_row_avx512};
     return k;
 }
 

@@ -61,7 +61,7 @@ bool no_fused_step(const SadStep&, const WinnerJob&) { return false; }
 
 const Kernels& scalar_kernels() {
     static const Kernels k{SimdLevel::scalar,  sad_step_scalar,  winners_scalar, no_fused_step,
-                           box_row_step_impl, preprocess_row_impl, median3_row_impl, median_taps_impl<ScalarMedianOps>, semi_dense_row_impl, quarters_to_pixels_impl};
+                           box_row_step_impl, preprocess_row_impl, median3_row_impl, median_taps_impl<ScalarMedianOps>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl};
     return k;
 }
 

@@ -70,7 +70,7 @@ struct MedianOpsSse2 {
 const Kernels& sse2_kernels() {
     static const Kernels k{SimdLevel::sse2, sad_step_simd<OpsSse2>, winners_simd<OpsSse2>, sad_step_winners_simd<OpsSse2>, box_row_step_impl, preprocess_row_impl,
                            median3_row_impl,
-                           median_taps_impl<MedianOpsSse2>, semi_dense_row_impl, quarters_to_pixels_impl};
+                           median_taps_impl<MedianOpsSse2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl};
     return k;
 }
 

@@ -5,6 +5,7 @@
 // gives the same bits.
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 
@@ -146,6 +147,27 @@ void semi_dense_quarters_body(const std::int16_t* __restrict d, const std::uint1
         const int accepted = -static_cast<int>(reason[x] == 0);
         q[x] = static_cast<std::int16_t>(((4 * d[x] + offset) & accepted) | ~accepted);  // -1 where rejected
     }
+}
+
+// Pixels [x, width) of own_checks_row, appended to the n accepted so far; returns the count.
+int own_checks_from(const videt::stereo::kernels::OwnChecksRow& j, int x, int n) {
+    for (; x < j.width; ++x) {
+        const int d = j.disparity[x];
+        std::uint8_t r = 0;
+        if (d < 0) r = 1;                                   // border
+        else if (j.texture_ok && !j.texture_ok[x]) r = 2;   // texture
+        else if (j.right_d) {
+            const int dr = j.right_d[x - d];
+            if (dr < 0 || std::abs(dr - d) > j.tolerance) r = 3;  // left_right
+        }
+        j.reason[x] = r;
+        if (r == 0) j.accepted[n++] = x;
+    }
+    return n;
+}
+
+[[maybe_unused]] int own_checks_row_impl(const videt::stereo::kernels::OwnChecksRow& j) {  // (AVX-512 has its own)
+    return own_checks_from(j, 0, 0);
 }
 
 void semi_dense_row_impl(const videt::stereo::kernels::SemiDenseRow& j) {
