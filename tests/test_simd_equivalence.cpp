@@ -134,16 +134,7 @@ TEST_P(SimdEquivalence, OwnChecksAndClaimsEqualTheOnePassValidation) {
     std::mt19937 rng(5);
     for (int trial = 0; trial < 300; ++trial) {
         const int w = 17 + trial % 53;
-        std::uniform_int_distribution<int> disp(-1, 12), cost(0, 30), bit(0, 5);
-        std::vector<std::int16_t> d(w), dr(w + 1, -1);
-        std::vector<std::uint16_t> c(w);
-        std::vector<std::uint8_t> tex(w);
-        for (int x = 0; x < w; ++x) {
-            d[x] = static_cast<std::int16_t>(std::min(disp(rng), x));
-            dr[x] = static_cast<std::int16_t>(disp(rng));
-            c[x] = static_cast<std::uint16_t>(cost(rng));
-            tex[x] = bit(rng) != 0;
-        }
+        const auto [d, dr, c, tex] = test::random_validation_row(rng, w);
         for (int variant = 0; variant < 8; ++variant) {
             const bool lr = variant & 1, unique = variant & 2, texture = variant & 4;
             std::vector<std::uint8_t> expected(w), got(w);

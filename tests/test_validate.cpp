@@ -5,6 +5,8 @@
 #include <random>
 #include <vector>
 
+#include "reference.hpp"
+
 using namespace videt::stereo;
 
 namespace {
@@ -120,16 +122,7 @@ TEST(Validate, OnePassEqualsTheChecksInSequence) {
     std::mt19937 rng(8);
     for (int trial = 0; trial < 200; ++trial) {
         const int w = 50 + trial % 17;
-        std::uniform_int_distribution<int> disp(-1, 12), cost(0, 30), bit(0, 5);
-        std::vector<std::int16_t> d(w), dr(w);
-        std::vector<std::uint16_t> c(w);
-        std::vector<std::uint8_t> tex(w);
-        for (int x = 0; x < w; ++x) {
-            d[x] = static_cast<std::int16_t>(std::min(disp(rng), x));
-            dr[x] = static_cast<std::int16_t>(disp(rng));
-            c[x] = static_cast<std::uint16_t>(cost(rng));
-            tex[x] = bit(rng) != 0;
-        }
+        const auto [d, dr, c, tex] = videt::test::random_validation_row(rng, w);
         for (int variant = 0; variant < 4; ++variant) {
             const bool lr = variant & 1, unique = variant & 2;
             std::vector<std::uint8_t> a(w), b(w);
