@@ -107,7 +107,7 @@ TEST(Regularise, SeparableMedianEqualsBruteForceOnEverySimdLevel) {
         for (auto [w, h, window] : {std::tuple{71, 23, 15}, {40, 19, 3}, {7, 30, 9}, {33, 5, 11}, {1, 4, 5}}) {
             DisparityQ in(w, h), mid(w, h), out(w, h);
             for (std::size_t i = 0; i < in.size(); ++i) in.data()[i] = static_cast<std::int16_t>(v(rng));
-            std::vector<std::int16_t> scratch(static_cast<std::size_t>(w + window));
+            std::vector<std::int16_t> scratch(static_cast<std::size_t>(horizontal_median_scratch(w, window)));
             vertical_median_rows(in, window, 0, h, mid, level);
             horizontal_median_rows(mid, window, 0, h, out, scratch.data(), level);
             const int r = window / 2;
@@ -134,7 +134,7 @@ TEST(Regularise, SeparableMedianKeepsAStepEdgeAndRemovesAStreak) {
     for (int y = 0; y < 40; ++y)
         for (int x = 0; x < 60; ++x) in(x, y) = x < 30 ? 40 : 120;
     for (int x = 10; x < 25; ++x) in(x, 20) = 90;
-    std::vector<std::int16_t> scratch(80);
+    std::vector<std::int16_t> scratch(static_cast<std::size_t>(horizontal_median_scratch(60, 15)));
     vertical_median_rows(in, 15, 0, 40, mid);
     horizontal_median_rows(mid, 15, 0, 40, out, scratch.data());
     for (int y = 0; y < 40; ++y)

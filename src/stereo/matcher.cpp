@@ -72,7 +72,8 @@ struct StereoMatcher::Impl {
             band.y_begin = h * b / band_count;
             band.y_end = h * (b + 1) / band_count;
             band.sad.configure(w, h, p.min_disparity, p.max_disparity, p.window, p.simd);
-            band.median_scratch.resize(static_cast<std::size_t>(3 * w + 16));
+            band.median_scratch.resize(static_cast<std::size_t>(
+                std::max(3 * w + 16, horizontal_median_scratch(w, std::max(p.smooth_window, 1)))));
             band.left_d.resize(static_cast<std::size_t>(w));
             band.cost_before.resize(static_cast<std::size_t>(w));
             band.cost_after.resize(static_cast<std::size_t>(w));

@@ -30,11 +30,12 @@ void fill_row(std::int16_t* disparity, int width, double max_gradient);
 // copy), borders replicated — the vertical pass over rows [y_begin, y_end) into `out`, then the
 // horizontal pass. It levels the row-to-row streaks that a scanline fill leaves and the residual
 // matching noise, while a straight depth edge (a step) passes through a median unchanged.
-// scratch: width + window values.
+// scratch: horizontal_median_scratch(width, window) values.
 void vertical_median_rows(const DisparityQ& in, int window, int y_begin, int y_end, DisparityQ& out,
                           SimdLevel level = SimdLevel::best);
 void horizontal_median_rows(const DisparityQ& in, int window, int y_begin, int y_end, DisparityQ& out,
                             std::int16_t* scratch, SimdLevel level = SimdLevel::best);
+constexpr int horizontal_median_scratch(int width, int window) { return 3 * width + 3 * window + 8; }
 
 // Rows that fill_row left entirely unknown take the nearest filled row above or below
 // (the nearer one; the smaller disparity when both are as near).

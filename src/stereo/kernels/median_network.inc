@@ -33,34 +33,44 @@ inline void sort16(typename Ops::V* v, std::index_sequence<I...>) {
     }(), ...);
 }
 
-template <class Ops>
-void median_taps_impl(const videt::stereo::kernels::MedianTaps& job) {
-    using V = typename Ops::V;
+// The median of n taps, or (pair) of the two windows sources[0..n-1] and sources[1..n]: their
+// n - 1 common taps sorted once (s), each median then clamp(its own tap, s[c/2 - 1], s[c/2])
+// with c = n - 1 — the middle of n values is the middle of the common ones moved at most one
+// place by the extra one.
+template <class Ops, bool Pair>
+void median_taps_run(const videt::stereo::kernels::MedianTaps& job) {
     constexpr int L = Ops::lanes;
     const int n = job.taps;
-    auto one = [&](int x) {
-        V v[16];
-        for (int i = 0; i < 15; ++i) v[i] = i < n ? Ops::load(job.sources[i] + x) : Ops::set1(0x7FFF);
-        v[15] = Ops::set1(0x7FFF);
-        sort16<Ops>(v, std::make_index_sequence<63>{});
-        Ops::store(job.out + x, v[n / 2]);
+    auto one = [&]<class O>(int x) {
+        typename O::V v[16];
+        if constexpr (!Pair) {
+            for (int i = 0; i < 15; ++i) v[i] = i < n ? O::load(job.sources[i] + x) : O::set1(0x7FFF);
+            v[15] = O::set1(0x7FFF);
+            sort16<O>(v, std::make_index_sequence<63>{});
+            O::store(job.out + x, v[n / 2]);
+        } else {
+            const int c = n - 1;  // common taps: sources[1..n-1]
+            for (int i = 0; i < 15; ++i) v[i] = i < c ? O::load(job.sources[i + 1] + x) : O::set1(0x7FFF);
+            v[15] = O::set1(0x7FFF);
+            sort16<O>(v, std::make_index_sequence<63>{});
+            const auto lo = v[c / 2 - 1], hi = v[c / 2];
+            O::store(job.out + x, O::max(lo, O::min(O::load(job.sources[0] + x), hi)));
+            O::store(job.out_next + x, O::max(lo, O::min(O::load(job.sources[n] + x), hi)));
+        }
     };
     int x = 0;
-    for (; x + L <= job.width; x += L) one(x);
+    for (; x + L <= job.width; x += L) one.template operator()<Ops>(x);
     if (x < job.width) {
-        if (job.width >= L) {
-            one(job.width - L);  // overlap the last full vector: same inputs, same outputs
-        } else {
-            using S = typename Ops::Scalar;
-            for (; x < job.width; ++x) {
-                typename S::V v[16];
-                for (int i = 0; i < 15; ++i) v[i] = i < n ? job.sources[i][x] : std::int16_t{0x7FFF};
-                v[15] = 0x7FFF;
-                sort16<S>(v, std::make_index_sequence<63>{});
-                job.out[x] = v[n / 2];
-            }
-        }
+        if (job.width >= L) one.template operator()<Ops>(job.width - L);  // overlap the last full vector: same outputs
+        else
+            for (; x < job.width; ++x) one.template operator()<typename Ops::Scalar>(x);
     }
+}
+
+template <class Ops>
+void median_taps_impl(const videt::stereo::kernels::MedianTaps& job) {
+    if (job.out_next && job.taps >= 3) median_taps_run<Ops, true>(job);
+    else median_taps_run<Ops, false>(job);
 }
 
 struct ScalarMedianOps {
