@@ -1,6 +1,6 @@
 // bench_stereo: videt's full VSA against OpenCV StereoBM (9x9, 15x15) and StereoSGBM (3x3), in
 // one process, on the same synthetic textured pairs, with the same thread counts, the methods
-// timed in interleaved rounds.
+// timed in interleaved rounds (a burst of frames each, the first untimed).
 // Prints per configuration: time per frame (median), frames per second, pixel-disparities per
 // second and the speed ratio to StereoBM 9x9; optionally writes JSON and an SVG plot of time per
 // frame against resolution.
@@ -234,15 +234,23 @@ int main(int argc, char** argv) {
                  },
                  1},
             };
-            // Rounds interleave the methods, so that each sees the same machine conditions.
+            // Rounds interleave the methods, so that each sees the same machine conditions. In a
+            // round each method runs a short burst of frames back to back, as a stream at full
+            // rate does, and only the frames after the first are timed: the first one starts
+            // from threads the other method left idle (both pools sleep after a while), and
+            // waking them costs this VM up to a millisecond.
+            constexpr int kBurst = 3;
             std::vector<std::vector<double>> ms(methods.size());
             for (auto& m : methods) m.run();  // warm-up: first-frame allocations, caches
             for (int round = 0; round < repeat; ++round)
                 for (std::size_t i = 0; i < methods.size(); ++i) {
                     if (round % methods[i].every) continue;
-                    const auto t0 = Clock::now();
                     methods[i].run();
-                    ms[i].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+                    for (int f = 1; f < kBurst; ++f) {
+                        const auto t0 = Clock::now();
+                        methods[i].run();
+                        ms[i].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+                    }
                 }
             std::vector<Measurement> rows;
             for (std::size_t i = 0; i < methods.size(); ++i)

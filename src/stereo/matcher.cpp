@@ -99,12 +99,17 @@ struct StereoMatcher::Impl {
         winners.cost_before = p.subpixel ? band.cost_before.data() : nullptr;
         winners.cost_after = p.subpixel ? band.cost_after.data() : nullptr;
         winners.right_d = p.left_right_check ? band.right_d.data() : nullptr;
+        // One clock reading between stages: each ends where the next begins.
+        auto elapsed_ms = [last = Clock::now()]() mutable {
+            const auto now = Clock::now();
+            const double ms = std::chrono::duration<double, std::milli>(now - last).count();
+            last = now;
+            return ms;
+        };
         for (int y = band.y_begin; y < band.y_end; ++y) {
-            auto t0 = Clock::now();
             if (y == band.y_begin) band.sad.start(left_norm, right_norm, y, &winners); else band.sad.next(&winners);
-            band.match_ms += ms_since(t0);
+            band.match_ms += elapsed_ms();
 
-            t0 = Clock::now();
             std::uint8_t* reason = result.rejection.row(y);
             // validate_row, in two steps: each pixel's own checks (vectorised), then the
             // uniqueness claims of the pixels they accepted.
@@ -120,11 +125,10 @@ struct StereoMatcher::Impl {
             if (p.uniqueness_check)
                 claim_accepted(band.accepted.data(), accepted, width, band.left_d.data(), band.left_cost.data(), reason,
                                band.claimed_by.data(), band.claimed_cost.data());
-            band.validate_ms += ms_since(t0);
+            band.validate_ms += elapsed_ms();
 
-            t0 = Clock::now();
             write_semi_dense_row(band, reason, semi.row(y), result.semi_dense.row(y));
-            band.subpixel_ms += ms_since(t0);
+            band.subpixel_ms += elapsed_ms();
         }
     }
 
