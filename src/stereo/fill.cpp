@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 
 #include "videt/stereo/regularise.hpp"
 
@@ -12,6 +13,12 @@ inline int div_round(int a, int b) { return a >= 0 ? (2 * a + b) / (2 * b) : -((
 void fill_row(std::int16_t* d, int width, double max_gradient) {
     int x = 0;
     while (x < width) {
+        // Known values are >= 0 and unknown ones -1: skip four known at a time by their sign bits.
+        for (std::uint64_t four; x + 4 <= width; x += 4) {
+            std::memcpy(&four, d + x, sizeof four);
+            if (four & 0x8000800080008000ull) break;
+        }
+        if (x >= width) break;
         if (d[x] != kInvalidDisparity) {
             ++x;
             continue;
