@@ -18,7 +18,7 @@ void VirtualUser::reset(double start_z_mm, const Vec3& initial_device_force_n) {
     hand_force_ = Vec3::Zero();
     idle_sum_n_ = Vec3::Zero();
     idle_samples_ = 0;
-    carried_n_ = initial_device_force_n.allFinite() ? Vec3(-initial_device_force_n) : Vec3::Zero();
+    carried_n_ = initial_device_force_n.allFinite() ? Vec3(0.0, 0.0, -initial_device_force_n.z()) : Vec3::Zero();
     time_s_ = 0.0;
     travelled_mm_ = 0.0;
     push_wanted_ = 0.0;
@@ -56,7 +56,11 @@ void VirtualUser::step(double dt_s, const Vec3& device_force_n) {
         push_wanted_ = 0.0;
     } else {
         if (idle_samples_ > 0) {
-            carried_n_ = -idle_sum_n_ / static_cast<double>(idle_samples_);
+            // Only its vertical part, like the finger's weight: the wires' sideways pull changes
+            // over the workspace and vanishes in contact (the device then renders the contact
+            // force exactly), so carrying a sideways pull learned at the start would bias the
+            // resistance the arm feels along its way by as much, by direction of travel.
+            carried_n_ = Vec3(0.0, 0.0, -idle_sum_n_.z() / static_cast<double>(idle_samples_));
             idle_samples_ = 0;
         }
         // Vertical force regulation: the push (downward spring load) tracks the wanted push,

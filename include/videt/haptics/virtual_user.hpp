@@ -13,8 +13,8 @@
 //    lift_gain per newton of excess, down to lifting — the way a person lifts over an
 //    obstacle they feel. The hand height moves at most regulation_speed_mm_s.
 //  - Start: the hand holds the finger still for hold_s while the device ramps in, and learns
-//    the force the device pulls with in free space (the wires' minimum tensions), which the
-//    arm then carries, as it would the finger's weight.
+//    the force the device pulls with in free space (the wires' minimum tensions), whose
+//    vertical part the arm then carries, as it would the finger's weight.
 // Units: mm, N, s, kg. Semi-implicit Euler at the physics step.
 #include "videt/haptics/common.hpp"
 #include "videt/haptics/exploration_path.hpp"
@@ -40,8 +40,8 @@ class VirtualUser {
 public:
     VirtualUser(const VirtualUserParams& params, const ExplorationPath& path);
 
-    // Finger and hand at (path start, start_z_mm), at rest, the arm already holding the
-    // finger against `initial_device_force_n` (the pull the device starts with); clock at 0.
+    // Finger and hand at (path start, start_z_mm), at rest, the arm already carrying the
+    // vertical part of `initial_device_force_n` (the pull the device starts with); clock at 0.
     void reset(double start_z_mm, const Vec3& initial_device_force_n = Vec3::Zero());
 
     // Advances the finger by dt_s under `device_force_n` (the cables' pull on the thimble).
@@ -65,7 +65,7 @@ private:
     Vec3 hand_force_ = Vec3::Zero();
     Vec3 idle_sum_n_ = Vec3::Zero();
     long long idle_samples_ = 0;
-    Vec3 carried_n_ = Vec3::Zero();  // learned idle pull, carried by the arm
+    Vec3 carried_n_ = Vec3::Zero();  // learned idle pull (its vertical part), carried by the arm
     double time_s_ = 0.0;
     double travelled_mm_ = 0.0;
     double push_wanted_ = 0.0;
