@@ -69,7 +69,8 @@ void VirtualUser::step(double dt_s, const Vec3& device_force_n) {
         const double resistance = dir.x() * spring.x() + dir.y() * spring.y();
         push_wanted_ = q.push_n - q.lift_gain * std::max(0.0, resistance - q.lift_threshold_n);
         const double push = -spring.z();
-        const double rate = q.regulation_speed_mm_s * std::clamp((push - push_wanted_) / q.push_n, -1.0, 1.0);
+        const double rate = std::clamp(q.regulation_speed_mm_s * (push - push_wanted_) / q.push_n, -q.lowering_speed_mm_s,
+                                       q.max_rise_speed_mm_s);
         hand_.z() += rate * dt_s;  // too much push: raise the hand; too little: lower it
     }
     hand_.x() = hand_xy.x();
