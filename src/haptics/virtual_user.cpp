@@ -69,8 +69,12 @@ void VirtualUser::step(double dt_s, const Vec3& device_force_n) {
         const double resistance = dir.x() * spring.x() + dir.y() * spring.y();
         push_wanted_ = q.push_n - q.lift_gain * std::max(0.0, resistance - q.lift_threshold_n);
         const double push = -spring.z();
-        const double rate = std::clamp(q.regulation_speed_mm_s * (push - push_wanted_) / q.push_n, -q.lowering_speed_mm_s,
-                                       q.max_rise_speed_mm_s);
+        // It rises faster than regulation_speed_mm_s only as far as the finger itself is pushed
+        // up harder than push_n (a model rising under it), not to lift over resistance.
+        const double pushed_up = q.regulation_speed_mm_s * (push - q.push_n) / q.push_n;
+        const double rise_limit = std::max(q.regulation_speed_mm_s, std::min(q.max_rise_speed_mm_s, pushed_up));
+        const double rate = std::clamp(q.regulation_speed_mm_s * (push - push_wanted_) / q.push_n,
+                                       -q.lowering_speed_mm_s, rise_limit);
         hand_.z() += rate * dt_s;  // too much push: raise the hand; too little: lower it
     }
     hand_.x() = hand_xy.x();

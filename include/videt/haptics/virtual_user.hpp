@@ -12,9 +12,10 @@
 //    pull along the path above lift_threshold_n, as at a wall), the wanted push falls by
 //    lift_gain per newton of excess, down to lifting — the way a person lifts over an
 //    obstacle they feel. The hand height moves at regulation_speed_mm_s per push_n of push
-//    error, rising at most at max_rise_speed_mm_s and coming down at most at
-//    lowering_speed_mm_s: a person lowers a finger onto an unknown surface more carefully
-//    than they let a strong push lift it.
+//    error, at most that fast — up to max_rise_speed_mm_s when the finger is pushed up that
+//    much harder than push_n — and comes down at most at lowering_speed_mm_s: a person
+//    lowers a finger onto an unknown surface more carefully than they let a strong push lift
+//    it.
 //  - Start: the hand holds the finger still for hold_s while the device ramps in, and learns
 //    the force the device pulls with in free space (the wires' minimum tensions), whose
 //    vertical part the arm then carries, as it would the finger's weight.
@@ -33,7 +34,7 @@ struct VirtualUserParams {
     double vertical_stiffness_n_per_mm = 0.2;
     double vertical_damping_n_s_per_mm = 0.005; // arm damping ~5 N·s/m
     double regulation_speed_mm_s = 300.0;       // hand height speed for a push error of push_n
-    double max_rise_speed_mm_s = 600.0;         // the hand rises at most this fast (pushed up hard, the arm gives way)
+    double max_rise_speed_mm_s = 600.0;         // pushed up hard, the arm gives way up to this fast
     double lowering_speed_mm_s = 100.0;         // it comes down at most this fast (a guarded approach)
     double lift_threshold_n = 0.2;              // resistance along the way that starts a lift
     double lift_gain = 8.0;                     // N of push given up per N of excess resistance
