@@ -61,6 +61,7 @@ videt_test(test_relief_surface)
 videt_test(test_haptic_safety)
 videt_test(test_plane_stability)
 videt_test(test_exploration)
+videt_test(test_virtual_user)
 videt_test(test_explore_cli)
 add_dependencies(test_explore_cli videt_cli)
 

@@ -166,6 +166,7 @@ ExploreMetrics ExploreSession::run(std::FILE* trace) {
     }
     const auto wall_end = std::chrono::steady_clock::now();
     m.ticks = ticks;
+    m.reflex_lifts = user.bumps();
     m.simulated_s = ticks * period;
     m.wall_s = std::chrono::duration<double>(wall_end - wall_start).count();
     m.simulated_per_wall_s = m.wall_s > 0.0 ? m.simulated_s / m.wall_s : 0.0;
@@ -213,6 +214,7 @@ std::string to_json(const ExploreMetrics& m, int indent) {
         {"position_error_rms_mm", m.position_error_rms_mm},
         {"position_error_max_mm", m.position_error_max_mm},
         {"max_force_n", m.max_force_n},
+        {"reflex_lifts", m.reflex_lifts},
     };
     return j.dump(indent);
 }

@@ -64,6 +64,7 @@ struct ExploreMetrics {
     // Position estimate versus the simulated truth.
     double position_error_rms_mm = 0.0, position_error_max_mm = 0.0;
     double max_force_n = 0.0;  // largest |applied force|
+    long long reflex_lifts = 0;  // the virtual user's wall-reflex lifts (VirtualUser::bumps)
 };
 
 // One kept sample for plots (the thimble as measured, the proxy and the surface under it).

@@ -1,0 +1,107 @@
+// The virtual user on analytic profiles, through the whole simulated chain (device, tension
+// loop, contact) at default settings: its wall reflex lifts it off and over a 10 mm step
+// instead of climbing the step pressed against its face, and stays quiet on a flat raster
+// (turns included) and on a gentle slope; it lowers the finger onto the surface gently.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "videt/haptics/explore_session.hpp"
+#include "videt/haptics/surface.hpp"
+
+namespace videt::haptics {
+namespace {
+
+struct Exploration {
+    ExploreMetrics metrics;
+    std::vector<TraceSample> samples;  // every tick
+};
+
+Exploration explore(const char* device, const Surface& surface, const ExplorationPath& path, double seconds,
+            const VirtualUserParams& user = {}) {
+    ExploreOptions o;
+    o.seconds = seconds;
+    o.plot_every_ticks = 1;
+    o.user = user;
+    ExploreSession session(default_device_config(device), surface, path, o);
+    Exploration r;
+    r.metrics = session.run(nullptr);
+    r.samples = session.samples();
+    return r;
+}
+
+// Ticks in contact with the thimble more than 2 mm below the surface under it: pressed against
+// a wall's face (on a flat or a gentle slope it sinks 0.3-0.8 mm).
+int pressed_on_face(const Exploration& r) {
+    int n = 0;
+    for (const TraceSample& s : r.samples) n += s.contact && s.surface_z_mm - s.z_mm > 2.0;
+    return n;
+}
+
+TEST(WallReflex, LiftsOverATenMillimetreStepInsteadOfPressingItsFace) {
+    const ProfileSurface step = ProfileSurface::step(80.0, 5.0, 15.0);
+    // 2.4 s: the 0.5 s hold, then 30 mm/s from x = 50 to just before the line's end at 110.
+    const ExplorationPath path = ExplorationPath::line(Vec2(50, 60), Vec2(110, 60));
+    VirtualUserParams no_reflex;
+    no_reflex.bump_load_n = std::numeric_limits<double>::infinity();
+    for (const char* device : {"three-wire", "four-wire"}) {
+        SCOPED_TRACE(device);
+        const Exploration with = explore(device, step, path, 2.4);
+        const Exploration without = explore(device, step, path, 2.4, no_reflex);
+        EXPECT_GE(with.metrics.reflex_lifts, 1);
+        EXPECT_EQ(without.metrics.reflex_lifts, 0);
+        // Measured: three-wire 45 ticks against 78 without the reflex, four-wire 40 against 78.
+        EXPECT_LT(pressed_on_face(with), 0.75 * pressed_on_face(without));
+        EXPECT_LT(pressed_on_face(with), 60);
+        EXPECT_LT(with.metrics.rms_z_error_mm, without.metrics.rms_z_error_mm);
+        EXPECT_LT(with.metrics.max_penetration_mm, 1.0);
+        // It got over: the finger ends resting on the top.
+        const TraceSample& end = with.samples.back();
+        EXPECT_TRUE(end.contact);
+        EXPECT_NEAR(end.surface_z_mm, 15.0, 1e-9);
+        EXPECT_NEAR(end.z_mm, 15.0, 1.0);
+    }
+}
+
+TEST(WallReflex, QuietOnAFlatRasterAndAGentleSlope) {
+    const PlaneSurface plane(10.0);
+    const ExplorationPath raster = ExplorationPath::raster(20, 20, 140, 100, 20);  // 4 lines, 6 turns
+    // A 10-degree wedge, 10 mm high.
+    const ProfileSurface wedge = ProfileSurface::wedge(90.0, 10.0 / std::tan(10.0 * M_PI / 180.0), 10.0, 5.0);
+    const ExplorationPath across = ExplorationPath::line(Vec2(30, 60), Vec2(150, 60));
+    for (const char* device : {"one-wire", "three-wire", "four-wire"}) {
+        SCOPED_TRACE(device);
+        const Exploration flat = explore(device, plane, raster, 10.0);
+        EXPECT_EQ(flat.metrics.reflex_lifts, 0);
+        EXPECT_GT(flat.metrics.contact_share, 0.9);
+        const Exploration slope = explore(device, wedge, across, 5.0);
+        EXPECT_EQ(slope.metrics.reflex_lifts, 0);
+        EXPECT_GT(slope.metrics.contact_share, 0.85);
+        EXPECT_EQ(pressed_on_face(slope), 0);
+    }
+}
+
+TEST(VirtualUser, LowersTheFingerGently) {
+    // It starts 10 mm above the plane (ExploreOptions::start_height_above_mm) and comes down.
+    const PlaneSurface plane(10.0);
+    const ExplorationPath path = ExplorationPath::line(Vec2(70, 60), Vec2(90, 60));
+    const VirtualUserParams defaults;
+    for (const char* device : {"one-wire", "three-wire", "four-wire"}) {
+        SCOPED_TRACE(device);
+        const Exploration r = explore(device, plane, path, 1.5);
+        double fastest_down = 0.0;
+        for (std::size_t k = 1; k < r.samples.size(); ++k)
+            fastest_down = std::max(fastest_down, double(r.samples[k - 1].z_mm - r.samples[k].z_mm) /
+                                                      double(r.samples[k].t_s - r.samples[k - 1].t_s));
+        EXPECT_LT(fastest_down, 1.2 * defaults.lowering_speed_mm_s);
+        // Landing at that speed sinks the thimble under 1 mm (at 260 mm/s it was 2.4 mm).
+        EXPECT_LT(r.metrics.max_penetration_mm, 1.0);
+        EXPECT_TRUE(r.samples.back().contact);
+    }
+}
+
+}  // namespace
+}  // namespace videt::haptics
