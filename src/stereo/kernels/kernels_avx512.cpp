@@ -62,10 +62,6 @@ struct OpsAvx512 {
     }
 };
 
-// The fused SAD step and winner selection (sad_step_winners_n in simd_kernels.inc) written out
-// for up to 64 disparities (C = 1 or 2 vectors), with every value in registers: lanes are read
-// out with permutes instead of through memory, and the leaving row is always present (the
-// caller passes rows of zeros for the first row of a band). Same results, bit for bit.
 // The records of fused_sad_winners to the output rows (vectorised by the compiler).
 void spread_records(const std::uint32_t* __restrict records, int width, int min_d, std::int16_t* __restrict left_d,
                     std::uint16_t* __restrict left_cost, std::uint16_t* __restrict before,
@@ -81,6 +77,12 @@ void spread_records(const std::uint32_t* __restrict records, int width, int min_
     }
 }
 
+// The fused SAD step and winner selection (sad_step_winners_n in simd_kernels.inc) written out
+// for up to 64 disparities (C = 1 or 2 vectors), with every value in registers: lanes are read
+// out with permutes instead of through memory, and nothing branches on the data. Padded: lanes
+// past the range; Sub / Right: the sub-pixel neighbours / right winners are wanted. Rows with a
+// leaving row only (the first row of a band goes to the generic kernel). Same results, bit for
+// bit.
 template <int C, bool Padded, bool Sub, bool Right>
 void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
     static_assert(C == 1 || C == 2);
@@ -144,7 +146,7 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
 
     // The sub-pixel neighbours of the previous pixel, from its costs kept in registers: read one
     // pixel later, the permute does not wait for the winner search of its own pixel (measured:
-    // 0.3 ms less a frame at 640x480/64).
+    // match 2.30 -> 2.24 ms at 640x480/64).
     __m512i held[C];
     int held_pick = 0;
     unsigned held_keep = 0;  // all ones where the winner has both neighbours in range
