@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
-#include <vector>
 
 #include "videt/image.hpp"
 
@@ -57,26 +56,5 @@ struct SmoothTexture {
     }
     std::array<std::array<double, 4>, 6> waves{};
 };
-
-// One row of winners to validate, random with many ties, rejections and conflicts: disparity
-// in [-1, 12] (and <= x), right-view winners (width + 1 entries, the last -1), costs in [0, 30],
-// texture flags mostly set.
-struct ValidationRow {
-    std::vector<std::int16_t> disparity, right_disparity;
-    std::vector<std::uint16_t> cost;
-    std::vector<std::uint8_t> texture_ok;
-};
-inline ValidationRow random_validation_row(std::mt19937& rng, int w) {
-    std::uniform_int_distribution<int> disp(-1, 12), cost(0, 30), bit(0, 5);
-    ValidationRow r{std::vector<std::int16_t>(w), std::vector<std::int16_t>(w + 1, -1), std::vector<std::uint16_t>(w),
-                    std::vector<std::uint8_t>(w)};
-    for (int x = 0; x < w; ++x) {
-        r.disparity[x] = static_cast<std::int16_t>(std::min(disp(rng), x));
-        r.right_disparity[x] = static_cast<std::int16_t>(disp(rng));
-        r.cost[x] = static_cast<std::uint16_t>(cost(rng));
-        r.texture_ok[x] = bit(rng) != 0;
-    }
-    return r;
-}
 
 }  // namespace videt::test

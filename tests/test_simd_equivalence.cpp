@@ -9,11 +9,11 @@
 
 #include "stereo/kernels/kernels.hpp"
 #include "reference.hpp"
+#include "validation_support.hpp"
 #include "videt/image_io.hpp"
 #include "videt/stereo/matcher.hpp"
 #include "videt/stereo/preprocess.hpp"
 #include "videt/stereo/sad.hpp"
-#include "videt/stereo/validate.hpp"
 
 using namespace videt;
 using namespace videt::stereo;
@@ -128,31 +128,17 @@ TEST_P(SimdEquivalence, MatcherOnEveryMiddleburyScene) {
     EXPECT_EQ(scenes, 13);
 }
 
-TEST_P(SimdEquivalence, OwnChecksAndClaimsEqualTheOnePassValidation) {
+TEST_P(SimdEquivalence, ValidationEqualsTheChecksInSequence) {
     // The matcher's validation (own checks of the level, then the claims of the accepted pixels)
-    // against validate_row, on random rows with many ties, rejections and conflicts.
+    // against the plain checks one after the other.
     std::mt19937 rng(5);
     for (int trial = 0; trial < 300; ++trial) {
-        const int w = 17 + trial % 53;
-        const auto [d, dr, c, tex] = test::random_validation_row(rng, w);
+        const auto row = test::random_validation_row(rng, 17 + trial % 53);
         for (int variant = 0; variant < 8; ++variant) {
-            const bool lr = variant & 1, unique = variant & 2, texture = variant & 4;
-            std::vector<std::uint8_t> expected(w), got(w);
-            std::vector<std::int32_t> claimed(w), accepted(w + 16);
-            std::vector<std::uint16_t> claimed_cost(w);
-            validate_row(w, d.data(), c.data(), texture ? tex.data() : nullptr, lr ? dr.data() : nullptr, 1,
-                         unique ? claimed.data() : nullptr, claimed_cost.data(), expected.data());
-            kernels::OwnChecksRow own;
-            own.disparity = d.data();
-            own.texture_ok = texture ? tex.data() : nullptr;
-            own.right_d = lr ? dr.data() : nullptr;
-            own.tolerance = 1;
-            own.width = w;
-            own.reason = got.data();
-            own.accepted = accepted.data();
-            const int n = kernels::kernels_for(GetParam()).own_checks_row(own);
-            if (unique) claim_accepted(accepted.data(), n, w, d.data(), c.data(), got.data(), claimed.data(), claimed_cost.data());
-            ASSERT_EQ(expected, got) << "trial " << trial << " variant " << variant;
+            const test::Checks checks{(variant & 4) != 0, (variant & 1) != 0, (variant & 2) != 0};
+            ASSERT_EQ(test::reasons_in_sequence(row, checks),
+                      test::reasons_as_the_matcher(row, checks, kernels::kernels_for(GetParam())))
+                << "trial " << trial << " variant " << variant;
         }
     }
 }

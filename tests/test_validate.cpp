@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "reference.hpp"
+#include "validation_support.hpp"
 
 using namespace videt::stereo;
 
@@ -118,22 +118,17 @@ TEST(Validate, UniquenessKeepsTheBetterOfTwoClaimsOnOneRightPixel) {
     EXPECT_EQ(run(90, 40), std::pair(kNone, kNone));
 }
 
-TEST(Validate, OnePassEqualsTheChecksInSequence) {
+TEST(Validate, TheMatchersPathEqualsTheChecksInSequence) {
+    // The matcher validates a row in two steps: each pixel's own checks (scalar reference kernel
+    // here; every SIMD level in test_simd_equivalence), then the claims of the accepted pixels.
     std::mt19937 rng(8);
     for (int trial = 0; trial < 200; ++trial) {
-        const int w = 50 + trial % 17;
-        const auto [d, dr, c, tex] = videt::test::random_validation_row(rng, w);
-        for (int variant = 0; variant < 4; ++variant) {
-            const bool lr = variant & 1, unique = variant & 2;
-            std::vector<std::uint8_t> a(w), b(w);
-            std::vector<std::int32_t> claimed(w);
-            std::vector<std::uint16_t> claimed_cost(w);
-            reject_border_and_texture(w, d.data(), tex.data(), a.data());
-            if (lr) left_right_check(w, d.data(), dr.data(), 1, a.data());
-            if (unique) uniqueness_check(w, d.data(), c.data(), a.data(), claimed.data(), claimed_cost.data());
-            validate_row(w, d.data(), c.data(), tex.data(), lr ? dr.data() : nullptr, 1, unique ? claimed.data() : nullptr,
-                         claimed_cost.data(), b.data());
-            ASSERT_EQ(a, b) << "trial " << trial << " variant " << variant;
+        const auto row = videt::test::random_validation_row(rng, 50 + trial % 17);
+        for (int variant = 0; variant < 8; ++variant) {
+            const videt::test::Checks checks{(variant & 4) != 0, (variant & 1) != 0, (variant & 2) != 0};
+            ASSERT_EQ(videt::test::reasons_in_sequence(row, checks),
+                      videt::test::reasons_as_the_matcher(row, checks, kernels::scalar_kernels()))
+                << "trial " << trial << " variant " << variant;
         }
     }
 }

@@ -111,8 +111,8 @@ struct StereoMatcher::Impl {
             band.match_ms += elapsed_ms();
 
             std::uint8_t* reason = result.rejection.row(y);
-            // validate_row, in two steps: each pixel's own checks (vectorised), then the
-            // uniqueness claims of the pixels they accepted.
+            // Validation (validate.hpp) in two steps: each pixel's own checks (vectorised), then
+            // the uniqueness claims of the pixels they accepted.
             kernels::OwnChecksRow own;
             own.disparity = band.left_d.data();
             own.texture_ok = p.texture_check ? left_texture.row(y) : nullptr;

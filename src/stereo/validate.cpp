@@ -109,32 +109,4 @@ void claim_accepted(const std::int32_t* accepted, int count, int width, const st
     }
 }
 
-void validate_row(int width, const std::int16_t* disparity, const std::uint16_t* cost, const std::uint8_t* texture_ok,
-                  const std::int16_t* right_disparity, int tolerance_px, std::int32_t* claimed_by,
-                  std::uint16_t* claimed_cost, std::uint8_t* reason) {
-    constexpr auto kNone = to_byte(Rejection::none);
-    if (claimed_by) std::fill(claimed_by, claimed_by + width, -1);
-    for (int x = 0; x < width; ++x) {
-        const int d = disparity[x];
-        if (d < 0) {
-            reason[x] = to_byte(Rejection::border);
-            continue;
-        }
-        if (texture_ok && !texture_ok[x]) {
-            reason[x] = to_byte(Rejection::texture);
-            continue;
-        }
-        const int xr = x - d;
-        if (right_disparity) {
-            const int dr = right_disparity[xr];
-            if (dr < 0 || std::abs(dr - d) > tolerance_px) {
-                reason[x] = to_byte(Rejection::left_right);
-                continue;
-            }
-        }
-        reason[x] = kNone;
-        if (claimed_by) claim(x, xr, cost, reason, claimed_by, claimed_cost);
-    }
-}
-
 }  // namespace videt::stereo

@@ -45,16 +45,10 @@ void left_right_check(int width, const std::int16_t* disparity, const std::int16
 void uniqueness_check(int width, const std::int16_t* disparity, const std::uint16_t* cost, std::uint8_t* reason,
                       std::int32_t* claimed_by, std::uint16_t* claimed_cost);
 
-// All checks of one row in a single pass, as the matcher runs them: the same reasons as
-// reject_border_and_texture, then left_right_check (when right_disparity is set), then
-// uniqueness_check (when claimed_by is set) — each pixel's own checks do not depend on the
-// other pixels, and uniqueness claims are taken in x order either way.
-void validate_row(int width, const std::int16_t* disparity, const std::uint16_t* cost, const std::uint8_t* texture_ok,
-                  const std::int16_t* right_disparity, int tolerance_px, std::int32_t* claimed_by,
-                  std::uint16_t* claimed_cost, std::uint8_t* reason);
-
 // The uniqueness claims of uniqueness_check, taken only by the pixels listed in `accepted` (in
-// x order: those that passed every other check), so that no branch looks at the others.
+// x order: those that passed every other check), so that no branch looks at the others. The
+// matcher validates a row with this after each pixel's own checks (kernels' own_checks_row):
+// the same reasons as the checks above run in sequence.
 void claim_accepted(const std::int32_t* accepted, int count, int width, const std::int16_t* disparity,
                     const std::uint16_t* cost, std::uint8_t* reason, std::int32_t* claimed_by,
                     std::uint16_t* claimed_cost);

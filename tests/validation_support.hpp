@@ -1,0 +1,76 @@
+#pragma once
+// Random rows of winners to validate, and their rejection reasons two ways: the plain checks
+// run one after the other (validate.hpp), and the matcher's path (a SIMD level's own checks,
+// then the claims of the accepted pixels).
+#include <algorithm>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "stereo/kernels/kernels.hpp"
+#include "videt/stereo/validate.hpp"
+
+namespace videt::test {
+
+// One row with many ties, rejections and conflicts: disparity in [-1, 12] (and <= x),
+// right-view winners (width + 1 entries, the last -1), costs in [0, 30], texture flags mostly
+// set.
+struct ValidationRow {
+    std::vector<std::int16_t> disparity, right_disparity;
+    std::vector<std::uint16_t> cost;
+    std::vector<std::uint8_t> texture_ok;
+    int width() const { return static_cast<int>(disparity.size()); }
+};
+inline ValidationRow random_validation_row(std::mt19937& rng, int w) {
+    std::uniform_int_distribution<int> disp(-1, 12), cost(0, 30), bit(0, 5);
+    ValidationRow r{std::vector<std::int16_t>(w), std::vector<std::int16_t>(w + 1, -1), std::vector<std::uint16_t>(w),
+                    std::vector<std::uint8_t>(w)};
+    for (int x = 0; x < w; ++x) {
+        r.disparity[x] = static_cast<std::int16_t>(std::min(disp(rng), x));
+        r.right_disparity[x] = static_cast<std::int16_t>(disp(rng));
+        r.cost[x] = static_cast<std::uint16_t>(cost(rng));
+        r.texture_ok[x] = bit(rng) != 0;
+    }
+    return r;
+}
+
+// Which checks run.
+struct Checks {
+    bool texture = true, left_right = true, uniqueness = true;
+};
+
+inline std::vector<std::uint8_t> reasons_in_sequence(const ValidationRow& r, Checks checks) {
+    const int w = r.width();
+    std::vector<std::uint8_t> reason(w);
+    std::vector<std::int32_t> claimed(w);
+    std::vector<std::uint16_t> claimed_cost(w);
+    stereo::reject_border_and_texture(w, r.disparity.data(), checks.texture ? r.texture_ok.data() : nullptr,
+                                      reason.data());
+    if (checks.left_right) stereo::left_right_check(w, r.disparity.data(), r.right_disparity.data(), 1, reason.data());
+    if (checks.uniqueness)
+        stereo::uniqueness_check(w, r.disparity.data(), r.cost.data(), reason.data(), claimed.data(), claimed_cost.data());
+    return reason;
+}
+
+inline std::vector<std::uint8_t> reasons_as_the_matcher(const ValidationRow& r, Checks checks,
+                                                         const stereo::kernels::Kernels& level) {
+    const int w = r.width();
+    std::vector<std::uint8_t> reason(w);
+    std::vector<std::int32_t> claimed(w), accepted(w + 16);
+    std::vector<std::uint16_t> claimed_cost(w);
+    stereo::kernels::OwnChecksRow own;
+    own.disparity = r.disparity.data();
+    own.texture_ok = checks.texture ? r.texture_ok.data() : nullptr;
+    own.right_d = checks.left_right ? r.right_disparity.data() : nullptr;
+    own.tolerance = 1;
+    own.width = w;
+    own.reason = reason.data();
+    own.accepted = accepted.data();
+    const int n = level.own_checks_row(own);
+    if (checks.uniqueness)
+        stereo::claim_accepted(accepted.data(), n, w, r.disparity.data(), r.cost.data(), reason.data(), claimed.data(),
+                               claimed_cost.data());
+    return reason;
+}
+
+}  // namespace videt::test
