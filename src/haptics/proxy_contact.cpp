@@ -143,22 +143,17 @@ Vec3 ProxyContact::slide(const Surface& surface, const Vec3& goal, Vec3& normal,
 
 void ProxyContact::update(const Surface* surface, const Vec3& thimble_mm, const Vec3& velocity_mm_s, ProxyState& out) {
     out.constraints = 0;
-    if (!thimble_mm.allFinite()) {
+    auto no_contact = [&] {
         out.proxy_mm = proxy_;
         out.force_n = Vec3::Zero();
         out.contact = false;
         out.depth_mm = 0.0;
         was_in_contact_ = false;
-        return;
-    }
+    };
+    if (!thimble_mm.allFinite()) return no_contact();  // the proxy stays where it was
     if (!surface || surface->empty()) {
         proxy_ = thimble_mm;
-        out.proxy_mm = proxy_;
-        out.force_n = Vec3::Zero();
-        out.contact = false;
-        out.depth_mm = 0.0;
-        was_in_contact_ = false;
-        return;
+        return no_contact();
     }
     // The surface may have changed under the proxy (a new model): lift it back on top.
     lift_onto(*surface, proxy_);
