@@ -87,10 +87,7 @@ public:
         }
         if (frame.left.width() != width_ || frame.left.height() != height_)
             throw Error(name_ + ": frame " + std::to_string(count_) + " changes size");
-        frame.ground_truth_px = ImageF32();
-        frame.index = count_;
-        frame.source_time_s = static_cast<double>(count_) / rate_;
-        ++count_;
+        stamp_next_frame(frame, count_, rate_);
         return true;
     }
 

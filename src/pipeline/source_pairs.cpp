@@ -113,10 +113,7 @@ public:
             throw Error(left_files_[k] + ": " + std::to_string(frame.left.width()) + "x" +
                         std::to_string(frame.left.height()) + " differs from the first frame's " +
                         std::to_string(width_) + "x" + std::to_string(height_));
-        frame.ground_truth_px = ImageF32();
-        frame.index = count_;
-        frame.source_time_s = static_cast<double>(count_) / rate_;
-        ++count_;
+        stamp_next_frame(frame, count_, rate_);
         return true;
     }
 

@@ -26,10 +26,7 @@ public:
     bool next(StereoFrame& frame) override {
         frame.left = left_;  // same size every time: the copy reuses the frame's storage
         frame.right = right_;
-        frame.ground_truth_px = ImageF32();
-        frame.index = count_;
-        frame.source_time_s = static_cast<double>(count_) / rate_;
-        ++count_;
+        stamp_next_frame(frame, count_, rate_);
         return true;
     }
 

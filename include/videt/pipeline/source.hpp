@@ -27,6 +27,15 @@ struct StereoFrame {
     double source_time_s = 0;  // the frame's time in the source's own timeline (index / rate)
 };
 
+// Numbers `frame` as a source's next one with no ground truth: frame `count` (then counted) at
+// count / rate_hz in the source's timeline.
+inline void stamp_next_frame(StereoFrame& frame, long long& count, double rate_hz) {
+    frame.ground_truth_px = ImageF32();
+    frame.index = count;
+    frame.source_time_s = static_cast<double>(count) / rate_hz;
+    ++count;
+}
+
 class StereoSource {
 public:
     virtual ~StereoSource() = default;
