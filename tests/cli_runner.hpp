@@ -36,9 +36,10 @@ inline std::filesystem::path temp_dir(const std::string& name) {
     return dir;
 }
 
-inline CliResult run_cli(const std::string& args, const std::filesystem::path& dir) {
+// Runs `program args` with no input, its output and errors captured in files in dir.
+inline CliResult run_program(const std::string& program, const std::string& args, const std::filesystem::path& dir) {
     const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-    const std::string cmd = std::string(VIDET_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+    const std::string cmd = program + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
     const int status = std::system(cmd.c_str());
     CliResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -46,6 +47,8 @@ inline CliResult run_cli(const std::string& args, const std::filesystem::path& d
     r.err = read_text(err);
     return r;
 }
+
+inline CliResult run_cli(const std::string& args, const std::filesystem::path& dir) { return run_program(VIDET_CLI, args, dir); }
 
 inline std::string data_path(const std::string& rel) { return std::string(VIDET_DATA_DIR) + "/" + rel; }
 

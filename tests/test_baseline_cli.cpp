@@ -15,17 +15,9 @@ namespace {
 namespace fs = std::filesystem;
 using videt::test::CliResult;
 using videt::test::data_path;
-using videt::test::read_text;
 
 CliResult run_baseline(const std::string& args, const ScratchDir& dir) {
-    const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-    const std::string cmd = std::string(VIDET_BASELINE) + " " + args + " >" + out + " 2>" + err + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
+    return videt::test::run_program(VIDET_BASELINE, args, dir.path());
 }
 
 const nlohmann::json& method(const nlohmann::json& j, const std::string& id) {
