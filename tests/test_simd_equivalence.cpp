@@ -66,11 +66,11 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
             j.stride = stride;
             j.min_disparity = min_d;
             j.disparity_count = count;
-            j.left_d = o.left_d.data();
-            j.left_cost = o.left_cost.data();
-            j.cost_before = o.cost_before.data();
-            j.cost_after = o.cost_after.data();
-            j.right_d = o.right_d.data();
+            j.out.left_d = o.left_d.data();
+            j.out.left_cost = o.left_cost.data();
+            j.out.cost_before = o.cost_before.data();
+            j.out.cost_after = o.cost_after.data();
+            j.out.right_d = o.right_d.data();
             j.records = records.data();
             k.winners(j);
             return o;

@@ -79,11 +79,7 @@ void SadRowCost::step(int row_in, int row_out, bool with_cost, const WinnerRow* 
     j.stride = stride_;
     j.min_disparity = min_d_;
     j.disparity_count = count_;
-    j.left_d = winners->left_d;
-    j.left_cost = winners->left_cost;
-    j.cost_before = winners->cost_before;
-    j.cost_after = winners->cost_after;
-    j.right_d = winners->right_d;
+    j.out = *winners;
     j.records = records_.data();
     if (k.sad_step_winners(s, j)) return;
     k.sad_step(s);

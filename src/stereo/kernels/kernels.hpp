@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "videt/simd.hpp"
+#include "videt/stereo/sad.hpp"
 
 namespace videt::stereo::kernels {
 
@@ -25,8 +26,8 @@ struct SadStep {
     int width = 0, radius = 0, stride = 0, right_offset = 0;
 };
 
-// Winner selection on one cost row (cost[x * stride + k], k = d - min_d): left winners as
-// select_left_winners; when cost_before/cost_after are set, the winner's neighbours' costs at
+// Winner selection on one cost row (cost[x * stride + k], k = d - min_d) into `out`: left
+// winners as select_left_winners; when cost_before/cost_after are set, the winner's neighbours' costs at
 // d - 1 and d + 1 for the sub-pixel fit (kNoNeighbourCost where d is at either end of its
 // range); right winners as select_right_winners when right_d is set.
 // records: 2 * width 32-bit values of scratch, which a level's fused kernel may use (the AVX-512
@@ -34,11 +35,7 @@ struct SadStep {
 struct WinnerJob {
     const std::uint16_t* cost = nullptr;
     int width = 0, stride = 0, min_disparity = 0, disparity_count = 0;
-    std::int16_t* left_d = nullptr;
-    std::uint16_t* left_cost = nullptr;
-    std::uint16_t* cost_before = nullptr;
-    std::uint16_t* cost_after = nullptr;
-    std::int16_t* right_d = nullptr;
+    WinnerRow out;  // where the winners go (sad.hpp)
     std::uint32_t* records = nullptr;
 };
 

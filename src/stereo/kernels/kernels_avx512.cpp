@@ -99,7 +99,7 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
     // (one pointer and two stores per pixel instead of four of each: the loop is bound by the
     // instructions it issues). Right winners are stored as lanes, min_d added after the row.
     std::uint32_t* const records = j.records;
-    std::int16_t* const right_d = j.right_d;
+    std::int16_t* const right_d = j.out.right_d;
 
     const __m512i ones = _mm512_set1_epi16(-1);
     __m512i idx[C], best[C], best_k[C];
@@ -226,7 +226,8 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
     }
     if constexpr (Sub)
         if (width > 0) neighbours(width - 1);
-    spread_records(records, width, min_d, j.left_d, j.left_cost, Sub ? j.cost_before : nullptr, Sub ? j.cost_after : nullptr);
+    spread_records(records, width, min_d, j.out.left_d, j.out.left_cost, Sub ? j.out.cost_before : nullptr,
+                   Sub ? j.out.cost_after : nullptr);
     if constexpr (!Right) return;
     for (int xr = 0; xr < width - full_begin; ++xr) right_d[xr] = static_cast<std::int16_t>(right_d[xr] + min_d);
     // The right pixels still in flight, then those with no candidate at all.
@@ -241,7 +242,7 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
 
 template <int C, bool Padded>
 void fused_sad_winners_for(const SadStep& s, const WinnerJob& j) {
-    const bool sub = j.cost_before != nullptr, right = j.right_d != nullptr;
+    const bool sub = j.out.cost_before != nullptr, right = j.out.right_d != nullptr;
     if (sub && right) return fused_sad_winners<C, Padded, true, true>(s, j);
     if (sub) return fused_sad_winners<C, Padded, true, false>(s, j);
     if (right) return fused_sad_winners<C, Padded, false, true>(s, j);

@@ -43,16 +43,16 @@ void sad_step_scalar(const SadStep& s) {
 
 void winners_scalar(const WinnerJob& j) {
     const CostRow row{j.cost, j.width, j.stride, j.min_disparity, j.disparity_count};
-    select_left_winners(row, j.left_d, j.left_cost);
-    if (j.cost_before)
+    select_left_winners(row, j.out.left_d, j.out.left_cost);
+    if (j.out.cost_before)
         for (int x = 0; x < j.width; ++x) {
-            const int d = j.left_d[x];
+            const int d = j.out.left_d[x];
             const bool inside = d > j.min_disparity && d < row.max_disparity_at(x);
             const std::uint16_t* c = row.at(x) + (d - j.min_disparity);
-            j.cost_before[x] = inside ? c[-1] : kNoNeighbourCost;
-            j.cost_after[x] = inside ? c[1] : kNoNeighbourCost;
+            j.out.cost_before[x] = inside ? c[-1] : kNoNeighbourCost;
+            j.out.cost_after[x] = inside ? c[1] : kNoNeighbourCost;
         }
-    if (j.right_d) select_right_winners(row, j.right_d);
+    if (j.out.right_d) select_right_winners(row, j.out.right_d);
 }
 
 bool no_fused_step(const SadStep&, const WinnerJob&) { return false; }

@@ -110,11 +110,11 @@ void winners_row(const WinnerJob& job, Source&& source) {
     constexpr int L = Ops::lanes;
     // Job fields in locals: stores through the output pointers may not alias them.
     const int width = job.width, min_d = job.min_disparity, count = job.disparity_count;
-    std::int16_t* const left_d = job.left_d;
-    std::uint16_t* const left_cost = job.left_cost;
-    std::uint16_t* const cost_before = job.cost_before;
-    std::uint16_t* const cost_after = job.cost_after;
-    std::int16_t* const right_d = job.right_d;
+    std::int16_t* const left_d = job.out.left_d;
+    std::uint16_t* const left_cost = job.out.left_cost;
+    std::uint16_t* const cost_before = job.out.cost_before;
+    std::uint16_t* const cost_after = job.out.cost_after;
+    std::int16_t* const right_d = job.out.right_d;
     const V ones = Ops::set1(0xFFFF);
     const V last_lane = Ops::set1(static_cast<std::uint16_t>(count - 1));
     V best[Chunks], best_k[Chunks], idx[Chunks];
