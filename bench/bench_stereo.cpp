@@ -226,13 +226,12 @@ int main(int argc, char** argv) {
                 {"StereoBM 9x9", [&] { bm9->compute(left, right, out); }, 1},
                 {"StereoBM 15x15", [&] { bm15->compute(left, right, out); }, 1},
                 {"StereoSGBM 3x3", [&] { sgbm->compute(left, right, out); }, 5},
-                {"videt VSA",
-                 [&] {
-                     matcher.compute(frame.left, frame.right, result);
-                     for (int s = 0; s < static_cast<int>(videt::stereo::Stage::count); ++s)
-                         stages[videt::stereo::stage_name(static_cast<videt::stereo::Stage>(s))].push_back(result.stage_ms[s]);
-                 },
-                 1},
+                {"videt VSA", [&] { matcher.compute(frame.left, frame.right, result); }, 1},
+            };
+            const std::size_t vsa_index = methods.size() - 1;
+            auto record_stages = [&] {  // of the frames that are timed
+                for (int s = 0; s < static_cast<int>(videt::stereo::Stage::count); ++s)
+                    stages[videt::stereo::stage_name(static_cast<videt::stereo::Stage>(s))].push_back(result.stage_ms[s]);
             };
             // Rounds interleave the methods, so that each sees the same machine conditions. In a
             // round each method runs a short burst of frames back to back, as a stream at full
@@ -250,6 +249,7 @@ int main(int argc, char** argv) {
                         const auto t0 = Clock::now();
                         methods[i].run();
                         ms[i].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+                        if (i == vsa_index) record_stages();
                     }
                 }
             std::vector<Measurement> rows;
