@@ -47,13 +47,11 @@ void window_sums(const std::uint32_t* col, int width, int span, std::uint32_t* s
     const int window = span + 1;
     const int row = width + span;
     const std::uint32_t* run = col;  // runs of length `length` starting at each x
-    bool started = false;
     int offset = 0;                  // columns of the window already summed into `sum`
     for (int length = 1;; length *= 2) {
         if (window & length) {
-            if (!started) std::copy(run + offset, run + offset + width, sum);
+            if (offset == 0) std::copy(run, run + width, sum);
             else accumulate(run + offset, width, sum);
-            started = true;
             offset += length;
         }
         if (2 * length > window) break;
