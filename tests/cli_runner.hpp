@@ -28,14 +28,6 @@ inline std::string read_text(const std::filesystem::path& p) {
     return ss.str();
 }
 
-// A fresh, empty temporary folder for one test.
-inline std::filesystem::path temp_dir(const std::string& name) {
-    auto dir = std::filesystem::temp_directory_path() / ("videt-test-" + name + "-" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    return dir;
-}
-
 // Runs `program args` with no input, its output and errors captured in files in dir.
 inline CliResult run_program(const std::string& program, const std::string& args, const std::filesystem::path& dir) {
     const auto out = dir / "stdout.txt", err = dir / "stderr.txt";

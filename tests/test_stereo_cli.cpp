@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "cli_runner.hpp"
+#include "scratch_dir.hpp"
 #include "videt/image_io.hpp"
 
 using namespace videt;
@@ -34,7 +35,8 @@ void expect_refused(const std::string& args, const std::string& needle, const fs
 }  // namespace
 
 TEST(StereoCli, WritesEveryOutputAndReportsJson) {
-    const fs::path dir = temp_dir("stereo-ok");
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
     const CliResult r = run_cli("stereo " + kLeft + " " + kRight + " --max-disparity 15 --threads 2 --repeat 3 --json -o " +
                                     (dir / "d.pfm").string() + " --semi-dense " + (dir / "s.pfm").string() +
                                     " --preview " + (dir / "p.png").string() + " --reasons " + (dir / "r.png").string(),
@@ -69,7 +71,8 @@ TEST(StereoCli, WritesEveryOutputAndReportsJson) {
 }
 
 TEST(StereoCli, BadInputGetsOneClearLineAndNoOutput) {
-    const fs::path dir = temp_dir("stereo-bad");
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
     const std::string png = read_text(kLeft);
     write_bytes(dir / "truncated.png", png.substr(0, png.size() / 2));
     std::string corrupt = png;
@@ -95,7 +98,8 @@ TEST(StereoCli, BadInputGetsOneClearLineAndNoOutput) {
 }
 
 TEST(StereoCli, UnwritableOutputIsAnErrorWithNoPartialFile) {
-    const fs::path dir = temp_dir("stereo-unwritable");
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
     const CliResult r = run_cli("stereo " + kLeft + " " + kRight + " --max-disparity 15 -o " +
                                     (dir / "no-such-dir" / "d.pfm").string(),
                                 dir);
@@ -105,7 +109,8 @@ TEST(StereoCli, UnwritableOutputIsAnErrorWithNoPartialFile) {
 }
 
 TEST(StereoCli, WritesTheReliefModelOfThePairAndRefusesAnUnknownFormat) {
-    const fs::path dir = temp_dir("stereo-relief");
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
     CliResult r = run_cli("stereo " + kLeft + " " + kRight + " --max-disparity 15 -o " + (dir / "d.pfm").string() +
                               " --relief " + (dir / "m.ply").string(),
                           dir);
