@@ -48,6 +48,14 @@ void SadRowCost::load_row(int image_row, std::uint8_t* left_row, std::uint8_t* r
     const int body_end = std::clamp(offset + 1, 0, n);
     int j = 0;
     for (; j < lead; ++j) right_row[j] = r[w - 1];
+    // Eight bytes at a time: right_row[j..j+7] = r[offset-j-7..offset-j] byte-reversed (a byte at
+    // a time this loop was 6% of the whole matcher's time).
+    for (; j + 8 <= body_end; j += 8) {
+        std::uint64_t v;
+        std::memcpy(&v, r + (offset - j - 7), 8);
+        v = __builtin_bswap64(v);
+        std::memcpy(right_row + j, &v, 8);
+    }
     for (; j < body_end; ++j) right_row[j] = r[offset - j];
     for (; j < n; ++j) right_row[j] = r[0];
 }

@@ -147,11 +147,14 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
     // The sub-pixel neighbours of the previous pixel, from its costs kept in registers: read one
     // pixel later, the permute does not wait for the winner search of its own pixel (measured:
     // match 2.30 -> 2.24 ms at 640x480/64).
+    // The permute reads lanes 0 and 1 of its index only, k - 1 and k + 1 in their 6 (C = 2) or
+    // 5 (C = 1) low bits: k * 0x10001 + 0xFFFF is that for k >= 1. Lanes it picks out of range
+    // (k - 1 < 0, k + 1 past the last) are overwritten by ~keep.
     __m512i held[C];
-    int held_pick = 0;
+    unsigned held_pick = 0;
     unsigned held_keep = 0;  // all ones where the winner has both neighbours in range
     auto neighbours = [&](int x) {
-        const __m512i pick = _mm512_set1_epi32(held_pick);
+        const __m512i pick = _mm512_castsi128_si512(_mm_cvtsi32_si128(static_cast<int>(held_pick)));
         const __m512i both = C == 2 ? _mm512_permutex2var_epi16(held[0], pick, held[C - 1]) : _mm512_permutexvar_epi16(pick, held[0]);
         static_assert(videt::stereo::kNoNeighbourCost == 0xFFFF);  // what ~keep gives outside [1, last)
         records[2 * x + 1] = static_cast<unsigned>(_mm_cvtsi128_si32(_mm512_castsi512_si128(both))) | ~held_keep;
@@ -185,8 +188,7 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
         if constexpr (Sub) {  // lanes k - 1 and k + 1: read out by one permute, one pixel later
             if (x > 0) neighbours(x - 1);
             held_keep = 0u - static_cast<unsigned>(static_cast<unsigned>(k - 1) < static_cast<unsigned>(last - 1));
-            const int at = k + (k < 1) - (k > 32 * C - 2);  // clamp to [1, 32 C - 2] without a branch
-            held_pick = static_cast<int>(static_cast<unsigned>(at + 1) << 16 | static_cast<unsigned>(at - 1));
+            held_pick = static_cast<unsigned>(k) * 0x10001u + 0xFFFFu;
             for (int c = 0; c < C; ++c) held[c] = cost[c];
         }
         if constexpr (!Right) return;
