@@ -131,9 +131,12 @@ TEST_P(SimdEquivalence, MatcherOnEveryMiddleburyScene) {
 TEST_P(SimdEquivalence, ValidationEqualsTheChecksInSequence) {
     // The matcher's validation (own checks of the level, then the claims of the accepted pixels)
     // against the plain checks one after the other.
+    // Ranges up to 64 and beyond (the AVX-512 level reads right winners in a window of 64 px),
+    // rows shorter and longer than that window.
     std::mt19937 rng(5);
-    for (int trial = 0; trial < 300; ++trial) {
-        const auto row = test::random_validation_row(rng, 17 + trial % 53);
+    for (int trial = 0; trial < 600; ++trial) {
+        const int max_disparity = trial % 3 == 0 ? 12 : trial % 3 == 1 ? 64 : 65 + trial % 100;
+        const auto row = test::random_validation_row(rng, trial % 2 ? 17 + trial % 53 : 70 + trial % 230, max_disparity);
         for (int variant = 0; variant < 8; ++variant) {
             const test::Checks checks{(variant & 4) != 0, (variant & 1) != 0, (variant & 2) != 0};
             ASSERT_EQ(test::reasons_in_sequence(row, checks),

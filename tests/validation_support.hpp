@@ -12,25 +12,32 @@
 
 namespace videt::test {
 
-// One row with many ties, rejections and conflicts: disparity in [-1, 12] (and <= x),
+// One row with many ties, rejections and conflicts: disparity in [-1, max_disparity] (and <= x),
 // right-view winners (width + 1 entries, the last -1), costs in [0, 30], texture flags mostly
 // set.
 struct ValidationRow {
     std::vector<std::int16_t> disparity, right_disparity;
     std::vector<std::uint16_t> cost;
     std::vector<std::uint8_t> texture_ok;
+    int max_disparity = 0;
     int width() const { return static_cast<int>(disparity.size()); }
 };
-inline ValidationRow random_validation_row(std::mt19937& rng, int w) {
-    std::uniform_int_distribution<int> disp(-1, 12), cost(0, 30), bit(0, 5);
+inline ValidationRow random_validation_row(std::mt19937& rng, int w, int max_disparity = 12) {
+    std::uniform_int_distribution<int> disp(-1, max_disparity), cost(0, 30), bit(0, 5);
     ValidationRow r{std::vector<std::int16_t>(w), std::vector<std::int16_t>(w + 1, -1), std::vector<std::uint16_t>(w),
-                    std::vector<std::uint8_t>(w)};
+                    std::vector<std::uint8_t>(w), max_disparity};
     for (int x = 0; x < w; ++x) {
         r.disparity[x] = static_cast<std::int16_t>(std::min(disp(rng), x));
         r.right_disparity[x] = static_cast<std::int16_t>(disp(rng));
         r.cost[x] = static_cast<std::uint16_t>(cost(rng));
         r.texture_ok[x] = bit(rng) != 0;
     }
+    // Over wide ranges random right winners would almost never agree: make half the left
+    // pixels' right winners agree within [-2, 2] px, so that all checks have work.
+    std::uniform_int_distribution<int> near(-2, 2);
+    for (int x = 0; x < w; ++x)
+        if (r.disparity[x] >= 0 && bit(rng) < 3)
+            r.right_disparity[x - r.disparity[x]] = static_cast<std::int16_t>(std::clamp(r.disparity[x] + near(rng), -1, max_disparity));
     return r;
 }
 
@@ -63,6 +70,7 @@ inline std::vector<std::uint8_t> reasons_as_the_matcher(const ValidationRow& r, 
     own.texture_ok = checks.texture ? r.texture_ok.data() : nullptr;
     own.right_d = checks.left_right ? r.right_disparity.data() : nullptr;
     own.tolerance = 1;
+    own.max_disparity = r.max_disparity;
     own.width = w;
     own.reason = reason.data();
     own.accepted = accepted.data();

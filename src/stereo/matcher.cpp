@@ -118,6 +118,7 @@ struct StereoMatcher::Impl {
             own.texture_ok = p.texture_check ? left_texture.row(y) : nullptr;
             own.right_d = p.left_right_check ? band.right_d.data() : nullptr;
             own.tolerance = p.left_right_tolerance_px;
+            own.max_disparity = p.max_disparity;
             own.width = width;
             own.reason = reason;
             own.accepted = band.accepted.data();
