@@ -10,7 +10,8 @@ using namespace videt;
 using namespace videt::stereo;
 
 TEST(Preprocess, BoxSumsEqualBruteForceAtEveryPixel) {
-    for (auto [w, h, r] : {std::tuple{37, 23, 1}, {17, 31, 3}, {64, 5, 4}, {5, 9, 7}, {1, 1, 2}}) {
+    // Radii of both the one-pass (up to 7) and the doubling window sums.
+    for (auto [w, h, r] : {std::tuple{37, 23, 1}, {17, 31, 3}, {64, 5, 4}, {5, 9, 7}, {1, 1, 2}, {41, 12, 8}, {70, 9, 15}}) {
         const ImageU8 img = test::random_image(w, h, static_cast<std::uint32_t>(w * 131 + h));
         BoxSumRows box;
         for (int y = 0; y < h; ++y) {
