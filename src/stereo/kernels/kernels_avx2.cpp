@@ -17,12 +17,12 @@ struct OpsAvx2 {
     static __m128i broadcast8(std::uint8_t v) { return _mm_set1_epi8(static_cast<char>(v)); }
     static V16 absdiff_widen(__m128i l, const std::uint8_t* r) {
         const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r));
-        return _mm256_cvtepu8_epi16(_mm_or_si128(_mm_subs_epu8(l, v), _mm_subs_epu8(v, l)));
+        return _mm256_cvtepu8_epi16(_mm_sub_epi8(_mm_max_epu8(l, v), _mm_min_epu8(l, v)));
     }
     static __m256i broadcast_pair8(std::uint8_t v) { return _mm256_set1_epi8(static_cast<char>(v)); }
     static void absdiff_widen_pair(__m256i l, const std::uint8_t* r, V16& lo, V16& hi) {
         const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r));
-        const __m256i d = _mm256_or_si256(_mm256_subs_epu8(l, v), _mm256_subs_epu8(v, l));
+        const __m256i d = _mm256_sub_epi8(_mm256_max_epu8(l, v), _mm256_min_epu8(l, v));
         lo = _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d));
         hi = _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d, 1));
     }

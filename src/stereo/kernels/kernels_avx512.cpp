@@ -13,16 +13,16 @@ struct OpsAvx512 {
     using V16 = __m512i;
     using M = __mmask32;
     static constexpr int lanes = 32;
-    static constexpr bool pair_absdiff = false;  // measured: 512-bit byte ops are slower here (Zen 4 splits them)
+    static constexpr bool pair_absdiff = false;  // measured: the pairs' extra extracts make it slower here
     static __m256i broadcast8(std::uint8_t v) { return _mm256_set1_epi8(static_cast<char>(v)); }
     static V16 absdiff_widen(__m256i l, const std::uint8_t* r) {
         const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r));
-        return _mm512_cvtepu8_epi16(_mm256_or_si256(_mm256_subs_epu8(l, v), _mm256_subs_epu8(v, l)));
+        return _mm512_cvtepu8_epi16(_mm256_sub_epi8(_mm256_max_epu8(l, v), _mm256_min_epu8(l, v)));
     }
     static __m512i broadcast_pair8(std::uint8_t v) { return _mm512_set1_epi8(static_cast<char>(v)); }
     static void absdiff_widen_pair(__m512i l, const std::uint8_t* r, V16& lo, V16& hi) {
         const __m512i v = _mm512_loadu_si512(r);
-        const __m512i d = _mm512_or_si512(_mm512_subs_epu8(l, v), _mm512_subs_epu8(v, l));
+        const __m512i d = _mm512_sub_epi8(_mm512_max_epu8(l, v), _mm512_min_epu8(l, v));
         lo = _mm512_cvtepu8_epi16(_mm512_castsi512_si256(d));
         hi = _mm512_cvtepu8_epi16(_mm512_extracti64x4_epi64(d, 1));
     }
@@ -126,8 +126,8 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
         for (int c = 0; c < C; ++c) {
             const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r_in + 32 * c));
             const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r_out + 32 * c));
-            const __m256i ad_in = _mm256_or_si256(_mm256_subs_epu8(l_in, a), _mm256_subs_epu8(a, l_in));
-            const __m256i ad_out = _mm256_or_si256(_mm256_subs_epu8(l_out, b), _mm256_subs_epu8(b, l_out));
+            const __m256i ad_in = _mm256_sub_epi8(_mm256_max_epu8(l_in, a), _mm256_min_epu8(l_in, a));
+            const __m256i ad_out = _mm256_sub_epi8(_mm256_max_epu8(l_out, b), _mm256_min_epu8(l_out, b));
             __m512i v = _mm512_loadu_si512(col + 32 * c);
             v = _mm512_sub_epi16(_mm512_add_epi16(v, _mm512_cvtepu8_epi16(ad_in)), _mm512_cvtepu8_epi16(ad_out));
             _mm512_storeu_si512(col + 32 * c, v);

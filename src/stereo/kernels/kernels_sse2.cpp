@@ -17,13 +17,13 @@ struct OpsSse2 {
     static __m128i broadcast8(std::uint8_t v) { return _mm_set1_epi8(static_cast<char>(v)); }
     static V16 absdiff_widen(__m128i l, const std::uint8_t* r) {
         const __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(r));
-        const __m128i d = _mm_or_si128(_mm_subs_epu8(l, v), _mm_subs_epu8(v, l));
+        const __m128i d = _mm_sub_epi8(_mm_max_epu8(l, v), _mm_min_epu8(l, v));
         return _mm_unpacklo_epi8(d, _mm_setzero_si128());
     }
     static __m128i broadcast_pair8(std::uint8_t v) { return _mm_set1_epi8(static_cast<char>(v)); }
     static void absdiff_widen_pair(__m128i l, const std::uint8_t* r, V16& lo, V16& hi) {
         const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r));
-        const __m128i d = _mm_or_si128(_mm_subs_epu8(l, v), _mm_subs_epu8(v, l));
+        const __m128i d = _mm_sub_epi8(_mm_max_epu8(l, v), _mm_min_epu8(l, v));
         lo = _mm_unpacklo_epi8(d, _mm_setzero_si128());
         hi = _mm_unpackhi_epi8(d, _mm_setzero_si128());
     }
