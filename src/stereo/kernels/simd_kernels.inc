@@ -224,7 +224,7 @@ void winners_simd(const WinnerJob& j) {
 
 // The SAD row step and the winner selection in one pass: each pixel's costs stay in registers
 // from the running sum to the winner, and the cost row is never stored. (Tried and slower on
-// Zen 4: 256-bit running sums feeding 512-bit winners.)
+// the development machine: 256-bit running sums feeding 512-bit winners.)
 template <class Ops, int Chunks>
 void sad_step_winners_n(const SadStep& s, const WinnerJob& j) {
     using V = typename Ops::V16;
