@@ -63,7 +63,7 @@ inline std::vector<std::uint8_t> reasons_as_the_matcher(const ValidationRow& r, 
                                                          const stereo::kernels::Kernels& level) {
     const int w = r.width();
     std::vector<std::uint8_t> reason(w);
-    std::vector<std::int32_t> claimed(w), accepted(w + 16);
+    std::vector<std::int32_t> claimed(w), accepted(w + 16), accepted_xr(w + 16);
     std::vector<std::uint16_t> claimed_cost(w);
     stereo::kernels::OwnChecksRow own;
     own.disparity = r.disparity.data();
@@ -74,9 +74,10 @@ inline std::vector<std::uint8_t> reasons_as_the_matcher(const ValidationRow& r, 
     own.width = w;
     own.reason = reason.data();
     own.accepted = accepted.data();
+    own.accepted_xr = accepted_xr.data();
     const int n = level.own_checks_row(own);
     if (checks.uniqueness)
-        stereo::claim_accepted(accepted.data(), n, w, r.disparity.data(), r.cost.data(), reason.data(), claimed.data(),
+        stereo::claim_accepted(accepted.data(), accepted_xr.data(), n, w, r.cost.data(), reason.data(), claimed.data(),
                                claimed_cost.data());
     return reason;
 }

@@ -43,7 +43,7 @@ struct Band {
     std::vector<std::int16_t> left_d, right_d;
     std::vector<std::uint16_t> cost_before, cost_after;
     std::vector<std::uint16_t> left_cost, claimed_cost;
-    std::vector<std::int32_t> claimed_by, accepted;
+    std::vector<std::int32_t> claimed_by, accepted, accepted_xr;
     std::vector<std::int16_t> median_scratch;
     double match_ms = 0, validate_ms = 0, subpixel_ms = 0, median_ms = 0, fill_ms = 0, smooth_ms = 0;
 };
@@ -82,6 +82,7 @@ struct StereoMatcher::Impl {
             band.claimed_cost.resize(static_cast<std::size_t>(w));
             band.claimed_by.resize(static_cast<std::size_t>(w));
             band.accepted.resize(static_cast<std::size_t>(w) + 16);
+            band.accepted_xr.resize(static_cast<std::size_t>(w) + 16);
         }
     }
 
@@ -122,9 +123,10 @@ struct StereoMatcher::Impl {
             own.width = width;
             own.reason = reason;
             own.accepted = band.accepted.data();
+            own.accepted_xr = band.accepted_xr.data();
             const int accepted = kernels.own_checks_row(own);
             if (p.uniqueness_check)
-                claim_accepted(band.accepted.data(), accepted, width, band.left_d.data(), band.left_cost.data(), reason,
+                claim_accepted(band.accepted.data(), band.accepted_xr.data(), accepted, width, band.left_cost.data(), reason,
                                band.claimed_by.data(), band.claimed_cost.data());
             band.validate_ms += elapsed_ms();
 

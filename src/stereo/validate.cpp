@@ -88,17 +88,17 @@ void uniqueness_check(int width, const std::int16_t* disparity, const std::uint1
         if (reason[x] == to_byte(Rejection::none)) claim(x, x - disparity[x], cost, reason, claimed_by, claimed_cost);
 }
 
-void claim_accepted(const std::int32_t* accepted, int count, int width, const std::int16_t* disparity,
+void claim_accepted(const std::int32_t* accepted, const std::int32_t* accepted_xr, int count, int width,
                     const std::uint16_t* cost, std::uint8_t* reason, std::int32_t* claimed_by,
                     std::uint16_t* claimed_cost) {
     std::fill(claimed_by, claimed_by + width, -1);
     // A right pixel beyond every one claimed so far is free: take it without reading it back
     // (on surfaces x - d grows along the row, so reading back would tie each claim to the
-    // previous one's store).
+    // previous one's store). The right pixels come listed: no load waits for x.
     int furthest = -1;
     for (int i = 0; i < count; ++i) {
         const int x = accepted[i];
-        const int xr = x - disparity[x];
+        const int xr = accepted_xr[i];
         if (xr > furthest) {
             furthest = xr;
             claimed_by[xr] = x;

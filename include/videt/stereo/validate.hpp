@@ -46,10 +46,11 @@ void uniqueness_check(int width, const std::int16_t* disparity, const std::uint1
                       std::int32_t* claimed_by, std::uint16_t* claimed_cost);
 
 // The uniqueness claims of uniqueness_check, taken only by the pixels listed in `accepted` (in
-// x order: those that passed every other check), so that no branch looks at the others. The
-// matcher validates a row with this after each pixel's own checks (kernels' own_checks_row):
-// the same reasons as the checks above run in sequence.
-void claim_accepted(const std::int32_t* accepted, int count, int width, const std::int16_t* disparity,
+// x order: those that passed every other check), so that no branch looks at the others;
+// accepted_xr lists their right pixels x - d. The matcher validates a row with this after each
+// pixel's own checks (kernels' own_checks_row, which lists both): the same reasons as the
+// checks above run in sequence.
+void claim_accepted(const std::int32_t* accepted, const std::int32_t* accepted_xr, int count, int width,
                     const std::uint16_t* cost, std::uint8_t* reason, std::int32_t* claimed_by,
                     std::uint16_t* claimed_cost);
 

@@ -117,9 +117,10 @@ struct SemiDenseRow {
 // The checks of one row that look at each pixel alone (validate.hpp): reason[x] = border where
 // disparity is -1, else texture where texture_ok (if set) is 0, else left_right where the right
 // view's winner right_d[x - d] (if set) is -1 or more than `tolerance` px from d, else none. The
-// accepted x are written to `accepted` in order; returns their count. Every disparity is <= x
-// and <= max_disparity (a level may read right_d in a window of that reach). right_d must be
-// readable one entry past width; accepted needs width + 16 entries.
+// accepted x are written to `accepted` in order, and their right pixels x - d to accepted_xr;
+// returns their count. Every disparity is <= x and <= max_disparity (a level may read right_d
+// in a window of that reach). right_d must be readable one entry past width; accepted and
+// accepted_xr need width + 16 entries.
 struct OwnChecksRow {
     const std::int16_t* disparity = nullptr;
     const std::uint8_t* texture_ok = nullptr;
@@ -129,6 +130,7 @@ struct OwnChecksRow {
     int width = 0;
     std::uint8_t* reason = nullptr;
     std::int32_t* accepted = nullptr;
+    std::int32_t* accepted_xr = nullptr;
 };
 
 struct Kernels {

@@ -289,6 +289,7 @@ int own_checks_by_gather(const OwnChecksRow& j) {
         _mm_storeu_si128(reinterpret_cast<__m128i*>(j.reason + x), _mm512_cvtepi32_epi8(r));
         const __mmask16 accepted = _mm512_cmpeq_epi32_mask(r, zero);
         _mm512_storeu_si512(j.accepted + n, _mm512_maskz_compress_epi32(accepted, xs));
+        _mm512_storeu_si512(j.accepted_xr + n, _mm512_maskz_compress_epi32(accepted, _mm512_sub_epi32(xs, d)));
         n += __builtin_popcount(accepted);
     }
     return own_checks_from(j, x, n);  // the last pixels as the reference does them
@@ -336,10 +337,15 @@ int own_checks_row_avx512(const OwnChecksRow& j) {
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.reason + x), _mm512_cvtepi16_epi8(r));
         const auto accepted = static_cast<std::uint32_t>(~(border | textureless | inconsistent));
         const __m512i xs = _mm512_add_epi32(_mm512_set1_epi32(x), step);
+        const __m512i xs_next = _mm512_add_epi32(xs, _mm512_set1_epi32(16));
+        const __m512i xr = _mm512_sub_epi32(xs, _mm512_cvtepi16_epi32(_mm512_castsi512_si256(d)));
+        const __m512i xr_next = _mm512_sub_epi32(xs_next, _mm512_cvtepi16_epi32(_mm512_extracti64x4_epi64(d, 1)));
         const auto first = static_cast<__mmask16>(accepted), second = static_cast<__mmask16>(accepted >> 16);
         _mm512_storeu_si512(j.accepted + n, _mm512_maskz_compress_epi32(first, xs));
+        _mm512_storeu_si512(j.accepted_xr + n, _mm512_maskz_compress_epi32(first, xr));
         n += __builtin_popcount(first);
-        _mm512_storeu_si512(j.accepted + n, _mm512_maskz_compress_epi32(second, _mm512_add_epi32(xs, _mm512_set1_epi32(16))));
+        _mm512_storeu_si512(j.accepted + n, _mm512_maskz_compress_epi32(second, xs_next));
+        _mm512_storeu_si512(j.accepted_xr + n, _mm512_maskz_compress_epi32(second, xr_next));
         n += __builtin_popcount(second);
     }
     return own_checks_from(j, x, n);  // the last pixels as the reference does them

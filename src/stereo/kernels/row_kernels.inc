@@ -184,7 +184,10 @@ int own_checks_from(const videt::stereo::kernels::OwnChecksRow& j, int x, int n)
             if (dr < 0 || std::abs(dr - d) > j.tolerance) r = 3;  // left_right
         }
         j.reason[x] = r;
-        if (r == 0) j.accepted[n++] = x;
+        if (r == 0) {
+            j.accepted[n] = x;
+            j.accepted_xr[n++] = x - d;
+        }
     }
     return n;
 }
