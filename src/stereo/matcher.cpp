@@ -65,7 +65,7 @@ struct StereoMatcher::Impl {
         semi.resize(w, h);
         regular.resize(w, h);
         smoothed.resize(w, h);
-        const int band_count = band_count_for(pool.size(), h);
+        const int band_count = std::clamp(pool.size(), 1, h);
         bands.resize(static_cast<std::size_t>(band_count));
         for (int b = 0; b < band_count; ++b) {
             Band& band = bands[static_cast<std::size_t>(b)];
@@ -84,24 +84,6 @@ struct StereoMatcher::Impl {
             band.accepted.resize(static_cast<std::size_t>(w) + 16);
             band.accepted_xr.resize(static_cast<std::size_t>(w) + 16);
         }
-    }
-
-    // One band per thread, or up to three per thread while each keeps at least 80 rows. The pool
-    // hands bands out as threads come free, so a thread that runs slowly takes fewer: on the
-    // development VM one virtual core sometimes runs at half speed, and in such minutes 2 threads
-    // at 640x480/64 took 2.2 ms a frame instead of 2.5; in quiet minutes the extra bands' SAD
-    // warm-up rows cost 2.5% (1.61 -> 1.65 ms).
-    static int band_count_for(int threads, int h) {
-        if (threads <= 1) return 1;
-        const int per_thread = std::clamp(h / (80 * threads), 1, 3);
-        return std::clamp(threads * per_thread, 1, h);
-    }
-
-    // A stage's time: its work summed over the bands, shared by the threads that ran them.
-    double per_thread_ms(double Band::*field) const {
-        double sum = 0;
-        for (const Band& band : bands) sum += band.*field;
-        return sum / std::min<double>(pool.size(), static_cast<double>(bands.size()));
     }
 
     static const kernels::Kernels& checked_kernels(const StereoParams& p, int w, int h) {
@@ -192,9 +174,12 @@ struct StereoMatcher::Impl {
         stage(Stage::preprocess) = ms_since(t0);
 
         pool.parallel_for(band_count, [&](int b) { match_band(bands[static_cast<std::size_t>(b)], result); });
-        stage(Stage::match) = per_thread_ms(&Band::match_ms);
-        stage(Stage::validate) = per_thread_ms(&Band::validate_ms);
-        stage(Stage::subpixel) = per_thread_ms(&Band::subpixel_ms);
+        stage(Stage::match) = stage(Stage::validate) = stage(Stage::subpixel) = 0;
+        for (const Band& band : bands) {  // the slowest band sets the pace
+            stage(Stage::match) = std::max(stage(Stage::match), band.match_ms);
+            stage(Stage::validate) = std::max(stage(Stage::validate), band.validate_ms);
+            stage(Stage::subpixel) = std::max(stage(Stage::subpixel), band.subpixel_ms);
+        }
 
         // Regularisation in two passes over the bands: median and fill of each band's rows, then
         // (after the rows no band could fill are taken from their neighbours) both smoothing
@@ -229,9 +214,13 @@ struct StereoMatcher::Impl {
                 kernels.quarters_to_pixels(dense->row(y), width, result.disparity.row(y));
             band.smooth_ms = ms_since(t);
         });
-        stage(Stage::median) = per_thread_ms(&Band::median_ms);
-        stage(Stage::fill) = per_thread_ms(&Band::fill_ms) + empty_rows_ms;
-        stage(Stage::smooth) = per_thread_ms(&Band::smooth_ms);
+        stage(Stage::median) = stage(Stage::fill) = stage(Stage::smooth) = 0;
+        for (const Band& band : bands) {
+            stage(Stage::median) = std::max(stage(Stage::median), band.median_ms);
+            stage(Stage::fill) = std::max(stage(Stage::fill), band.fill_ms);
+            stage(Stage::smooth) = std::max(stage(Stage::smooth), band.smooth_ms);
+        }
+        stage(Stage::fill) += empty_rows_ms;
     }
 };
 

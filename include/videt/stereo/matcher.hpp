@@ -25,7 +25,7 @@ struct StereoResult {
     ImageF32 disparity;       // final dense map, px; +inf where still unknown
     ImageF32 semi_dense;      // after validation and sub-pixel, px; +inf where rejected
     ImageU8 rejection;        // Rejection per pixel of semi_dense
-    std::array<double, static_cast<int>(Stage::count)> stage_ms{};  // ms per stage, last call (with threads: its work over all bands / threads)
+    std::array<double, static_cast<int>(Stage::count)> stage_ms{};  // time of each stage, last call
 };
 
 class StereoMatcher {
