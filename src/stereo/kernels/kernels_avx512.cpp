@@ -1,6 +1,9 @@
 // AVX-512BW level: 32 disparity lanes per vector, compare results in mask registers.
 #include <immintrin.h>
 
+#include <cstddef>
+#include <cstdint>
+
 #include "kernels.hpp"
 #include "median_network.inc"
 #include "row_kernels.inc"
@@ -100,6 +103,7 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
     // instructions it issues). Right winners are stored as lanes, min_d added after the row.
     std::uint32_t* const records = j.records;
     std::int16_t* const right_d = j.out.right_d;
+    const std::intptr_t right_d_address = reinterpret_cast<std::intptr_t>(right_d);
 
     const __m512i ones = _mm512_set1_epi16(-1);
     __m512i idx[C], best[C], best_k[C];
@@ -147,20 +151,19 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
         cost[c] = acc;
     }
 
-    // The sub-pixel neighbours of the previous pixel, from its costs kept in registers: read one
-    // pixel later, the permute does not wait for the winner search of its own pixel (measured:
-    // match 2.30 -> 2.24 ms at 640x480/64).
-    // The permute reads lanes 0 and 1 of its index only, k - 1 and k + 1 in their 6 (C = 2) or
-    // 5 (C = 1) low bits: k * 0x10001 + 0xFFFF is that for k >= 1. Lanes it picks out of range
-    // (k - 1 < 0, k + 1 past the last) are overwritten by ~keep.
-    // Called with cost[] still holding pixel x's costs, before they advance (no copy of them).
-    unsigned held_pick = 0;
-    unsigned held_keep = 0;  // all ones where the winner has both neighbours in range
+    // The sub-pixel neighbours of pixel x, read one pixel later (the permute then does not wait
+    // for the winner search of its own pixel: match 2.30 -> 2.24 ms at 640x480/64), just before
+    // cost[] advances to pixel x + 1 (so no copy of the costs is kept). The permute reads lanes
+    // 0 and 1 of its index only, k - 1 and k + 1 in their 6 (C = 2) or 5 (C = 1) low bits:
+    // k * 0x10001 + 0xFFFF is that for k >= 1. Lanes it picks out of range (k - 1 < 0, k + 1 past
+    // the last) are overwritten by ~keep.
+    unsigned neighbour_pick = 0;
+    unsigned neighbour_keep = 0;  // all ones where the winner has both neighbours in range
     auto neighbours = [&](int x) {
-        const __m512i pick = _mm512_castsi128_si512(_mm_cvtsi32_si128(static_cast<int>(held_pick)));
+        const __m512i pick = _mm512_castsi128_si512(_mm_cvtsi32_si128(static_cast<int>(neighbour_pick)));
         const __m512i both = C == 2 ? _mm512_permutex2var_epi16(cost[0], pick, cost[C - 1]) : _mm512_permutexvar_epi16(pick, cost[0]);
         static_assert(videt::stereo::kNoNeighbourCost == 0xFFFF);  // what ~keep gives outside [1, last)
-        records[2 * x + 1] = static_cast<unsigned>(_mm_cvtsi128_si32(_mm512_castsi512_si128(both))) | ~held_keep;
+        records[2 * x + 1] = static_cast<unsigned>(_mm_cvtsi128_si32(_mm512_castsi512_si128(both))) | ~neighbour_keep;
     };
 
     // Winners of pixel x from its costs (cost[]); Full: every lane has a right pixel.
@@ -189,8 +192,8 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
             records[2 * x] = static_cast<unsigned>(k) | static_cast<unsigned>(_mm_cvtsi128_si32(mn)) << 16;
         }
         if constexpr (Sub) {  // lanes k - 1 and k + 1: read out by one permute, one pixel later
-            held_keep = 0u - static_cast<unsigned>(static_cast<unsigned>(k - 1) < static_cast<unsigned>(last - 1));
-            held_pick = static_cast<unsigned>(k) * 0x10001u + 0xFFFFu;
+            neighbour_keep = 0u - static_cast<unsigned>(static_cast<unsigned>(k - 1) < static_cast<unsigned>(last - 1));
+            neighbour_pick = static_cast<unsigned>(k) * 0x10001u + 0xFFFFu;
         }
         if constexpr (!Right) return;
         // The last vector first: each old vector's last reader is then its own shift, which may
@@ -201,9 +204,12 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
             best[c] = _mm512_min_epu16(v[c], shifted);
             best_k[c] = _mm512_mask_blend_epi16(_mm512_cmpeq_epi16_mask(best[c], shifted), idx[c], shifted_k);
         }
-        if (Full)  // right pixel x - min_d - (count - 1) is final; every pixel since it gave it a
-                   // real cost (< 0xFFFF), so its lane is set. One masked store writes that lane.
-            _mm512_mask_storeu_epi16(right_d + (x - min_d - (count - 1) - emit_lane), emit_mask, best_k[C - 1]);
+        if (Full) {  // right pixel x - min_d - (count - 1) is final; every pixel since it gave it a
+                     // real cost (< 0xFFFF), so its lane is set. One masked store writes that lane
+                     // (the vector's start may lie before right_d: an address, not a pointer).
+            const std::ptrdiff_t start = x - min_d - (count - 1) - emit_lane;
+            _mm512_mask_storeu_epi16(reinterpret_cast<void*>(right_d_address + 2 * start), emit_mask, best_k[C - 1]);
+        }
     };
 
     auto advance = [&](int x) {  // the running sum from pixel x - 1 to x
