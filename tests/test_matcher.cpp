@@ -58,13 +58,18 @@ TEST(Matcher, AnyThreadCountGivesTheSameMaps) {
         ThreadPool pool(1);
         StereoMatcher(p, l.width(), l.height(), pool).compute(l, r, reference);
     }
+    // Several frames per matcher: after each frame the bands are resized to their threads'
+    // speeds, so later frames are cut at other rows.
     for (int threads : {2, 3, 5}) {
         ThreadPool pool(threads);
-        StereoResult result;
-        StereoMatcher(p, l.width(), l.height(), pool).compute(l, r, result);
-        EXPECT_TRUE(result.disparity == reference.disparity) << threads;
-        EXPECT_TRUE(result.semi_dense == reference.semi_dense) << threads;
-        EXPECT_TRUE(result.rejection == reference.rejection) << threads;
+        StereoMatcher matcher(p, l.width(), l.height(), pool);
+        for (int frame = 0; frame < 6; ++frame) {
+            StereoResult result;
+            matcher.compute(l, r, result);
+            EXPECT_TRUE(result.disparity == reference.disparity) << threads << " threads, frame " << frame;
+            EXPECT_TRUE(result.semi_dense == reference.semi_dense) << threads << " threads, frame " << frame;
+            EXPECT_TRUE(result.rejection == reference.rejection) << threads << " threads, frame " << frame;
+        }
     }
 }
 

@@ -46,6 +46,7 @@ struct Band {
     std::vector<std::int32_t> claimed_by, accepted, accepted_xr;
     std::vector<std::int16_t> median_scratch;
     double match_ms = 0, validate_ms = 0, subpixel_ms = 0, median_ms = 0, fill_ms = 0, smooth_ms = 0;
+    double rows_per_ms = 0;  // matching speed, smoothed over frames (0: not measured yet)
 };
 
 struct StereoMatcher::Impl {
@@ -221,6 +222,38 @@ struct StereoMatcher::Impl {
             stage(Stage::smooth) = std::max(stage(Stage::smooth), band.smooth_ms);
         }
         stage(Stage::fill) += empty_rows_ms;
+        rebalance_bands();
+    }
+
+    // Rows per band follow each band's matching speed over the last frames, so that a thread
+    // slowed down (another load on its core, or a slower core) gets fewer rows. The pool's
+    // caller always takes band 0 first, so a band mostly stays with its thread. Results do not
+    // depend on where bands start.
+    void rebalance_bands() {
+        const int n = static_cast<int>(bands.size());
+        if (n < 2) return;
+        double total = 0;
+        for (Band& band : bands) {
+            const double ms = band.match_ms + band.validate_ms + band.subpixel_ms;
+            if (ms <= 0) return;
+            const double speed = (band.y_end - band.y_begin) / ms;
+            band.rows_per_ms = band.rows_per_ms > 0 ? 0.8 * band.rows_per_ms + 0.2 * speed : speed;
+            total += band.rows_per_ms;
+        }
+        const int min_rows = std::max(1, height / (4 * n));
+        int y = 0;
+        double share_sum = 0;
+        for (int b = 0; b < n; ++b) {
+            Band& band = bands[static_cast<std::size_t>(b)];
+            share_sum += band.rows_per_ms / total;
+            const int rest = n - 1 - b;  // bands after this one, each keeps min_rows
+            const int end = b == n - 1 ? height
+                                       : std::clamp(static_cast<int>(share_sum * height + 0.5), y + min_rows,
+                                                    height - rest * min_rows);
+            band.y_begin = y;
+            band.y_end = end;
+            y = end;
+        }
     }
 };
 
