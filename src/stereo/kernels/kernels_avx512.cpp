@@ -264,6 +264,25 @@ bool sad_step_winners_avx512(const SadStep& s, const WinnerJob& j) {
     }
 }
 
+// The reasons of pixels x .. x + 15 (one bit per pixel in each mask of failed checks; the first
+// failed check in validate.hpp's order names it) and their entries in the accepted lists, the
+// accepted pixels compressed in a register and stored whole; d: their disparities. Returns the
+// new count of accepted pixels.
+int store_own_checks16(const OwnChecksRow& j, int x, int n, __mmask16 border, __mmask16 textureless,
+                       __mmask16 inconsistent, __m512i d) {
+    using videt::stereo::Rejection;
+    using videt::stereo::to_byte;
+    __m512i r = _mm512_maskz_mov_epi32(inconsistent, _mm512_set1_epi32(to_byte(Rejection::left_right)));
+    r = _mm512_mask_mov_epi32(r, textureless, _mm512_set1_epi32(to_byte(Rejection::texture)));
+    r = _mm512_mask_mov_epi32(r, border, _mm512_set1_epi32(to_byte(Rejection::border)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(j.reason + x), _mm512_cvtepi32_epi8(r));
+    const auto accepted = static_cast<__mmask16>(~(border | textureless | inconsistent));
+    const __m512i xs = _mm512_add_epi32(_mm512_set1_epi32(x), _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+    _mm512_storeu_si512(j.accepted + n, _mm512_maskz_compress_epi32(accepted, xs));
+    _mm512_storeu_si512(j.accepted_xr + n, _mm512_maskz_compress_epi32(accepted, _mm512_sub_epi32(xs, d)));
+    return n + __builtin_popcount(accepted);
+}
+
 // own_checks_row (kernels.hpp) 16 pixels at a time, without branches: the right view's winner
 // by a gather (32-bit words at 2-byte steps, hence one readable entry past the row), the
 // accepted pixels compressed into the list in a register and stored whole. For any range of
@@ -289,14 +308,7 @@ int own_checks_by_gather(const OwnChecksRow& j) {
             inconsistent = _mm512_cmplt_epi32_mask(dr, zero) |
                            _mm512_cmpgt_epi32_mask(_mm512_abs_epi32(_mm512_sub_epi32(dr, d)), tolerance);
         }
-        __m512i r = _mm512_maskz_mov_epi32(inconsistent, _mm512_set1_epi32(3));
-        r = _mm512_mask_mov_epi32(r, textureless, _mm512_set1_epi32(2));
-        r = _mm512_mask_mov_epi32(r, border, _mm512_set1_epi32(1));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(j.reason + x), _mm512_cvtepi32_epi8(r));
-        const __mmask16 accepted = _mm512_cmpeq_epi32_mask(r, zero);
-        _mm512_storeu_si512(j.accepted + n, _mm512_maskz_compress_epi32(accepted, xs));
-        _mm512_storeu_si512(j.accepted_xr + n, _mm512_maskz_compress_epi32(accepted, _mm512_sub_epi32(xs, d)));
-        n += __builtin_popcount(accepted);
+        n = store_own_checks16(j, x, n, border, textureless, inconsistent, d);
     }
     return own_checks_from(j, x, n);  // the last pixels as the reference does them
 }
@@ -313,7 +325,6 @@ int own_checks_row_avx512(const OwnChecksRow& j) {
     const __m512i lane_plus_64 = _mm512_add_epi16(_mm512_load_si512(kLane), _mm512_set1_epi16(64));
     const __m512i tolerance = _mm512_set1_epi16(static_cast<short>(std::min(j.tolerance, 0x7FFF)));
     const __m512i zero = _mm512_setzero_si512();
-    const __m512i step = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     const __m512i none = _mm512_set1_epi16(-1);
     int n = 0, x = 0;
     for (; x + 32 <= width; x += 32) {
@@ -337,22 +348,11 @@ int own_checks_row_avx512(const OwnChecksRow& j) {
             inconsistent = _mm512_cmplt_epi16_mask(dr, zero) |
                            _mm512_cmpgt_epi16_mask(_mm512_abs_epi16(_mm512_sub_epi16(dr, d)), tolerance);
         }
-        __m512i r = _mm512_maskz_mov_epi16(inconsistent, _mm512_set1_epi16(3));
-        r = _mm512_mask_mov_epi16(r, textureless, _mm512_set1_epi16(2));
-        r = _mm512_mask_mov_epi16(r, border, _mm512_set1_epi16(1));
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.reason + x), _mm512_cvtepi16_epi8(r));
-        const auto accepted = static_cast<std::uint32_t>(~(border | textureless | inconsistent));
-        const __m512i xs = _mm512_add_epi32(_mm512_set1_epi32(x), step);
-        const __m512i xs_next = _mm512_add_epi32(xs, _mm512_set1_epi32(16));
-        const __m512i xr = _mm512_sub_epi32(xs, _mm512_cvtepi16_epi32(_mm512_castsi512_si256(d)));
-        const __m512i xr_next = _mm512_sub_epi32(xs_next, _mm512_cvtepi16_epi32(_mm512_extracti64x4_epi64(d, 1)));
-        const auto first = static_cast<__mmask16>(accepted), second = static_cast<__mmask16>(accepted >> 16);
-        _mm512_storeu_si512(j.accepted + n, _mm512_maskz_compress_epi32(first, xs));
-        _mm512_storeu_si512(j.accepted_xr + n, _mm512_maskz_compress_epi32(first, xr));
-        n += __builtin_popcount(first);
-        _mm512_storeu_si512(j.accepted + n, _mm512_maskz_compress_epi32(second, xs_next));
-        _mm512_storeu_si512(j.accepted_xr + n, _mm512_maskz_compress_epi32(second, xr_next));
-        n += __builtin_popcount(second);
+        for (int half = 0; half < 2; ++half)  // pixels x .. x + 15, then x + 16 .. x + 31
+            n = store_own_checks16(j, x + 16 * half, n, static_cast<__mmask16>(border >> 16 * half),
+                                   static_cast<__mmask16>(textureless >> 16 * half),
+                                   static_cast<__mmask16>(inconsistent >> 16 * half),
+                                   _mm512_cvtepi16_epi32(half ? _mm512_extracti64x4_epi64(d, 1) : _mm512_castsi512_si256(d)));
     }
     return own_checks_from(j, x, n);  // the last pixels as the reference does them
 }

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "videt/stereo/subpixel.hpp"
+#include "videt/stereo/validate.hpp"
 
 namespace {
 
@@ -175,17 +176,19 @@ void semi_dense_quarters_body(const std::int16_t* __restrict d, const std::uint1
 
 // Pixels [x, width) of own_checks_row, appended to the n accepted so far; returns the count.
 int own_checks_from(const videt::stereo::kernels::OwnChecksRow& j, int x, int n) {
+    using videt::stereo::Rejection;
+    using videt::stereo::to_byte;
     for (; x < j.width; ++x) {
         const int d = j.disparity[x];
-        std::uint8_t r = 0;
-        if (d < 0) r = 1;                                   // border
-        else if (j.texture_ok && !j.texture_ok[x]) r = 2;   // texture
+        std::uint8_t r = to_byte(Rejection::none);
+        if (d < 0) r = to_byte(Rejection::border);
+        else if (j.texture_ok && !j.texture_ok[x]) r = to_byte(Rejection::texture);
         else if (j.right_d) {
             const int dr = j.right_d[x - d];
-            if (dr < 0 || std::abs(dr - d) > j.tolerance) r = 3;  // left_right
+            if (dr < 0 || std::abs(dr - d) > j.tolerance) r = to_byte(Rejection::left_right);
         }
         j.reason[x] = r;
-        if (r == 0) {
+        if (r == to_byte(Rejection::none)) {
             j.accepted[n] = x;
             j.accepted_xr[n++] = x - d;
         }
