@@ -87,6 +87,13 @@ struct StereoMatcher::Impl {
         }
     }
 
+    // A stage's time over its bands: the slowest band sets the pace.
+    double slowest_band_ms(double Band::*stage_ms) const {
+        double ms = 0;
+        for (const Band& band : bands) ms = std::max(ms, band.*stage_ms);
+        return ms;
+    }
+
     static const kernels::Kernels& checked_kernels(const StereoParams& p, int w, int h) {
         p.validate(w, h);
         return kernels::kernels_for(p.simd);
@@ -175,12 +182,9 @@ struct StereoMatcher::Impl {
         stage(Stage::preprocess) = ms_since(t0);
 
         pool.parallel_for(band_count, [&](int b) { match_band(bands[static_cast<std::size_t>(b)], result); });
-        stage(Stage::match) = stage(Stage::validate) = stage(Stage::subpixel) = 0;
-        for (const Band& band : bands) {  // the slowest band sets the pace
-            stage(Stage::match) = std::max(stage(Stage::match), band.match_ms);
-            stage(Stage::validate) = std::max(stage(Stage::validate), band.validate_ms);
-            stage(Stage::subpixel) = std::max(stage(Stage::subpixel), band.subpixel_ms);
-        }
+        stage(Stage::match) = slowest_band_ms(&Band::match_ms);
+        stage(Stage::validate) = slowest_band_ms(&Band::validate_ms);
+        stage(Stage::subpixel) = slowest_band_ms(&Band::subpixel_ms);
 
         // Regularisation in two passes over the bands: median and fill of each band's rows, then
         // (after the rows no band could fill are taken from their neighbours) both smoothing
@@ -215,13 +219,9 @@ struct StereoMatcher::Impl {
                 kernels.quarters_to_pixels(dense->row(y), width, result.disparity.row(y));
             band.smooth_ms = ms_since(t);
         });
-        stage(Stage::median) = stage(Stage::fill) = stage(Stage::smooth) = 0;
-        for (const Band& band : bands) {
-            stage(Stage::median) = std::max(stage(Stage::median), band.median_ms);
-            stage(Stage::fill) = std::max(stage(Stage::fill), band.fill_ms);
-            stage(Stage::smooth) = std::max(stage(Stage::smooth), band.smooth_ms);
-        }
-        stage(Stage::fill) += empty_rows_ms;
+        stage(Stage::median) = slowest_band_ms(&Band::median_ms);
+        stage(Stage::fill) = slowest_band_ms(&Band::fill_ms) + empty_rows_ms;
+        stage(Stage::smooth) = slowest_band_ms(&Band::smooth_ms);
         rebalance_bands();
     }
 
