@@ -41,18 +41,17 @@ template <class Ops, bool Pair>
 void median_taps_run(const videt::stereo::kernels::MedianTaps& job) {
     constexpr int L = Ops::lanes;
     const int n = job.taps;
+    // The taps sorted: all n, or (pair) the n - 1 common ones, sources[1..n-1].
+    const int first = Pair ? 1 : 0, sorted = Pair ? n - 1 : n;
     auto one = [&]<class O>(int x) {
         typename O::V v[16];
+        for (int i = 0; i < 15; ++i) v[i] = i < sorted ? O::load(job.sources[first + i] + x) : O::set1(0x7FFF);
+        v[15] = O::set1(0x7FFF);
+        sort16<O>(v, std::make_index_sequence<63>{});
         if constexpr (!Pair) {
-            for (int i = 0; i < 15; ++i) v[i] = i < n ? O::load(job.sources[i] + x) : O::set1(0x7FFF);
-            v[15] = O::set1(0x7FFF);
-            sort16<O>(v, std::make_index_sequence<63>{});
             O::store(job.out + x, v[n / 2]);
         } else {
-            const int c = n - 1;  // common taps: sources[1..n-1]
-            for (int i = 0; i < 15; ++i) v[i] = i < c ? O::load(job.sources[i + 1] + x) : O::set1(0x7FFF);
-            v[15] = O::set1(0x7FFF);
-            sort16<O>(v, std::make_index_sequence<63>{});
+            const int c = sorted;
             const auto lo = v[c / 2 - 1], hi = v[c / 2];
             O::store(job.out + x, O::max(lo, O::min(O::load(job.sources[0] + x), hi)));
             O::store(job.out_next + x, O::max(lo, O::min(O::load(job.sources[n] + x), hi)));
