@@ -45,8 +45,11 @@ message(STATUS "videt: OpenCV adapter and tools: ${VIDET_HAVE_OPENCV}")
 
 set(VIDET_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "Bundled data (Middlebury scenes)")
 
+include(GNUInstallDirs)
 add_subdirectory(src)
 add_subdirectory(apps)
+# `cmake --install`: headers, the core library, the `videt` command and the CMake package videt::.
+include(VidetInstall)
 if(VIDET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -66,7 +66,10 @@ set_source_files_properties(stereo/kernels/kernels_avx2.cpp PROPERTIES COMPILE_O
 # (-Wno-maybe-uninitialized: GCC 12 warns inside its own AVX-512 headers about _mm*_undefined_*.)
 set_source_files_properties(stereo/kernels/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
                             "-mavx512f;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized")
-target_include_directories(videt PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The public headers from the source tree when building, from <prefix>/include once installed
+# (cmake/VidetInstall.cmake); src/ stays private to the build.
+target_include_directories(videt PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_features(videt PUBLIC cxx_std_20)
 
