@@ -83,3 +83,23 @@ if(VIDET_HAVE_OPENCV)
   target_link_libraries(test_opencv_sources PRIVATE videt_opencv ${OpenCV_LIBS})
   target_include_directories(test_opencv_sources SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()
+
+# The installed package as a project outside this tree uses it (README "Use videt from your own
+# CMake project"): `cmake --install` of this build into a scratch prefix, tests/consumer built
+# against it with find_package(videt), and its disparity map byte-identical to the installed
+# `videt stereo`'s with the same parameters. It installs every installed target, so it runs
+# after the full build (tests/install_consumer_test.cmake).
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND}
+                 "-DBUILD_DIR=${PROJECT_BINARY_DIR}" "-DCONFIG=$<CONFIG>"
+                 "-DSCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer"
+                 "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer"
+                 "-DGENERATOR=${CMAKE_GENERATOR}" "-DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}"
+                 "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}" "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+                 "-DVIDET_VERSION=${PROJECT_VERSION}"
+                 "-DINSTALL_BINDIR=${CMAKE_INSTALL_BINDIR}" "-DINSTALL_LIBDIR=${CMAKE_INSTALL_LIBDIR}"
+                 "-DINSTALL_INCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}" "-DINSTALL_CMAKEDIR=${VIDET_INSTALL_CMAKEDIR}"
+                 "-DWITH_OPENCV=${VIDET_HAVE_OPENCV}" "-DSCENE_DIR=${VIDET_DATA_DIR}/stereo/tsukuba"
+                 "-DSTEREO_ARGS=--min-disparity 1 --max-disparity 15 --window 7 --norm-window 9 --threads 2"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
