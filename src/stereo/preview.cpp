@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "videt/error.hpp"
-#include "videt/stereo/matcher.hpp"
+#include "videt/stereo/validate.hpp"
 
 namespace videt::stereo {
 namespace {

@@ -8,12 +8,10 @@
 
 #include "videt/image.hpp"
 #include "videt/stereo/params.hpp"
+#include "videt/stereo/validate.hpp"  // Rejection, the reason kept per rejected pixel
 #include "videt/thread_pool.hpp"
 
 namespace videt::stereo {
-
-// Why a pixel of the semi-dense map has no disparity (kept per pixel).
-enum class Rejection : std::uint8_t { none = 0, border = 1, texture = 2, left_right = 3, uniqueness = 4 };
 
 // Stages as timed: match = SAD, winner selection and the sub-pixel fit (one fused pass);
 // validate = border, texture, left-right and uniqueness checks; subpixel = applying the

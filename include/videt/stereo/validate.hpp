@@ -3,12 +3,15 @@
 // Disparities here are integers (px); -1 means "no disparity". Rejection reasons are kept per
 // pixel; a check only looks at pixels that every earlier check accepted. The order is
 // border, texture, left-right, uniqueness.
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
-#include <vector>
-
-#include "videt/stereo/matcher.hpp"
 
 namespace videt::stereo {
+
+// Why a pixel of the semi-dense map has no disparity (kept per pixel, one byte: to_byte).
+enum class Rejection : std::uint8_t { none = 0, border = 1, texture = 2, left_right = 3, uniqueness = 4 };
+constexpr std::uint8_t to_byte(Rejection r) { return static_cast<std::uint8_t>(r); }
 
 // One row of the cost volume: cost(x, k) = costs[x * stride + k], k = d - min_d.
 struct CostRow {
@@ -53,7 +56,5 @@ void uniqueness_check(int width, const std::int16_t* disparity, const std::uint1
 void claim_accepted(const std::int32_t* accepted, const std::int32_t* accepted_xr, int count, int width,
                     const std::uint16_t* cost, std::uint8_t* reason, std::int32_t* claimed_by,
                     std::uint16_t* claimed_cost);
-
-constexpr std::uint8_t to_byte(Rejection r) { return static_cast<std::uint8_t>(r); }
 
 }  // namespace videt::stereo
