@@ -2,7 +2,7 @@
 // Rows [y_begin, y_end) of `in` copied to `out` (same size): what a filter of one tap does.
 #include <algorithm>
 
-#include "videt/stereo/regularise.hpp"
+#include "videt/stereo/disparity_q.hpp"
 
 namespace videt::stereo {
 

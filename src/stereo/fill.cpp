@@ -2,7 +2,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "videt/stereo/regularise.hpp"
+#include "videt/stereo/fill.hpp"
 
 namespace videt::stereo {
 namespace {

@@ -6,9 +6,12 @@
 
 #include "kernels/kernels.hpp"
 #include "videt/error.hpp"
+#include "videt/stereo/disparity_q.hpp"
+#include "videt/stereo/fill.hpp"
+#include "videt/stereo/median.hpp"
 #include "videt/stereo/preprocess.hpp"
-#include "videt/stereo/regularise.hpp"
 #include "videt/stereo/sad.hpp"
+#include "videt/stereo/smooth.hpp"
 #include "videt/stereo/subpixel.hpp"
 #include "videt/stereo/validate.hpp"
 

@@ -3,7 +3,7 @@
 
 #include "kernels/kernels.hpp"
 #include "copy_rows.hpp"
-#include "videt/stereo/regularise.hpp"
+#include "videt/stereo/median.hpp"
 
 namespace videt::stereo {
 namespace {
