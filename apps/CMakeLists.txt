@@ -23,7 +23,7 @@ if(VIDET_HAVE_OPENCV)
   target_compile_definitions(videt_cli PRIVATE VIDET_HAVE_OPENCV=1)
 endif()
 
-# OpenCV baselines (DESIGN.md §6): a separate tool, so the core library and `videt` never link OpenCV.
+# OpenCV baselines (docs/stereo.md): a separate tool, so the core library and `videt` never link OpenCV.
 if(VIDET_HAVE_OPENCV)
   add_executable(videt_baseline baseline_opencv.cpp)
   set_target_properties(videt_baseline PROPERTIES OUTPUT_NAME videt-baseline RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,5 +1,5 @@
 // videt-baseline: OpenCV's block matchers on the Middlebury scene folders, scored with the same
-// evaluation library as `videt eval` (DESIGN.md §6). These are the baselines the VSA must beat:
+// evaluation library as `videt eval` (docs/stereo.md). These are the baselines the VSA must beat:
 // StereoBM 9x9 and 15x15, StereoSGBM 3x3, each without and with "+fill" (holes filled from the
 // background side of the scanline). One OpenCV thread; time = median per pair over --repeat runs.
 #include <CLI/CLI.hpp>

@@ -1,5 +1,6 @@
 #pragma once
-// Background fill: the simple hole filling used for the baselines of DESIGN.md §6 ("+fill").
+// Background fill: the simple hole filling of the OpenCV baselines' "+fill" columns
+// (docs/stereo.md, videt-baseline).
 // Disparities in px; +inf or NaN marks a hole.
 #include "videt/image.hpp"
 

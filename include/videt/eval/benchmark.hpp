@@ -1,6 +1,6 @@
 #pragma once
 // Scene benchmark: runs a disparity method on Middlebury scenes and scores what it produces
-// (DESIGN.md §6). The method is any callable, so the driver knows nothing of a particular matcher.
+// (middlebury.hpp). The method is any callable, so the driver knows nothing of a particular matcher.
 #include <cstddef>
 #include <functional>
 #include <string>

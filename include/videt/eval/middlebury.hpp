@@ -1,5 +1,6 @@
 #pragma once
-// Middlebury-style scoring of a disparity map against ground truth (DESIGN.md §6).
+// Middlebury-style scoring of a disparity map against ground truth: |d - d_gt| over the pixels
+// that have ground truth, bad-pixel rates over the masks all / nonocc / disc (docs/stereo.md).
 // Disparities are in pixels, left-referenced. In an estimate, +inf or NaN (any non-finite value)
 // means "no estimate here"; such a pixel counts as bad in the bad-pixel rates.
 #include <array>

@@ -2,8 +2,8 @@
 // ReliefModel: the bas-relief triangle model of a disparity map, in millimetres — the single
 // source that the haptic side queries and that every export writes.
 //
-// Frame (DESIGN.md §2): x to the right, y up (flipped from image rows), z toward the user;
-// nearer = higher. The model spans x ∈ [0, width_mm], y ∈ [0, (rows − 1) · spacing_mm],
+// Frame: x to the right, y up (flipped from image rows), z toward the user (the finger comes
+// from +z); nearer = higher. The model spans x ∈ [0, width_mm], y ∈ [0, (rows − 1) · spacing_mm],
 // z ∈ [0, height_mm] (the surface; exports may add a base below z = 0).
 //
 // Grid: the disparity is point-sampled every `step_px` pixels, at pixel (i·step, j·step) for
