@@ -14,6 +14,7 @@ namespace videt::relief {
 namespace {
 
 constexpr float kInvalid = std::numeric_limits<float>::infinity();
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 std::string number(double v) {
     char text[64];
@@ -41,6 +42,126 @@ std::int64_t fill_line(float* first, int count, std::ptrdiff_t stride) {
         filled += i - run_begin;
     }
     return filled;
+}
+
+// Throws videt::Error unless the map is 1-channel and has at least 2x2 samples at `step` px.
+void check_source(const ImageF32& disparity_px, int step) {
+    if (disparity_px.channels() != 1)
+        throw Error("disparity map: must have 1 channel (has " + std::to_string(disparity_px.channels()) + ")");
+    const int width = disparity_px.width();
+    const int height = disparity_px.height();
+    if (width < 1 || height < 1 || (width - 1) / step < 1 || (height - 1) / step < 1)
+        throw Error("disparity map: " + std::to_string(width) + "x" + std::to_string(height) +
+                    " is too small for --step " + std::to_string(step) + " (needs 2x2 samples)");
+}
+
+// What sampling found: the range of the valid disparities (px) and the count of invalid samples.
+struct SampledRange {
+    float min = kInvalid, max = -kInvalid, min_positive = kInvalid;
+    std::int64_t invalid = 0;
+};
+
+// Samples the map every `step` px into the cols x rows grid `out` (row-major), +inf where the
+// disparity is invalid (negative, +inf or NaN).
+SampledRange sample_grid(const ImageF32& disparity_px, int step, int cols, int rows, float* out) {
+    SampledRange range;
+    for (int j = 0; j < rows; ++j) {
+        const float* src = disparity_px.row(j * step);
+        float* dst = out + static_cast<std::size_t>(j) * cols;
+        for (int i = 0; i < cols; ++i) {
+            const float d = src[static_cast<std::size_t>(i) * step];
+            if (d >= 0.0f && d < kInvalid) {
+                dst[i] = d;
+                range.min = std::min(range.min, d);
+                range.max = std::max(range.max, d);
+                if (d > 0.0f) range.min_positive = std::min(range.min_positive, d);
+            } else {
+                dst[i] = kInvalid;
+                ++range.invalid;
+            }
+        }
+    }
+    return range;
+}
+
+// Fills the `invalid` samples of the cols x rows grid from the background side: along the rows,
+// then along the columns where whole rows were invalid. Returns how many it filled.
+std::int64_t fill_background(float* d, int cols, int rows, std::int64_t invalid) {
+    std::int64_t filled = 0;
+    for (int j = 0; j < rows; ++j) filled += fill_line(d + static_cast<std::size_t>(j) * cols, cols, 1);
+    if (filled < invalid)
+        for (int i = 0; i < cols; ++i) filled += fill_line(d + i, rows, cols);
+    return filled;
+}
+
+// The disparity → height curve over the sampled range, or the options' fixed one; a depth
+// mapping whose range starts at 0 px (infinite depth) starts at the smallest positive sample.
+HeightCurve height_curve_for(const SampledRange& sampled, const ReliefParams& params) {
+    double range_min = sampled.min, range_max = sampled.max;
+    if (params.mapping.fixed_range) {
+        range_min = params.mapping.disparity_min_px;
+        range_max = params.mapping.disparity_max_px;
+    }
+    if (params.mapping.kind == HeightMapKind::depth && !(range_min > 0.0))
+        range_min = sampled.min_positive < kInvalid ? sampled.min_positive : 0.0;
+    return HeightCurve(params.mapping.kind, range_min, range_max, params.height_mm, params.mapping.compression);
+}
+
+// Extent of heights, mm.
+struct HeightRange {
+    float lo = kInvalid, hi = -kInvalid;
+};
+
+// height[k] = curve(disparity[k]) for the n samples, NaN where the disparity is still invalid.
+HeightRange map_heights(const HeightCurve& curve, const float* disparity, float* height, std::size_t n) {
+    HeightRange range;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (disparity[k] < kInvalid) {
+            const float z = curve.height_mm(disparity[k]);
+            height[k] = z;
+            range.lo = std::min(range.lo, z);
+            range.hi = std::max(range.hi, z);
+        } else {
+            height[k] = kNaN;
+        }
+    }
+    return range;
+}
+
+// Cells of the model whose four corners are valid.
+std::int64_t count_valid_cells(const ReliefModel& m) {
+    std::int64_t kept = 0;
+    for (int j = 0; j < m.rows() - 1; ++j)
+        for (int i = 0; i < m.columns() - 1; ++i) kept += m.cell_valid(i, j);
+    return kept;
+}
+
+// The vertices that valid triangles use: how many, and their bounding box (mm).
+struct UsedVertices {
+    std::int64_t count = 0;
+    Bounds bounds;
+};
+
+UsedVertices used_vertices(const ReliefModel& m) {
+    const int cols = m.columns(), rows = m.rows();
+    UsedVertices used;
+    float z_lo = kInvalid, z_hi = -kInvalid;
+    int i_lo = cols, i_hi = -1, j_lo = rows, j_hi = -1;
+    for (int j = 0; j < rows; ++j) {
+        for (int i = 0; i < cols; ++i) {
+            if (!m.vertex_valid(i, j)) continue;
+            ++used.count;
+            const auto z = static_cast<float>(m.vertex_height_mm(i, j));
+            z_lo = std::min(z_lo, z);
+            z_hi = std::max(z_hi, z);
+            i_lo = std::min(i_lo, i), i_hi = std::max(i_hi, i);
+            j_lo = std::min(j_lo, j), j_hi = std::max(j_hi, j);
+        }
+    }
+    const double s = m.spacing_mm();
+    used.bounds.min_mm = Vec3(i_lo * s, (rows - 1 - j_hi) * s, z_lo);
+    used.bounds.max_mm = Vec3(i_hi * s, (rows - 1 - j_lo) * s, z_hi);
+    return used;
 }
 
 }  // namespace
@@ -71,131 +192,56 @@ ReliefModel ReliefModel::build(const ImageF32& disparity_px, const ReliefParams&
 
 void ReliefModel::rebuild(const ImageF32& disparity_px, const ReliefParams& params) {
     params.validate();
-    if (disparity_px.channels() != 1)
-        throw Error("disparity map: must have 1 channel (has " + std::to_string(disparity_px.channels()) + ")");
-    const int width = disparity_px.width();
-    const int height = disparity_px.height();
-    const int step = params.step_px;
-    if (width < 1 || height < 1 || (width - 1) / step < 1 || (height - 1) / step < 1)
-        throw Error("disparity map: " + std::to_string(width) + "x" + std::to_string(height) +
-                    " is too small for --step " + std::to_string(step) + " (needs 2x2 samples)");
+    check_source(disparity_px, params.step_px);
 
     // Everything is checked: from here on only this model changes. Its vectors keep their
     // storage when the size is unchanged, so rebuilding a model allocates nothing.
-    ReliefModel& m = *this;
-    m.stats_ = ReliefStats{};
-    m.bounds_ = Bounds{};
-    m.columns_ = (width - 1) / step + 1;
-    m.rows_ = (height - 1) / step + 1;
-    m.step_px_ = step;
-    m.source_width_ = width;
-    m.source_height_ = height;
-    m.spacing_mm_ = params.width_mm / (m.columns_ - 1);
-    const int cols = m.columns_;
-    const int rows = m.rows_;
-    const std::size_t n = static_cast<std::size_t>(cols) * rows;
-    ReliefStats& stats = m.stats_;
-    stats.columns = cols;
-    stats.rows = rows;
-    stats.samples = static_cast<std::int64_t>(n);
+    const int width = disparity_px.width(), height = disparity_px.height(), step = params.step_px;
+    stats_ = ReliefStats{};
+    bounds_ = Bounds{};
+    columns_ = (width - 1) / step + 1;
+    rows_ = (height - 1) / step + 1;
+    step_px_ = step;
+    source_width_ = width;
+    source_height_ = height;
+    spacing_mm_ = params.width_mm / (columns_ - 1);
+    const std::size_t n = static_cast<std::size_t>(columns_) * rows_;
+    stats_.columns = columns_;
+    stats_.rows = rows_;
+    stats_.samples = static_cast<std::int64_t>(n);
+    const std::int64_t cells = static_cast<std::int64_t>(cells_x()) * cells_y();
 
-    // Sample, marking invalid as +inf; note the valid range.
-    m.disparity_px_.resize(n);
-    float d_min = kInvalid, d_max = -kInvalid, d_min_positive = kInvalid;
-    std::int64_t invalid = 0;
-    for (int j = 0; j < rows; ++j) {
-        const float* src = disparity_px.row(j * step);
-        float* dst = m.disparity_px_.data() + static_cast<std::size_t>(j) * cols;
-        for (int i = 0; i < cols; ++i) {
-            const float d = src[static_cast<std::size_t>(i) * step];
-            if (d >= 0.0f && d < kInvalid) {
-                dst[i] = d;
-                d_min = std::min(d_min, d);
-                d_max = std::max(d_max, d);
-                if (d > 0.0f) d_min_positive = std::min(d_min_positive, d);
-            } else {
-                dst[i] = kInvalid;
-                ++invalid;
-            }
-        }
-    }
-    stats.invalid_samples = invalid;
-
-    const int cx = cols - 1, cy = rows - 1;
-    const std::int64_t cells = static_cast<std::int64_t>(cx) * cy;
-    constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-    m.height_mm_.resize(n);
-    if (invalid == stats.samples) {  // no valid disparity at all: an empty model
-        std::fill(m.height_mm_.begin(), m.height_mm_.end(), kNaN);
-        stats.dropped_cells = cells;
-        m.curve_ = HeightCurve(params.mapping.kind, 0.0, 0.0, params.height_mm, params.mapping.compression);
+    disparity_px_.resize(n);
+    const SampledRange sampled = sample_grid(disparity_px, step, columns_, rows_, disparity_px_.data());
+    stats_.invalid_samples = sampled.invalid;
+    height_mm_.resize(n);
+    if (sampled.invalid == stats_.samples) {  // no valid disparity at all: an empty model
+        std::fill(height_mm_.begin(), height_mm_.end(), kNaN);
+        stats_.dropped_cells = cells;
+        curve_ = HeightCurve(params.mapping.kind, 0.0, 0.0, params.height_mm, params.mapping.compression);
         return;
     }
+    if (sampled.invalid > 0 && params.invalid == InvalidSamples::fill_background)
+        stats_.filled_samples = fill_background(disparity_px_.data(), columns_, rows_, sampled.invalid);
 
-    std::int64_t still_invalid = invalid;
-    if (invalid > 0 && params.invalid == InvalidSamples::fill_background) {
-        float* d = m.disparity_px_.data();
-        for (int j = 0; j < rows; ++j) stats.filled_samples += fill_line(d + static_cast<std::size_t>(j) * cols, cols, 1);
-        if (stats.filled_samples < invalid)  // whole rows were invalid: fill them along columns
-            for (int i = 0; i < cols; ++i) stats.filled_samples += fill_line(d + i, rows, cols);
-        still_invalid = invalid - stats.filled_samples;
-    }
-
-    // Disparity → height; NaN marks the vertices left invalid.
-    double range_min = d_min, range_max = d_max;
-    if (params.mapping.fixed_range) {
-        range_min = params.mapping.disparity_min_px;
-        range_max = params.mapping.disparity_max_px;
-    }
-    if (params.mapping.kind == HeightMapKind::depth && !(range_min > 0.0))
-        range_min = d_min_positive < kInvalid ? d_min_positive : 0.0;
-    m.curve_ = HeightCurve(params.mapping.kind, range_min, range_max, params.height_mm, params.mapping.compression);
-    const float* d = m.disparity_px_.data();
-    float* h = m.height_mm_.data();
-    float z_lo = kInvalid, z_hi = -kInvalid;
-    for (std::size_t k = 0; k < n; ++k) {
-        if (d[k] < kInvalid) {
-            const float z = m.curve_.height_mm(d[k]);
-            h[k] = z;
-            z_lo = std::min(z_lo, z);
-            z_hi = std::max(z_hi, z);
-        } else {
-            h[k] = kNaN;
-        }
-    }
-
-    if (still_invalid == 0) {  // every cell is valid and every vertex used
-        stats.triangles = 2 * cells;
-        stats.vertices = stats.samples;
-        m.bounds_.min_mm = Vec3(0.0, 0.0, z_lo);
-        m.bounds_.max_mm = Vec3(m.extent_x_mm(), m.extent_y_mm(), z_hi);
+    curve_ = height_curve_for(sampled, params);
+    const HeightRange z = map_heights(curve_, disparity_px_.data(), height_mm_.data(), n);
+    if (stats_.filled_samples == sampled.invalid) {  // every cell is valid and every vertex used
+        stats_.triangles = 2 * cells;
+        stats_.vertices = stats_.samples;
+        bounds_.min_mm = Vec3(0.0, 0.0, z.lo);
+        bounds_.max_mm = Vec3(extent_x_mm(), extent_y_mm(), z.hi);
         return;
     }
 
     // Some cells are dropped: count them, and find the vertices still used and their extent.
-    std::int64_t kept = 0;
-    for (int j = 0; j < cy; ++j)
-        for (int i = 0; i < cx; ++i) kept += m.cell_valid(i, j);
-    stats.dropped_cells = cells - kept;
-    stats.triangles = 2 * kept;
+    const std::int64_t kept = count_valid_cells(*this);
+    stats_.dropped_cells = cells - kept;
+    stats_.triangles = 2 * kept;
     if (kept == 0) return;
-    std::int64_t used = 0;
-    z_lo = kInvalid, z_hi = -kInvalid;
-    int i_lo = cols, i_hi = -1, j_lo = rows, j_hi = -1;
-    for (int j = 0; j < rows; ++j) {
-        for (int i = 0; i < cols; ++i) {
-            if (!m.vertex_valid(i, j)) continue;
-            ++used;
-            const float z = h[static_cast<std::size_t>(j) * cols + i];
-            z_lo = std::min(z_lo, z);
-            z_hi = std::max(z_hi, z);
-            i_lo = std::min(i_lo, i), i_hi = std::max(i_hi, i);
-            j_lo = std::min(j_lo, j), j_hi = std::max(j_hi, j);
-        }
-    }
-    stats.vertices = used;
-    m.bounds_.min_mm = Vec3(i_lo * m.spacing_mm_, (rows - 1 - j_hi) * m.spacing_mm_, z_lo);
-    m.bounds_.max_mm = Vec3(i_hi * m.spacing_mm_, (rows - 1 - j_lo) * m.spacing_mm_, z_hi);
+    const UsedVertices used = used_vertices(*this);
+    stats_.vertices = used.count;
+    bounds_ = used.bounds;
 }
 
 bool ReliefModel::vertex_valid(int i, int j) const {
