@@ -36,6 +36,124 @@ Albedo sample_texture(const ImageU8& texture, float u, float v_up) {
     return {rgb[0], rgb[1], rgb[2]};
 }
 
+// The vertices on the (supersampled) screen: pixel coordinates and 1/depth, mm^-1.
+struct Screen {
+    std::vector<float> x, y, inv_depth;
+};
+
+// Projects the mesh through the camera and frames it in width x height px with a 4 % margin.
+Screen project(const MeshArrays& mesh, const ViewCamera& camera, int width, int height) {
+    const std::size_t n = mesh.vertex_count();
+    Screen s{std::vector<float>(n), std::vector<float>(n), std::vector<float>(n)};
+    // Normalised image-plane coordinates and 1/depth.
+    const Eigen::Matrix3d to_camera = camera.rotation.transpose();
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+    for (std::size_t v = 0; v < n; ++v) {
+        const Vec3 p(mesh.position[3 * v], mesh.position[3 * v + 1], mesh.position[3 * v + 2]);
+        const Vec3 c = to_camera * (p - camera.eye_mm);
+        const double depth = std::max(-c.z(), 1e-6);
+        const double x = c.x() / depth, y = c.y() / depth;
+        s.x[v] = static_cast<float>(x), s.y[v] = static_cast<float>(y);
+        s.inv_depth[v] = static_cast<float>(1.0 / depth);
+        lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x), lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+    }
+    const double scale = 0.92 * std::min(width / std::max(hi_x - lo_x, 1e-9), height / std::max(hi_y - lo_y, 1e-9));
+    const double mid_x = 0.5 * (lo_x + hi_x), mid_y = 0.5 * (lo_y + hi_y);
+    for (std::size_t v = 0; v < n; ++v) {
+        s.x[v] = static_cast<float>(0.5 * width + scale * (s.x[v] - mid_x));
+        s.y[v] = static_cast<float>(0.5 * height - scale * (s.y[v] - mid_y));
+    }
+    return s;
+}
+
+// The supersampled picture being drawn: 1/depth per pixel (0 = far) and RGB colour, 0..1.
+struct Frame {
+    Frame(int w, int h, float background)
+        : width(w), height(h), depth(static_cast<std::size_t>(w) * h, 0.0f),
+          colour(3 * static_cast<std::size_t>(w) * h, background) {}
+    int width, height;
+    std::vector<float> depth, colour;
+};
+
+// Fills triangle t into the frame where it is nearer than what is there: perspective-correct
+// normal and texture coordinates, Lambert shading by `light` (unit, model frame) with an
+// ambient term.
+void draw_triangle(const MeshArrays& mesh, std::size_t t, const Screen& screen, const ViewCamera& camera,
+                   const Vec3& light, const ImageU8& texture, Frame& frame) {
+    const std::vector<float>& sx = screen.x;
+    const std::vector<float>& sy = screen.y;
+    const std::vector<float>& inv_depth = screen.inv_depth;
+    const int width = frame.width, height = frame.height;
+    const auto lx = static_cast<float>(light.x()), ly = static_cast<float>(light.y());
+    const auto lz = static_cast<float>(light.z());
+    const std::uint32_t a = mesh.index[3 * t], b = mesh.index[3 * t + 1], c = mesh.index[3 * t + 2];
+    const float ax = sx[a], ay = sy[a], bx = sx[b], by = sy[b], cx = sx[c], cy = sy[c];
+    const float area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+    if (std::abs(area) < 1e-12f) return;
+    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({ax, bx, cx}))));
+    const int x1 = std::min(width - 1, static_cast<int>(std::ceil(std::max({ax, bx, cx}))));
+    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({ay, by, cy}))));
+    const int y1 = std::min(height - 1, static_cast<int>(std::ceil(std::max({ay, by, cy}))));
+    if (x0 > x1 || y0 > y1) return;
+    // Faces seen from behind are lit on their back side.
+    const Vec3 pa(mesh.position[3 * a], mesh.position[3 * a + 1], mesh.position[3 * a + 2]);
+    const Vec3 face = (Vec3(mesh.position[3 * b], mesh.position[3 * b + 1], mesh.position[3 * b + 2]) - pa)
+                          .cross(Vec3(mesh.position[3 * c], mesh.position[3 * c + 1], mesh.position[3 * c + 2]) - pa);
+    const float side = face.dot(camera.eye_mm - pa) >= 0 ? 1.0f : -1.0f;
+    const float inv_area = 1.0f / area;
+    for (int y = y0; y <= y1; ++y) {
+        const float py = y + 0.5f;
+        for (int x = x0; x <= x1; ++x) {
+            const float px = x + 0.5f;
+            const float wa = ((bx - px) * (cy - py) - (by - py) * (cx - px)) * inv_area;
+            const float wb = ((cx - px) * (ay - py) - (cy - py) * (ax - px)) * inv_area;
+            const float wc = 1.0f - wa - wb;
+            if (wa < 0 || wb < 0 || wc < 0) continue;
+            const float z = wa * inv_depth[a] + wb * inv_depth[b] + wc * inv_depth[c];
+            const std::size_t k = static_cast<std::size_t>(y) * width + x;
+            if (z <= frame.depth[k]) continue;
+            frame.depth[k] = z;
+            // Perspective-correct weights.
+            const float pa_w = wa * inv_depth[a] / z, pb_w = wb * inv_depth[b] / z, pc_w = wc * inv_depth[c] / z;
+            float nx = pa_w * mesh.normal[3 * a] + pb_w * mesh.normal[3 * b] + pc_w * mesh.normal[3 * c];
+            float ny = pa_w * mesh.normal[3 * a + 1] + pb_w * mesh.normal[3 * b + 1] + pc_w * mesh.normal[3 * c + 1];
+            float nz = pa_w * mesh.normal[3 * a + 2] + pb_w * mesh.normal[3 * b + 2] + pc_w * mesh.normal[3 * c + 2];
+            const float len = std::sqrt(nx * nx + ny * ny + nz * nz);
+            const float lambert = len > 0 ? std::max(0.0f, side * (nx * lx + ny * ly + nz * lz) / len) : 0.0f;
+            const float shade = 0.3f + 0.7f * lambert;
+            Albedo albedo{0.85f, 0.85f, 0.85f};
+            if (!texture.empty()) {
+                const float u = pa_w * mesh.uv[2 * a] + pb_w * mesh.uv[2 * b] + pc_w * mesh.uv[2 * c];
+                const float v = pa_w * mesh.uv[2 * a + 1] + pb_w * mesh.uv[2 * b + 1] + pc_w * mesh.uv[2 * c + 1];
+                albedo = sample_texture(texture, u, v);
+            }
+            frame.colour[3 * k] = albedo.r * shade;
+            frame.colour[3 * k + 1] = albedo.g * shade;
+            frame.colour[3 * k + 2] = albedo.b * shade;
+        }
+    }
+}
+
+// The RGB picture: the mean of each ss x ss block of the frame, as 8-bit levels.
+ImageU8 average_down(const Frame& frame, int ss) {
+    const int width_px = frame.width / ss, height_px = frame.height / ss;
+    ImageU8 image(width_px, height_px, 3);
+    const float norm = 255.0f / (ss * ss);
+    for (int y = 0; y < height_px; ++y) {
+        for (int x = 0; x < width_px; ++x) {
+            for (int ch = 0; ch < 3; ++ch) {
+                float sum = 0.0f;
+                for (int dy = 0; dy < ss; ++dy)
+                    for (int dx = 0; dx < ss; ++dx)
+                        sum += frame.colour[3 * ((static_cast<std::size_t>(y) * ss + dy) * frame.width + x * ss + dx) +
+                                            ch];
+                image(x, y, ch) = static_cast<std::uint8_t>(std::clamp(std::lround(sum * norm), 0L, 255L));
+            }
+        }
+    }
+    return image;
+}
+
 }  // namespace
 
 void RenderOptions::validate() const {
@@ -54,99 +172,12 @@ ImageU8 render_relief(const ReliefModel& model, const ImageU8& texture, const Re
     const MeshArrays mesh = mesh_arrays(model);
     const ViewCamera camera = rotated_view(mesh.bounds(), options.yaw_deg, options.pitch_deg, options.fov_deg);
     const int ss = options.supersample;
-    const int width = options.width_px * ss, height = options.height_px * ss;
-    const std::size_t n = mesh.vertex_count();
-
-    // Project: normalised image-plane coordinates and 1/depth.
-    std::vector<float> sx(n), sy(n), inv_depth(n);
-    const Eigen::Matrix3d to_camera = camera.rotation.transpose();
-    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
-    for (std::size_t v = 0; v < n; ++v) {
-        const Vec3 p(mesh.position[3 * v], mesh.position[3 * v + 1], mesh.position[3 * v + 2]);
-        const Vec3 c = to_camera * (p - camera.eye_mm);
-        const double depth = std::max(-c.z(), 1e-6);
-        const double x = c.x() / depth, y = c.y() / depth;
-        sx[v] = static_cast<float>(x), sy[v] = static_cast<float>(y), inv_depth[v] = static_cast<float>(1.0 / depth);
-        lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x), lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
-    }
-    // Frame the projected model with a 4 % margin.
-    const double scale = 0.92 * std::min(width / std::max(hi_x - lo_x, 1e-9), height / std::max(hi_y - lo_y, 1e-9));
-    const double mid_x = 0.5 * (lo_x + hi_x), mid_y = 0.5 * (lo_y + hi_y);
-    for (std::size_t v = 0; v < n; ++v) {
-        sx[v] = static_cast<float>(0.5 * width + scale * (sx[v] - mid_x));
-        sy[v] = static_cast<float>(0.5 * height - scale * (sy[v] - mid_y));
-    }
-
+    Frame frame(options.width_px * ss, options.height_px * ss, options.background / 255.0f);
+    const Screen screen = project(mesh, camera, frame.width, frame.height);
     const Vec3 light = (camera.rotation * Vec3(-0.45, 0.6, 0.65)).normalized();
-    const float lx = static_cast<float>(light.x()), ly = static_cast<float>(light.y()), lz = static_cast<float>(light.z());
-    const float back = options.background / 255.0f;
-    std::vector<float> depth_buffer(static_cast<std::size_t>(width) * height, 0.0f);  // 1/depth, 0 = far
-    std::vector<float> colour(3 * static_cast<std::size_t>(width) * height, back);
-    const bool textured = !texture.empty();
-
-    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
-        const std::uint32_t a = mesh.index[3 * t], b = mesh.index[3 * t + 1], c = mesh.index[3 * t + 2];
-        const float ax = sx[a], ay = sy[a], bx = sx[b], by = sy[b], cx = sx[c], cy = sy[c];
-        const float area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-        if (std::abs(area) < 1e-12f) continue;
-        const int x0 = std::max(0, static_cast<int>(std::floor(std::min({ax, bx, cx}))));
-        const int x1 = std::min(width - 1, static_cast<int>(std::ceil(std::max({ax, bx, cx}))));
-        const int y0 = std::max(0, static_cast<int>(std::floor(std::min({ay, by, cy}))));
-        const int y1 = std::min(height - 1, static_cast<int>(std::ceil(std::max({ay, by, cy}))));
-        if (x0 > x1 || y0 > y1) continue;
-        // Faces seen from behind are lit on their back side.
-        const Vec3 pa(mesh.position[3 * a], mesh.position[3 * a + 1], mesh.position[3 * a + 2]);
-        const Vec3 face = (Vec3(mesh.position[3 * b], mesh.position[3 * b + 1], mesh.position[3 * b + 2]) - pa)
-                              .cross(Vec3(mesh.position[3 * c], mesh.position[3 * c + 1], mesh.position[3 * c + 2]) - pa);
-        const float side = face.dot(camera.eye_mm - pa) >= 0 ? 1.0f : -1.0f;
-        const float inv_area = 1.0f / area;
-        for (int y = y0; y <= y1; ++y) {
-            const float py = y + 0.5f;
-            for (int x = x0; x <= x1; ++x) {
-                const float px = x + 0.5f;
-                const float wa = ((bx - px) * (cy - py) - (by - py) * (cx - px)) * inv_area;
-                const float wb = ((cx - px) * (ay - py) - (cy - py) * (ax - px)) * inv_area;
-                const float wc = 1.0f - wa - wb;
-                if (wa < 0 || wb < 0 || wc < 0) continue;
-                const float z = wa * inv_depth[a] + wb * inv_depth[b] + wc * inv_depth[c];
-                const std::size_t k = static_cast<std::size_t>(y) * width + x;
-                if (z <= depth_buffer[k]) continue;
-                depth_buffer[k] = z;
-                // Perspective-correct weights.
-                const float pa_w = wa * inv_depth[a] / z, pb_w = wb * inv_depth[b] / z, pc_w = wc * inv_depth[c] / z;
-                float nx = pa_w * mesh.normal[3 * a] + pb_w * mesh.normal[3 * b] + pc_w * mesh.normal[3 * c];
-                float ny = pa_w * mesh.normal[3 * a + 1] + pb_w * mesh.normal[3 * b + 1] + pc_w * mesh.normal[3 * c + 1];
-                float nz = pa_w * mesh.normal[3 * a + 2] + pb_w * mesh.normal[3 * b + 2] + pc_w * mesh.normal[3 * c + 2];
-                const float len = std::sqrt(nx * nx + ny * ny + nz * nz);
-                const float lambert = len > 0 ? std::max(0.0f, side * (nx * lx + ny * ly + nz * lz) / len) : 0.0f;
-                const float shade = 0.3f + 0.7f * lambert;
-                Albedo albedo{0.85f, 0.85f, 0.85f};
-                if (textured) {
-                    const float u = pa_w * mesh.uv[2 * a] + pb_w * mesh.uv[2 * b] + pc_w * mesh.uv[2 * c];
-                    const float v = pa_w * mesh.uv[2 * a + 1] + pb_w * mesh.uv[2 * b + 1] + pc_w * mesh.uv[2 * c + 1];
-                    albedo = sample_texture(texture, u, v);
-                }
-                colour[3 * k] = albedo.r * shade;
-                colour[3 * k + 1] = albedo.g * shade;
-                colour[3 * k + 2] = albedo.b * shade;
-            }
-        }
-    }
-
-    ImageU8 image(options.width_px, options.height_px, 3);
-    const float norm = 255.0f / (ss * ss);
-    for (int y = 0; y < options.height_px; ++y) {
-        for (int x = 0; x < options.width_px; ++x) {
-            for (int ch = 0; ch < 3; ++ch) {
-                float sum = 0.0f;
-                for (int dy = 0; dy < ss; ++dy)
-                    for (int dx = 0; dx < ss; ++dx)
-                        sum += colour[3 * ((static_cast<std::size_t>(y) * ss + dy) * width + x * ss + dx) + ch];
-                image(x, y, ch) = static_cast<std::uint8_t>(std::clamp(std::lround(sum * norm), 0L, 255L));
-            }
-        }
-    }
-    return image;
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
+        draw_triangle(mesh, t, screen, camera, light, texture, frame);
+    return average_down(frame, ss);
 }
 
 ImageU8 disparity_preview(const ImageF32& disparity_px) {
