@@ -10,8 +10,8 @@ packages=(
   g++ cmake ninja-build pkg-config git
   # core library and tools
   libeigen3-dev libpng-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks (universal-ctags: the function-length test, scripts/function_lengths.sh)
+  libgtest-dev libgmock-dev libbenchmark-dev universal-ctags
   # OpenCV adapter, baseline comparison and benchmarks (the core library never links it)
   libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   # independent readers the relief export tests run: ADMesh (STL), tovrmlx3d (VRML), tinyobjloader (OBJ)

@@ -39,6 +39,12 @@ if(VIDET_HAVE_OPENCV)
 endif()
 videt_test(test_middlebury_regression)
 
+# No function outside the SIMD kernels (src/stereo/kernels/) is longer than 100 lines; the script
+# names each one that is (skipped where universal-ctags is not installed).
+add_test(NAME FunctionLength.NoFunctionOutsideTheSimdKernelsIsLongerThan100Lines
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/function_lengths.sh --check 100)
+set_tests_properties(FunctionLength.NoFunctionOutsideTheSimdKernelsIsLongerThan100Lines PROPERTIES SKIP_RETURN_CODE 77)
+
 # Relief model, queries, exports (independent readers where installed) and pictures.
 videt_test(test_relief_model)
 videt_test(test_relief_queries)
