@@ -11,10 +11,10 @@
 #include "commands.hpp"
 #include "image/atomic_file.hpp"
 #include "videt/error.hpp"
-#include "videt/haptics/explore_session.hpp"
-#include "videt/haptics/relief_input.hpp"
-#include "videt/haptics/relief_surface.hpp"
-#include "videt/haptics/trace_plot.hpp"
+#include "videt/haptics/contact/relief_surface.hpp"
+#include "videt/haptics/session/explore_session.hpp"
+#include "videt/plot/trace_plot.hpp"
+#include "videt/relief/relief_input.hpp"
 #include "videt/relief/export.hpp"
 
 namespace videt::cli {
@@ -28,10 +28,9 @@ struct ExploreCliOptions {
     std::string export_path;
     std::string plot_path;
     std::string crop;
-    double gt_scale = 0.0;
     double raster_spacing_mm = 20.0;
     double margin_mm = 5.0;
-    haptics::ReliefInputOptions relief;
+    relief::ReliefInputOptions relief;
     haptics::ExploreOptions explore;
     bool json = false;
 };
@@ -42,8 +41,7 @@ void check_positive(double v, const char* option) {
 
 int run_explore(ExploreCliOptions& o) {
     // Options first, so that a bad one fails before any work or output.
-    check_positive(o.explore.seconds, "--seconds");
-    if (o.explore.seconds > 3600.0) throw Error("--seconds: at most 3600 s of simulated time");
+    o.explore.validate();
     check_positive(o.explore.render.proxy.stiffness_n_per_mm, "--stiffness-n-per-mm");
     check_positive(o.explore.user.push_n, "--push-n");
     check_positive(o.raster_spacing_mm, "--raster-spacing-mm");
@@ -55,12 +53,11 @@ int run_explore(ExploreCliOptions& o) {
         throw Error("--export-relief " + o.export_path + ": must be a .ply file");
     if (!o.crop.empty()) {
         o.relief.crop = true;
-        o.relief.crop_px = haptics::parse_crop(o.crop, "--crop-px");
+        o.relief.crop_px = relief::parse_crop(o.crop);
     }
-    o.relief.gt_scale = o.gt_scale;
     const haptics::WireDeviceConfig device = haptics::resolve_device_config(o.device, "--device");
 
-    const std::shared_ptr<const relief::ReliefModel> model = haptics::load_relief_input(o.input, o.relief);
+    const std::shared_ptr<const relief::ReliefModel> model = relief::load_relief_input(o.input, o.relief);
     if (model->empty()) throw Error(o.input + ": no valid disparity left to model");
     const haptics::ReliefSurface surface(model);
     const double ex = model->extent_x_mm(), ey = model->extent_y_mm();
@@ -87,23 +84,23 @@ int run_explore(ExploreCliOptions& o) {
 
     // Outputs open (as temporary files) before the run: a bad directory fails now.
     AtomicFile trace(o.trace_path);
-    std::unique_ptr<AtomicFile> plot;
-    if (!o.plot_path.empty()) plot = std::make_unique<AtomicFile>(o.plot_path);
+    std::unique_ptr<AtomicFile> plot_file;
+    if (!o.plot_path.empty()) plot_file = std::make_unique<AtomicFile>(o.plot_path);
 
     haptics::ExploreSession session(device, surface, path, o.explore);
     const haptics::ExploreMetrics m = session.run(trace.stream());
     if (std::ferror(trace.stream())) throw Error(o.trace_path + ": write failed");
 
-    if (plot) {
-        haptics::TracePlotOptions po;
+    if (plot_file) {
+        plot::TracePlotOptions po;
         char title[256];
         std::snprintf(title, sizeof title, "videt explore %s: %s, %.0f s, RMS(z - surface) in contact %.2f mm",
                       o.input.c_str(), device.name.c_str(), m.simulated_s, m.rms_z_error_mm);
         po.title = title;
-        plot->write(haptics::trace_plot_svg(session.samples(), surface, ex, ey, po));
+        plot_file->write(plot::trace_plot_svg(session.history(), surface, ex, ey, po));
     }
     if (!o.export_path.empty()) relief::write_ply(o.export_path, *model);
-    if (plot) plot->commit();
+    if (plot_file) plot_file->commit();
     trace.commit();
 
     if (o.json) {
@@ -134,12 +131,13 @@ void add_explore_command(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand(
         "explore", "Simulate a person exploring a bas-relief through a wire-actuated haptic device (trace, metrics, plot)");
     cmd->add_option("model_or_disparity", o->input,
-                    "Disparity map (PFM; PNG/PNM with --gt-scale) or a relief model saved as PLY by videt")
+                    "Disparity map (PFM; PNG/PNM with --disparity-scale) or a relief model saved as PLY by videt")
         ->required();
     cmd->add_option("--width-mm", o->relief.params.width_mm, "Relief width in mm (disparity input)")->capture_default_str();
     cmd->add_option("--height-mm", o->relief.params.height_mm, "Relief height range in mm (disparity input)")
         ->capture_default_str();
-    cmd->add_option("--gt-scale", o->gt_scale, "PNG/PNM disparity: disparity = value / scale, 0 = invalid (teddy: 4)");
+    cmd->add_option("--disparity-scale,--gt-scale", o->relief.disparity_scale,
+                    "PNG/PNM disparity: disparity = value / scale, 0 = invalid (teddy: 4; --gt-scale is an alias)");
     cmd->add_option("--crop-px", o->crop, "Explore only this region of the disparity map: X,Y,WIDTH,HEIGHT in px");
     cmd->add_option("--device", o->device, "one-wire, three-wire, four-wire or a JSON device file")->capture_default_str();
     cmd->add_option("--path", o->path, "raster, line:X0,Y0,X1,Y1 (mm) or a file of 'x y' points (mm)")

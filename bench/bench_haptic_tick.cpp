@@ -7,9 +7,9 @@
 #include <memory>
 #include <vector>
 
-#include "videt/haptics/haptic_controller.hpp"
-#include "videt/haptics/relief_surface.hpp"
-#include "videt/haptics/wire_geometry.hpp"
+#include "videt/haptics/control/haptic_controller.hpp"
+#include "videt/haptics/contact/relief_surface.hpp"
+#include "videt/haptics/device/wire_geometry.hpp"
 
 namespace videt::haptics {
 namespace {

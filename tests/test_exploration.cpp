@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "videt/error.hpp"
-#include "videt/haptics/explore_session.hpp"
-#include "videt/haptics/surface.hpp"
+#include "videt/haptics/session/explore_session.hpp"
+#include "videt/haptics/contact/surface.hpp"
 
 namespace videt::haptics {
 namespace {
@@ -32,7 +32,7 @@ TEST(ExplorationPath, BadSpecsNameTheOption) {
             ExplorationPath::parse(spec, 0, 0, 100, 100, 10);
             FAIL() << spec;
         } catch (const Error& e) {
-            EXPECT_EQ(std::string(e.what()).rfind("--path", 0), 0u) << e.what();
+            EXPECT_EQ(std::string(e.what()).rfind("path: ", 0), 0u) << e.what();
         }
     }
     const std::string file = testing::TempDir() + "/path_bad.txt";

@@ -121,7 +121,7 @@ TEST(ExploreCli, BadInputIsOneLineAndNoOutput) {
     expect_refused(base + " --crop-px 10,10,5000,20", "--crop-px", trace);
     expect_refused(base + " --width-mm 400", "--path", trace);  // beyond the device's workspace
     expect_refused(base + " --export-relief " + tmp("x.stl"), "--export-relief", trace);
-    expect_refused("explore " + kTeddy + " --seconds 1 --trace " + trace, "--gt-scale", trace);
+    expect_refused("explore " + kTeddy + " --seconds 1 --trace " + trace, "--disparity-scale", trace);
     expect_refused("explore /nonexistent.pfm --seconds 1 --trace " + trace, "/nonexistent.pfm", trace);
     const std::string device = testing::TempDir() + "/collinear.json";
     std::ofstream(device) << R"({"anchors_mm": [[-200, 60, 100], [80, 60, 100], [360, 60, 100]]})";

@@ -8,11 +8,11 @@
 #include <limits>
 #include <memory>
 
-#include "videt/haptics/force_safety.hpp"
-#include "videt/haptics/haptic_controller.hpp"
-#include "videt/haptics/random.hpp"
-#include "videt/haptics/relief_surface.hpp"
-#include "videt/haptics/simulated_wire_device.hpp"
+#include "videt/haptics/control/force_safety.hpp"
+#include "videt/haptics/control/haptic_controller.hpp"
+#include "videt/haptics/device/random.hpp"
+#include "videt/haptics/contact/relief_surface.hpp"
+#include "videt/haptics/device/simulated_wire_device.hpp"
 
 namespace videt::haptics {
 namespace {

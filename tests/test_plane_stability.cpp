@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "videt/haptics/haptic_controller.hpp"
-#include "videt/haptics/simulated_wire_device.hpp"
-#include "videt/haptics/virtual_user.hpp"
+#include "videt/haptics/control/haptic_controller.hpp"
+#include "videt/haptics/device/simulated_wire_device.hpp"
+#include "videt/haptics/user/virtual_user.hpp"
 
 namespace videt::haptics {
 namespace {

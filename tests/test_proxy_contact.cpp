@@ -7,10 +7,10 @@
 #include <limits>
 #include <memory>
 
-#include "videt/haptics/proxy_contact.hpp"
-#include "videt/haptics/random.hpp"
-#include "videt/haptics/relief_surface.hpp"
-#include "videt/haptics/surface.hpp"
+#include "videt/haptics/contact/proxy_contact.hpp"
+#include "videt/haptics/device/random.hpp"
+#include "videt/haptics/contact/relief_surface.hpp"
+#include "videt/haptics/contact/surface.hpp"
 
 namespace videt::haptics {
 namespace {

@@ -6,8 +6,8 @@
 #include <limits>
 #include <memory>
 
-#include "videt/haptics/random.hpp"
-#include "videt/haptics/relief_surface.hpp"
+#include "videt/haptics/device/random.hpp"
+#include "videt/haptics/contact/relief_surface.hpp"
 
 namespace videt::haptics {
 namespace {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 
-#include "videt/haptics/simulated_wire_device.hpp"
-#include "videt/haptics/tension_controller.hpp"
+#include "videt/haptics/device/simulated_wire_device.hpp"
+#include "videt/haptics/control/tension_controller.hpp"
 
 namespace videt::haptics {
 namespace {

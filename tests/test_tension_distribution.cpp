@@ -7,10 +7,10 @@
 
 #include <Eigen/Dense>
 
-#include "videt/haptics/random.hpp"
-#include "videt/haptics/tension_distribution.hpp"
-#include "videt/haptics/wire_device_config.hpp"
-#include "videt/haptics/wire_geometry.hpp"
+#include "videt/haptics/device/random.hpp"
+#include "videt/haptics/control/tension_distribution.hpp"
+#include "videt/haptics/device/wire_device_config.hpp"
+#include "videt/haptics/device/wire_geometry.hpp"
 
 namespace videt::haptics {
 namespace {

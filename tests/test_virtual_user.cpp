@@ -9,15 +9,15 @@
 #include <limits>
 #include <vector>
 
-#include "videt/haptics/explore_session.hpp"
-#include "videt/haptics/surface.hpp"
+#include "videt/haptics/session/explore_session.hpp"
+#include "videt/haptics/contact/surface.hpp"
 
 namespace videt::haptics {
 namespace {
 
 struct Exploration {
     ExploreMetrics metrics;
-    std::vector<TraceSample> samples;  // every tick
+    std::vector<TraceRow> samples;  // every tick
 };
 
 Exploration explore(const char* device, const Surface& surface, const ExplorationPath& path, double seconds,
@@ -29,7 +29,7 @@ Exploration explore(const char* device, const Surface& surface, const Exploratio
     ExploreSession session(default_device_config(device), surface, path, o);
     Exploration r;
     r.metrics = session.run(nullptr);
-    r.samples = session.samples();
+    r.samples.assign(session.history().begin(), session.history().end());
     return r;
 }
 
@@ -37,7 +37,7 @@ Exploration explore(const char* device, const Surface& surface, const Exploratio
 // a wall's face (on a flat or a gentle slope it sinks 0.3-0.8 mm).
 int pressed_on_face(const Exploration& r) {
     int n = 0;
-    for (const TraceSample& s : r.samples) n += s.contact && s.surface_z_mm - s.z_mm > 2.0;
+    for (const TraceRow& s : r.samples) n += s.contact && s.surface_z_mm - s.thimble_mm[2] > 2.0;
     return n;
 }
 
@@ -59,10 +59,10 @@ TEST(WallReflex, LiftsOverATenMillimetreStepInsteadOfPressingItsFace) {
         EXPECT_LT(with.metrics.rms_z_error_mm, without.metrics.rms_z_error_mm);
         EXPECT_LT(with.metrics.max_penetration_mm, 1.0);
         // It got over: the finger ends resting on the top.
-        const TraceSample& end = with.samples.back();
+        const TraceRow& end = with.samples.back();
         EXPECT_TRUE(end.contact);
         EXPECT_NEAR(end.surface_z_mm, 15.0, 1e-9);
-        EXPECT_NEAR(end.z_mm, 15.0, 1.0);
+        EXPECT_NEAR(end.thimble_mm[2], 15.0, 1.0);
     }
 }
 
@@ -94,7 +94,7 @@ TEST(VirtualUser, LowersTheFingerGently) {
         const Exploration r = explore(device, plane, path, 1.5);
         double fastest_down = 0.0;
         for (std::size_t k = 1; k < r.samples.size(); ++k)
-            fastest_down = std::max(fastest_down, double(r.samples[k - 1].z_mm - r.samples[k].z_mm) /
+            fastest_down = std::max(fastest_down, (r.samples[k - 1].thimble_mm[2] - r.samples[k].thimble_mm[2]) /
                                                       double(r.samples[k].t_s - r.samples[k - 1].t_s));
         EXPECT_LT(fastest_down, 1.2 * defaults.lowering_speed_mm_s);
         // Landing at that speed sinks the thimble under 1 mm (at 260 mm/s it was 2.4 mm).

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <limits>
 
-#include "videt/haptics/haptic_controller.hpp"
-#include "videt/haptics/random.hpp"
-#include "videt/haptics/simulated_wire_device.hpp"
-#include "videt/haptics/surface.hpp"
-#include "videt/haptics/wire_actuator.hpp"
+#include "videt/haptics/control/haptic_controller.hpp"
+#include "videt/haptics/device/random.hpp"
+#include "videt/haptics/device/simulated_wire_device.hpp"
+#include "videt/haptics/contact/surface.hpp"
+#include "videt/haptics/device/wire_actuator.hpp"
 
 namespace videt::haptics {
 namespace {

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "videt/error.hpp"
-#include "videt/haptics/random.hpp"
-#include "videt/haptics/wire_device_config.hpp"
-#include "videt/haptics/wire_geometry.hpp"
+#include "videt/haptics/device/random.hpp"
+#include "videt/haptics/device/wire_device_config.hpp"
+#include "videt/haptics/device/wire_geometry.hpp"
 
 namespace videt::haptics {
 namespace {

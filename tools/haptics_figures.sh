@@ -8,8 +8,8 @@ build=${1:-build}
 out=${2:-out/haptics}
 data=$(realpath --relative-to="$PWD" "$(dirname "$0")/../data/stereo")  # relative: it appears in the plot titles
 mkdir -p "$out"
-scenes=("teddy|$data/teddy/gt.png --gt-scale 4"
-        "baby1 upper body|$data/baby1/gt.png --gt-scale 3 --crop-px 85,0,240,180")
+scenes=("teddy|$data/teddy/gt.png --disparity-scale 4"
+        "baby1 upper body|$data/baby1/gt.png --disparity-scale 3 --crop-px 85,0,240,180")
 echo "| scene | device | contact | RMS(z−surface) mm | max abs mm | RMS dist. to surface mm | max penetration mm | clipped (all / contact) | sensed tension N | true tension N | set-points N | ticks | sim s / wall s |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for entry in "${scenes[@]}"; do

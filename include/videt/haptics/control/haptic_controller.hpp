@@ -1,0 +1,79 @@
+#pragma once
+// HapticController: one haptic tick (1 kHz by default) on any WireDevice —
+//   read sensors → thimble position (PositionSolver) and velocity → proxy contact on the
+//   current surface → ideal force → ForceSafety → tension distribution (bounded least squares)
+//   → tension PID → motor torques written to the device.
+// Contact knows nothing of the device; the device knows nothing of contact. The surface is a
+// plain pointer the caller keeps alive and may swap between ticks (the latest model wins; the
+// haptic side never waits for vision). Nothing in tick() allocates.
+#include "videt/haptics/common.hpp"
+#include "videt/haptics/control/force_safety.hpp"
+#include "videt/haptics/contact/proxy_contact.hpp"
+#include "videt/haptics/contact/surface.hpp"
+#include "videt/haptics/control/tension_controller.hpp"
+#include "videt/haptics/control/tension_distribution.hpp"
+#include "videt/haptics/device/wire_device.hpp"
+#include "videt/haptics/device/wire_geometry.hpp"
+
+namespace videt::haptics {
+
+struct RenderParams {
+    ProxyParams proxy;
+    SafetyParams safety;
+    double velocity_cutoff_hz = 50.0;  // first-order filter on the differentiated position
+    double clip_tolerance_n = 0.05;    // |applied − ideal| above this counts as clipped
+};
+
+// Everything one tick saw and decided (for traces, metrics and tests).
+struct HapticTick {
+    double time_s = 0.0;
+    bool position_valid = false;
+    Vec3 thimble_mm = Vec3::Zero();     // estimated from the sensors
+    Vec3 velocity_mm_s = Vec3::Zero();
+    Vec3 proxy_mm = Vec3::Zero();
+    bool contact = false;
+    bool idle = true;                   // minimum tension only (no position, no model, bad force)
+    Vec3 ideal_force_n = Vec3::Zero();  // from the proxy
+    Vec3 safe_force_n = Vec3::Zero();   // after ramp, cap and rate bound
+    Vec3 applied_force_n = Vec3::Zero();  // Σ set-point · direction: what the wires are told to make
+    bool clipped = false;               // |applied − ideal| > clip tolerance
+    PerWire setpoint_n{};               // within [t_min, t_max]
+    PerWire measured_tension_n{};
+    PerWire torque_nm{};                // within ±torque limit
+};
+
+class HapticController {
+public:
+    HapticController(const WireDeviceConfig& device, const RenderParams& params = {});
+
+    // Start (or restart) at a known thimble position: proxy there, ramp-in restarts, PID reset.
+    void reset(const Vec3& thimble_mm);
+    // The surface rendered from the next tick on; null or empty renders nothing (minimum tension).
+    void set_surface(const Surface* surface) { surface_ = surface; }
+    const Surface* surface() const { return surface_; }
+
+    void tick(WireDevice& device, HapticTick& out);
+
+    const WireDeviceConfig& device_config() const { return config_; }
+    const RenderParams& params() const { return params_; }
+
+private:
+    WireDeviceConfig config_;
+    RenderParams params_;
+    PositionSolver solver_;
+    ProxyContact proxy_;
+    ForceSafety safety_;
+    TensionDistributor distributor_;
+    TensionController tension_control_;
+    const Surface* surface_ = nullptr;
+    DeviceReadings readings_;
+    WireDirections directions_ = WireDirections::Zero();
+    PerWire lengths_{};
+    TensionSolution solution_;
+    Vec3 last_position_ = Vec3::Zero();
+    Vec3 velocity_ = Vec3::Zero();
+    bool have_position_ = false;
+    double velocity_alpha_;
+};
+
+}  // namespace videt::haptics

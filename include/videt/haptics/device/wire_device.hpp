@@ -1,0 +1,37 @@
+#pragma once
+// WireDevice: the generic interface of a wire-actuated haptic device, as a real driver
+// implements it (CHAI3D's generic device idea): read what the sensors say — wire lengths from
+// the motor encoders (mm), tensions from the tension sensors (N), the wire direction where a
+// direction sensor is fitted — and write motor torques (N·m). Nothing in it knows about
+// contact, surfaces or the simulation; the simulated device is one implementation.
+#include <span>
+
+#include "videt/haptics/common.hpp"
+#include "videt/haptics/device/wire_device_config.hpp"
+
+namespace videt::haptics {
+
+// One sample of the device's sensors, taken at the start of a control tick.
+struct DeviceReadings {
+    double time_s = 0.0;
+    PerWire length_mm{};   // anchor-to-thimble length per wire (encoder, stretch compensated)
+    PerWire tension_n{};   // tension sensor per wire
+    bool has_direction = false;
+    Vec3 wire1_direction = Vec3::UnitZ();  // unit, from anchor 1 toward the thimble
+};
+
+class WireDevice {
+public:
+    virtual ~WireDevice() = default;
+
+    virtual const WireDeviceConfig& config() const = 0;
+    int wire_count() const { return config().wire_count; }
+
+    // Samples every sensor. Real-time: never blocks for long, never allocates.
+    virtual void read(DeviceReadings& out) = 0;
+    // Sets the torque of every motor (one per wire, N·m). The device clamps each to its torque
+    // limit and treats a non-finite value as 0. Real-time: never allocates.
+    virtual void write_torques(std::span<const double> torque_nm) = 0;
+};
+
+}  // namespace videt::haptics

@@ -1,0 +1,64 @@
+#pragma once
+// ExploreSession: a simulated exploration of a surface in simulated time — a HapticSession (the
+// virtual user's finger on the simulated wire device, the HapticController rendering the
+// surface) ticked as fast as the CPU allows, deterministic for a seed. It can write the trace
+// (one CSV row per tick, columns in videt/haptics/session/trace.hpp) and returns the session's
+// statistics (how closely the thimble follows the surface in contact, time in contact,
+// clipping, tensions) with the simulated and wall time.
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "videt/haptics/contact/surface.hpp"
+#include "videt/haptics/session/haptic_session.hpp"
+#include "videt/haptics/session/trace.hpp"
+#include "videt/haptics/user/exploration_path.hpp"
+
+namespace videt::haptics {
+
+struct ExploreOptions {
+    double seconds = 20.0;               // simulated time, including the user's initial hold
+    std::uint64_t seed = 1;              // sensor noise
+    RenderParams render;
+    VirtualUserParams user;
+    double start_height_above_mm = 10.0; // the finger starts this far above the highest surface point under the path
+    int plot_every_ticks = 2;            // keep one row in this many for plots
+
+    // Throws videt::ParameterError naming the field (seconds in (0, kMaxSessionSeconds]).
+    void validate() const;
+};
+
+struct ExploreMetrics : SessionStatistics {
+    double simulated_s = 0.0;
+    double wall_s = 0.0;
+    double simulated_per_wall_s = 0.0;
+};
+
+class ExploreSession {
+public:
+    // Throws videt::ParameterError for bad options (ExploreOptions::validate).
+    ExploreSession(const WireDeviceConfig& device, const Surface& surface, const ExplorationPath& path,
+                   const ExploreOptions& options);
+    ~ExploreSession();
+
+    // Runs the whole exploration. When `trace` is not null, writes the header and one row per
+    // tick to it. Returns the metrics.
+    ExploreMetrics run(std::FILE* trace);
+
+    // The rows kept for plots by the last run (empty before).
+    std::span<const TraceRow> history() const;
+    const WireDeviceConfig& device() const { return device_; }
+
+private:
+    WireDeviceConfig device_;
+    const Surface& surface_;
+    const ExplorationPath& path_;
+    ExploreOptions options_;
+    std::unique_ptr<HapticSession> session_;
+};
+
+// Metrics as a JSON object text.
+std::string to_json(const ExploreMetrics& metrics, int indent = 2);
+
+}  // namespace videt::haptics

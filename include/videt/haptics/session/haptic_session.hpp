@@ -1,0 +1,125 @@
+#pragma once
+// HapticSession: one person's finger on one wire device, rendered by the HapticController —
+// the unit that both `videt explore` (simulated time, ExploreSession) and the live pipeline
+// (the 1 kHz loop, real or simulated clock) tick. Either
+//  - simulated: the virtual user's finger on the simulated device (cables, motors, sensors),
+//    the plant advanced in physics sub-steps between ticks, deterministic for a seed; or
+//  - a real device (its driver): the controller alone, no plant, no virtual user.
+// Each tick fills one TraceRow, keeps every few rows for plots and gathers the statistics of an
+// exploration (how closely the thimble follows the surface in contact, tensions, forces).
+// Nothing in tick() allocates. Units: mm, N, N·m, s.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "videt/haptics/control/haptic_controller.hpp"
+#include "videt/haptics/contact/surface.hpp"
+#include "videt/haptics/device/simulated_wire_device.hpp"
+#include "videt/haptics/device/wire_device.hpp"
+#include "videt/haptics/device/wire_device_config.hpp"
+#include "videt/haptics/session/trace.hpp"
+#include "videt/haptics/user/exploration_path.hpp"
+#include "videt/haptics/user/virtual_user.hpp"
+
+namespace videt::haptics {
+
+// The longest session, simulated (`videt explore`) or live (`videt run`, `videt demo`), in s.
+inline constexpr double kMaxSessionSeconds = 86400.0;
+
+struct HapticSessionOptions {
+    RenderParams render;
+    VirtualUserParams user;        // simulated sessions
+    std::uint64_t seed = 1;        // sensor noise of the simulated device
+    double start_z_mm = 10.0;      // simulated: the finger starts at the path's start, this high
+    const Surface* surface = nullptr;  // rendered from the first tick (the proxy starts on it); not owned
+    std::int64_t planned_ticks = 0;  // sizes the history kept for plots (0: none kept)
+    int plot_every_ticks = 2;        // keep one row in this many for plots (more for long runs)
+};
+
+// What a session measured over its ticks (units in the names). Statistics over the contact
+// ticks are 0 without contact; the true tensions and the position error need the simulated
+// device (0 on a real one).
+struct SessionStatistics {
+    int wire_count = 0;
+    double tension_min_limit_n = 0.0, tension_max_limit_n = 0.0;
+    long long ticks = 0;
+    long long contact_ticks = 0;
+    double contact_share = 0.0;
+    // While in contact: z − surface_z, mm.
+    double rms_z_error_mm = 0.0;
+    double max_abs_z_error_mm = 0.0;
+    double mean_z_error_mm = 0.0;
+    // While in contact: Euclidean distance from the thimble to the nearest surface point, mm
+    // (unlike z − surface_z it does not count a wall's height when the thimble presses a wall).
+    double rms_distance_mm = 0.0;
+    double max_distance_mm = 0.0;
+    // Penetration: |proxy − thimble| in contact (the god-object's depth), and the deepest the
+    // thimble went below the surface under it.
+    double max_penetration_mm = 0.0;
+    double max_below_surface_mm = 0.0;
+    double clipped_share = 0.0;             // of all ticks
+    double clipped_share_in_contact = 0.0;  // of contact ticks
+    double idle_share = 0.0;                // ticks at minimum tension only
+    // Tensions: the sensors (measured), the simulated cables (true), the set-points.
+    double measured_tension_min_n = 0.0, measured_tension_max_n = 0.0;
+    double true_tension_min_n = 0.0, true_tension_max_n = 0.0;
+    double setpoint_min_n = 0.0, setpoint_max_n = 0.0;
+    double torque_max_abs_nm = 0.0;
+    // Position estimate versus the simulated truth.
+    double position_error_rms_mm = 0.0, position_error_max_mm = 0.0;
+    double max_force_n = 0.0;              // largest |applied force|
+    double max_force_rate_n_per_s = 0.0;   // largest |Δ applied force| / tick period
+    long long reflex_lifts = 0;            // the virtual user's wall-reflex lifts (VirtualUser::bumps)
+};
+
+class HapticSession {
+public:
+    // Simulated: the virtual user follows `path` on the simulated `device`.
+    HapticSession(const WireDeviceConfig& device, const ExplorationPath& path, const HapticSessionOptions& options);
+    // A real device (not owned; it must outlive the session), starting at its home position.
+    HapticSession(WireDevice& device, const HapticSessionOptions& options);
+    ~HapticSession();
+    HapticSession(const HapticSession&) = delete;
+    HapticSession& operator=(const HapticSession&) = delete;
+
+    // The surface rendered from the next tick on (the caller keeps it alive; null: none).
+    void set_surface(const Surface* surface) { controller_.set_surface(surface); }
+    const Surface* surface() const { return controller_.surface(); }
+
+    // One controller tick on the device, its row, then (simulated) the plant until the next tick.
+    void tick(TraceRow& row);
+
+    SessionStatistics statistics() const;
+    const TraceHistory& history() const { return history_; }
+    const WireDeviceConfig& device_config() const { return config_; }
+    bool simulated() const { return simulated_ != nullptr; }
+    const HapticTick& last_tick() const { return tick_; }
+
+    // Live, from any thread.
+    std::int64_t ticks_so_far() const { return ticks_shared_.load(std::memory_order_relaxed); }
+    double last_force_n() const { return last_force_n_.load(std::memory_order_relaxed); }
+
+private:
+    struct Simulation;
+    void record(const Vec3& truth_mm, TraceRow& row);
+    void step_plant();
+
+    WireDeviceConfig config_;
+    std::unique_ptr<Simulation> simulated_;  // the virtual user and the simulated device
+    WireDevice* device_ = nullptr;
+    HapticController controller_;
+    HapticTick tick_;
+    TraceHistory history_;
+    int substeps_ = 1;
+    double dt_s_ = 0.0;
+    // Accumulators.
+    long long ticks_ = 0, contact_ticks_ = 0, clipped_ = 0, clipped_contact_ = 0, idle_ = 0;
+    double sum_z_ = 0.0, sum_sq_z_ = 0.0, sum_sq_position_ = 0.0, sum_sq_distance_ = 0.0;
+    SessionStatistics extremes_;
+    Vec3 last_force_ = Vec3::Zero();
+    std::atomic<std::int64_t> ticks_shared_{0};
+    std::atomic<double> last_force_n_{0.0};
+};
+
+}  // namespace videt::haptics

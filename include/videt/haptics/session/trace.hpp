@@ -1,0 +1,72 @@
+#pragma once
+// The exploration trace: one TraceRow per haptic tick, its CSV form and a bounded history of
+// rows kept for plots. The same rows come from `videt explore` (simulated time) and from the
+// live pipeline (`videt run --record`, `videt demo`).
+//
+// CSV columns (one row per tick; x, y, z: the thimble as the device measures it; surface_z: the
+// relief height under it, NaN before the first relief; f: the force the wires are told to make,
+// Σ set-point · direction; tension: the tension sensors; torque: the motor commands):
+//   t_s,x_mm,y_mm,z_mm,proxy_x_mm,proxy_y_mm,proxy_z_mm,surface_z_mm,contact,
+//   ideal_fx_n,ideal_fy_n,ideal_fz_n,fx_n,fy_n,fz_n,tension_1_n,…,tension_K_n,torque_1_nm,…,torque_K_nm
+#include <cstdint>
+#include <cstdio>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "videt/haptics/common.hpp"
+
+namespace videt::haptics {
+
+// One haptic tick as recorded, device frame (mm, N, N·m).
+struct TraceRow {
+    double t_s = 0.0;
+    double thimble_mm[3] = {0.0, 0.0, 0.0};
+    double proxy_mm[3] = {0.0, 0.0, 0.0};
+    double surface_z_mm = 0.0;  // NaN where no surface lies under the thimble
+    bool contact = false;
+    double ideal_force_n[3] = {0.0, 0.0, 0.0};
+    double force_n[3] = {0.0, 0.0, 0.0};
+    double tension_n[kMaxWires] = {};
+    double torque_nm[kMaxWires] = {};
+};
+
+// The CSV header line (without newline) for a device of `wires` wires.
+std::string trace_csv_header(int wires);
+// One row as CSV text with its newline into `buffer` ("%.6g" numbers); returns its length.
+// Never allocates; a row never needs more than kTraceRowChars.
+inline constexpr int kTraceRowChars = 1024;
+int format_trace_row(const TraceRow& row, int wires, char* buffer, int capacity);
+
+// Writes the header on construction, then one line per row (no allocation per row). The stream
+// is the caller's; write errors show in std::ferror(stream).
+class TraceCsvWriter {
+public:
+    TraceCsvWriter(std::FILE* stream, int wires);
+    void write(const TraceRow& row);
+
+private:
+    std::FILE* stream_;
+    int wires_;
+};
+
+// Rows kept for plots: every stride-th tick, at most `capacity` of them, all storage reserved
+// up front (add() never allocates, so the real-time loop may call it).
+class TraceHistory {
+public:
+    TraceHistory() = default;
+    // A history for a run of `planned_ticks`: one row in max(every_ticks, planned / max_rows).
+    TraceHistory(std::int64_t planned_ticks, int every_ticks, std::int64_t max_rows = 1 << 16);
+
+    void add(std::int64_t tick, const TraceRow& row) {
+        if (tick % stride_ == 0 && rows_.size() < rows_.capacity()) rows_.push_back(row);
+    }
+    std::span<const TraceRow> rows() const { return rows_; }
+    int stride() const { return static_cast<int>(stride_); }
+
+private:
+    std::int64_t stride_ = 1;
+    std::vector<TraceRow> rows_;
+};
+
+}  // namespace videt::haptics

@@ -1,0 +1,80 @@
+// One haptic tick: sensors → position → proxy → safety → tensions → PID → torques.
+#include "videt/haptics/control/haptic_controller.hpp"
+
+#include <cmath>
+
+namespace videt::haptics {
+
+HapticController::HapticController(const WireDeviceConfig& device, const RenderParams& params)
+    : config_(device), params_(params), solver_(device), proxy_(params.proxy),
+      safety_(params.safety, device.control_period_s()),
+      distributor_(device.wire_count, device.tension_min_n, device.tension_max_n, 1e-6, params.clip_tolerance_n),
+      tension_control_(device),
+      velocity_alpha_(1.0 - std::exp(-2.0 * M_PI * params.velocity_cutoff_hz * device.control_period_s())) {
+    reset(device.home_mm);
+}
+
+void HapticController::reset(const Vec3& thimble_mm) {
+    proxy_.reset(surface_, thimble_mm);
+    safety_.reset();
+    tension_control_.reset();
+    last_position_ = thimble_mm;
+    velocity_ = Vec3::Zero();
+    have_position_ = false;
+}
+
+void HapticController::tick(WireDevice& device, HapticTick& out) {
+    const int n = config_.wire_count;
+    device.read(readings_);
+    out.time_s = readings_.time_s;
+    for (int k = 0; k < kMaxWires; ++k) out.measured_tension_n[k] = k < n ? readings_.tension_n[k] : 0.0;
+
+    Vec3 x = last_position_;
+    const bool valid = solver_.solve(readings_.length_mm, readings_.wire1_direction, x) && x.allFinite();
+    out.position_valid = valid;
+    if (valid) {
+        if (have_position_) {
+            const Vec3 raw = (x - last_position_) / config_.control_period_s();
+            velocity_ += velocity_alpha_ * (raw - velocity_);
+        }
+        last_position_ = x;
+        have_position_ = true;
+    } else {
+        velocity_ = Vec3::Zero();
+        have_position_ = false;
+    }
+    out.thimble_mm = last_position_;
+    out.velocity_mm_s = velocity_;
+
+    const bool model = surface_ != nullptr && !surface_->empty();
+    ProxyState contact;
+    if (valid) {
+        proxy_.update(model ? surface_ : nullptr, x, velocity_, contact);
+    } else {
+        contact.proxy_mm = proxy_.proxy_mm();
+    }
+    out.proxy_mm = contact.proxy_mm;
+    out.contact = valid && model && contact.contact;
+    out.ideal_force_n = valid ? contact.force_n : Vec3::Zero();
+
+    Vec3 safe = Vec3::Zero();
+    const bool usable = safety_.filter(out.ideal_force_n, valid && model, safe);
+    out.safe_force_n = safe;
+    out.idle = !usable;
+
+    wire_lengths_and_directions(config_, last_position_, lengths_, directions_);
+    PerWire request{};
+    if (usable) {
+        distributor_.solve(directions_, safe, solution_);
+        request = solution_.tension_n;
+    } else {
+        for (int k = 0; k < n; ++k) request[k] = config_.tension_min_n;
+    }
+    tension_control_.update(request, readings_.tension_n, out.torque_nm, out.setpoint_n);
+    out.applied_force_n = Vec3::Zero();
+    for (int k = 0; k < n; ++k) out.applied_force_n += out.setpoint_n[k] * directions_.col(k);
+    out.clipped = (out.applied_force_n - out.ideal_force_n).norm() > params_.clip_tolerance_n;
+    device.write_torques(std::span<const double>(out.torque_nm.data(), static_cast<std::size_t>(n)));
+}
+
+}  // namespace videt::haptics

@@ -1,0 +1,180 @@
+// One haptic session: controller tick, trace row, statistics, and the simulated plant.
+#include "videt/haptics/session/haptic_session.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace videt::haptics {
+
+// The virtual user's finger on the simulated device; the path is kept here because the user
+// follows it by reference.
+struct HapticSession::Simulation {
+    ExplorationPath path;
+    VirtualUser user;
+    SimulatedWireDevice device;
+    Simulation(const WireDeviceConfig& config, const ExplorationPath& p, const HapticSessionOptions& o)
+        : path(p), user(o.user, path), device(config, o.seed) {}
+};
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+SessionStatistics empty_extremes() {
+    SessionStatistics s;
+    s.measured_tension_min_n = s.true_tension_min_n = s.setpoint_min_n = kInf;
+    s.measured_tension_max_n = s.true_tension_max_n = s.setpoint_max_n = -kInf;
+    return s;
+}
+
+double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
+
+}  // namespace
+
+HapticSession::HapticSession(const WireDeviceConfig& device, const ExplorationPath& path,
+                             const HapticSessionOptions& options)
+    : config_(device),
+      simulated_(std::make_unique<Simulation>(device, path, options)),
+      device_(&simulated_->device),
+      controller_(device, options.render),
+      history_(options.planned_ticks, options.plot_every_ticks),
+      substeps_(device.physics_substeps()),
+      dt_s_(device.control_period_s() / device.physics_substeps()),
+      extremes_(empty_extremes()) {
+    // The finger at rest at the path's start; the device's cables at minimum tension on it; the
+    // arm already carrying that pull.
+    VirtualUser& user = simulated_->user;
+    user.reset(options.start_z_mm);
+    simulated_->device.reset(user.position_mm(), config_.tension_min_n);
+    user.reset(options.start_z_mm, simulated_->device.cable_force_n());
+    controller_.set_surface(options.surface);
+    controller_.reset(user.position_mm());
+}
+
+HapticSession::HapticSession(WireDevice& device, const HapticSessionOptions& options)
+    : config_(device.config()),
+      device_(&device),
+      controller_(device.config(), options.render),
+      history_(options.planned_ticks, options.plot_every_ticks),
+      extremes_(empty_extremes()) {
+    controller_.set_surface(options.surface);
+    controller_.reset(Vec3(config_.home_mm));
+}
+
+HapticSession::~HapticSession() = default;
+
+void HapticSession::tick(TraceRow& row) {
+    const Vec3 truth = simulated_ ? simulated_->device.true_thimble_mm() : Vec3::Constant(std::nan(""));
+    controller_.tick(*device_, tick_);
+    record(truth, row);
+    if (simulated_) step_plant();
+}
+
+void HapticSession::record(const Vec3& truth_mm, TraceRow& row) {
+    const HapticTick& t = tick_;
+    const Surface* surface = controller_.surface();
+    const Vec3& x = t.thimble_mm;
+    const bool have_surface = surface && !surface->empty();
+    const double surface_z = have_surface ? surface->height_mm(x.x(), x.y()) : std::nan("");
+    SessionStatistics& m = extremes_;
+    if (t.contact) {
+        ++contact_ticks_;
+        const double e = x.z() - surface_z;
+        sum_z_ += e;
+        sum_sq_z_ += e * e;
+        m.max_abs_z_error_mm = std::max(m.max_abs_z_error_mm, std::abs(e));
+        const double depth = (t.proxy_mm - x).norm();
+        m.max_penetration_mm = std::max(m.max_penetration_mm, depth);
+        // The proxy lies on the surface, so the nearest point is no farther than it.
+        double dist = have_surface ? surface->distance_mm(x, depth + 0.05) : depth;
+        if (!std::isfinite(dist)) dist = depth;
+        sum_sq_distance_ += dist * dist;
+        m.max_distance_mm = std::max(m.max_distance_mm, dist);
+        if (t.clipped) ++clipped_contact_;
+    }
+    if (std::isfinite(surface_z)) m.max_below_surface_mm = std::max(m.max_below_surface_mm, surface_z - x.z());
+    if (t.clipped) ++clipped_;
+    if (t.idle) ++idle_;
+    const int n = config_.wire_count;
+    for (int w = 0; w < n; ++w) {
+        m.measured_tension_min_n = std::min(m.measured_tension_min_n, t.measured_tension_n[w]);
+        m.measured_tension_max_n = std::max(m.measured_tension_max_n, t.measured_tension_n[w]);
+        m.setpoint_min_n = std::min(m.setpoint_min_n, t.setpoint_n[w]);
+        m.setpoint_max_n = std::max(m.setpoint_max_n, t.setpoint_n[w]);
+        m.torque_max_abs_nm = std::max(m.torque_max_abs_nm, std::abs(t.torque_nm[w]));
+    }
+    const double force = t.applied_force_n.norm();
+    m.max_force_n = std::max(m.max_force_n, force);
+    if (ticks_ > 0)
+        m.max_force_rate_n_per_s =
+            std::max(m.max_force_rate_n_per_s, (t.applied_force_n - last_force_).norm() / config_.control_period_s());
+    last_force_ = t.applied_force_n;
+    if (simulated_) {
+        const double pe = (truth_mm - x).norm();
+        sum_sq_position_ += pe * pe;
+        m.position_error_max_mm = std::max(m.position_error_max_mm, pe);
+    }
+
+    row.t_s = t.time_s;
+    row.surface_z_mm = surface_z;
+    row.contact = t.contact;
+    for (int a = 0; a < 3; ++a) {
+        row.thimble_mm[a] = x[a];
+        row.proxy_mm[a] = t.proxy_mm[a];
+        row.ideal_force_n[a] = t.ideal_force_n[a];
+        row.force_n[a] = t.applied_force_n[a];
+    }
+    for (int w = 0; w < kMaxWires; ++w) {
+        row.tension_n[w] = w < n ? t.measured_tension_n[w] : 0.0;
+        row.torque_nm[w] = w < n ? t.torque_nm[w] : 0.0;
+    }
+    history_.add(ticks_, row);
+    ++ticks_;
+    ticks_shared_.store(ticks_, std::memory_order_relaxed);
+    last_force_n_.store(force, std::memory_order_relaxed);
+}
+
+// Physics until the next tick: cables and finger, the motor torques held.
+void HapticSession::step_plant() {
+    SimulatedWireDevice& device = simulated_->device;
+    VirtualUser& user = simulated_->user;
+    SessionStatistics& m = extremes_;
+    for (int s = 0; s < substeps_; ++s) {
+        const Vec3 f = device.step(dt_s_, user.position_mm(), user.velocity_mm_s());
+        user.step(dt_s_, f);
+        for (int w = 0; w < config_.wire_count; ++w) {
+            const double t = device.true_tension_n(w);
+            m.true_tension_min_n = std::min(m.true_tension_min_n, t);
+            m.true_tension_max_n = std::max(m.true_tension_max_n, t);
+        }
+    }
+}
+
+SessionStatistics HapticSession::statistics() const {
+    SessionStatistics m = extremes_;
+    m.wire_count = config_.wire_count;
+    m.tension_min_limit_n = config_.tension_min_n;
+    m.tension_max_limit_n = config_.tension_max_n;
+    m.ticks = ticks_;
+    m.contact_ticks = contact_ticks_;
+    for (double* v : {&m.measured_tension_min_n, &m.measured_tension_max_n, &m.true_tension_min_n,
+                      &m.true_tension_max_n, &m.setpoint_min_n, &m.setpoint_max_n})
+        *v = finite_or_zero(*v);
+    m.reflex_lifts = simulated_ ? simulated_->user.bumps() : 0;
+    if (ticks_ > 0) {
+        m.contact_share = static_cast<double>(contact_ticks_) / ticks_;
+        m.clipped_share = static_cast<double>(clipped_) / ticks_;
+        m.idle_share = static_cast<double>(idle_) / ticks_;
+        m.position_error_rms_mm = std::sqrt(sum_sq_position_ / ticks_);
+    }
+    if (contact_ticks_ > 0) {
+        m.rms_z_error_mm = std::sqrt(sum_sq_z_ / contact_ticks_);
+        m.mean_z_error_mm = sum_z_ / contact_ticks_;
+        m.rms_distance_mm = std::sqrt(sum_sq_distance_ / contact_ticks_);
+        m.clipped_share_in_contact = static_cast<double>(clipped_contact_) / contact_ticks_;
+    }
+    return m;
+}
+
+}  // namespace videt::haptics
