@@ -12,9 +12,9 @@
 #include "commands.hpp"
 #include "image/atomic_file.hpp"
 #include "videt/error.hpp"
-#include "videt/haptics/relief_surface.hpp"
-#include "videt/haptics/trace_plot.hpp"
-#include "videt/haptics/wire_device_config.hpp"
+#include "videt/haptics/contact/relief_surface.hpp"
+#include "videt/plot/trace_plot.hpp"
+#include "videt/haptics/device/wire_device_config.hpp"
 #include "videt/image_io.hpp"
 #include "videt/pipeline/pipeline.hpp"
 #include "videt/pipeline/source.hpp"
@@ -33,12 +33,11 @@ struct DemoOptions {
 
 int run_demo(const DemoOptions& o) {
     namespace fs = std::filesystem;
-    if (!(o.seconds > 0.0) || o.seconds > 3600.0) throw Error("--seconds: must be in (0, 3600]");
-    pipeline::SourceOptions so;  // 640x480, 64 disparities, 30 fps
+    pipeline::SourceOptions so;  // 640x480, disparities 0..63, 30 fps
     const auto source = pipeline::open_source("synthetic:person", so);
     pipeline::PipelineOptions po;
     po.seconds = o.seconds;
-    po.stereo.max_disparity = so.max_disparity - 1;
+    po.stereo.max_disparity = so.max_disparity;
     po.device = haptics::default_device_config("three-wire");
     po.record_dir = o.out;
     po.record_every = 30;  // one disparity frame a second (disparity/frame_NNNNNN.pfm)
@@ -58,14 +57,14 @@ int run_demo(const DemoOptions& o) {
     relief::write_vrml((dir / "relief.wrl").string(), *r.last_relief, r.last_left);
     write_png((dir / "relief.png").string(), relief::render_relief(*r.last_relief, r.last_left));
     const haptics::ReliefSurface surface(r.last_relief);
-    haptics::TracePlotOptions plot;
+    plot::TracePlotOptions plot_options;
     char title[256];
     std::snprintf(title, sizeof title,
                   "videt demo: synthetic person scene, three-wire device, %.0f s real time (relief of the last frame)",
                   m.seconds);
-    plot.title = title;
+    plot_options.title = title;
     AtomicFile svg((dir / "trace.svg").string());
-    svg.write(haptics::trace_plot_svg(r.samples, surface, r.last_relief->extent_x_mm(), r.last_relief->extent_y_mm(), plot));
+    svg.write(plot::trace_plot_svg(r.history, surface, r.last_relief->extent_x_mm(), r.last_relief->extent_y_mm(), plot_options));
     svg.commit();
 
     if (o.json) {

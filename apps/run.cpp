@@ -11,7 +11,7 @@
 
 #include "commands.hpp"
 #include "videt/error.hpp"
-#include "videt/haptics/wire_device_config.hpp"
+#include "videt/haptics/device/wire_device_config.hpp"
 #include "videt/pipeline/pipeline.hpp"
 #include "videt/pipeline/source.hpp"
 #ifdef VIDET_HAVE_OPENCV
@@ -36,7 +36,7 @@ struct RunOptions {
     bool loop = false;
     std::uint32_t seed = 1;
     int stereo_threads = 1;
-    int max_disparity = 63;
+    int max_disparity = 63;  // inclusive, as StereoParams::max_disparity
     std::string path = "row:0.42";
     std::string synthetic_size = "640x480";
     bool no_pin = false;
@@ -49,12 +49,14 @@ void print_summary(const pipeline::PipelineMetrics& m) {
         "videt run: %s, %s clock, %.1f s (%s)\n"
         "  stereo: %lld frames, %.1f fps, %lld dropped, VSA %.1f ms mean (p95 %.1f), relief %.1f ms mean\n"
         "  latency capture -> relief in the haptic loop: p50 %.1f ms, p95 %.1f ms, max %.1f ms\n"
-        "  haptic loop: %.1f Hz, period deviation p99 %.3f ms (max %.3f), %lld overruns > 1 ms, SCHED_FIFO %s\n"
+        "  haptic loop: %.1f Hz, period deviation p99 %.3f ms (max %.3f), %lld overruns > 1 ms (%lld the machine's, "
+        "%lld its own), SCHED_FIFO %s\n"
         "  contact %.1f%%, max force %.2f N, max force rate %.0f N/s, tensions %.2f..%.2f N (limits %.2f..%.2f)\n",
         m.source.c_str(), m.clock.c_str(), m.seconds, m.end_reason.c_str(), static_cast<long long>(m.frames),
         m.stereo_fps, static_cast<long long>(m.dropped_frames), m.stereo_ms_mean, m.stereo_ms_p95, m.relief_ms_mean,
         m.latency_ms_p50, m.latency_ms_p95, m.latency_ms_max, m.haptic_rate_hz, m.haptic_period_p99_dev_ms,
         m.haptic_period_max_dev_ms, static_cast<long long>(m.haptic_overruns_over_1ms),
+        static_cast<long long>(m.haptic_overruns_host), static_cast<long long>(m.haptic_overruns_own),
         m.haptic_realtime_priority ? "yes" : "no", 100.0 * m.contact_share, m.max_force_n, m.max_force_rate_n_per_s,
         m.tension_min_n, m.tension_max_n, m.tension_limit_min_n, m.tension_limit_max_n);
     if (m.frames_scored > 0)
@@ -67,7 +69,7 @@ int run(const RunOptions& o) {
     so.frame_rate_hz = o.fps;
     so.loop = o.loop;
     so.seed = o.seed;
-    so.max_disparity = o.max_disparity + 1;
+    so.max_disparity = o.max_disparity;
     {
         const auto x = o.synthetic_size.find('x');
         try {

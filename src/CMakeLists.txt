@@ -23,22 +23,25 @@ add_library(videt STATIC
   eval/scene.cpp
   eval/scene_benchmark.cpp
   eval/background_fill.cpp
-  haptics/wire_device_config.cpp
-  haptics/wire_geometry.cpp
-  haptics/tension_distribution.cpp
-  haptics/wire_actuator.cpp
-  haptics/simulated_wire_device.cpp
-  haptics/tension_controller.cpp
-  haptics/surface.cpp
-  haptics/relief_surface.cpp
-  haptics/proxy_contact.cpp
-  haptics/force_safety.cpp
-  haptics/haptic_controller.cpp
-  haptics/exploration_path.cpp
-  haptics/virtual_user.cpp
-  haptics/explore_session.cpp
-  haptics/relief_input.cpp
-  haptics/trace_plot.cpp
+  haptics/device/wire_device_config.cpp
+  haptics/device/wire_geometry.cpp
+  haptics/control/tension_distribution.cpp
+  haptics/device/wire_actuator.cpp
+  haptics/device/simulated_wire_device.cpp
+  haptics/control/tension_controller.cpp
+  haptics/contact/surface.cpp
+  haptics/contact/relief_surface.cpp
+  haptics/contact/proxy_contact.cpp
+  haptics/control/force_safety.cpp
+  haptics/control/haptic_controller.cpp
+  haptics/user/exploration_path.cpp
+  haptics/user/virtual_user.cpp
+  haptics/session/trace.cpp
+  haptics/session/haptic_session.cpp
+  haptics/session/explore_session.cpp
+  relief/relief_input.cpp
+  relief/import_ply.cpp
+  plot/trace_plot.cpp
   relief/height_mapping.cpp
   relief/relief_model.cpp
   relief/relief_queries.cpp
@@ -57,7 +60,11 @@ add_library(videt STATIC
   pipeline/synthetic_scene.cpp
   pipeline/metrics.cpp
   pipeline/recorder.cpp
+  pipeline/haptic_loop.cpp
+  pipeline/video_side.cpp
+  pipeline/haptic_side.cpp
   pipeline/pipeline.cpp
+  pipeline/real_time.cpp
 )
 # Each SIMD level's kernels are compiled for its own instruction set and chosen at run time.
 set_source_files_properties(stereo/kernels/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")

@@ -15,6 +15,7 @@ function(videt_test name)
 endfunction()
 
 videt_test(test_image_io)
+videt_test(test_disparity_io)
 target_link_libraries(test_image_io PRIVATE PNG::PNG)  # an independent reader of what we write
 videt_test(test_thread_pool)
 videt_test(test_preprocess)
@@ -72,11 +73,14 @@ videt_test(test_exploration)
 videt_test(test_virtual_user)
 videt_test(test_explore_cli)
 add_dependencies(test_explore_cli videt_cli)
+videt_test(test_trace_pinned)
+videt_test(test_haptic_session)
 
 # Real-time pipeline: sources, synthetic scene, latest-value publication.
 videt_test(test_synthetic_scene)
 videt_test(test_pipeline_sources)
 videt_test(test_pipeline_dynamic)
+videt_test(test_haptic_loop)
 # Under the sanitizers: OpenCV's camera probing (for `camera:N`) leaks inside libgphoto2 and
 # libusb, which LeakSanitizer would report at the CLI's exit; lsan.supp names those libraries
 # (full unwinding, so that the frames of the since-unloaded camera plugin are seen).

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "videt/haptics/wire_device_config.hpp"
+#include "videt/haptics/device/wire_device_config.hpp"
 #include "videt/pipeline/pipeline.hpp"
 #include "videt/pipeline/synthetic_scene.hpp"
 

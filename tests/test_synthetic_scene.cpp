@@ -25,7 +25,7 @@ double bad_share(const ImageF32& d, const ImageF32& gt, double threshold) {
 }  // namespace
 
 TEST(SyntheticScene, DeterministicForASeed) {
-    const DynamicScene scene = person_scene(320, 240, 32, 5);
+    const DynamicScene scene = person_scene(320, 240, 31, 5);
     SceneRenderer a, b;
     SyntheticFrame fa, fb;
     a.render(scene.at(0.7), 3, fa);
@@ -35,7 +35,7 @@ TEST(SyntheticScene, DeterministicForASeed) {
     EXPECT_EQ(fa.disparity, fb.disparity);
     SceneRenderer c;
     SyntheticFrame fc;
-    c.render(person_scene(320, 240, 32, 6).at(0.7), 3, fc);
+    c.render(person_scene(320, 240, 31, 6).at(0.7), 3, fc);
     EXPECT_NE(fa.left, fc.left);
 }
 
@@ -69,7 +69,7 @@ TEST(SyntheticScene, RightViewIsTheLeftShiftedByTheGroundTruth) {
 }
 
 TEST(SyntheticScene, TheBoxFollowsItsScript) {
-    const DynamicScene scene = person_scene(640, 480, 64);
+    const DynamicScene scene = person_scene(640, 480, 63);
     const int bx = static_cast<int>(person_scene_box_x_px(640)), by = static_cast<int>(person_scene_box_y_px(480));
     SceneRenderer r;
     SyntheticFrame f;
@@ -91,7 +91,7 @@ TEST(SyntheticScene, TheBoxFollowsItsScript) {
 
 TEST(SyntheticScene, VsaBadOver1pxAtMost5Percent) {
     // 640x480 with disparities 0..63 (the default stereo range), at rest and while the box moves.
-    const DynamicScene scene = person_scene(640, 480, 64);
+    const DynamicScene scene = person_scene(640, 480, 63);
     stereo::StereoParams params;
     ThreadPool pool(1);
     stereo::StereoMatcher matcher(params, 640, 480, pool);
@@ -108,7 +108,7 @@ TEST(SyntheticScene, VsaBadOver1pxAtMost5Percent) {
 }
 
 TEST(SyntheticSource, FramesCarryTimeAndGroundTruth) {
-    SyntheticSource source(person_scene(160, 120, 16), 25.0, "person");
+    SyntheticSource source(person_scene(160, 120, 15), 25.0, "person");
     StereoFrame frame;
     ASSERT_TRUE(source.next(frame));
     ASSERT_TRUE(source.next(frame));

@@ -50,6 +50,8 @@ std::string PipelineMetrics::to_json(int indent) const {
         {"haptic_period_p99_dev_ms", haptic_period_p99_dev_ms},
         {"haptic_period_max_dev_ms", haptic_period_max_dev_ms},
         {"haptic_overruns_over_1ms", haptic_overruns_over_1ms},
+        {"haptic_overruns_host", haptic_overruns_host},
+        {"haptic_overruns_own", haptic_overruns_own},
         {"haptic_missed_ticks", haptic_missed_ticks},
         {"haptic_tick_ms_p99", haptic_tick_ms_p99},
         {"haptic_tick_ms_max", haptic_tick_ms_max},

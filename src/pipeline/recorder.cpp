@@ -12,21 +12,21 @@
 
 namespace videt::pipeline {
 
-Recorder::Recorder(const std::string& dir, int wires) : dir_(dir), wires_(wires) {
+Recorder::Recorder(const std::string& dir, int wires) : dir_(dir) {
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::create_directories(fs::path(dir) / "disparity", ec);
-    if (ec) throw Error("--record " + dir + ": cannot create the folder: " + ec.message());
+    if (ec) throw ParameterError("PipelineOptions::record_dir", dir + ": cannot create the folder: " + ec.message());
     auto open = [&](const char* name) {
         const std::string path = (fs::path(dir) / name).string();
         std::FILE* f = std::fopen(path.c_str(), "w");
-        if (!f) throw Error("--record " + path + ": cannot write: " + std::strerror(errno));
+        if (!f) throw ParameterError("PipelineOptions::record_dir", path + ": cannot write: " + std::strerror(errno));
         return f;
     };
     frames_ = open("frames.csv");
     trace_ = open("trace.csv");
     std::fprintf(frames_, "frame,source_time_s,capture_s,stereo_ms,relief_ms,bad_1px_share\n");
-    std::fprintf(trace_, "%s\n", trace_csv_header(wires).c_str());
+    trace_writer_.emplace(trace_, wires);
     flush();
 }
 
@@ -48,11 +48,7 @@ void Recorder::frame_row(std::int64_t frame, double source_time_s, double captur
     std::fflush(frames_);
 }
 
-void Recorder::trace_row(const TraceRow& row) {
-    char text[1024];
-    const int n = format_trace_row(row, wires_, text, sizeof text);
-    std::fwrite(text, 1, static_cast<std::size_t>(n), trace_);
-}
+void Recorder::trace_row(const haptics::TraceRow& row) { trace_writer_->write(row); }
 
 void Recorder::flush() {
     std::fflush(frames_);

@@ -70,11 +70,11 @@ void split_line_interlaced(const ImageU8& frame, ImageU8& left, ImageU8& right, 
 std::unique_ptr<StereoSource> open_source(const std::string& spec, const SourceOptions& options) {
     const auto colon = spec.find(':');
     if (colon == std::string::npos || colon + 1 >= spec.size())
-        throw Error("--source " + spec + ": expected " + kKinds);
+        throw ParameterError("source", spec + ": expected " + kKinds);
     const std::string kind = spec.substr(0, colon), argument = spec.substr(colon + 1);
-    if (!(options.frame_rate_hz > 0.0) || options.frame_rate_hz > 1000.0) throw Error("--fps: must be in (0, 1000]");
+    if (!(options.frame_rate_hz > 0.0) || options.frame_rate_hz > 1000.0) throw ParameterError("SourceOptions::frame_rate_hz", "must be in (0, 1000] Hz");
     if (kind == "synthetic") {
-        if (argument != "person") throw Error("--source " + spec + ": the built-in synthetic scene is 'person'");
+        if (argument != "person") throw ParameterError("source", spec + ": the built-in synthetic scene is 'person'");
         return std::make_unique<SyntheticSource>(
             person_scene(options.width, options.height, options.max_disparity, options.seed), options.frame_rate_hz,
             argument);
@@ -82,22 +82,22 @@ std::unique_ptr<StereoSource> open_source(const std::string& spec, const SourceO
     if (kind == "pairs") {
         const auto comma = argument.find(',');
         if (comma == std::string::npos || comma == 0 || comma + 1 >= argument.size())
-            throw Error("--source " + spec + ": expected pairs:LEFT,RIGHT (printf patterns or folders)");
+            throw ParameterError("source", spec + ": expected pairs:LEFT,RIGHT (printf patterns or folders)");
         return open_image_pairs(argument.substr(0, comma), argument.substr(comma + 1), options);
     }
     if (kind == "sbs" || kind == "interlaced") {
         const StillLayout layout = kind == "sbs" ? StillLayout::side_by_side : StillLayout::line_interlaced;
         if (is_image_file_name(argument)) return open_still_stereo_image(argument, layout, options);
     } else if (kind != "camera") {
-        throw Error("--source " + spec + ": unknown kind '" + kind + "' (expected " + kKinds + ")");
+        throw ParameterError("source", spec + ": unknown kind '" + kind + "' (expected " + kKinds + ")");
     }
     {
         std::lock_guard lock(openers_mutex());
         for (SourceOpener opener : openers())
             if (auto source = opener(kind, argument, options)) return source;
     }
-    throw Error("--source " + spec + ": " + (kind == "camera" ? "cameras" : "video files") +
-                " need the OpenCV adapter, and this videt was built without OpenCV");
+    throw ParameterError("source", spec + ": " + (kind == "camera" ? "cameras" : "video files") +
+                                       " need the OpenCV adapter, and this videt was built without OpenCV");
 }
 
 }  // namespace videt::pipeline

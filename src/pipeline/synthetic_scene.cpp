@@ -71,11 +71,14 @@ double person_scene_box_x_px(int width) { return 0.80 * width; }
 double person_scene_box_y_px(int height) { return 0.42 * height; }
 
 DynamicScene person_scene(int width, int height, int max_disparity, std::uint32_t seed) {
-    if (width < 64 || height < 48) throw Error("synthetic scene: size must be at least 64x48");
-    if (max_disparity < 8 || max_disparity >= width) throw Error("synthetic scene: max disparity must be in [8, width)");
+    if (width < 64 || height < 48) throw ParameterError("SourceOptions::width", "the synthetic scene must be at least 64x48 px");
+    if (max_disparity < 7 || max_disparity >= width - 1)
+        throw ParameterError("SourceOptions::max_disparity", "the synthetic scene needs 7 <= max disparity < width - 1");
     DynamicScene d;
     SyntheticScene& s = d.still;
-    const double W = width, H = height, D = max_disparity;
+    // Depths are laid out as shares of the search range's size, max_disparity + 1 levels; the
+    // nearest (0.85 of it) stays inside the range.
+    const double W = width, H = height, D = max_disparity + 1.0;
     s.width = width;
     s.height = height;
     s.background_seed = seed;
@@ -213,7 +216,7 @@ void SceneRenderer::render(const SyntheticScene& scene, std::int64_t frame_index
 
 SyntheticSource::SyntheticSource(DynamicScene scene, double frame_rate_hz, std::string name)
     : scene_(std::move(scene)), rate_hz_(frame_rate_hz), name_(std::move(name)) {
-    if (!(frame_rate_hz > 0.0) || !std::isfinite(frame_rate_hz)) throw Error("--fps: must be a positive number");
+    if (!(frame_rate_hz > 0.0) || !std::isfinite(frame_rate_hz)) throw ParameterError("SourceOptions::frame_rate_hz", "must be a positive number");
 }
 
 std::string SyntheticSource::description() const {

@@ -62,7 +62,9 @@ struct PipelineMetrics {
     double haptic_rate_hz = 0.0;
     double haptic_period_p99_dev_ms = 0.0;   // 99th percentile of |period − nominal|
     double haptic_period_max_dev_ms = 0.0;
-    std::int64_t haptic_overruns_over_1ms = 0;  // ticks started more than 1 ms after their deadline
+    std::int64_t haptic_overruns_over_1ms = 0;  // ticks started more than 1 ms after their deadline:
+    std::int64_t haptic_overruns_host = 0;      //   the machine took the CPU away (HapticLoop)
+    std::int64_t haptic_overruns_own = 0;       //   the loop's own work was too long
     std::int64_t haptic_missed_ticks = 0;       // deadlines skipped after an overrun longer than a period
     double haptic_tick_ms_p99 = 0.0, haptic_tick_ms_max = 0.0;  // compute time of one tick (controller + simulated plant)
     bool memory_locked = false;                 // mlockall granted (no page faults in the loop)

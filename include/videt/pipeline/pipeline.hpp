@@ -1,16 +1,17 @@
 #pragma once
-// The real-time pipeline (paper §4, DESIGN.md §1): capture → VSA → bas-relief model on the video
-// side; the haptic loop (1 kHz) on its own thread renders the latest relief, published through a
-// lock-free LatestValue — the loop never waits for vision, never allocates and keeps every wire
-// tension in its limits (the HapticController's safety and tension distribution).
+// The real-time pipeline (the VIDET paper's §4; docs/architecture.md): capture → VSA →
+// bas-relief model on the video side; the haptic loop (1 kHz) on its own thread renders the
+// latest relief, published through a lock-free LatestValue — the loop never waits for vision,
+// never allocates and keeps every wire tension in its limits (the HapticController's safety and
+// tension distribution).
 //
 // Real time: a capture thread paces the source (or waits for a live camera) and hands the latest
 // frame on — a frame that VSA had no time for is replaced by the next one and counted as dropped;
-// a video thread runs VSA and rebuilds the relief into a free slot; the haptic thread sleeps until
-// absolute deadlines (clock_nanosleep, TIMER_ABSTIME), spins the last microseconds, and runs one
-// tick of the controller on the device — by default the simulated wire device with the virtual
-// user's finger, advanced in step with the ticks. The calling thread drains the trace to disk,
-// rewrites the metrics and draws the status line.
+// a video thread runs VSA and rebuilds the relief into a free slot; the haptic thread runs the
+// HapticLoop (haptic_loop.hpp: absolute deadlines, sleep then spin) and each period one tick of
+// the haptic session (haptics/session/haptic_session.hpp) — by default the simulated wire device
+// with the virtual user's finger, advanced in step with the ticks. The calling thread drains the
+// trace to disk, rewrites the metrics and draws the status line.
 //
 // Simulated: one thread on a stepping clock — frame k is captured at k / rate and its relief is
 // in place for the first haptic tick at or after that time; the same code renders it. Nothing
@@ -22,11 +23,12 @@
 #include <string>
 #include <vector>
 
-#include "videt/haptics/explore_session.hpp"
-#include "videt/haptics/haptic_controller.hpp"
-#include "videt/haptics/virtual_user.hpp"
-#include "videt/haptics/wire_device.hpp"
-#include "videt/haptics/wire_device_config.hpp"
+#include "videt/haptics/control/haptic_controller.hpp"
+#include "videt/haptics/device/wire_device.hpp"
+#include "videt/haptics/device/wire_device_config.hpp"
+#include "videt/haptics/session/haptic_session.hpp"
+#include "videt/haptics/session/trace.hpp"
+#include "videt/haptics/user/virtual_user.hpp"
 #include "videt/pipeline/metrics.hpp"
 #include "videt/pipeline/source.hpp"
 #include "videt/relief/relief_model.hpp"
@@ -38,7 +40,8 @@ enum class ClockMode { real_time, simulated };
 
 struct PipelineOptions {
     ClockMode clock = ClockMode::real_time;
-    double seconds = 10.0;           // run length (wall or simulated); the run also ends with the source
+    double seconds = 10.0;           // run length (wall or simulated), in (0, haptics::kMaxSessionSeconds];
+                                     // the run also ends with the source
     stereo::StereoParams stereo;     // max_disparity also fixes the relief's height range
     int stereo_threads = 1;          // VSA pool; 1 leaves a core to the haptic thread
     relief::ReliefParams relief;     // the height range is fixed to the stereo range (video: stable heights)
@@ -54,7 +57,7 @@ struct PipelineOptions {
     haptics::WireDevice* hardware = nullptr;
 
     // Recording into a folder: disparity/frame_NNNNNN.pfm (every record_every-th frame; 0: none),
-    // frames.csv, trace.csv (the columns of `videt explore`), metrics.json — each flushed or
+    // frames.csv, trace.csv (haptics/session/trace.hpp), metrics.json — each flushed or
     // renamed into place as it goes.
     std::string record_dir;
     int record_every = 1;
@@ -70,23 +73,11 @@ struct PipelineOptions {
     double haptic_spin_s = 850e-6;
     std::FILE* status = nullptr;               // live status line (a terminal), null: none
     const std::atomic<bool>* stop = nullptr;   // set (by a signal handler) to end the run early
-    // Simulated clock: keep every trace row in memory too (PipelineResult::rows), for tests.
-    bool keep_rows = false;
-    int plot_every_ticks = 2;        // one TraceSample per this many ticks
+    int plot_every_ticks = 2;        // keep one trace row in this many for plots (more for long runs)
 };
 
-// One haptic tick as recorded (the trace CSV's columns).
-struct TraceRow {
-    double t_s;
-    double thimble_mm[3];
-    double proxy_mm[3];
-    double surface_z_mm;  // NaN before the first relief
-    bool contact;
-    double ideal_force_n[3];
-    double force_n[3];
-    double tension_n[haptics::kMaxWires];
-    double torque_nm[haptics::kMaxWires];
-};
+// The virtual user's finger starts this far above the relief's top, mm.
+inline constexpr double kStartAboveReliefMm = 10.0;
 
 struct PipelineResult {
     PipelineMetrics metrics;
@@ -94,18 +85,13 @@ struct PipelineResult {
     ImageF32 last_disparity;           // its dense disparity, px
     ImageF32 last_ground_truth;        // its exact disparity when the source knows it
     std::shared_ptr<const relief::ReliefModel> last_relief;  // its relief model
-    std::vector<haptics::TraceSample> samples;  // for plots (every plot_every_ticks ticks)
-    std::vector<TraceRow> rows;        // every tick, when keep_rows
+    std::vector<haptics::TraceRow> history;  // the rows kept for plots (HapticSession::history)
 };
 
 // Runs the pipeline on `source` until options.seconds pass, the source ends, stop is set or an
 // error happens (recorded in metrics.end_reason / error; recordings are complete up to there).
-// Throws videt::Error before starting for bad options or a record folder it cannot create.
+// Throws videt::ParameterError (naming PipelineOptions::field) before starting for a bad option,
+// videt::Error for a record folder it cannot create.
 PipelineResult run_pipeline(StereoSource& source, const PipelineOptions& options);
-
-// The trace's CSV header for a device of `wires` wires (same as `videt explore`).
-std::string trace_csv_header(int wires);
-// One trace row as CSV text with its newline, into buffer (returns the length; no allocation).
-int format_trace_row(const TraceRow& row, int wires, char* buffer, int capacity);
 
 }  // namespace videt::pipeline

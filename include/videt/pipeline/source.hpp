@@ -57,12 +57,15 @@ struct SourceOptions {
     double frame_rate_hz = 30.0;  // for files and the synthetic scene (live cameras give their own)
     bool loop = false;            // start a finite sequence or video again at its end
     std::uint32_t seed = 1;       // synthetic scene
-    int width = 640, height = 480, max_disparity = 64;  // synthetic scene
+    // The synthetic scene's size (px) and the largest disparity it holds (px, inclusive: the
+    // same maximum as StereoParams::max_disparity, so the default scene suits the default search).
+    int width = 640, height = 480, max_disparity = 63;
 };
 
-// Opens the source a specification names. Throws videt::Error naming the option, file or camera
-// when it cannot (an unknown kind, a missing file, a camera that is not there, unequal sizes,
-// a video kind while the OpenCV adapter is not linked).
+// Opens the source a specification names. Throws videt::ParameterError naming `source` (the
+// specification) or a SourceOptions field, or videt::Error naming the file or camera, when it
+// cannot (an unknown kind, a missing file, a camera that is not there, unequal sizes, a video
+// kind while the OpenCV adapter is not linked).
 std::unique_ptr<StereoSource> open_source(const std::string& spec, const SourceOptions& options);
 
 // Hook for sources outside the core library (the OpenCV adapter registers video and cameras):

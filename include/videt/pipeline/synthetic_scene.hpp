@@ -39,9 +39,10 @@ struct DynamicScene {
     SyntheticScene at(double time_s) const;  // the still scene plus every moving object placed for that time
 };
 
-// The person scene for a size and disparity range: wall at 0.10–0.22 of max_disparity (top to
-// bottom), cabinet and table at ~0.3, the person at ~0.45, the box in front at the right, on an
-// 8 s loop: still, nearer (to 0.85·max), farther (to 0.35·max), sideways and back.
+// The person scene for a size and disparity range 0..max_disparity (inclusive, px), depths as
+// shares of the range's size R = max_disparity + 1: wall at 0.10–0.22·R (top to bottom), cabinet
+// and table at ~0.3·R, the person at ~0.45·R, the box in front at the right, on an 8 s loop:
+// still, nearer (to 0.85·R), farther (to 0.35·R), sideways and back.
 DynamicScene person_scene(int width, int height, int max_disparity, std::uint32_t seed = 1);
 // Where the moving box's centre is at time 0 in the left image (px), for paths and tests.
 double person_scene_box_x_px(int width);

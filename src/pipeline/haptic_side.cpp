@@ -1,0 +1,76 @@
+// The haptic side of the pipeline: the session, the newest relief adopted each tick, statistics.
+#include "pipeline/sides.hpp"
+
+namespace videt::pipeline {
+namespace {
+
+std::unique_ptr<haptics::HapticSession> make_session(const PipelineOptions& o, const haptics::ExplorationPath& path,
+                                                     std::int64_t planned_ticks) {
+    haptics::HapticSessionOptions so;
+    so.render = o.render;
+    so.user = o.user;
+    so.seed = o.seed;
+    so.start_z_mm = o.relief.height_mm + kStartAboveReliefMm;
+    so.planned_ticks = planned_ticks;
+    so.plot_every_ticks = o.plot_every_ticks;
+    if (o.hardware) return std::make_unique<haptics::HapticSession>(*o.hardware, so);
+    return std::make_unique<haptics::HapticSession>(o.device, path, so);
+}
+
+}  // namespace
+
+HapticSide::HapticSide(const PipelineOptions& o, LatestValue<ReliefSlot>& reliefs, const haptics::ExplorationPath& path,
+                       std::int64_t planned_ticks)
+    : session_(make_session(o, path, planned_ticks)), reliefs_(reliefs), latency_ms_(0.01, 200000) {}
+
+void HapticSide::tick(double clock_s, haptics::TraceRow& row) {
+    if (reliefs_.refresh()) {
+        const ReliefSlot& s = reliefs_.read_slot();
+        session_->set_surface(s.surface.get());
+        const double latency_ms = (clock_s - s.capture_s) * 1e3;
+        latency_ms_.add(latency_ms);
+        last_latency_ms_.store(latency_ms, std::memory_order_relaxed);
+    }
+    session_->tick(row);
+}
+
+void HapticSide::fill(PipelineMetrics& m) const {
+    const haptics::SessionStatistics s = session_->statistics();
+    m.haptic_ticks = s.ticks;
+    m.latency_samples = latency_ms_.count();
+    m.latency_ms_p50 = latency_ms_.quantile(0.50);
+    m.latency_ms_p95 = latency_ms_.quantile(0.95);
+    m.latency_ms_max = latency_ms_.max();
+    m.latency_ms_last = last_latency_ms();
+    m.contact_share = s.contact_share;
+    m.max_force_n = s.max_force_n;
+    m.max_force_rate_n_per_s = s.max_force_rate_n_per_s;
+    m.tension_min_n = s.measured_tension_min_n;
+    m.tension_max_n = s.measured_tension_max_n;
+    m.setpoint_min_n = s.setpoint_min_n;
+    m.setpoint_max_n = s.setpoint_max_n;
+    m.tension_limit_min_n = s.tension_min_limit_n;
+    m.tension_limit_max_n = s.tension_max_limit_n;
+}
+
+void fill_metrics(PipelineMetrics& m, const HapticSide& haptic, const VideoSide& video) {
+    haptic.fill(m);
+    video.fill(m);
+}
+
+PipelineResult collect_result(PipelineMetrics m, const HapticSide& haptic, const VideoSide& video,
+                              const StereoFrame& last_frame, LatestValue<ReliefSlot>& reliefs) {
+    PipelineResult r;
+    r.metrics = std::move(m);
+    const auto kept = haptic.session().history().rows();
+    r.history.assign(kept.begin(), kept.end());
+    r.last_disparity = video.result().disparity;
+    r.last_left = last_frame.left;
+    r.last_ground_truth = last_frame.ground_truth_px;
+    // The newest relief: the published one if the haptic side has not taken it, else its own.
+    reliefs.refresh();
+    r.last_relief = reliefs.read_slot().model;
+    return r;
+}
+
+}  // namespace videt::pipeline

@@ -1,0 +1,261 @@
+// The pipeline on the real clock: capture, video and haptic threads; the calling thread drains
+// the trace, rewrites the metrics and draws the status line.
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <chrono>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "pipeline/recorder.hpp"
+#include "pipeline/sides.hpp"
+#include "pipeline/trace_ring.hpp"
+#include "videt/pipeline/haptic_loop.hpp"
+
+namespace videt::pipeline {
+namespace {
+
+// What the capture, video and calling threads share.
+struct Shared {
+    LatestValue<FrameSlot> frames;
+    std::atomic<std::uint64_t> frame_sequence{0};
+    std::atomic<bool> stop_video{false}, stop_haptic{false}, capture_done{false}, video_done{false};
+    std::atomic<std::int64_t> captured{0}, dropped{0}, ring_dropped{0};
+    std::mutex error_mutex;
+    std::string error;
+
+    void wake() {
+        frame_sequence.fetch_add(1);
+        frame_sequence.notify_all();
+    }
+    void fail(const std::string& message) {
+        std::lock_guard lock(error_mutex);
+        if (error.empty()) error = message;
+        stop_video = true;
+    }
+    std::string error_text() {
+        std::lock_guard lock(error_mutex);
+        return error;
+    }
+};
+
+// Frame k is due k / rate after frame 0 arrived (its first rendering or decoding may take
+// longer than the others: it does not make the next ones come early); a live source paces itself.
+void capture_loop(StereoSource& source, Shared& s) {
+    try {
+        const double rate = source.frame_rate_hz();
+        MonotonicClock clock;
+        double start = 0.0;
+        for (std::int64_t k = 0; !s.stop_video.load(); ++k) {
+            if (!source.live() && k > 0) {
+                const double due = start + static_cast<double>(k) / rate;
+                if (clock.now_s() < due) clock.sleep_until_s(due);
+            }
+            FrameSlot& slot = s.frames.write_slot();
+            if (!source.next(slot.frame)) break;
+            slot.capture_s = clock.now_s();
+            if (k == 0) start = slot.capture_s;
+            if (s.frames.publish()) s.dropped.fetch_add(1);
+            s.captured.fetch_add(1);
+            s.wake();
+        }
+    } catch (const std::exception& e) {
+        s.fail(e.what());
+    }
+    s.capture_done = true;
+    s.wake();
+}
+
+// VSA and the relief on the newest frame, waiting for the next one when there is none.
+void video_loop(VideoSide& video, Shared& s) {
+    try {
+        while (!s.stop_video.load()) {
+            const std::uint64_t seen = s.frame_sequence.load();
+            if (!s.frames.refresh()) {
+                if (s.capture_done.load() && !s.frames.fresh()) break;
+                s.frame_sequence.wait(seen);
+                continue;
+            }
+            video.process(s.frames.read_slot());
+        }
+    } catch (const std::exception& e) {
+        s.fail(e.what());
+    }
+    s.video_done = true;
+}
+
+// The haptic thread gets the last CPU to itself: every other thread of the run keeps to the
+// others — the calling thread (it writes the recordings) and, as they inherit it, the capture
+// and video threads and the VSA pool's workers. Restores the caller's CPUs when it goes.
+class CpuPlacement {
+public:
+    explicit CpuPlacement(bool pin) {
+        const int cpus = static_cast<int>(std::thread::hardware_concurrency());
+        restore_ = pthread_getaffinity_np(pthread_self(), sizeof caller_, &caller_) == 0;
+        if (!pin || cpus < 2) return;
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        for (int c = 0; c <= cpus - 2; ++c) CPU_SET(c, &set);
+        pinned_ = pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
+        haptic_cpu_ = cpus - 1;
+    }
+    ~CpuPlacement() {
+        if (pinned_ && restore_) pthread_setaffinity_np(pthread_self(), sizeof caller_, &caller_);
+    }
+    int haptic_cpu() const { return haptic_cpu_; }
+
+private:
+    cpu_set_t caller_{};
+    bool restore_ = false, pinned_ = false;
+    int haptic_cpu_ = -1;
+};
+
+void fill_loop_metrics(PipelineMetrics& m, const HapticLoopResult& r) {
+    m.haptic_rate_hz = r.rate_hz;
+    m.haptic_period_p99_dev_ms = r.period_p99_dev_ms;
+    m.haptic_period_max_dev_ms = r.period_max_dev_ms;
+    m.haptic_overruns_over_1ms = r.overruns_over_threshold;
+    m.haptic_overruns_host = r.overruns_host;
+    m.haptic_overruns_own = r.overruns_own;
+    m.haptic_missed_ticks = r.missed_ticks;
+    m.haptic_tick_ms_p99 = r.tick_ms_p99;
+    m.haptic_tick_ms_max = r.tick_ms_max;
+    m.haptic_realtime_priority = r.realtime_priority;
+    m.haptic_cpu = r.cpu;
+}
+
+// The calling thread while the others run: drains the trace, shows the status line, rewrites
+// metrics.json once a second, and ends the run (returns the end reason).
+class Monitor {
+public:
+    Monitor(const PipelineOptions& o, const PipelineMetrics& m, Shared& s, const VideoSide& video,
+            const HapticSide& haptic, const HapticLoop& loop, TraceRing& ring, Recorder* recorder, double origin)
+        : o_(o), m_(m), s_(s), video_(video), haptic_(haptic), loop_(loop), ring_(ring), recorder_(recorder),
+          origin_(origin) {}
+
+    std::string run() {
+        MonotonicClock clock;
+        double next_status = origin_ + 0.25, next_metrics = origin_ + 1.0;
+        for (;;) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            const double t = clock.now_s();
+            drain();
+            if (o_.stop && o_.stop->load()) return "interrupted";
+            if (!s_.error_text().empty()) return "error";
+            if (s_.video_done.load()) return "source_ended";
+            if (t - origin_ >= o_.seconds) return "time";
+            if (o_.status && t >= next_status) {
+                std::fprintf(o_.status, "\r\033[K%s", live(t - origin_).status_line().c_str());
+                std::fflush(o_.status);
+                next_status += 0.25;
+            }
+            if (recorder_ && t >= next_metrics) {
+                recorder_->metrics(live(t - origin_));
+                next_metrics += 1.0;
+            }
+        }
+    }
+
+    void drain() {
+        ring_.drain([&](const haptics::TraceRow& row) {
+            if (recorder_) recorder_->trace_row(row);
+            ++trace_rows_;
+        });
+        if (recorder_) recorder_->flush();
+    }
+    std::int64_t trace_rows() const { return trace_rows_; }
+
+private:
+    // The counters kept live during the run.
+    PipelineMetrics live(double elapsed) const {
+        PipelineMetrics s = m_;
+        s.seconds = elapsed;
+        s.frames = video_.frames();
+        s.frames_captured = s_.captured.load();
+        s.dropped_frames = s_.dropped.load();
+        s.stereo_fps = elapsed > 0 ? s.frames / elapsed : 0.0;
+        s.haptic_ticks = haptic_.ticks();
+        s.haptic_rate_hz = loop_.rate_hz();
+        s.haptic_overruns_over_1ms = loop_.overruns();
+        s.max_force_n = haptic_.last_force_n();
+        s.latency_ms_last = haptic_.last_latency_ms();
+        s.end_reason = "running";
+        return s;
+    }
+
+    const PipelineOptions& o_;
+    const PipelineMetrics& m_;
+    Shared& s_;
+    const VideoSide& video_;
+    const HapticSide& haptic_;
+    const HapticLoop& loop_;
+    TraceRing& ring_;
+    Recorder* recorder_;
+    double origin_;
+    std::int64_t trace_rows_ = 0;
+};
+
+}  // namespace
+
+PipelineResult run_real_time(StereoSource& source, const PipelineOptions& o, PipelineMetrics m,
+                             const haptics::ExplorationPath& path, Recorder* recorder) {
+    MonotonicClock clock;
+    const double origin = clock.now_s(), period = o.device.control_period_s();
+    const CpuPlacement placement(o.pin_threads);  // before the threads and the VSA pool are made
+    Shared s;
+    LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
+    HapticSide haptic(o, reliefs, path, static_cast<std::int64_t>(std::llround(o.seconds / period)));
+    VideoSide video(o, source.width(), source.height(), reliefs, recorder, origin);
+    TraceRing ring(1 << 14);
+    HapticLoopOptions lo;
+    lo.period_s = period;
+    lo.spin_s = o.haptic_spin_s;
+    lo.realtime_priority = o.realtime_priority;
+    lo.cpu = placement.haptic_cpu();
+    HapticLoop loop(lo, clock);
+
+    std::thread capture([&] { capture_loop(source, s); });
+    std::thread processing([&] { video_loop(video, s); });
+    if (o.realtime_priority) m.memory_locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+    HapticLoopResult loop_result;
+    std::thread haptic_thread([&] {
+        haptics::TraceRow row;
+        loop_result = loop.run(
+            [&](double start_s) {
+                haptic.tick(start_s, row);
+                if (!ring.push(row)) s.ring_dropped.fetch_add(1, std::memory_order_relaxed);
+            },
+            s.stop_haptic);
+    });
+
+    Monitor monitor(o, m, s, video, haptic, loop, ring, recorder, origin);
+    m.end_reason = monitor.run();
+    const double end = clock.now_s();
+    s.stop_video = true;
+    s.wake();
+    processing.join();
+    capture.join();
+    s.stop_haptic = true;
+    haptic_thread.join();
+    monitor.drain();
+    if (o.status) {
+        std::fprintf(o.status, "\r\033[K");
+        std::fflush(o.status);
+    }
+    if (m.memory_locked) munlockall();
+    m.error = s.error_text();
+    m.seconds = end - origin;
+    m.frames_captured = s.captured.load();
+    m.dropped_frames = s.dropped.load();
+    fill_loop_metrics(m, loop_result);
+    m.trace_rows = monitor.trace_rows();
+    m.trace_rows_dropped = s.ring_dropped.load();
+    fill_metrics(m, haptic, video);
+    if (recorder) recorder->metrics(m);
+    // The frame VSA took last is in the reader's slot of `frames`.
+    return collect_result(std::move(m), haptic, video, s.frames.read_slot().frame, reliefs);
+}
+
+}  // namespace videt::pipeline
