@@ -4,6 +4,7 @@ target_link_libraries(videt_eval_report PUBLIC videt nlohmann_json::nlohmann_jso
 
 add_executable(videt_cli
   main.cpp
+  parameter_flags.cpp
   stereo.cpp
   demo.cpp
   eval.cpp

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
 
 namespace videt::cli {
 
@@ -16,5 +17,9 @@ void add_eval_command(CLI::App& app, Action& action);
 void add_relief_command(CLI::App& app, Action& action);   // apps/relief.cpp
 void add_explore_command(CLI::App& app, Action& action);  // apps/explore.cpp
 void add_run_command(CLI::App& app, Action& action);      // apps/run.cpp
+
+// The flag that sets a library parameter named by videt::ParameterError (`StereoParams::window`
+// → `--window`); the name itself when no flag sets it (apps/parameter_flags.cpp).
+std::string flag_for(const std::string& parameter);
 
 }  // namespace videt::cli

@@ -34,7 +34,7 @@ struct EvalOptions {
 };
 
 int run_eval_file(const EvalOptions& o) {
-    if (!(o.gt_scale > 0)) throw Error("--gt-scale: must be a number > 0");
+    if (!(o.gt_scale > 0)) throw Error("--disparity-scale: must be a number > 0");
     const eval::GroundTruth gt = eval::load_ground_truth(o.ground_truth, o.gt_scale, o.masks);
     const ImageF32 estimate = read_pfm(o.disparity);
     const auto metrics = eval::evaluate_disparity(estimate, gt, o.disparity);
@@ -119,8 +119,9 @@ void add_eval_command(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand(
         "eval", "Middlebury scores (bad pixels, density, MAE, RMS) of a disparity map, or of the VSA on scene folders");
     CLI::Option* disparity = cmd->add_option("DISP", o->disparity, "Estimated disparity, PFM (px, +inf = none)");
-    CLI::Option* gt = cmd->add_option("GT", o->ground_truth, "Ground truth, 8-bit gray PNG/PGM (value / gt-scale px, 0 = unknown)");
-    CLI::Option* gt_scale = cmd->add_option("--gt-scale", o->gt_scale, "Ground-truth values per pixel of disparity");
+    CLI::Option* gt = cmd->add_option("GT", o->ground_truth, "Ground truth, 8-bit gray PNG/PGM (value / disparity-scale px, 0 = unknown)");
+    CLI::Option* gt_scale = cmd->add_option("--disparity-scale,--gt-scale", o->gt_scale,
+                                                  "Ground-truth values per pixel of disparity (--gt-scale is an alias)");
     CLI::Option* masks = cmd->add_option("--masks", o->masks, "Folder with all.png / nonocc.png / disc.png (255 = scored)");
     CLI::Option* scenes = cmd->add_option("--scenes", o->scenes,
                                           "Run the VSA on every scene folder under DIR (scene.json, left/right/gt.png)");
@@ -140,8 +141,8 @@ void add_eval_command(CLI::App& app, Action& action) {
             return;
         }
         if (disparity->count() == 0 || gt->count() == 0)
-            throw CLI::ValidationError("eval", "give DISP.pfm GT.png --gt-scale S, or --scenes DIR");
-        if (gt_scale->count() == 0) throw CLI::ValidationError("--gt-scale", "required with DISP.pfm GT.png");
+            throw CLI::ValidationError("eval", "give DISP.pfm GT.png --disparity-scale S, or --scenes DIR");
+        if (gt_scale->count() == 0) throw CLI::ValidationError("--disparity-scale", "required with DISP.pfm GT.png");
         for (const CLI::Option* option : matcher_options)
             if (option->count() > 0) throw CLI::ValidationError(option->get_name(), "only applies with --scenes");
         action = [o] { return run_eval_file(*o); };

@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
     }
     try {
         return action ? action() : 2;
+    } catch (const videt::ParameterError& e) {
+        // The library names its parameter; the user is told the flag that set it.
+        std::fprintf(stderr, "videt: error: %s: %s\n", videt::cli::flag_for(e.parameter()).c_str(), e.problem().c_str());
+        return 1;
     } catch (const videt::Error& e) {
         std::fprintf(stderr, "videt: error: %s\n", e.what());
         return 1;

@@ -35,36 +35,6 @@ struct ReliefOptions {
     bool json = false;
 };
 
-bool is_pfm(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path + ": cannot open");
-    char magic[2] = {0, 0};
-    in.read(magic, 2);
-    return magic[0] == 'P' && (magic[1] == 'f' || magic[1] == 'F');
-}
-
-// PFM as is, or PNG/PNM with disparity = value / scale and 0 = invalid.
-ImageF32 read_disparity(const std::string& path, double scale) {
-    if (is_pfm(path)) {
-        ImageF32 map = read_pfm(path);
-        if (map.channels() != 1)
-            throw Error(path + ": the disparity map must have 1 channel (has " + std::to_string(map.channels()) + ")");
-        return map;
-    }
-    if (!(scale > 0.0))
-        throw Error(path + ": not a PFM; a PNG/PNM disparity map needs --disparity-scale (disparity = value / scale)");
-    const DecodedImage decoded = read_image(path);
-    if (decoded.samples.channels() != 1)
-        throw Error(path + ": a PNG/PNM disparity map must be gray (1 channel)");
-    ImageF32 map(decoded.samples.width(), decoded.samples.height(), 1);
-    const float inv = static_cast<float>(1.0 / scale);
-    for (std::size_t k = 0; k < map.size(); ++k) {
-        const std::uint16_t v = decoded.samples.data()[k];
-        map.data()[k] = v == 0 ? std::numeric_limits<float>::infinity() : v * inv;
-    }
-    return map;
-}
-
 void parse_render_size(const std::string& text, relief::RenderOptions& render) {
     int w = 0, h = 0;
     char x = 0, extra = 0;
@@ -185,7 +155,8 @@ void add_relief_command(CLI::App& app, Action& action) {
         ->expected(2);
     cmd->add_option("--invalid", options->invalid, "Invalid samples: fill (from the background side) or drop (their cells)")
         ->capture_default_str();
-    cmd->add_option("--disparity-scale", options->disparity_scale, "For PNG/PNM input: disparity = value / scale, 0 = invalid");
+    cmd->add_option("--disparity-scale,--gt-scale", options->disparity_scale,
+                    "For PNG/PNM input: disparity = value / scale, 0 = invalid (--gt-scale is an alias)");
     cmd->add_option("--render", options->render_path, "Write a shaded picture of the model from a rotated view (PNG)");
     cmd->add_option("--render-size", options->render_size, "Picture size WIDTHxHEIGHT in px")->capture_default_str();
     cmd->add_option("--view", options->view, "Rotated view YAW PITCH in degrees (default 40 20; 0 0 = front)")->expected(2);

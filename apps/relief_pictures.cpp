@@ -44,11 +44,7 @@ ImageU8 downscale(const ImageU8& in, int width, bool nearest) {
 
 ImageF32 ground_truth(const std::string& dir) {
     const double scale = nlohmann::json::parse(std::ifstream(dir + "/scene.json")).at("gt_scale").get<double>();
-    const ImageU8 gt = read_gray8(dir + "/gt.png");
-    ImageF32 d(gt.width(), gt.height(), 1);
-    for (std::size_t k = 0; k < gt.size(); ++k)
-        d.data()[k] = gt.data()[k] == 0 ? std::numeric_limits<float>::infinity() : static_cast<float>(gt.data()[k] / scale);
-    return d;
+    return read_disparity(dir + "/gt.png", scale);
 }
 
 }  // namespace

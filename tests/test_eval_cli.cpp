@@ -123,10 +123,10 @@ TEST(EvalCli, BadInputGetsOneClearLine) {
         EXPECT_EQ(r.out, "") << args;
     };
     expect_refused("", "--scenes");
-    expect_refused(estimate + " " + gt, "--gt-scale");
-    expect_refused(estimate + " " + gt + " --gt-scale 0", "--gt-scale");
+    expect_refused(estimate + " " + gt, "--disparity-scale");
+    expect_refused(estimate + " " + gt + " --gt-scale 0", "--disparity-scale");
     expect_refused(estimate + " " + gt + " --gt-scale 4 --window 5", "--window");
-    expect_refused("--scenes " + data_path("stereo") + " --gt-scale 4", "--gt-scale");
+    expect_refused("--scenes " + data_path("stereo") + " --gt-scale 4", "--disparity-scale");
     expect_refused(dir.file("missing.pfm") + " " + gt + " --gt-scale 4", "missing.pfm");
     expect_refused(estimate + " " + data_path("stereo/tsukuba/gt.png") + " --gt-scale 16", "does not match");
     expect_refused(estimate + " " + gt + " --gt-scale 4 --masks " + data_path("stereo/venus"), "venus/all.png");

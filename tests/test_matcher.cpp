@@ -123,24 +123,24 @@ TEST(Matcher, RefusesBadParametersAndInputs) {
         try {
             StereoMatcher m(params, 100, 50, pool);
             FAIL() << "no error for " << needle;
-        } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+        } catch (const ParameterError& e) {  // the library names its parameter
+            EXPECT_EQ(e.parameter(), needle) << e.what();
         }
     };
     p.max_disparity = 100;
-    expect_error(p, "--max-disparity");
+    expect_error(p, "StereoParams::max_disparity");
     p = StereoParams{};
     p.window = 8;
-    expect_error(p, "--window");
+    expect_error(p, "StereoParams::window");
     p.window = 17;
-    expect_error(p, "--window");
+    expect_error(p, "StereoParams::window");
     p = StereoParams{};
     p.min_disparity = 30;
     p.max_disparity = 20;
-    expect_error(p, "--max-disparity");
+    expect_error(p, "StereoParams::max_disparity");
     p = StereoParams{};
     p.median_window = 4;
-    expect_error(p, "--median");
+    expect_error(p, "StereoParams::median_window");
 
     p = StereoParams{};
     p.max_disparity = 20;

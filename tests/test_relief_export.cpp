@@ -381,7 +381,7 @@ TEST(ReliefExport, BadInputThrowsAndLeavesNoFile) {
     EXPECT_NE(message([&] { write_relief(dir / "teddy.xyz", m); }).find("teddy.xyz"), std::string::npos);
     EXPECT_NE(message([&] { write_relief(dir / "missing/teddy.glb", m); }).find("missing/teddy.glb"), std::string::npos);
     EXPECT_NE(message([&] { write_relief(dir / "empty.stl", ReliefModel()); }).find("empty"), std::string::npos);
-    EXPECT_NE(message([&] { write_relief(dir / "thin.stl", m, {}, ExportOptions{0.0}); }).find("--base-mm"),
+    EXPECT_NE(message([&] { write_relief(dir / "thin.stl", m, {}, ExportOptions{0.0}); }).find("ExportOptions::base_mm"),
               std::string::npos);
     EXPECT_NE(message([&] { write_relief(dir / "teddy.obj", m, ImageU8(100, 20, 3)); }).find("aspect ratio"),
               std::string::npos);

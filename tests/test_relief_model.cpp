@@ -242,7 +242,7 @@ TEST(ReliefModel, NoValidDisparityGivesAnEmptyModel) {
     EXPECT_TRUE(ReliefModel().empty());
 }
 
-TEST(ReliefModel, BadParametersThrowNamingTheOption) {
+TEST(ReliefModel, BadParametersThrowNamingTheParameter) {
     const ImageF32 d(10, 10, 1, 5.0f);
     auto message = [&](ReliefParams p, const ImageF32& map) {
         try {
@@ -254,20 +254,20 @@ TEST(ReliefModel, BadParametersThrowNamingTheOption) {
     };
     ReliefParams p;
     p.step_px = 0;
-    EXPECT_NE(message(p, d).find("--step"), std::string::npos);
+    EXPECT_NE(message(p, d).find("ReliefParams::step_px"), std::string::npos);
     p = {};
     p.width_mm = -1;
-    EXPECT_NE(message(p, d).find("--width-mm"), std::string::npos);
+    EXPECT_NE(message(p, d).find("ReliefParams::width_mm"), std::string::npos);
     p = {};
     p.height_mm = std::nan("");
-    EXPECT_NE(message(p, d).find("--height-mm"), std::string::npos);
+    EXPECT_NE(message(p, d).find("ReliefParams::height_mm"), std::string::npos);
     p = {};
     p.mapping.compression = 0;
-    EXPECT_NE(message(p, d).find("--compression"), std::string::npos);
+    EXPECT_NE(message(p, d).find("HeightMapOptions::compression"), std::string::npos);
     p = {};
     p.mapping.fixed_range = true;
     p.mapping.disparity_min_px = 5, p.mapping.disparity_max_px = 5;
-    EXPECT_NE(message(p, d).find("--disparity-range"), std::string::npos);
+    EXPECT_NE(message(p, d).find("HeightMapOptions::disparity_range"), std::string::npos);
     p = {};
     p.step_px = 10;
     EXPECT_NE(message(p, d).find("too small"), std::string::npos);

@@ -33,4 +33,10 @@ void write_pnm(const std::string& path, const ImageU16& image, PnmEncoding encod
 ImageF32 read_pfm(const std::string& path);  // rows returned top-to-bottom
 void write_pfm(const std::string& path, const ImageF32& image);  // little endian, 1 or 3 channels
 
+// A disparity map in px: a 1-channel PFM as it is (+inf or NaN: invalid), or a gray 8/16-bit
+// PNG/PNM (Middlebury's ground-truth convention) with disparity = value / disparity_scale and
+// 0 = invalid (+inf). The kind is told by the file's signature. A PNG/PNM needs
+// disparity_scale > 0: otherwise it throws videt::ParameterError naming `disparity_scale`.
+ImageF32 read_disparity(const std::string& path, double disparity_scale);
+
 }  // namespace videt

@@ -9,6 +9,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -382,6 +383,35 @@ void write_pfm(const std::string& path, const ImageF32& image) {
                std::to_string(image.height()) + "\n-1.0\n");
     for (int y = image.height() - 1; y >= 0; --y) file.write(image.row(y), image.stride() * sizeof(float));
     file.commit();
+}
+
+ImageF32 read_disparity(const std::string& path, double disparity_scale) {
+    char magic[2] = {0, 0};
+    {
+        std::FILE* f = std::fopen(path.c_str(), "rb");
+        if (!f) throw Error(path + ": cannot open: " + std::strerror(errno));
+        const std::size_t got = std::fread(magic, 1, 2, f);
+        std::fclose(f);
+        if (got < 2) throw Error(path + ": empty or truncated file");
+    }
+    if (magic[0] == 'P' && (magic[1] == 'f' || magic[1] == 'F')) {
+        ImageF32 map = read_pfm(path);
+        if (map.channels() != 1)
+            throw Error(path + ": the disparity map must have 1 channel (has " + std::to_string(map.channels()) + ")");
+        return map;
+    }
+    if (!(disparity_scale > 0.0) || !std::isfinite(disparity_scale))
+        throw ParameterError("disparity_scale",
+                             path + ": not a PFM; a PNG/PNM disparity map needs a scale > 0 (disparity = value / scale)");
+    const DecodedImage decoded = read_image(path);
+    if (decoded.samples.channels() != 1) throw Error(path + ": a PNG/PNM disparity map must be gray (1 channel)");
+    ImageF32 map(decoded.samples.width(), decoded.samples.height(), 1);
+    const double inv = 1.0 / disparity_scale;
+    for (std::size_t k = 0; k < map.size(); ++k) {
+        const std::uint16_t v = decoded.samples.data()[k];
+        map.data()[k] = v == 0 ? std::numeric_limits<float>::infinity() : static_cast<float>(v * inv);
+    }
+    return map;
 }
 
 }  // namespace videt

@@ -43,7 +43,7 @@ int parse_camera_index(const std::string& text, const std::string& spec) {
         if (used == text.size() && n >= 0) return n;
     } catch (const std::exception&) {
     }
-    throw Error("--source " + spec + ": expected camera:N or camera:N,M with camera numbers >= 0");
+    throw ParameterError("source", spec + ": expected camera:N or camera:N,M with camera numbers >= 0");
 }
 
 class CaptureSource final : public StereoSource {
@@ -148,9 +148,9 @@ std::unique_ptr<StereoSource> open(const std::string& kind, const std::string& a
         auto source = std::make_unique<CaptureSource>(spec, pair ? Layout::pair : Layout::side_by_side, true,
                                                       o.frame_rate_hz, false);
         if (!source->first().open(a))
-            throw Error("--source " + spec + ": camera " + std::to_string(a) + " is not there (cannot open it)");
+            throw ParameterError("source", spec + ": camera " + std::to_string(a) + " is not there (cannot open it)");
         if (pair && !source->second().open(b))
-            throw Error("--source " + spec + ": camera " + std::to_string(b) + " is not there (cannot open it)");
+            throw ParameterError("source", spec + ": camera " + std::to_string(b) + " is not there (cannot open it)");
         source->use_device_rate();
         source->start();
         return source;

@@ -55,8 +55,8 @@ private:
 
 ExportSummary write_stl(const std::string& path, const ReliefModel& model, const ExportOptions& options) {
     if (!(options.base_mm > 0.0) || !std::isfinite(options.base_mm))
-        throw Error("--base-mm: the STL base must be a positive thickness in mm (got " +
-                    std::to_string(options.base_mm) + ")");
+        throw ParameterError("ExportOptions::base_mm", "the STL base must be a positive thickness in mm (got " +
+                                                           std::to_string(options.base_mm) + ")");
     check_export_input(path, model, {});
     const int cols = model.columns(), rows = model.rows();
     const int cx = cols - 1, cy = rows - 1;

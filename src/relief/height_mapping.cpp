@@ -20,7 +20,7 @@ HeightMapKind parse_height_map_kind(const std::string& text, const std::string& 
     if (text == "linear") return HeightMapKind::linear;
     if (text == "depth") return HeightMapKind::depth;
     if (text == "compressed") return HeightMapKind::compressed;
-    throw Error(option + ": unknown height mapping '" + text + "' (expected linear, depth or compressed)");
+    throw ParameterError(option, "unknown height mapping '" + text + "' (expected linear, depth or compressed)");
 }
 
 HeightCurve::HeightCurve(HeightMapKind kind, double disparity_min_px, double disparity_max_px,

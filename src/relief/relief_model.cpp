@@ -167,21 +167,22 @@ UsedVertices used_vertices(const ReliefModel& m) {
 }  // namespace
 
 void ReliefParams::validate() const {
-    if (step_px < 1) throw Error("--step: must be at least 1 px (got " + std::to_string(step_px) + ")");
+    if (step_px < 1) throw ParameterError("ReliefParams::step_px", "must be at least 1 px (got " + std::to_string(step_px) + ")");
     if (!(width_mm > 0.0) || !std::isfinite(width_mm))
-        throw Error("--width-mm: must be a positive number of mm (got " + number(width_mm) + ")");
+        throw ParameterError("ReliefParams::width_mm", "must be a positive number of mm (got " + number(width_mm) + ")");
     if (!(height_mm > 0.0) || !std::isfinite(height_mm))
-        throw Error("--height-mm: must be a positive number of mm (got " + number(height_mm) + ")");
+        throw ParameterError("ReliefParams::height_mm", "must be a positive number of mm (got " + number(height_mm) + ")");
     if (!(mapping.compression > 0.0) || !std::isfinite(mapping.compression))
-        throw Error("--compression: must be positive (got " + number(mapping.compression) + ")");
+        throw ParameterError("HeightMapOptions::compression", "must be positive (got " + number(mapping.compression) + ")");
     if (!(mapping.focal_baseline_px_mm >= 0.0) || !std::isfinite(mapping.focal_baseline_px_mm))
-        throw Error("--focal-baseline: must be positive px·mm, or 0 when unknown (got " +
-                    number(mapping.focal_baseline_px_mm) + ")");
+        throw ParameterError("HeightMapOptions::focal_baseline_px_mm", "must be positive px·mm, or 0 when unknown (got " +
+                                                                        number(mapping.focal_baseline_px_mm) + ")");
     if (mapping.fixed_range &&
         !(mapping.disparity_min_px >= 0.0 && mapping.disparity_max_px > mapping.disparity_min_px &&
           std::isfinite(mapping.disparity_max_px)))
-        throw Error("--disparity-range: needs 0 <= min < max px (got " + number(mapping.disparity_min_px) +
-                    ", " + number(mapping.disparity_max_px) + ")");
+        throw ParameterError("HeightMapOptions::disparity_range", "needs 0 <= min < max px (got " +
+                                                                   number(mapping.disparity_min_px) + ", " +
+                                                                   number(mapping.disparity_max_px) + ")");
 }
 
 ReliefModel ReliefModel::build(const ImageF32& disparity_px, const ReliefParams& params) {

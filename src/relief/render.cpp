@@ -158,12 +158,12 @@ ImageU8 average_down(const Frame& frame, int ss) {
 
 void RenderOptions::validate() const {
     if (width_px < 16 || height_px < 16 || width_px > 8192 || height_px > 8192)
-        throw Error("--render-size: width and height must be 16..8192 px (got " + std::to_string(width_px) + "x" +
-                    std::to_string(height_px) + ")");
-    if (supersample < 1 || supersample > 4) throw Error("render: supersample must be 1..4");
-    if (!(fov_deg > 1.0 && fov_deg < 150.0)) throw Error("render: field of view must be 1..150 degrees");
+        throw ParameterError("RenderOptions::size", "width and height must be 16..8192 px (got " +
+                                                        std::to_string(width_px) + "x" + std::to_string(height_px) + ")");
+    if (supersample < 1 || supersample > 4) throw ParameterError("RenderOptions::supersample", "must be 1..4");
+    if (!(fov_deg > 1.0 && fov_deg < 150.0)) throw ParameterError("RenderOptions::fov_deg", "must be 1..150 degrees");
     if (!std::isfinite(yaw_deg) || !(pitch_deg > -89.0 && pitch_deg < 89.0))
-        throw Error("--view: yaw must be finite and pitch within -89..89 degrees");
+        throw ParameterError("RenderOptions::view", "yaw must be finite and pitch within -89..89 degrees");
 }
 
 ImageU8 render_relief(const ReliefModel& model, const ImageU8& texture, const RenderOptions& options) {

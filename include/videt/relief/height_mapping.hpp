@@ -27,7 +27,7 @@ enum class HeightMapKind {
 
 const char* to_string(HeightMapKind kind);
 // "linear", "depth" or "compressed"; throws videt::Error naming `option` otherwise.
-HeightMapKind parse_height_map_kind(const std::string& text, const std::string& option = "--map");
+HeightMapKind parse_height_map_kind(const std::string& text, const std::string& option = "HeightMapOptions::kind");
 
 // What the caller chooses; the range is resolved against the data by the model builder.
 struct HeightMapOptions {

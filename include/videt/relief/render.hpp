@@ -19,7 +19,7 @@ struct RenderOptions {
     int supersample = 2;  // render at this multiple of the size and average down (anti-aliasing)
     std::uint8_t background = 255;  // gray level of the background
 
-    void validate() const;  // throws videt::Error naming the option (--render-size, …)
+    void validate() const;  // throws videt::ParameterError naming the field (RenderOptions::size, …)
 };
 
 // RGB picture of the model. `texture` (may be empty) as for the exporters: the left image,
