@@ -104,11 +104,13 @@ HapticLoopResult HapticLoop::run(const Tick& tick, const std::atomic<bool>& stop
         previous = start;
 
         const double cpu_before = clock_.thread_cpu_s();
+        const double tick_start = clock_.now_s();
         tick(start);
         const double tick_end = clock_.now_s();
         const double cpu_s = clock_.thread_cpu_s() - cpu_before;
-        tick_ms_.add((tick_end - start) * 1e3);
-        max_gap = std::max(max_gap, (tick_end - start) - cpu_s);  // the tick's time off the CPU
+        tick_ms_.add((tick_end - tick_start) * 1e3);
+        // The tick's time off the CPU (its CPU time spans the two clock readings around it).
+        max_gap = std::max(max_gap, (tick_end - start) - cpu_s);
         last_start_s_.store(start, std::memory_order_relaxed);
         ticks_.fetch_add(1, std::memory_order_relaxed);
 

@@ -13,6 +13,7 @@ std::unique_ptr<haptics::HapticSession> make_session(const PipelineOptions& o, c
     so.start_z_mm = o.relief.height_mm + kStartAboveReliefMm;
     so.planned_ticks = planned_ticks;
     so.plot_every_ticks = o.plot_every_ticks;
+    so.measure_distance = false;  // not among the pipeline's metrics: kept out of the 1 kHz loop
     if (o.hardware) return std::make_unique<haptics::HapticSession>(*o.hardware, so);
     return std::make_unique<haptics::HapticSession>(o.device, path, so);
 }

@@ -41,6 +41,7 @@ HapticSession::HapticSession(const WireDeviceConfig& device, const ExplorationPa
       history_(options.planned_ticks, options.plot_every_ticks),
       substeps_(device.physics_substeps()),
       dt_s_(device.control_period_s() / device.physics_substeps()),
+      measure_distance_(options.measure_distance),
       extremes_(empty_extremes()) {
     // The finger at rest at the path's start; the device's cables at minimum tension on it; the
     // arm already carrying that pull.
@@ -57,6 +58,7 @@ HapticSession::HapticSession(WireDevice& device, const HapticSessionOptions& opt
       device_(&device),
       controller_(device.config(), options.render),
       history_(options.planned_ticks, options.plot_every_ticks),
+      measure_distance_(options.measure_distance),
       extremes_(empty_extremes()) {
     controller_.set_surface(options.surface);
     controller_.reset(Vec3(config_.home_mm));
@@ -86,11 +88,13 @@ void HapticSession::record(const Vec3& truth_mm, TraceRow& row) {
         m.max_abs_z_error_mm = std::max(m.max_abs_z_error_mm, std::abs(e));
         const double depth = (t.proxy_mm - x).norm();
         m.max_penetration_mm = std::max(m.max_penetration_mm, depth);
-        // The proxy lies on the surface, so the nearest point is no farther than it.
-        double dist = have_surface ? surface->distance_mm(x, depth + 0.05) : depth;
-        if (!std::isfinite(dist)) dist = depth;
-        sum_sq_distance_ += dist * dist;
-        m.max_distance_mm = std::max(m.max_distance_mm, dist);
+        if (measure_distance_) {
+            // The proxy lies on the surface, so the nearest point is no farther than it.
+            double dist = have_surface ? surface->distance_mm(x, depth + 0.05) : depth;
+            if (!std::isfinite(dist)) dist = depth;
+            sum_sq_distance_ += dist * dist;
+            m.max_distance_mm = std::max(m.max_distance_mm, dist);
+        }
         if (t.clipped) ++clipped_contact_;
     }
     if (std::isfinite(surface_z)) m.max_below_surface_mm = std::max(m.max_below_surface_mm, surface_z - x.z());

@@ -35,6 +35,10 @@ struct HapticSessionOptions {
     const Surface* surface = nullptr;  // rendered from the first tick (the proxy starts on it); not owned
     std::int64_t planned_ticks = 0;  // sizes the history kept for plots (0: none kept)
     int plot_every_ticks = 2;        // keep one row in this many for plots (more for long runs)
+    // While in contact, the distance to the nearest surface point (SessionStatistics::
+    // rms_distance_mm, max_distance_mm): one closest-point query per contact tick. The live
+    // pipeline, which does not report it, leaves it out of the 1 kHz loop.
+    bool measure_distance = true;
 };
 
 // What a session measured over its ticks (units in the names). Statistics over the contact
@@ -113,6 +117,7 @@ private:
     TraceHistory history_;
     int substeps_ = 1;
     double dt_s_ = 0.0;
+    bool measure_distance_ = true;
     // Accumulators.
     long long ticks_ = 0, contact_ticks_ = 0, clipped_ = 0, clipped_contact_ = 0, idle_ = 0;
     double sum_z_ = 0.0, sum_sq_z_ = 0.0, sum_sq_position_ = 0.0, sum_sq_distance_ = 0.0;
