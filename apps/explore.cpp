@@ -45,8 +45,6 @@ int run_explore(ExploreCliOptions& o) {
     check_positive(o.explore.render.proxy.stiffness_n_per_mm, "--stiffness-n-per-mm");
     check_positive(o.explore.user.push_n, "--push-n");
     check_positive(o.raster_spacing_mm, "--raster-spacing-mm");
-    if (!(o.explore.user.speed_mm_s >= 0.0) || !std::isfinite(o.explore.user.speed_mm_s))
-        throw Error("--speed-mm-s: must be >= 0");
     if (!(o.margin_mm >= 0.0) || !std::isfinite(o.margin_mm)) throw Error("--margin-mm: must be >= 0");
     if (o.trace_path.empty()) throw Error("--trace: required (the per-tick CSV)");
     if (!o.export_path.empty() && relief::format_from_path(o.export_path) != relief::ReliefFormat::ply)
@@ -144,7 +142,7 @@ void add_explore_command(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_option("--raster-spacing-mm", o->raster_spacing_mm, "Distance between raster lines, mm")->capture_default_str();
     cmd->add_option("--margin-mm", o->margin_mm, "Raster inset from the relief's border, mm")->capture_default_str();
-    cmd->add_option("--speed-mm-s", o->explore.user.speed_mm_s, "Hand speed along the path, mm/s")->capture_default_str();
+    cmd->add_option("--speed-mm-s", o->explore.user.speed_mm_s, "Hand speed along the path, mm/s (at most 500)")->capture_default_str();
     cmd->add_option("--push-n", o->explore.user.push_n, "The user's steady push toward the surface, N")->capture_default_str();
     cmd->add_option("--stiffness-n-per-mm", o->explore.render.proxy.stiffness_n_per_mm, "Contact stiffness, N/mm")
         ->capture_default_str();

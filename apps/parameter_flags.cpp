@@ -39,6 +39,8 @@ constexpr std::pair<std::string_view, std::string_view> kFlags[] = {
     {"ExportOptions::base_mm", "--base-mm"},
     {"ReliefInputOptions::crop_px", "--crop-px"},
     {"ExploreOptions::seconds", "--seconds"},
+    {"ExplorationPath::raster_spacing_mm", "--raster-spacing-mm"},
+    {"VirtualUserParams::speed_mm_s", "--speed-mm-s"},
     {"PipelineOptions::seconds", "--seconds"},
     {"PipelineOptions::stereo_threads", "--stereo-threads"},
     {"PipelineOptions::record_every", "--record-every"},

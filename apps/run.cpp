@@ -51,14 +51,16 @@ void print_summary(const pipeline::PipelineMetrics& m) {
         "  latency capture -> relief in the haptic loop: p50 %.1f ms, p95 %.1f ms, max %.1f ms\n"
         "  haptic loop: %.1f Hz, period deviation p99 %.3f ms (max %.3f), %lld overruns > 1 ms (%lld the machine's, "
         "%lld its own), SCHED_FIFO %s\n"
-        "  contact %.1f%%, max force %.2f N, max force rate %.0f N/s, tensions %.2f..%.2f N (limits %.2f..%.2f)\n",
+        "  contact %.1f%%, max force applied %.2f N (commanded %.2f N), max force rate %.0f N/s\n"
+        "  tensions measured %.2f..%.2f N, true %.2f..%.2f N (limits %.2f..%.2f), %lld safety trips\n",
         m.source.c_str(), m.clock.c_str(), m.seconds, m.end_reason.c_str(), static_cast<long long>(m.frames),
         m.stereo_fps, static_cast<long long>(m.dropped_frames), m.stereo_ms_mean, m.stereo_ms_p95, m.relief_ms_mean,
         m.latency_ms_p50, m.latency_ms_p95, m.latency_ms_max, m.haptic_rate_hz, m.haptic_period_p99_dev_ms,
         m.haptic_period_max_dev_ms, static_cast<long long>(m.haptic_overruns_over_1ms),
         static_cast<long long>(m.haptic_overruns_host), static_cast<long long>(m.haptic_overruns_own),
-        m.haptic_realtime_priority ? "yes" : "no", 100.0 * m.contact_share, m.max_force_n, m.max_force_rate_n_per_s,
-        m.tension_min_n, m.tension_max_n, m.tension_limit_min_n, m.tension_limit_max_n);
+        m.haptic_realtime_priority ? "yes" : "no", 100.0 * m.contact_share, m.max_force_n, m.max_commanded_force_n,
+        m.max_force_rate_n_per_s, m.tension_min_n, m.tension_max_n, m.true_tension_min_n, m.true_tension_max_n,
+        m.tension_limit_min_n, m.tension_limit_max_n, static_cast<long long>(m.safety_trips));
     if (m.frames_scored > 0)
         std::printf("  ground truth: bad > 1 px %.2f%% (mean over %lld frames)\n", 100.0 * m.bad_1px_share_mean,
                     static_cast<long long>(m.frames_scored));

@@ -34,6 +34,7 @@ add_library(videt STATIC
   haptics/contact/proxy_contact.cpp
   haptics/control/force_safety.cpp
   haptics/control/haptic_controller.cpp
+  haptics/control/tension_monitor.cpp
   haptics/user/exploration_path.cpp
   haptics/user/virtual_user.cpp
   haptics/session/trace.cpp

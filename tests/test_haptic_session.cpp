@@ -17,16 +17,19 @@ namespace videt::haptics {
 namespace {
 
 // A three-wire device whose thimble is held at `thimble_mm`: the encoders report the exact wire
-// lengths, the tension sensors the tension each motor's last torque makes on its drum.
+// lengths; the tension sensors read a steady `sensed_n` or, with sensed_n < 0, the tension each
+// motor's last torque would make on its drum at once (a drive with no inertia or compliance,
+// which the tension loop cannot control: it runs away).
 class HeldThimbleDevice final : public WireDevice {
 public:
-    explicit HeldThimbleDevice(const Vec3& thimble_mm) : config_(default_device_config("three-wire")), at_(thimble_mm) {}
+    HeldThimbleDevice(const Vec3& thimble_mm, double sensed_n)
+        : config_(default_device_config("three-wire")), at_(thimble_mm), sensed_n_(sensed_n) {}
     const WireDeviceConfig& config() const override { return config_; }
     void read(DeviceReadings& out) override {
         out.time_s = static_cast<double>(reads) * config_.control_period_s();
         for (int w = 0; w < config_.wire_count; ++w) {
             out.length_mm[w] = (config_.anchors_mm[w] - at_).norm();
-            out.tension_n[w] = std::max(0.0, last_torque_nm[w] / config_.drum_radius_m());
+            out.tension_n[w] = sensed_n_ >= 0.0 ? sensed_n_ : std::max(0.0, last_torque_nm[w] / config_.drum_radius_m());
         }
         out.has_direction = false;
         ++reads;
@@ -46,10 +49,11 @@ public:
 private:
     WireDeviceConfig config_;
     Vec3 at_;
+    double sensed_n_;
 };
 
 TEST(HapticSession, ARealDeviceRunsTheControllerAloneWithinItsLimits) {
-    HeldThimbleDevice device(Vec3(80.0, 60.0, 15.0));
+    HeldThimbleDevice device(Vec3(80.0, 60.0, 15.0), 1.0);
     const PlaneSurface plane(20.0);  // the thimble is held 5 mm under it
     HapticSessionOptions o;
     o.surface = &plane;
@@ -65,8 +69,9 @@ TEST(HapticSession, ARealDeviceRunsTheControllerAloneWithinItsLimits) {
     EXPECT_EQ(session.ticks_so_far(), 400);
     EXPECT_GT(s.contact_ticks, 390);                 // under the plane from the first tick
     EXPECT_NEAR(s.max_penetration_mm, 5.0, 0.05);    // the proxy stays on the plane
-    EXPECT_LE(s.max_force_n, 8.0 + 1e-9);            // the safety cap
-    EXPECT_GT(s.max_force_n, 1.0);
+    EXPECT_LE(s.max_commanded_force_n, 8.0 + 1e-9);  // the safety cap
+    EXPECT_GT(s.max_commanded_force_n, 1.0);
+    EXPECT_GT(s.max_force_n, 0.0);  // applied: what the measured tensions make
     EXPECT_GE(s.setpoint_min_n, device.config().tension_min_n - 1e-12);
     EXPECT_LE(s.setpoint_max_n, device.config().tension_max_n + 1e-12);
     EXPECT_LE(device.max_abs_torque_nm, device.config().motor.torque_limit_nm + 1e-12);
@@ -75,12 +80,34 @@ TEST(HapticSession, ARealDeviceRunsTheControllerAloneWithinItsLimits) {
     EXPECT_EQ(s.true_tension_max_n, 0.0);
     EXPECT_EQ(s.position_error_rms_mm, 0.0);
     EXPECT_EQ(s.reflex_lifts, 0);
+    EXPECT_EQ(s.safety_trips, 0);
     // The row: the held thimble, the plane's height under it, in contact.
     EXPECT_NEAR(row.thimble_mm[2], 15.0, 0.01);
     EXPECT_DOUBLE_EQ(row.surface_z_mm, 20.0);
     EXPECT_TRUE(row.contact);
     EXPECT_GT(row.force_n[2], 0.0);
     EXPECT_EQ(session.history().rows().size(), 200u);  // one in plot_every_ticks (2)
+}
+
+// A drive whose tension follows its torque at once makes the tension loop run away; the
+// over-tension cut-out trips, holds the wires at minimum tension and says so in the rows.
+TEST(HapticSession, ARunawayDriveTripsTheCutOut) {
+    HeldThimbleDevice device(Vec3(80.0, 60.0, 15.0), -1.0);
+    const PlaneSurface plane(20.0);
+    HapticSessionOptions o;
+    o.surface = &plane;
+    HapticSession session(device, o);
+    TraceRow row;
+    int held_rows = 0;
+    for (int k = 0; k < 2000; ++k) {
+        session.tick(row);
+        held_rows += row.safety_hold;
+    }
+    const SessionStatistics s = session.statistics();
+    EXPECT_GT(s.safety_trips, 0);
+    EXPECT_EQ(s.safety_hold_ticks, held_rows);
+    EXPECT_GT(held_rows, 250);  // at least one whole hold
+    EXPECT_LE(device.max_abs_torque_nm, device.config().motor.torque_limit_nm + 1e-12);
 }
 
 TEST(HapticSession, HistoryKeepsEveryStrideRowWithinItsBound) {

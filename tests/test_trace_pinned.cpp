@@ -1,7 +1,10 @@
 // The exploration traces are pinned: `videt explore` (simulated time) and `videt run --simulated`
-// write, for a seed and options, the same bytes as the code before the haptic session was
-// shared between them (FNV-1a 64 checksums taken from that code on these exact commands).
-// A change that alters the haptic behaviour on purpose updates these checksums and says why.
+// write, for a seed and options, the same bytes every time (FNV-1a 64 checksums on these exact
+// commands). History of the pins: first taken from the code before the haptic session was
+// shared by explore and the pipeline, which then wrote the same bytes; updated once when the
+// safety_hold column was added at the end of every row (the rows with that column removed are
+// still those bytes). A change that alters the haptic behaviour on purpose updates the checksums
+// and says why here.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,7 +34,7 @@ TEST(PinnedTrace, ExploreWritesTheSameTraceAsBefore) {
     const struct {
         const char* device;
         std::uint64_t fnv;
-    } cases[] = {{"one-wire", 0x337e3dcb5a69fd73ull}, {"three-wire", 0xe160998d82e29bc6ull}, {"four-wire", 0x693bd0f229b8f5acull}};
+    } cases[] = {{"one-wire", 0x06837f359d912ab1ull}, {"three-wire", 0x3c091f7661b24b18ull}, {"four-wire", 0xd9d63d32d53c3b5aull}};
     for (const auto& c : cases) {
         SCOPED_TRACE(c.device);
         const std::string trace = dir.file(std::string(c.device) + ".csv");
@@ -51,7 +54,7 @@ TEST(PinnedTrace, SimulatedRunWritesTheSameTraceAsBefore) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string text = read_text(dir.path() / "rec" / "trace.csv");
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3001);
-    EXPECT_EQ(fnv1a64(text), 0xb7eaea944eb3bf16ull) << std::hex << fnv1a64(text);
+    EXPECT_EQ(fnv1a64(text), 0xf4834d5f16e089c8ull) << std::hex << fnv1a64(text);
 }
 
 }  // namespace

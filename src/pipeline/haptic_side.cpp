@@ -46,8 +46,12 @@ void HapticSide::fill(PipelineMetrics& m) const {
     m.contact_share = s.contact_share;
     m.max_force_n = s.max_force_n;
     m.max_force_rate_n_per_s = s.max_force_rate_n_per_s;
+    m.max_commanded_force_n = s.max_commanded_force_n;
     m.tension_min_n = s.measured_tension_min_n;
     m.tension_max_n = s.measured_tension_max_n;
+    m.true_tension_min_n = s.true_tension_min_n;
+    m.true_tension_max_n = s.true_tension_max_n;
+    m.safety_trips = s.safety_trips;
     m.setpoint_min_n = s.setpoint_min_n;
     m.setpoint_max_n = s.setpoint_max_n;
     m.tension_limit_min_n = s.tension_min_limit_n;

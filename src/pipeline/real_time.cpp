@@ -222,12 +222,16 @@ PipelineResult run_real_time(StereoSource& source, const PipelineOptions& o, Pip
     HapticLoopResult loop_result;
     std::thread haptic_thread([&] {
         haptics::TraceRow row;
-        loop_result = loop.run(
-            [&](double start_s) {
-                haptic.tick(start_s, row);
-                if (!ring.push(row)) s.ring_dropped.fetch_add(1, std::memory_order_relaxed);
-            },
-            s.stop_haptic);
+        try {
+            loop_result = loop.run(
+                [&](double start_s) {
+                    haptic.tick(start_s, row);
+                    if (!ring.push(row)) s.ring_dropped.fetch_add(1, std::memory_order_relaxed);
+                },
+                s.stop_haptic);
+        } catch (const std::exception& e) {  // the simulated plant went non-finite: the run stops
+            s.fail(e.what());
+        }
     });
 
     Monitor monitor(o, m, s, video, haptic, loop, ring, recorder, origin);

@@ -71,9 +71,14 @@ struct PipelineMetrics {
     bool haptic_realtime_priority = false;      // SCHED_FIFO granted
     int haptic_cpu = -1;                        // pinned to this CPU (−1: not pinned)
     double contact_share = 0.0;
-    double max_force_n = 0.0;                   // largest |force the wires were told to make|
-    double max_force_rate_n_per_s = 0.0;        // largest |Δ force| / tick period
+    // Forces on the thimble: applied = the simulated cables' pull (or, on a real device, what the
+    // measured tensions make); commanded = Σ set-point · direction.
+    double max_force_n = 0.0;                   // largest |applied force|
+    double max_force_rate_n_per_s = 0.0;        // largest |Δ applied force| / tick period
+    double max_commanded_force_n = 0.0;         // largest |commanded force|
     double tension_min_n = 0.0, tension_max_n = 0.0;    // measured tensions, over every wire and tick
+    double true_tension_min_n = 0.0, true_tension_max_n = 0.0;  // the simulated cables (0 on a real device)
+    std::int64_t safety_trips = 0;              // over-tension cut-outs (HapticController's TensionMonitor)
     double setpoint_min_n = 0.0, setpoint_max_n = 0.0;  // tension set-points
     double tension_limit_min_n = 0.0, tension_limit_max_n = 0.0;
     std::int64_t trace_rows = 0;

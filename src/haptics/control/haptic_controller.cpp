@@ -8,6 +8,7 @@ namespace videt::haptics {
 HapticController::HapticController(const WireDeviceConfig& device, const RenderParams& params)
     : config_(device), params_(params), solver_(device), proxy_(params.proxy),
       safety_(params.safety, device.control_period_s()),
+      monitor_(params.monitor, device.wire_count, device.tension_max_n, device.control_period_s()),
       distributor_(device.wire_count, device.tension_min_n, device.tension_max_n, 1e-6, params.clip_tolerance_n),
       tension_control_(device),
       velocity_alpha_(1.0 - std::exp(-2.0 * M_PI * params.velocity_cutoff_hz * device.control_period_s())) {
@@ -17,6 +18,7 @@ HapticController::HapticController(const WireDeviceConfig& device, const RenderP
 void HapticController::reset(const Vec3& thimble_mm) {
     proxy_.reset(surface_, thimble_mm);
     safety_.reset();
+    monitor_.reset();
     tension_control_.reset();
     last_position_ = thimble_mm;
     velocity_ = Vec3::Zero();
@@ -28,6 +30,10 @@ void HapticController::tick(WireDevice& device, HapticTick& out) {
     device.read(readings_);
     out.time_s = readings_.time_s;
     for (int k = 0; k < kMaxWires; ++k) out.measured_tension_n[k] = k < n ? readings_.tension_n[k] : 0.0;
+    // What the sensors say the wires pull, along the directions of the last known position.
+    out.measured_force_n = Vec3::Zero();
+    for (int k = 0; k < n; ++k) out.measured_force_n += readings_.tension_n[k] * directions_.col(k);
+    out.safety_hold = monitor_.update(readings_.tension_n, out.measured_force_n);
 
     Vec3 x = last_position_;
     const bool valid = solver_.solve(readings_.length_mm, readings_.wire1_direction, x) && x.allFinite();
@@ -58,7 +64,11 @@ void HapticController::tick(WireDevice& device, HapticTick& out) {
     out.ideal_force_n = valid ? contact.force_n : Vec3::Zero();
 
     Vec3 safe = Vec3::Zero();
-    const bool usable = safety_.filter(out.ideal_force_n, valid && model, safe);
+    bool usable = false;
+    if (out.safety_hold)
+        safety_.reset();  // held at minimum tension; forces ramp in again from zero afterwards
+    else
+        usable = safety_.filter(out.ideal_force_n, valid && model, safe);
     out.safe_force_n = safe;
     out.idle = !usable;
 

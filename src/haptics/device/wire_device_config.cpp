@@ -2,6 +2,7 @@
 // device that cannot work.
 #include "videt/haptics/device/wire_device_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
@@ -138,6 +139,64 @@ WireDeviceConfig default_device_config(std::string_view kind, const std::string&
 }
 
 void validate(const WireDeviceConfig& c, const std::string& source) {
+namespace {
+
+// The ranges a device description must lie in: around the built-in devices, where the tension
+// loop and the simulated plant were checked (docs/haptics.md, "Device files"), so that the
+// simulation stays finite and a parameter far off (rotor inertia 1e-300, stiffness 1e300, a gain
+// of 1e6) is refused with its key rather than simulated.
+template <typename Fail>
+void check_physical_ranges(const WireDeviceConfig& c, Fail&& fail) {
+    auto within = [&](double v, double lo, double hi, const char* key, const char* unit) {
+        if (!(v >= lo && v <= hi)) {
+            std::ostringstream s;
+            s << key << " " << v << " is outside its physical range [" << lo << ", " << hi << "] " << unit;
+            fail(s.str());
+        }
+    };
+    within(c.drum_radius_mm, 1.0, 50.0, "drum_radius_mm", "mm");
+    within(c.tension_max_n, c.tension_min_n, 200.0, "tension_max_n", "N");
+    const MotorParams& m = c.motor;
+    within(m.rotor_inertia_kg_m2, 1e-7, 1e-5, "motor.rotor_inertia_kg_m2", "kg m^2");
+    within(m.viscous_friction_nm_s_per_rad, 0.0, 1e-4, "motor.viscous_friction_nm_s_per_rad", "N m s/rad");
+    within(m.torque_limit_nm, 0.0, 10.0, "motor.torque_limit_nm", "N m");
+    within(m.coulomb_friction_nm, 0.0, 0.5 * m.torque_limit_nm, "motor.coulomb_friction_nm", "N m (half the torque limit)");
+    within(c.cable.axial_stiffness_n, 300.0, 1e4, "cable.axial_stiffness_n", "N");
+    within(c.cable.damping_n_s_per_mm, 0.0, 0.01, "cable.damping_n_s_per_mm", "N s/mm");
+    const TensionSensorParams& ts = c.tension_sensor;
+    within(ts.noise_n, 0.0, 0.01 * c.tension_max_n, "tension_sensor.noise_n", "N (1% of tension_max_n)");
+    within(ts.resolution_n, 0.0, 0.1 * c.tension_max_n, "tension_sensor.resolution_n", "N (a tenth of tension_max_n)");
+    within(ts.bandwidth_hz, 100.0, 0.5 * c.physics_rate_hz, "tension_sensor.bandwidth_hz", "Hz (half the physics rate)");
+    within(c.encoder.counts_per_rev, 4, 1 << 24, "encoder.counts_per_rev", "counts");
+    const TensionPidParams& p = c.pid;
+    within(p.kp, 0.0, 2.0, "pid.kp", "N/N");
+    within(p.ki_per_s, 0.0, 100.0, "pid.ki_per_s", "1/s");
+    within(p.kd_s, 0.0, 0.005, "pid.kd_s", "s");
+    within(p.integral_limit_n, 0.0, c.tension_max_n, "pid.integral_limit_n", "N (up to tension_max_n)");
+    within(p.setpoint_filter_hz, 1.0, 0.5 * c.control_rate_hz, "pid.setpoint_filter_hz", "Hz (half the control rate)");
+    within(p.derivative_cutoff_hz, 1.0, 0.5 * c.control_rate_hz, "pid.derivative_cutoff_hz", "Hz (half the control rate)");
+    // The stiffest mode of the plant, drum on cable at the shortest wire (an anchor's distance to
+    // the workspace): omega = r sqrt(EA / (L J)). Semi-implicit Euler resolves it only with
+    // omega · dt well under 2; require 0.5.
+    double shortest_m = 1e300;
+    for (int i = 0; i < c.wire_count; ++i) {
+        const Vec3& a = c.anchors_mm[i];
+        const Vec3 nearest = a.cwiseMax(c.workspace_min_mm).cwiseMin(c.workspace_max_mm);
+        shortest_m = std::min(shortest_m, (a - nearest).norm() * 1e-3);
+    }
+    const double omega = c.drum_radius_m() * std::sqrt(c.cable.axial_stiffness_n / (shortest_m * m.rotor_inertia_kg_m2));
+    const double step = omega / c.physics_rate_hz;
+    if (!(step <= 0.5)) {
+        std::ostringstream s;
+        s << "physics_rate_hz " << c.physics_rate_hz << " cannot resolve the drum-cable mode of " << omega / (2 * M_PI)
+          << " Hz (stiffness, inertia and the shortest wire, " << shortest_m * 1e3 << " mm): needs >= " << 2.0 * omega
+          << " Hz";
+        fail(s.str());
+    }
+}
+
+}  // namespace
+
     auto fail = [&](const std::string& what) { throw Error(source + ": " + what); };
     if (c.wire_count < 1 || c.wire_count > kMaxWires)
         fail("wire count " + std::to_string(c.wire_count) + " out of range (1.." + std::to_string(kMaxWires) + ")");
@@ -200,6 +259,7 @@ void validate(const WireDeviceConfig& c, const std::string& source) {
             fail("anchor " + std::to_string(i + 1) + " lies inside or within 10 mm of the workspace");
     }
     // Box corners, for the side-of-plane checks.
+    check_physical_ranges(c, fail);
     std::array<Vec3, 8> corners;
     for (int k = 0; k < 8; ++k)
         corners[k] = Vec3{(k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z()};

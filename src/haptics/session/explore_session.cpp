@@ -30,6 +30,9 @@ double highest_along(const Surface& surface, const ExplorationPath& path) {
 
 void ExploreOptions::validate() const {
     if (!(seconds > 0.0) || !std::isfinite(seconds) || seconds > kMaxSessionSeconds)
+    if (!(user.speed_mm_s >= 0.0 && user.speed_mm_s <= kMaxHandSpeedMmS))
+        throw ParameterError("VirtualUserParams::speed_mm_s",
+                             "must be in [0, " + std::to_string(static_cast<int>(kMaxHandSpeedMmS)) + "] mm/s");
         throw ParameterError("ExploreOptions::seconds",
                              "must be in (0, " + std::to_string(static_cast<long>(kMaxSessionSeconds)) + "] s");
 }
@@ -108,7 +111,10 @@ std::string to_json(const ExploreMetrics& m, int indent) {
         {"max_force_n", m.max_force_n},
         {"max_force_rate_n_per_s", m.max_force_rate_n_per_s},
         {"reflex_lifts", m.reflex_lifts},
+        {"max_commanded_force_n", m.max_commanded_force_n},
     };
+        {"safety_trips", m.safety_trips},
+        {"safety_hold_ticks", m.safety_hold_ticks},
     return j.dump(indent);
 }
 

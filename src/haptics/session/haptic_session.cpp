@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "videt/error.hpp"
 
 namespace videt::haptics {
 
@@ -69,11 +72,12 @@ HapticSession::~HapticSession() = default;
 void HapticSession::tick(TraceRow& row) {
     const Vec3 truth = simulated_ ? simulated_->device.true_thimble_mm() : Vec3::Constant(std::nan(""));
     controller_.tick(*device_, tick_);
-    record(truth, row);
+    const Vec3 applied = simulated_ ? simulated_->device.cable_force_n() : tick_.measured_force_n;
+    record(truth, applied, row);
     if (simulated_) step_plant();
 }
 
-void HapticSession::record(const Vec3& truth_mm, TraceRow& row) {
+void HapticSession::record(const Vec3& truth_mm, const Vec3& applied_force_n, TraceRow& row) {
     const HapticTick& t = tick_;
     const Surface* surface = controller_.surface();
     const Vec3& x = t.thimble_mm;
@@ -100,6 +104,7 @@ void HapticSession::record(const Vec3& truth_mm, TraceRow& row) {
     if (std::isfinite(surface_z)) m.max_below_surface_mm = std::max(m.max_below_surface_mm, surface_z - x.z());
     if (t.clipped) ++clipped_;
     if (t.idle) ++idle_;
+    if (t.safety_hold) ++hold_ticks_;
     const int n = config_.wire_count;
     for (int w = 0; w < n; ++w) {
         m.measured_tension_min_n = std::min(m.measured_tension_min_n, t.measured_tension_n[w]);
@@ -108,12 +113,13 @@ void HapticSession::record(const Vec3& truth_mm, TraceRow& row) {
         m.setpoint_max_n = std::max(m.setpoint_max_n, t.setpoint_n[w]);
         m.torque_max_abs_nm = std::max(m.torque_max_abs_nm, std::abs(t.torque_nm[w]));
     }
-    const double force = t.applied_force_n.norm();
+    const double force = applied_force_n.norm();
     m.max_force_n = std::max(m.max_force_n, force);
+    m.max_commanded_force_n = std::max(m.max_commanded_force_n, t.applied_force_n.norm());
     if (ticks_ > 0)
         m.max_force_rate_n_per_s =
-            std::max(m.max_force_rate_n_per_s, (t.applied_force_n - last_force_).norm() / config_.control_period_s());
-    last_force_ = t.applied_force_n;
+            std::max(m.max_force_rate_n_per_s, (applied_force_n - last_force_).norm() / config_.control_period_s());
+    last_force_ = applied_force_n;
     if (simulated_) {
         const double pe = (truth_mm - x).norm();
         sum_sq_position_ += pe * pe;
@@ -133,6 +139,7 @@ void HapticSession::record(const Vec3& truth_mm, TraceRow& row) {
         row.tension_n[w] = w < n ? t.measured_tension_n[w] : 0.0;
         row.torque_nm[w] = w < n ? t.torque_nm[w] : 0.0;
     }
+    row.safety_hold = t.safety_hold;
     history_.add(ticks_, row);
     ++ticks_;
     ticks_shared_.store(ticks_, std::memory_order_relaxed);
@@ -144,15 +151,22 @@ void HapticSession::step_plant() {
     SimulatedWireDevice& device = simulated_->device;
     VirtualUser& user = simulated_->user;
     SessionStatistics& m = extremes_;
+    bool finite = true;
     for (int s = 0; s < substeps_; ++s) {
         const Vec3 f = device.step(dt_s_, user.position_mm(), user.velocity_mm_s());
         user.step(dt_s_, f);
         for (int w = 0; w < config_.wire_count; ++w) {
             const double t = device.true_tension_n(w);
+            finite &= std::isfinite(t);
             m.true_tension_min_n = std::min(m.true_tension_min_n, t);
             m.true_tension_max_n = std::max(m.true_tension_max_n, t);
         }
     }
+    // A plant that left the finite numbers cannot be rendered or trusted: the run stops here.
+    if (!finite || !device.true_thimble_mm().allFinite() || !device.cable_force_n().allFinite() ||
+        !user.position_mm().allFinite())
+        throw Error("the simulation of device " + config_.name + " went non-finite at t = " +
+                    std::to_string(device.time_s()) + " s (check its physical parameters)");
 }
 
 SessionStatistics HapticSession::statistics() const {
@@ -166,6 +180,8 @@ SessionStatistics HapticSession::statistics() const {
                       &m.true_tension_max_n, &m.setpoint_min_n, &m.setpoint_max_n})
         *v = finite_or_zero(*v);
     m.reflex_lifts = simulated_ ? simulated_->user.bumps() : 0;
+    m.safety_trips = controller_.safety_trips();
+    m.safety_hold_ticks = hold_ticks_;
     if (ticks_ > 0) {
         m.contact_share = static_cast<double>(contact_ticks_) / ticks_;
         m.clipped_share = static_cast<double>(clipped_) / ticks_;

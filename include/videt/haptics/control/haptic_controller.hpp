@@ -1,8 +1,8 @@
 #pragma once
 // HapticController: one haptic tick (1 kHz by default) on any WireDevice —
-//   read sensors → thimble position (PositionSolver) and velocity → proxy contact on the
-//   current surface → ideal force → ForceSafety → tension distribution (bounded least squares)
-//   → tension PID → motor torques written to the device.
+//   read sensors → over-tension cut-out (TensionMonitor) → thimble position (PositionSolver)
+//   and velocity → proxy contact on the current surface → ideal force → ForceSafety → tension
+//   distribution (bounded least squares) → tension PID → motor torques written to the device.
 // Contact knows nothing of the device; the device knows nothing of contact. The surface is a
 // plain pointer the caller keeps alive and may swap between ticks (the latest model wins; the
 // haptic side never waits for vision). Nothing in tick() allocates.
@@ -12,6 +12,7 @@
 #include "videt/haptics/contact/surface.hpp"
 #include "videt/haptics/control/tension_controller.hpp"
 #include "videt/haptics/control/tension_distribution.hpp"
+#include "videt/haptics/control/tension_monitor.hpp"
 #include "videt/haptics/device/wire_device.hpp"
 #include "videt/haptics/device/wire_geometry.hpp"
 
@@ -20,6 +21,7 @@ namespace videt::haptics {
 struct RenderParams {
     ProxyParams proxy;
     SafetyParams safety;
+    TensionMonitorParams monitor;
     double velocity_cutoff_hz = 50.0;  // first-order filter on the differentiated position
     double clip_tolerance_n = 0.05;    // |applied − ideal| above this counts as clipped
 };
@@ -32,13 +34,15 @@ struct HapticTick {
     Vec3 velocity_mm_s = Vec3::Zero();
     Vec3 proxy_mm = Vec3::Zero();
     bool contact = false;
-    bool idle = true;                   // minimum tension only (no position, no model, bad force)
+    bool idle = true;                   // minimum tension only (no position, no model, bad force, safety hold)
+    bool safety_hold = false;           // the over-tension cut-out holds the wires at minimum tension
     Vec3 ideal_force_n = Vec3::Zero();  // from the proxy
     Vec3 safe_force_n = Vec3::Zero();   // after ramp, cap and rate bound
     Vec3 applied_force_n = Vec3::Zero();  // Σ set-point · direction: what the wires are told to make
     bool clipped = false;               // |applied − ideal| > clip tolerance
     PerWire setpoint_n{};               // within [t_min, t_max]
     PerWire measured_tension_n{};
+    Vec3 measured_force_n = Vec3::Zero();  // Σ measured tension · direction: what the sensors say the wires pull
     PerWire torque_nm{};                // within ±torque limit
 };
 
@@ -56,6 +60,7 @@ public:
 
     const WireDeviceConfig& device_config() const { return config_; }
     const RenderParams& params() const { return params_; }
+    std::int64_t safety_trips() const { return monitor_.trips(); }  // over-tension cut-outs so far
 
 private:
     WireDeviceConfig config_;
@@ -63,6 +68,7 @@ private:
     PositionSolver solver_;
     ProxyContact proxy_;
     ForceSafety safety_;
+    TensionMonitor monitor_;
     TensionDistributor distributor_;
     TensionController tension_control_;
     const Surface* surface_ = nullptr;

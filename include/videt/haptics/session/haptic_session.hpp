@@ -11,7 +11,6 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <optional>
 
 #include "videt/haptics/control/haptic_controller.hpp"
 #include "videt/haptics/contact/surface.hpp"
@@ -72,9 +71,14 @@ struct SessionStatistics {
     double torque_max_abs_nm = 0.0;
     // Position estimate versus the simulated truth.
     double position_error_rms_mm = 0.0, position_error_max_mm = 0.0;
+    // Forces on the thimble: applied = the simulated cables' pull (simulated device) or what the
+    // measured tensions make (a real device); commanded = Σ set-point · direction.
     double max_force_n = 0.0;              // largest |applied force|
     double max_force_rate_n_per_s = 0.0;   // largest |Δ applied force| / tick period
+    double max_commanded_force_n = 0.0;    // largest |commanded force|
     long long reflex_lifts = 0;            // the virtual user's wall-reflex lifts (VirtualUser::bumps)
+    long long safety_trips = 0;            // over-tension cut-outs (TensionMonitor)
+    long long safety_hold_ticks = 0;       // ticks the wires were held at minimum tension after a trip
 };
 
 class HapticSession {
@@ -92,6 +96,7 @@ public:
     const Surface* surface() const { return controller_.surface(); }
 
     // One controller tick on the device, its row, then (simulated) the plant until the next tick.
+    // Throws videt::Error if the simulated plant goes non-finite (the run must stop).
     void tick(TraceRow& row);
 
     SessionStatistics statistics() const;
@@ -106,7 +111,7 @@ public:
 
 private:
     struct Simulation;
-    void record(const Vec3& truth_mm, TraceRow& row);
+    void record(const Vec3& truth_mm, const Vec3& applied_force_n, TraceRow& row);
     void step_plant();
 
     WireDeviceConfig config_;
@@ -119,7 +124,7 @@ private:
     double dt_s_ = 0.0;
     bool measure_distance_ = true;
     // Accumulators.
-    long long ticks_ = 0, contact_ticks_ = 0, clipped_ = 0, clipped_contact_ = 0, idle_ = 0;
+    long long ticks_ = 0, contact_ticks_ = 0, clipped_ = 0, clipped_contact_ = 0, idle_ = 0, hold_ticks_ = 0;
     double sum_z_ = 0.0, sum_sq_z_ = 0.0, sum_sq_position_ = 0.0, sum_sq_distance_ = 0.0;
     SessionStatistics extremes_;
     Vec3 last_force_ = Vec3::Zero();

@@ -67,6 +67,11 @@ struct VirtualUserParams {
     double max_lift_mm = 60.0;          // the most it lifts above where it first bumped
 };
 
+// The fastest hand the virtual user moves along its path, mm/s. Careful tactile exploration is
+// far slower (the default is 30 mm/s); beyond this the simulated motors cannot pay the wires out
+// as fast as the finger pulls them, and the cables' true tension leaves the device's limits.
+inline constexpr double kMaxHandSpeedMmS = 500.0;
+
 class VirtualUser {
 public:
     VirtualUser(const VirtualUserParams& params, const ExplorationPath& path);
