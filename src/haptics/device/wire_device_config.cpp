@@ -145,8 +145,8 @@ namespace {
 // loop and the simulated plant were checked (docs/haptics.md, "Device files"), so that the
 // simulation stays finite and a parameter far off (rotor inertia 1e-300, stiffness 1e300, a gain
 // of 1e6) is refused with its key rather than simulated.
-template <typename Fail>
-void check_physical_ranges(const WireDeviceConfig& c, Fail&& fail) {
+void check_physical_ranges(const WireDeviceConfig& c, const std::string& source) {
+    auto fail = [&](const std::string& what) { throw Error(source + ": " + what); };
     auto within = [&](double v, double lo, double hi, const char* key, const char* unit) {
         if (!(v >= lo && v <= hi)) {
             std::ostringstream s;
@@ -197,6 +197,7 @@ void check_physical_ranges(const WireDeviceConfig& c, Fail&& fail) {
 
 }  // namespace
 
+void validate(const WireDeviceConfig& c, const std::string& source) {
     auto fail = [&](const std::string& what) { throw Error(source + ": " + what); };
     if (c.wire_count < 1 || c.wire_count > kMaxWires)
         fail("wire count " + std::to_string(c.wire_count) + " out of range (1.." + std::to_string(kMaxWires) + ")");
@@ -258,8 +259,8 @@ void check_physical_ranges(const WireDeviceConfig& c, Fail&& fail) {
         if ((a - nearest).norm() < 10.0)
             fail("anchor " + std::to_string(i + 1) + " lies inside or within 10 mm of the workspace");
     }
+    check_physical_ranges(c, source);
     // Box corners, for the side-of-plane checks.
-    check_physical_ranges(c, fail);
     std::array<Vec3, 8> corners;
     for (int k = 0; k < 8; ++k)
         corners[k] = Vec3{(k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z()};
