@@ -138,7 +138,6 @@ WireDeviceConfig default_device_config(std::string_view kind, const std::string&
                 "' (one-wire, three-wire, four-wire or a JSON device file)");
 }
 
-void validate(const WireDeviceConfig& c, const std::string& source) {
 namespace {
 
 // The ranges a device description must lie in: around the built-in devices, where the tension

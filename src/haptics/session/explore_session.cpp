@@ -30,11 +30,11 @@ double highest_along(const Surface& surface, const ExplorationPath& path) {
 
 void ExploreOptions::validate() const {
     if (!(seconds > 0.0) || !std::isfinite(seconds) || seconds > kMaxSessionSeconds)
+        throw ParameterError("ExploreOptions::seconds",
+                             "must be in (0, " + std::to_string(static_cast<long>(kMaxSessionSeconds)) + "] s");
     if (!(user.speed_mm_s >= 0.0 && user.speed_mm_s <= kMaxHandSpeedMmS))
         throw ParameterError("VirtualUserParams::speed_mm_s",
                              "must be in [0, " + std::to_string(static_cast<int>(kMaxHandSpeedMmS)) + "] mm/s");
-        throw ParameterError("ExploreOptions::seconds",
-                             "must be in (0, " + std::to_string(static_cast<long>(kMaxSessionSeconds)) + "] s");
 }
 
 ExploreSession::ExploreSession(const WireDeviceConfig& device, const Surface& surface, const ExplorationPath& path,
@@ -110,11 +110,11 @@ std::string to_json(const ExploreMetrics& m, int indent) {
         {"position_error_max_mm", m.position_error_max_mm},
         {"max_force_n", m.max_force_n},
         {"max_force_rate_n_per_s", m.max_force_rate_n_per_s},
-        {"reflex_lifts", m.reflex_lifts},
         {"max_commanded_force_n", m.max_commanded_force_n},
-    };
+        {"reflex_lifts", m.reflex_lifts},
         {"safety_trips", m.safety_trips},
         {"safety_hold_ticks", m.safety_hold_ticks},
+    };
     return j.dump(indent);
 }
 
