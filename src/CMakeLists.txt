@@ -4,6 +4,7 @@ add_library(videt STATIC
   core/synthetic.cpp
   image/image.cpp
   image/atomic_file.cpp
+  image/output_set.cpp
   image/image_io.cpp
   stereo/params.cpp
   stereo/preprocess.cpp
