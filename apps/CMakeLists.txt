@@ -35,4 +35,5 @@ endif()
 # The pictures of docs/relief.md (videt_relief_pictures docs/images teddy cones).
 add_executable(videt_relief_pictures relief_pictures.cpp)
 target_compile_definitions(videt_relief_pictures PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}")
+target_include_directories(videt_relief_pictures PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(videt_relief_pictures PRIVATE videt nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "image/atomic_file.hpp"
+#include "image/output_set.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/contact/relief_surface.hpp"
 #include "videt/plot/trace_plot.hpp"
@@ -31,8 +32,47 @@ struct DemoOptions {
     bool json = false;
 };
 
-int run_demo(const DemoOptions& o) {
+// What the recorder fills while the run goes (live) and the pictures, model and plot made at the
+// end (one set, committed together), in the folder `out`.
+constexpr const char* kLiveFiles[] = {"frames.csv", "trace.csv", "metrics.json"};
+constexpr const char* kFinalFiles[] = {"left.png",  "disparity.png", "disparity_color.png", "ground_truth.png",
+                                       "relief_texture.png", "relief.wrl", "relief.png", "trace.svg"};
+
+void declare_files(const std::string& out, OutputSet& files) {
     namespace fs = std::filesystem;
+    files.output_folder(out, "--out");
+    files.output_folder((fs::path(out) / "disparity").string(), "--out");  // the recorder creates both
+    for (const char* name : kLiveFiles) files.live_output((fs::path(out) / name).string(), "--out");
+    for (const char* name : kFinalFiles) files.output((fs::path(out) / name).string(), "--out");
+}
+
+// The pictures of the last frame VSA took, its model and the trace plot, committed together.
+void write_final_files(const pipeline::PipelineResult& r, const std::string& out, float max_disparity, OutputSet& files) {
+    const auto stage = [&](const char* name) { return files.stage((std::filesystem::path(out) / name).string()); };
+    const float lo = 0, hi = max_disparity;
+    write_png(stage("left.png"), r.last_left);
+    write_png(stage("disparity.png"), stereo::disparity_preview(r.last_disparity, lo, hi));
+    write_png(stage("disparity_color.png"), stereo::disparity_preview_color(r.last_disparity, lo, hi));
+    if (!r.last_ground_truth.empty())
+        write_png(stage("ground_truth.png"), stereo::disparity_preview(r.last_ground_truth, lo, hi));
+    relief::write_vrml(stage("relief.wrl"), *r.last_relief, r.last_left);
+    write_png(stage("relief.png"), relief::render_relief(*r.last_relief, r.last_left));
+    const haptics::ReliefSurface surface(r.last_relief);
+    plot::TracePlotOptions plot_options;
+    char title[256];
+    std::snprintf(title, sizeof title,
+                  "videt demo: synthetic person scene, three-wire device, %.0f s real time (relief of the last frame)",
+                  r.metrics.seconds);
+    plot_options.title = title;
+    AtomicFile svg(stage("trace.svg"));
+    svg.write(plot::trace_plot_svg(r.history, surface, r.last_relief->extent_x_mm(), r.last_relief->extent_y_mm(), plot_options));
+    svg.commit();
+    files.commit();
+}
+
+int run_demo(const DemoOptions& o) {
+    OutputSet files;
+    declare_files(o.out, files);
     pipeline::SourceOptions so;  // 640x480, disparities 0..63, 30 fps
     const auto source = pipeline::open_source("synthetic:person", so);
     pipeline::PipelineOptions po;
@@ -46,26 +86,7 @@ int run_demo(const DemoOptions& o) {
     const pipeline::PipelineMetrics& m = r.metrics;
     if (m.end_reason == "error") throw Error(m.error);
     if (!r.last_relief || r.last_relief->empty()) throw Error("demo: no relief was built");
-
-    const fs::path dir(o.out);
-    const float lo = 0, hi = static_cast<float>(po.stereo.max_disparity);
-    write_png((dir / "left.png").string(), r.last_left);
-    write_png((dir / "disparity.png").string(), stereo::disparity_preview(r.last_disparity, lo, hi));
-    write_png((dir / "disparity_color.png").string(), stereo::disparity_preview_color(r.last_disparity, lo, hi));
-    if (!r.last_ground_truth.empty())
-        write_png((dir / "ground_truth.png").string(), stereo::disparity_preview(r.last_ground_truth, lo, hi));
-    relief::write_vrml((dir / "relief.wrl").string(), *r.last_relief, r.last_left);
-    write_png((dir / "relief.png").string(), relief::render_relief(*r.last_relief, r.last_left));
-    const haptics::ReliefSurface surface(r.last_relief);
-    plot::TracePlotOptions plot_options;
-    char title[256];
-    std::snprintf(title, sizeof title,
-                  "videt demo: synthetic person scene, three-wire device, %.0f s real time (relief of the last frame)",
-                  m.seconds);
-    plot_options.title = title;
-    AtomicFile svg((dir / "trace.svg").string());
-    svg.write(plot::trace_plot_svg(r.history, surface, r.last_relief->extent_x_mm(), r.last_relief->extent_y_mm(), plot_options));
-    svg.commit();
+    write_final_files(r, o.out, static_cast<float>(po.stereo.max_disparity), files);
 
     if (o.json) {
         std::printf("%s\n", m.to_json().c_str());

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "image/atomic_file.hpp"
+#include "image/output_set.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/contact/relief_surface.hpp"
 #include "videt/haptics/session/explore_session.hpp"
@@ -39,6 +40,31 @@ void check_positive(double v, const char* option) {
     if (!(v > 0.0) || !std::isfinite(v)) throw Error(std::string(option) + ": must be a positive number");
 }
 
+// Every file the command reads and writes, checked before any work (image/output_set.hpp).
+void declare_files(const ExploreCliOptions& o, OutputSet& files) {
+    files.input(o.input, "MODEL_OR_DISPARITY");
+    if (o.device != "one-wire" && o.device != "three-wire" && o.device != "four-wire") files.input(o.device, "--device");
+    if (o.path != "raster" && o.path.rfind("line:", 0) != 0) files.input(o.path, "--path");
+    files.output(o.trace_path, "--trace");
+    if (!o.plot_path.empty()) files.output(o.plot_path, "--plot");
+    if (!o.export_path.empty()) files.output(o.export_path, "--export-relief");
+}
+
+// The trace over the relief as a picture (SVG) at `path`.
+void write_plot(const std::string& path, const std::string& input, const std::string& device,
+                const haptics::ExploreMetrics& m, const haptics::ExploreSession& session,
+                const haptics::ReliefSurface& surface) {
+    plot::TracePlotOptions po;
+    char title[256];
+    std::snprintf(title, sizeof title, "videt explore %s: %s, %.0f s, RMS(z - surface) in contact %.2f mm",
+                  input.c_str(), device.c_str(), m.simulated_s, m.rms_z_error_mm);
+    po.title = title;
+    AtomicFile file(path);
+    const relief::ReliefModel& model = surface.model();
+    file.write(plot::trace_plot_svg(session.history(), surface, model.extent_x_mm(), model.extent_y_mm(), po));
+    file.commit();
+}
+
 int run_explore(ExploreCliOptions& o) {
     // Options first, so that a bad one fails before any work or output.
     o.explore.validate();
@@ -49,6 +75,8 @@ int run_explore(ExploreCliOptions& o) {
     if (o.trace_path.empty()) throw Error("--trace: required (the per-tick CSV)");
     if (!o.export_path.empty() && relief::format_from_path(o.export_path) != relief::ReliefFormat::ply)
         throw Error("--export-relief " + o.export_path + ": must be a .ply file");
+    OutputSet files;
+    declare_files(o, files);
     if (!o.crop.empty()) {
         o.relief.crop = true;
         o.relief.crop_px = relief::parse_crop(o.crop);
@@ -80,26 +108,19 @@ int run_explore(ExploreCliOptions& o) {
         throw Error("--height-mm: the relief rises too close to the top of the device workspace (" +
                     std::to_string(device.workspace_max_mm.z()) + " mm)");
 
-    // Outputs open (as temporary files) before the run: a bad directory fails now.
-    AtomicFile trace(o.trace_path);
-    std::unique_ptr<AtomicFile> plot_file;
-    if (!o.plot_path.empty()) plot_file = std::make_unique<AtomicFile>(o.plot_path);
+    // Every output staged before the run (a folder that cannot be written fails now).
+    AtomicFile trace(files.stage(o.trace_path));
+    const std::string plot_path = o.plot_path.empty() ? std::string() : files.stage(o.plot_path);
+    const std::string export_path = o.export_path.empty() ? std::string() : files.stage(o.export_path);
 
     haptics::ExploreSession session(device, surface, path, o.explore);
     const haptics::ExploreMetrics m = session.run(trace.stream());
     if (std::ferror(trace.stream())) throw Error(o.trace_path + ": write failed");
 
-    if (plot_file) {
-        plot::TracePlotOptions po;
-        char title[256];
-        std::snprintf(title, sizeof title, "videt explore %s: %s, %.0f s, RMS(z - surface) in contact %.2f mm",
-                      o.input.c_str(), device.name.c_str(), m.simulated_s, m.rms_z_error_mm);
-        po.title = title;
-        plot_file->write(plot::trace_plot_svg(session.history(), surface, ex, ey, po));
-    }
-    if (!o.export_path.empty()) relief::write_ply(o.export_path, *model);
-    if (plot_file) plot_file->commit();
+    if (!plot_path.empty()) write_plot(plot_path, o.input, device.name, m, session, surface);
+    if (!export_path.empty()) relief::write_ply(export_path, *model);
     trace.commit();
+    files.commit();
 
     if (o.json) {
         nlohmann::json j = nlohmann::json::parse(haptics::to_json(m));

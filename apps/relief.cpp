@@ -2,6 +2,7 @@
 // rendered preview picture.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "image/output_set.hpp"
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
 #include "videt/relief/export.hpp"
@@ -48,10 +50,21 @@ nlohmann::json bbox_json(const relief::Bounds& b) {
     return {{"min", {b.min_mm.x(), b.min_mm.y(), b.min_mm.z()}}, {"max", {b.max_mm.x(), b.max_mm.y(), b.max_mm.z()}}};
 }
 
+// Every file the command reads and writes, checked before any work (image/output_set.hpp).
+void declare_files(const ReliefOptions& o, OutputSet& files) {
+    files.input(o.disparity_path, "DISPARITY");
+    if (!o.texture_path.empty()) files.input(o.texture_path, "--texture");
+    if (!o.output_path.empty())  // a bad extension fails here
+        for (const std::string& file : relief::relief_files(o.output_path, !o.texture_path.empty()))
+            files.output(file, "-o");
+    if (!o.render_path.empty()) files.output(o.render_path, "--render");
+}
+
 int run_relief(ReliefOptions& o) {
     if (o.output_path.empty() && o.render_path.empty())
         throw Error("relief: nothing to write: give -o OUT.{wrl,glb,ply,obj,stl} and/or --render VIEW.png");
-    if (!o.output_path.empty()) relief::format_from_path(o.output_path);  // a bad extension fails first
+    OutputSet files;
+    declare_files(o, files);
     relief::ReliefParams& params = o.params;
     params.mapping.kind = relief::parse_height_map_kind(o.map, "--map");
     if (o.invalid == "fill") params.invalid = relief::InvalidSamples::fill_background;
@@ -89,15 +102,19 @@ int run_relief(ReliefOptions& o) {
     summary.triangles = stats.triangles;
     summary.bounds = model.bounds();
     if (!o.output_path.empty()) {
-        summary = relief::write_relief(o.output_path, model, texture, o.export_options);
+        summary = relief::write_relief(files.stage(o.output_path), model, texture, o.export_options);
         report["output"] = o.output_path;
         report["format"] = relief::to_string(summary.format);
-        report["files"] = summary.files;
+        nlohmann::json written = nlohmann::json::array();  // under their final names, beside the model
+        for (const std::string& file : summary.files)
+            written.push_back((std::filesystem::path(o.output_path).parent_path() / std::filesystem::path(file).filename()).string());
+        report["files"] = written;
     }
     if (!o.render_path.empty()) {
-        write_png(o.render_path, relief::render_relief(model, texture, render));
+        write_png(files.stage(o.render_path), relief::render_relief(model, texture, render));
         report["render"] = o.render_path;
     }
+    files.commit();
     const relief::HeightCurve& curve = model.height_curve();
     report["vertices"] = summary.vertices;
     report["triangles"] = summary.triangles;

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "image/output_set.hpp"
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
 #include "videt/relief/relief_model.hpp"
@@ -56,26 +57,37 @@ int main(int argc, char** argv) {
     }
     try {
         const std::string out = argv[1];
+        const char* kinds[] = {"left", "disparity", "render", "shape"};
+        const auto picture = [&](const std::string& scene, const char* kind) {
+            return out + "/relief_" + scene + "_" + kind + ".png";
+        };
+        OutputSet files;  // every picture checked first, all committed together at the end
+        for (int a = 2; a < argc; ++a) {
+            const std::string dir = std::string(VIDET_DATA_DIR) + "/stereo/" + argv[a];
+            for (const char* input : {"/scene.json", "/gt.png", "/left.png"}) files.input(dir + input, "SCENE");
+            for (const char* kind : kinds) files.output(picture(argv[a], kind), "OUT_DIR");
+        }
         for (int a = 2; a < argc; ++a) {
             const std::string scene = argv[a];
             const std::string dir = std::string(VIDET_DATA_DIR) + "/stereo/" + scene;
             const ImageF32 disparity = ground_truth(dir);
             const ImageU8 left = read_image8(dir + "/left.png");
-            write_png(out + "/relief_" + scene + "_left.png", downscale(left, 300, false));
-            write_png(out + "/relief_" + scene + "_disparity.png", downscale(relief::disparity_preview(disparity), 300, true));
+            write_png(files.stage(picture(scene, "left")), downscale(left, 300, false));
+            write_png(files.stage(picture(scene, "disparity")), downscale(relief::disparity_preview(disparity), 300, true));
             relief::ReliefParams params;  // 160 mm wide, 30 mm relief, linear, holes filled
             params.step_px = 1;
             const relief::ReliefModel model = relief::ReliefModel::build(disparity, params);
             relief::RenderOptions view;
             view.width_px = 400;
             view.height_px = 300;
-            write_png(out + "/relief_" + scene + "_render.png", relief::render_relief(model, left, view));
-            write_png(out + "/relief_" + scene + "_shape.png", relief::render_relief(model, {}, view));
+            write_png(files.stage(picture(scene, "render")), relief::render_relief(model, left, view));
+            write_png(files.stage(picture(scene, "shape")), relief::render_relief(model, {}, view));
             std::printf("%s: %d x %d grid, %lld triangles, %lld of %lld samples filled\n", scene.c_str(), model.columns(),
                         model.rows(), static_cast<long long>(model.stats().triangles),
                         static_cast<long long>(model.stats().filled_samples),
                         static_cast<long long>(model.stats().samples));
         }
+        files.commit();
     } catch (const Error& e) {
         std::fprintf(stderr, "videt_relief_pictures: error: %s\n", e.what());
         return 1;

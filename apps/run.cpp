@@ -6,10 +6,12 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
+#include "image/output_set.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
 #include "videt/pipeline/pipeline.hpp"
@@ -66,7 +68,31 @@ void print_summary(const pipeline::PipelineMetrics& m) {
                     static_cast<long long>(m.frames_scored));
 }
 
+// The files the run reads, and what --record fills in place while it runs (its rows flushed, its
+// frames and metrics.json renamed into place): checked before any work (image/output_set.hpp).
+void declare_files(const RunOptions& o, OutputSet& files) {
+    namespace fs = std::filesystem;
+    const auto colon = o.source.find(':');
+    const std::string kind = o.source.substr(0, colon), argument = colon == std::string::npos ? "" : o.source.substr(colon + 1);
+    if (kind == "pairs") {  // printf patterns (not checked) or folders
+        const auto comma = argument.find(',');
+        files.input(argument.substr(0, comma), "--source");
+        if (comma != std::string::npos) files.input(argument.substr(comma + 1), "--source");
+    } else if (kind == "sbs" || kind == "interlaced") {
+        files.input(argument, "--source");
+    }
+    if (o.device != "one-wire" && o.device != "three-wire" && o.device != "four-wire") files.input(o.device, "--device");
+    if (o.path != "raster" && o.path.rfind("row:", 0) != 0 && o.path.rfind("line:", 0) != 0) files.input(o.path, "--path");
+    if (o.record_dir.empty()) return;
+    files.output_folder(o.record_dir, "--record");
+    files.output_folder((fs::path(o.record_dir) / "disparity").string(), "--record");
+    for (const char* name : {"frames.csv", "trace.csv", "metrics.json"})
+        files.live_output((fs::path(o.record_dir) / name).string(), "--record");
+}
+
 int run(const RunOptions& o) {
+    OutputSet files;
+    declare_files(o, files);
     pipeline::SourceOptions so;
     so.frame_rate_hz = o.fps;
     so.loop = o.loop;

@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <utility>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "image/output_set.hpp"
 #include "stereo_options.hpp"
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
@@ -34,10 +36,40 @@ double density(const ImageF32& d) {
     return d.size() ? double(valid) / double(d.size()) : 0.0;
 }
 
+// Every file the command reads and writes, checked before any work (image/output_set.hpp).
+void declare_files(const StereoOptions& o, OutputSet& files) {
+    files.input(o.left, "LEFT");
+    files.input(o.right, "RIGHT");
+    files.output(o.output, "-o");
+    const std::pair<const std::string&, const char*> optional[] = {
+        {o.semi_dense, "--semi-dense"}, {o.preview, "--preview"}, {o.preview_color, "--preview-color"}, {o.reasons, "--reasons"}};
+    for (const auto& [path, option] : optional)
+        if (!path.empty()) files.output(path, option);
+    if (!o.relief.empty())  // a bad extension fails here; the left image is the texture
+        for (const std::string& file : relief::relief_files(o.relief, true)) files.output(file, "--relief");
+}
+
+void write_outputs(const StereoOptions& o, const stereo::StereoResult& result, const ImageU8& left_image, OutputSet& files) {
+    const auto lo = static_cast<float>(o.params.min_disparity);
+    const auto hi = static_cast<float>(o.params.max_disparity);
+    write_pfm(files.stage(o.output), result.disparity);
+    if (!o.semi_dense.empty()) write_pfm(files.stage(o.semi_dense), result.semi_dense);
+    if (!o.preview.empty()) write_png(files.stage(o.preview), stereo::disparity_preview(result.disparity, lo, hi));
+    if (!o.preview_color.empty())
+        write_png(files.stage(o.preview_color), stereo::disparity_preview_color(result.disparity, lo, hi));
+    if (!o.reasons.empty())
+        write_png(files.stage(o.reasons), stereo::rejection_preview(result.semi_dense, result.rejection, lo, hi));
+    if (!o.relief.empty())  // the relief defaults (160 mm wide, 30 mm high), the left image as texture
+        relief::write_relief(files.stage(o.relief), relief::ReliefModel::build(result.disparity, relief::ReliefParams{}),
+                             left_image);
+    files.commit();
+}
+
 int run_stereo(const StereoOptions& o) {
     if (o.repeat < 1) throw Error("--repeat: must be at least 1");
     if (o.threads < 0) throw Error("--threads: must be >= 0 (0 = all cores)");
-    if (!o.relief.empty()) relief::format_from_path(o.relief);  // a bad extension fails before any work
+    OutputSet files;
+    declare_files(o, files);
     const ImageU8 left_image = read_image8(o.left);  // kept in colour as the relief's texture
     const ImageU8 left = to_gray(left_image);
     const ImageU8 right = read_gray8(o.right);
@@ -60,16 +92,7 @@ int run_stereo(const StereoOptions& o) {
     }
     progress.finish();
 
-    const auto lo = static_cast<float>(o.params.min_disparity);
-    const auto hi = static_cast<float>(o.params.max_disparity);
-    write_pfm(o.output, result.disparity);
-    if (!o.semi_dense.empty()) write_pfm(o.semi_dense, result.semi_dense);
-    if (!o.preview.empty()) write_png(o.preview, stereo::disparity_preview(result.disparity, lo, hi));
-    if (!o.preview_color.empty()) write_png(o.preview_color, stereo::disparity_preview_color(result.disparity, lo, hi));
-    if (!o.reasons.empty())
-        write_png(o.reasons, stereo::rejection_preview(result.semi_dense, result.rejection, lo, hi));
-    if (!o.relief.empty())  // the relief defaults (160 mm wide, 30 mm high), the left image as texture
-        relief::write_relief(o.relief, relief::ReliefModel::build(result.disparity, relief::ReliefParams{}), left_image);
+    write_outputs(o, result, left_image, files);
 
     const double median_ms = median_of(total_ms);
     if (o.json) {

@@ -16,6 +16,7 @@ endfunction()
 
 videt_test(test_image_io)
 videt_test(test_output_set)
+videt_test(test_output_safety)  # every command's outputs: never an input, never a device, all or none; signals
 videt_test(test_disparity_io)
 target_link_libraries(test_image_io PRIVATE PNG::PNG)  # an independent reader of what we write
 videt_test(test_thread_pool)

@@ -36,6 +36,15 @@ std::string texture_path_for(const std::string& model_path) {
     return p.string();
 }
 
+std::vector<std::string> relief_files(const std::string& path, bool textured) {
+    const ReliefFormat format = format_from_path(path);
+    std::vector<std::string> files;
+    if (textured && (format == ReliefFormat::vrml || format == ReliefFormat::obj)) files.push_back(texture_path_for(path));
+    if (format == ReliefFormat::obj) files.push_back(std::filesystem::path(path).replace_extension(".mtl").string());
+    files.push_back(path);
+    return files;
+}
+
 ExportSummary write_relief(const std::string& path, const ReliefModel& model, const ImageU8& texture,
                            const ExportOptions& options) {
     switch (format_from_path(path)) {

@@ -54,4 +54,8 @@ ExportSummary write_stl(const std::string& path, const ReliefModel& model, const
 // Path of the texture image written beside a .wrl or .obj: <dir>/<stem>_texture.png.
 std::string texture_path_for(const std::string& model_path);
 
+// Every file write_relief writes for `path`, in its order (the model last): the texture of a
+// textured .wrl or .obj, an .obj's <stem>.mtl, the model. Throws like format_from_path.
+std::vector<std::string> relief_files(const std::string& path, bool textured);
+
 }  // namespace videt::relief
