@@ -11,6 +11,7 @@ add_executable(videt_cli
   relief.cpp
   run.cpp
   explore.cpp
+  stop_signals.cpp
 )
 set_target_properties(videt_cli PROPERTIES OUTPUT_NAME videt RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(videt_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)

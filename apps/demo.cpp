@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "image/atomic_file.hpp"
 #include "image/output_set.hpp"
+#include "stop_signals.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/contact/relief_surface.hpp"
 #include "videt/plot/trace_plot.hpp"
@@ -82,11 +83,17 @@ int run_demo(const DemoOptions& o) {
     po.record_dir = o.out;
     po.record_every = 30;  // one disparity frame a second (disparity/frame_NNNNNN.pfm)
     po.status = ::isatty(2) ? stderr : nullptr;
+    // SIGINT or SIGTERM ends the run early: the recording is whole up to there, and the final
+    // files show the last frame VSA took.
+    StopSignals stop;
+    po.stop = stop.flag();
     const pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
     const pipeline::PipelineMetrics& m = r.metrics;
     if (m.end_reason == "error") throw Error(m.error);
-    if (!r.last_relief || r.last_relief->empty()) throw Error("demo: no relief was built");
-    write_final_files(r, o.out, static_cast<float>(po.stereo.max_disparity), files);
+    const bool interrupted = m.end_reason == "interrupted";
+    const bool have_relief = r.last_relief && !r.last_relief->empty();
+    if (!have_relief && !interrupted) throw Error("demo: no relief was built");
+    if (have_relief) write_final_files(r, o.out, static_cast<float>(po.stereo.max_disparity), files);
 
     if (o.json) {
         std::printf("%s\n", m.to_json().c_str());
@@ -106,7 +113,10 @@ int run_demo(const DemoOptions& o) {
             static_cast<long long>(m.haptic_overruns_over_1ms), 100.0 * m.contact_share, m.max_force_n, m.tension_min_n,
             m.tension_max_n, m.tension_limit_min_n, m.tension_limit_max_n, o.out.c_str());
     }
-    return 0;
+    if (!interrupted) return 0;
+    std::fprintf(stderr, "videt demo: interrupted after %.1f s; %s holds the recording up to there%s\n", m.seconds,
+                 o.out.c_str(), have_relief ? " and the pictures of the last frame" : " (no frame was done: no pictures)");
+    return kInterruptedExit;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "image/atomic_file.hpp"
 #include "image/output_set.hpp"
+#include "stop_signals.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/contact/relief_surface.hpp"
 #include "videt/haptics/session/explore_session.hpp"
@@ -108,7 +109,10 @@ int run_explore(ExploreCliOptions& o) {
         throw Error("--height-mm: the relief rises too close to the top of the device workspace (" +
                     std::to_string(device.workspace_max_mm.z()) + " mm)");
 
-    // Every output staged before the run (a folder that cannot be written fails now).
+    // Every output staged before the run (a folder that cannot be written fails now). SIGINT or
+    // SIGTERM ends the run early; the outputs then hold every tick up to there.
+    StopSignals stop;
+    o.explore.stop = stop.flag();
     AtomicFile trace(files.stage(o.trace_path));
     const std::string plot_path = o.plot_path.empty() ? std::string() : files.stage(o.plot_path);
     const std::string export_path = o.export_path.empty() ? std::string() : files.stage(o.export_path);
@@ -130,6 +134,7 @@ int run_explore(ExploreCliOptions& o) {
         j["relief_mm"] = {ex, ey, model->bounds().max_mm.z()};
         j["triangles"] = model->stats().triangles;
         j["trace"] = o.trace_path;
+        j["interrupted"] = m.interrupted;
         std::printf("%s\n", j.dump(2).c_str());
     } else {
         std::printf(
@@ -140,7 +145,10 @@ int run_explore(ExploreCliOptions& o) {
             m.rms_z_error_mm, m.max_abs_z_error_mm, m.max_penetration_mm, 100.0 * m.clipped_share, m.measured_tension_min_n,
             m.measured_tension_max_n, m.tension_min_limit_n, m.tension_max_limit_n);
     }
-    return 0;
+    if (!m.interrupted) return 0;
+    std::fprintf(stderr, "videt explore: interrupted after %lld ticks (%.3f of %.3f s simulated); the outputs hold them all\n",
+                 m.ticks, m.simulated_s, o.explore.seconds);
+    return kInterruptedExit;
 }
 
 }  // namespace

@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -12,6 +11,7 @@
 
 #include "commands.hpp"
 #include "image/output_set.hpp"
+#include "stop_signals.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
 #include "videt/pipeline/pipeline.hpp"
@@ -22,9 +22,6 @@
 
 namespace videt::cli {
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
 
 struct RunOptions {
     std::string source;
@@ -127,14 +124,11 @@ int run(const RunOptions& o) {
     if (!(o.spin_us >= 0.0 && o.spin_us <= 1000.0)) throw Error("--spin-us: must be in [0, 1000]");
     po.haptic_spin_s = o.spin_us * 1e-6;
     po.status = !o.simulated && ::isatty(2) ? stderr : nullptr;
-    po.stop = &g_stop;
     const auto source = pipeline::open_source(o.source, so);
 
-    std::signal(SIGINT, on_stop_signal);
-    std::signal(SIGTERM, on_stop_signal);
+    const StopSignals stop;
+    po.stop = stop.flag();
     const pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
 
     const pipeline::PipelineMetrics& m = r.metrics;
     if (o.json)
@@ -149,7 +143,7 @@ int run(const RunOptions& o) {
     if (m.end_reason == "source_ended")
         std::fprintf(stderr, "videt run: %s ended after %lld frames\n", o.source.c_str(),
                      static_cast<long long>(m.frames_captured));
-    return m.end_reason == "interrupted" ? 130 : 0;
+    return m.end_reason == "interrupted" ? kInterruptedExit : 0;
 }
 
 }  // namespace

@@ -3,18 +3,25 @@
 // that is not a regular file, and an output in a missing folder — one line on stderr naming the
 // option and the file, a non-zero exit, and the folder exactly as it was (inputs byte-identical,
 // no output, no staging folder or `.part` file). A command's outputs appear together or not at
-// all.
+// all. SIGINT and SIGTERM end `videt explore` and `videt demo` early with whole outputs, the
+// summary and exit 130.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
 #include "scratch_dir.hpp"
@@ -242,5 +249,148 @@ TEST(OutputSafety, RunAndDemoRefuseARecordingFolderThatIsAFileOrAnInput) {
     fs::create_directory(w.work() / "demo/relief.wrl");
     w.expect_refused("demo --seconds 1 --out demo", "--out", "demo/relief.wrl");
 }
+
+// ---- signals ----
+
+// A child process running videt in `dir` with its output in files there; killed if still alive
+// when the test ends.
+class Child {
+public:
+    Child(const fs::path& dir, const std::vector<std::string>& args) : out_(dir / "child_out.txt"), err_(dir / "child_err.txt") {
+        pid_ = ::fork();
+        if (pid_ != 0) return;
+        ::signal(SIGINT, SIG_DFL);  // a background shell may have left them ignored
+        ::signal(SIGTERM, SIG_DFL);
+        sigset_t none;
+        sigemptyset(&none);
+        ::sigprocmask(SIG_SETMASK, &none, nullptr);
+        if (::chdir(dir.c_str()) != 0) ::_exit(126);
+        const int in = ::open("/dev/null", O_RDONLY);
+        const int out = ::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const int err = ::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        ::dup2(in, 0);
+        ::dup2(out, 1);
+        ::dup2(err, 2);
+        std::vector<char*> argv{const_cast<char*>(VIDET_CLI)};
+        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        ::execv(VIDET_CLI, argv.data());
+        ::_exit(127);
+    }
+    ~Child() {
+        if (pid_ > 0 && !reaped_) {
+            ::kill(pid_, SIGKILL);
+            ::waitpid(pid_, nullptr, 0);
+        }
+    }
+    bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
+    void signal(int sig) const { ::kill(pid_, sig); }
+    // The exit code (1000 + the signal when one ended it), -1 when it is still running after ~120 s.
+    int wait() {
+        for (int i = 0; i < 6000; ++i) {
+            int status = 0;
+            if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+                reaped_ = true;
+                return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+            }
+            ::usleep(20000);
+        }
+        return -1;
+    }
+    std::string out() const { return read_text(out_); }
+    std::string err() const { return read_text(err_); }
+
+private:
+    fs::path out_, err_;
+    pid_t pid_ = -1;
+    bool reaped_ = false;
+};
+
+// Polls (every 20 ms, at most ~120 s) until `ready` holds or the child has ended.
+template <class F>
+bool wait_until(const Child& child, F ready) {
+    for (int i = 0; i < 6000; ++i) {
+        if (ready()) return true;
+        if (!child.running()) return false;
+        ::usleep(20000);
+    }
+    return false;
+}
+
+// The data rows of a CSV (after its header), each checked to have the header's column count.
+long long whole_rows(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    if (!std::getline(in, line)) return -1;
+    const auto columns = std::count(line.begin(), line.end(), ',');
+    long long rows = 0;
+    while (std::getline(in, line)) {
+        if (std::count(line.begin(), line.end(), ',') != columns) return -2;
+        ++rows;
+    }
+    return rows;
+}
+
+class SignalsTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(SignalsTest, ExploreStopsEarlyAndCommitsWholeOutputs) {
+    Work w;
+    const bool json = GetParam() == SIGTERM;  // one run reads the JSON summary, the other the text one
+    std::vector<std::string> args{"explore", "gt.png", "--disparity-scale", "4", "--seconds", "86400", "--trace",
+                                  "t.csv",   "--plot", "t.svg",            "--export-relief", "m.ply"};
+    if (json) args.push_back("--json");
+    Child child(w.work(), args);
+    // Running: the staged trace holds rows.
+    ASSERT_TRUE(wait_until(child, [&] {
+        for (const std::string& p : part_files(w.work()))
+            if (fs::is_regular_file(p) && fs::file_size(p) > 100000) return true;
+        return false;
+    })) << child.err();
+    child.signal(GetParam());
+    const int code = child.wait();
+    ASSERT_EQ(code, 130) << child.err();
+    EXPECT_EQ(part_files(w.work()), std::vector<std::string>{});
+    const long long rows = whole_rows(w.file("t.csv"));
+    EXPECT_GT(rows, 0);
+    EXPECT_NE(read_text(w.file("t.svg")).find("</svg>"), std::string::npos);
+    EXPECT_EQ(read_text(w.file("m.ply")).rfind("ply\n", 0), 0u);
+    const std::string err = child.err();
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find("videt explore: interrupted after " + std::to_string(rows) + " ticks"), std::string::npos) << err;
+    if (json) {
+        const nlohmann::json j = nlohmann::json::parse(child.out());
+        EXPECT_EQ(j["ticks"].get<long long>(), rows);
+        EXPECT_TRUE(j["interrupted"].get<bool>());
+    } else {
+        EXPECT_EQ(child.out().rfind("videt explore: gt.png on ", 0), 0u) << child.out();
+        EXPECT_NE(child.out().find(", " + std::to_string(rows) + " ticks"), std::string::npos) << child.out();
+    }
+}
+
+TEST_P(SignalsTest, DemoStopsEarlyWithTheRecordingAndThePicturesOfTheLastFrame) {
+    Work w;
+    Child child(w.work(), {"demo", "--seconds", "600", "--out", "demo"});
+    // Running, with at least one frame done (a relief to draw).
+    ASSERT_TRUE(wait_until(child, [&] { return whole_rows(w.file("demo/frames.csv")) >= 1; })) << child.err();
+    child.signal(GetParam());
+    const int code = child.wait();
+    ASSERT_EQ(code, 130) << child.err();
+    EXPECT_EQ(part_files(w.work()), std::vector<std::string>{});
+    const fs::path demo = w.work() / "demo";
+    for (const char* name : {"left.png", "disparity.png", "disparity_color.png", "ground_truth.png", "relief.wrl",
+                             "relief_texture.png", "relief.png", "trace.svg", "frames.csv", "trace.csv", "metrics.json"})
+        EXPECT_TRUE(fs::is_regular_file(demo / name)) << name;
+    const nlohmann::json metrics = nlohmann::json::parse(read_text(demo / "metrics.json"));
+    EXPECT_EQ(metrics["end_reason"], "interrupted");
+    EXPECT_EQ(whole_rows((demo / "trace.csv").string()), metrics["trace_rows"].get<long long>());
+    EXPECT_EQ(whole_rows((demo / "frames.csv").string()), metrics["frames"].get<long long>());
+    EXPECT_EQ(child.out().rfind("videt demo: ", 0), 0u) << child.out();
+    const std::string err = child.err();
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find("videt demo: interrupted after"), std::string::npos) << err;
+}
+
+INSTANTIATE_TEST_SUITE_P(OutputSafety, SignalsTest, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& info) { return info.param == SIGINT ? "Sigint" : "Sigterm"; });
 
 }  // namespace

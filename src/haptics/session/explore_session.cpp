@@ -67,14 +67,17 @@ ExploreMetrics ExploreSession::run(std::FILE* trace) {
 
     TraceRow row;
     const auto wall_start = std::chrono::steady_clock::now();
-    for (long long k = 0; k < ticks; ++k) {
+    long long k = 0;
+    for (; k < ticks; ++k) {
+        if (options_.stop && options_.stop->load(std::memory_order_relaxed)) break;
         session_->tick(row);
         if (writer) writer->write(row);
     }
     const auto wall_end = std::chrono::steady_clock::now();
     ExploreMetrics m;
     static_cast<SessionStatistics&>(m) = session_->statistics();
-    m.simulated_s = static_cast<double>(ticks) * period;
+    m.interrupted = k < ticks;
+    m.simulated_s = static_cast<double>(k) * period;
     m.wall_s = std::chrono::duration<double>(wall_end - wall_start).count();
     m.simulated_per_wall_s = m.wall_s > 0.0 ? m.simulated_s / m.wall_s : 0.0;
     return m;

@@ -5,6 +5,7 @@
 // (one CSV row per tick, columns in videt/haptics/session/trace.hpp) and returns the session's
 // statistics (how closely the thimble follows the surface in contact, time in contact,
 // clipping, tensions) with the simulated and wall time.
+#include <atomic>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -24,6 +25,7 @@ struct ExploreOptions {
     VirtualUserParams user;
     double start_height_above_mm = 10.0; // the finger starts this far above the highest surface point under the path
     int plot_every_ticks = 2;            // keep one row in this many for plots
+    const std::atomic<bool>* stop = nullptr;  // set (by a signal handler) to end the run early; not owned
 
     // Throws videt::ParameterError naming the field (seconds in (0, kMaxSessionSeconds]).
     void validate() const;
@@ -33,6 +35,7 @@ struct ExploreMetrics : SessionStatistics {
     double simulated_s = 0.0;
     double wall_s = 0.0;
     double simulated_per_wall_s = 0.0;
+    bool interrupted = false;  // ExploreOptions::stop ended the run before ExploreOptions::seconds
 };
 
 class ExploreSession {
@@ -42,8 +45,8 @@ public:
                    const ExploreOptions& options);
     ~ExploreSession();
 
-    // Runs the whole exploration. When `trace` is not null, writes the header and one row per
-    // tick to it. Returns the metrics.
+    // Runs the whole exploration, or up to the tick at which ExploreOptions::stop is seen set.
+    // When `trace` is not null, writes the header and one row per tick to it. Returns the metrics.
     ExploreMetrics run(std::FILE* trace);
 
     // The rows kept for plots by the last run (empty before).
