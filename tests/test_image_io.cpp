@@ -487,10 +487,10 @@ TEST(ImageIo, AbsurdDeclaredSizesThrowBeforeReading) {
     expect_error_naming([&] { videt::read_pfm(pfm); }, pfm, "100000x100000");
     // Within the limits but far longer than the file: refused before allocating the image.
     const std::string long_pgm = dir.file("long.pgm");
-    write_text(long_pgm, "P5\n16000 16000\n65535\n0123");
+    write_text(long_pgm, "P5\n8000 8000\n65535\n0123");
     expect_error_naming([&] { videt::read_image(long_pgm); }, long_pgm, "truncated PNM data");
     const std::string long_pfm = dir.file("long.pfm");
-    write_text(long_pfm, "PF\n16000 16000\n-1.0\n0123");
+    write_text(long_pfm, "PF\n8000 8000\n-1.0\n0123");
     expect_error_naming([&] { videt::read_pfm(long_pfm); }, long_pfm, "truncated PFM data");
     const std::string zero = dir.file("zero.pgm");
     write_text(zero, "P5\n0 10\n255\n");

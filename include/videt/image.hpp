@@ -9,9 +9,11 @@
 namespace videt {
 
 // Largest image side and pixel count the library accepts; readers refuse larger declared
-// sizes before allocating anything.
+// sizes before allocating anything. 2^26 pixels (8192 x 8192, or 16384 x 4096) keep the largest
+// image within 400 MB as it is read (a 16-bit map and its float disparities), far beyond what
+// the matcher (stereo/params.hpp: kMaxStereoPixels) or a relief (kMaxReliefGridPoints) uses.
 inline constexpr int kMaxImageSide = 16384;
-inline constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 28;
+inline constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 26;
 
 template <typename T>
 class Image {

@@ -1,10 +1,14 @@
 #pragma once
 // Reading and writing images: PNG (8/16-bit gray and RGB, libpng), PGM/PPM (P2/P3/P5/P6,
 // 8 or 16 bit) and PFM (Middlebury float maps: 1 or 3 channels, rows stored bottom-to-top).
-// Every reader throws videt::Error with a one-line message naming the file on bad input and
-// refuses images larger than kMaxImageSide / kMaxImagePixels before allocating.
+// Every reader throws videt::Error with a one-line message naming the file on bad input. Before
+// it allocates anything it refuses a declared size beyond kMaxImageSide / kMaxImagePixels
+// (image.hpp) and one the file cannot hold: PNM and PFM data shorter than the header declares,
+// PNG image data more than 1032 times the file's size (deflate's largest expansion). It reads
+// only regular files (a pipe or a device has no size to check the header against).
 // Every writer writes to a temporary file beside the target and renames it, so an interrupted
 // or failed write never leaves a partial file under the final name.
+#include <cstdint>
 #include <string>
 
 #include "videt/image.hpp"
@@ -19,6 +23,18 @@ struct DecodedImage {
 
 // PNG or PNM, chosen by the file's signature (not its name).
 DecodedImage read_image(const std::string& path);
+
+// What read_image would give, from the header alone (nothing is decoded): size, channels
+// (1 or 3: a palette counts as RGB, alpha is dropped) and bit depth (8 or 16).
+struct ImageInfo {
+    int width = 0, height = 0, channels = 0, bit_depth = 0;
+};
+ImageInfo read_image_info(const std::string& path);
+
+// The two views of a rectified pair, checked from their headers before either is decoded:
+// the same size (else videt::Error naming `right`) and at most max_pixels each (else naming
+// `left`). Returns the left view's header.
+ImageInfo check_stereo_pair_files(const std::string& left, const std::string& right, std::int64_t max_pixels);
 // Any readable PNG/PNM as 8-bit gray: RGB goes through to_gray, 16-bit keeps its high byte.
 ImageU8 read_gray8(const std::string& path);
 // Any readable PNG/PNM as 8-bit with its own channels (1 or 3).

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "atomic_file.hpp"
+#include "core/input_file.hpp"
 #include "videt/error.hpp"
 
 namespace videt {
@@ -25,18 +26,22 @@ struct FileCloser {
 };
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
+// Opens a regular file (a pipe or a device has no size to check the header against).
 FilePtr open_for_reading(const std::string& path) {
+    detail::regular_file_size(path);
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) throw Error(path + ": cannot open: " + std::strerror(errno));
     return FilePtr(f);
 }
 
+std::string size_text(long long width, long long height) { return std::to_string(width) + "x" + std::to_string(height); }
+
 void check_size(const std::string& path, long long width, long long height) {
-    if (width <= 0 || height <= 0)
-        throw Error(path + ": invalid image size " + std::to_string(width) + "x" + std::to_string(height));
+    if (width <= 0 || height <= 0) throw Error(path + ": invalid image size " + size_text(width, height));
+    // Each side is checked before the product, so that the product cannot overflow.
     if (width > kMaxImageSide || height > kMaxImageSide || width * height > kMaxImagePixels)
-        throw Error(path + ": image size " + std::to_string(width) + "x" + std::to_string(height) +
-                    " exceeds the limit (" + std::to_string(kMaxImageSide) + " px a side, 2^28 pixels)");
+        throw Error(path + ": image size " + size_text(width, height) + " exceeds the limit (" +
+                    std::to_string(kMaxImageSide) + " px a side, " + std::to_string(kMaxImagePixels) + " pixels)");
 }
 
 // Bytes left in the file from the current position (the file is left where it was).
@@ -51,10 +56,17 @@ long long remaining_bytes(std::FILE* f) {
 // Data shorter than the header declares is refused before the image is allocated.
 void check_data_length(const std::string& path, std::FILE* f, long long needed_bytes, const char* format) {
     const long long left = remaining_bytes(f);
-    if (left >= 0 && left < needed_bytes)
-        throw Error(path + ": truncated " + format + " data (" + std::to_string(left) + " bytes, the header declares " +
-                    std::to_string(needed_bytes) + ")");
+    if (left < 0 || left < needed_bytes)
+        throw Error(path + ": truncated " + format + " data (" + std::to_string(std::max(left, 0LL)) +
+                    " bytes, the header declares " + std::to_string(needed_bytes) + ")");
 }
+
+// Samples of type T (8 or 16 bit) decoded from a file, with the file's own depth.
+template <typename T>
+struct Decoded {
+    Image<T> samples;
+    int bit_depth = 8;
+};
 
 // ---------------------------------------------------------------- PNG
 // libpng reports errors by longjmp. Only trivially destructible locals live in the functions
@@ -70,7 +82,9 @@ struct PngContext {
 }
 void png_warning_handler(png_structp, png_const_charp) {}
 
-bool png_read_header(png_structp png, png_infop info, std::FILE* f, png_uint_32* w, png_uint_32* h,
+// Reads the header and sets up the transformations to 8/16-bit gray or RGB, alpha dropped;
+// `to_8_bit` keeps the high byte of 16-bit samples.
+bool png_read_header(png_structp png, png_infop info, std::FILE* f, bool to_8_bit, png_uint_32* w, png_uint_32* h,
                      int* depth, int* color) {
     if (setjmp(png_jmpbuf(png))) return false;
     png_init_io(png, f);
@@ -78,12 +92,12 @@ bool png_read_header(png_structp png, png_infop info, std::FILE* f, png_uint_32*
     png_read_info(png, info);
     int interlace = 0;
     png_get_IHDR(png, info, w, h, depth, color, &interlace, nullptr, nullptr);
-    // Normalise to 8/16-bit gray or RGB, alpha dropped.
     if (*color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
     if (*color == PNG_COLOR_TYPE_GRAY && *depth < 8) png_set_expand_gray_1_2_4_to_8(png);
     if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
     png_set_strip_alpha(png);
-    if (*depth == 16) png_set_swap(png);  // little-endian 16-bit samples, native on x86
+    if (*depth == 16 && to_8_bit) png_set_strip_16(png);
+    else if (*depth == 16) png_set_swap(png);  // little-endian 16-bit samples, native on x86
     png_set_interlace_handling(png);
     png_read_update_info(png, info);
     *depth = png_get_bit_depth(png, info);
@@ -98,20 +112,53 @@ bool png_read_rows(png_structp png, png_bytepp rows) {
     return true;
 }
 
-// The size declared in the IHDR chunk, which the PNG specification requires first: checked
-// before libpng starts, so an absurd size gets a clear message and no allocation.
-void check_png_header_size(const std::string& path, std::FILE* f) {
-    unsigned char head[24];
+// The IHDR chunk, which the PNG specification requires first.
+struct PngHeader {
+    long long width = 0, height = 0;
+    int bit_depth = 0, color_type = 0;
+    bool found = false;
+};
+
+PngHeader png_header(std::FILE* f) {
+    unsigned char head[26];
     const bool got = std::fread(head, 1, sizeof head, f) == sizeof head;
     std::rewind(f);
-    if (!got || std::memcmp(head + 12, "IHDR", 4) != 0) return;  // libpng reports the problem
+    PngHeader h;
+    if (!got || std::memcmp(head + 12, "IHDR", 4) != 0) return h;
     const auto be32 = [](const unsigned char* p) {
         return (static_cast<long long>(p[0]) << 24) | (p[1] << 16) | (p[2] << 8) | p[3];
     };
-    check_size(path, be32(head + 16), be32(head + 20));
+    h = {be32(head + 16), be32(head + 20), head[24], head[25], true};
+    return h;
 }
 
-DecodedImage read_png(const std::string& path, std::FILE* f) {
+int png_channels_in_file(int color_type) {
+    switch (color_type) {
+    case PNG_COLOR_TYPE_RGB: return 3;
+    case PNG_COLOR_TYPE_GRAY_ALPHA: return 2;
+    case PNG_COLOR_TYPE_RGB_ALPHA: return 4;
+    default: return 1;  // gray, palette
+    }
+}
+
+// The declared size checked before libpng starts, so that an absurd one gets a clear message
+// and no allocation: within the pixel limit, and no more image data than the file can hold
+// compressed (deflate expands at most 1032-fold; each row also has a filter byte).
+void check_png_header_size(const std::string& path, std::FILE* f) {
+    const PngHeader h = png_header(f);
+    if (!h.found) return;  // libpng reports the problem
+    check_size(path, h.width, h.height);
+    const long long row_bits = h.width * png_channels_in_file(h.color_type) * std::max(h.bit_depth, 1);
+    const long long raw_bytes = h.height * (1 + (row_bits + 7) / 8);
+    const long long file_bytes = detail::regular_file_size(f, path);
+    if (raw_bytes > 1032 * file_bytes)
+        throw Error(path + ": truncated or corrupt PNG: " + size_text(h.width, h.height) + " needs " +
+                    std::to_string(raw_bytes) + " bytes of image data, more than its " + std::to_string(file_bytes) +
+                    " bytes can hold");
+}
+
+template <typename T>
+Decoded<T> read_png(const std::string& path, std::FILE* f) {
     check_png_header_size(path, f);
     PngContext ctx;
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &ctx, png_error_handler, png_warning_handler);
@@ -124,29 +171,26 @@ DecodedImage read_png(const std::string& path, std::FILE* f) {
     } guard{&png, &info};
     png_uint_32 w = 0, h = 0;
     int depth = 0, color = 0;
-    if (!info || !png_read_header(png, info, f, &w, &h, &depth, &color))
+    if (!info || !png_read_header(png, info, f, sizeof(T) == 1, &w, &h, &depth, &color))
         throw Error(path + ": corrupt PNG: " + ctx.message);
     check_size(path, w, h);
     const int channels = (color & PNG_COLOR_MASK_COLOR) ? 3 : 1;
     const std::size_t row_bytes = png_get_rowbytes(png, info);
     const std::size_t bytes_per_sample = depth == 16 ? 2 : 1;
-    if (row_bytes != std::size_t{w} * channels * bytes_per_sample)
-        throw Error(path + ": unsupported PNG layout");
-    std::vector<unsigned char> buffer(row_bytes * h);
+    if (row_bytes != std::size_t{w} * channels * bytes_per_sample) throw Error(path + ": unsupported PNG layout");
+    Decoded<T> out;
+    out.bit_depth = bytes_per_sample == 2 ? 16 : 8;
+    out.samples.resize(static_cast<int>(w), static_cast<int>(h), channels);
     std::vector<png_bytep> rows(h);
+    if (bytes_per_sample == sizeof(T)) {  // decoded straight into the image
+        for (png_uint_32 y = 0; y < h; ++y) rows[y] = reinterpret_cast<png_bytep>(out.samples.row(static_cast<int>(y)));
+        if (!png_read_rows(png, rows.data())) throw Error(path + ": corrupt or truncated PNG: " + ctx.message);
+        return out;
+    }
+    std::vector<unsigned char> buffer(row_bytes * h);  // 8-bit samples widened to T
     for (png_uint_32 y = 0; y < h; ++y) rows[y] = buffer.data() + y * row_bytes;
     if (!png_read_rows(png, rows.data())) throw Error(path + ": corrupt or truncated PNG: " + ctx.message);
-
-    DecodedImage out;
-    out.bit_depth = depth == 16 ? 16 : 8;
-    out.samples.resize(static_cast<int>(w), static_cast<int>(h), channels);
-    std::uint16_t* dst = out.samples.data();
-    const std::size_t n = out.samples.size();
-    if (depth == 16) {
-        std::memcpy(dst, buffer.data(), n * 2);
-    } else {
-        for (std::size_t i = 0; i < n; ++i) dst[i] = buffer[i];
-    }
+    std::copy(buffer.begin(), buffer.end(), out.samples.data());
     return out;
 }
 
@@ -224,42 +268,60 @@ private:
     int last_ = EOF;
 };
 
-DecodedImage read_pnm(const std::string& path, std::FILE* f) {
+struct PnmHeader {
+    char kind = 0;  // '2', '3', '5' or '6'
+    long long width = 0, height = 0, maxval = 0;
+    bool ascii() const { return kind == '2' || kind == '3'; }
+    int channels() const { return (kind == '3' || kind == '6') ? 3 : 1; }
+};
+
+// The header, checked (size within the limits, maxval 1..65535); the file is left at the data.
+PnmHeader read_pnm_header(const std::string& path, std::FILE* f, PnmParser& parser) {
     char magic[2];
     if (std::fread(magic, 1, 2, f) != 2) throw Error(path + ": truncated file");
-    const char kind = magic[1];
-    const bool ascii = kind == '2' || kind == '3';
-    const int channels = (kind == '3' || kind == '6') ? 3 : 1;
-    PnmParser parser(path, f);
-    const long long w = parser.next_int("width");
-    const long long h = parser.next_int("height");
-    const long long maxval = parser.next_int("maxval");
-    check_size(path, w, h);
-    if (maxval < 1 || maxval > 65535) throw Error(path + ": invalid PNM maxval " + std::to_string(maxval));
+    PnmHeader h;
+    h.kind = magic[1];
+    h.width = parser.next_int("width");
+    h.height = parser.next_int("height");
+    h.maxval = parser.next_int("maxval");
+    check_size(path, h.width, h.height);
+    if (h.maxval < 1 || h.maxval > 65535) throw Error(path + ": invalid PNM maxval " + std::to_string(h.maxval));
     if (!std::isspace(parser.last_char())) throw Error(path + ": corrupt PNM header");
-    const long long samples = w * h * channels;
+    return h;
+}
+
+// Samples as T: 16-bit files keep their high byte in 8-bit samples.
+template <typename T>
+Decoded<T> read_pnm(const std::string& path, std::FILE* f) {
+    PnmParser parser(path, f);
+    const PnmHeader header = read_pnm_header(path, f, parser);
+    const long long w = header.width, h = header.height, maxval = header.maxval;
+    const int channels = header.channels();
+    const long long samples = w * h * channels;  // at most 3 · kMaxImagePixels: no overflow
+    const int bytes_per_sample = maxval > 255 ? 2 : 1;
     // Binary: 1 or 2 bytes a sample; text: at least a digit and a separator for each but the last.
-    check_data_length(path, f, ascii ? 2 * samples - 1 : samples * (maxval > 255 ? 2 : 1), "PNM");
-    DecodedImage out;
-    out.bit_depth = maxval > 255 ? 16 : 8;
+    check_data_length(path, f, header.ascii() ? 2 * samples - 1 : samples * bytes_per_sample, "PNM");
+    Decoded<T> out;
+    out.bit_depth = sizeof(T) == 2 && maxval > 255 ? 16 : 8;
+    const int shift = sizeof(T) == 1 && maxval > 255 ? 8 : 0;
     out.samples.resize(static_cast<int>(w), static_cast<int>(h), channels);
-    const std::size_t n = out.samples.size();
-    std::uint16_t* dst = out.samples.data();
-    if (ascii) {
-        for (std::size_t i = 0; i < n; ++i) {
-            long long v = parser.next_int("sample", "data");
-            if (v > maxval) throw Error(path + ": PNM sample " + std::to_string(v) + " exceeds maxval");
-            dst[i] = static_cast<std::uint16_t>(v);
-        }
-    } else {
-        const std::size_t bytes = n * (out.bit_depth == 16 ? 2 : 1);
-        std::vector<unsigned char> buf(bytes);
-        if (std::fread(buf.data(), 1, bytes, f) != bytes) throw Error(path + ": truncated PNM data");
-        for (std::size_t i = 0; i < n; ++i) {
-            const unsigned v = out.bit_depth == 16 ? (unsigned(buf[2 * i]) << 8) | buf[2 * i + 1] : buf[i];
-            if (v > maxval) throw Error(path + ": PNM sample " + std::to_string(v) + " exceeds maxval");
-            dst[i] = static_cast<std::uint16_t>(v);
-        }
+    const auto store = [&](T* dst, long long v) {
+        if (v > maxval) throw Error(path + ": PNM sample " + std::to_string(v) + " exceeds maxval");
+        *dst = static_cast<T>(v >> shift);
+    };
+    if (header.ascii()) {
+        T* dst = out.samples.data();
+        for (std::size_t i = 0; i < out.samples.size(); ++i) store(dst + i, parser.next_int("sample", "data"));
+        return out;
+    }
+    // Row by row: no second copy of the image.
+    const std::size_t per_row = out.samples.stride();
+    std::vector<unsigned char> row(per_row * bytes_per_sample);
+    for (int y = 0; y < out.samples.height(); ++y) {
+        if (std::fread(row.data(), 1, row.size(), f) != row.size()) throw Error(path + ": truncated PNM data");
+        T* dst = out.samples.row(y);
+        for (std::size_t i = 0; i < per_row; ++i)
+            store(dst + i, bytes_per_sample == 2 ? (static_cast<long long>(row[2 * i]) << 8) | row[2 * i + 1] : row[i]);
     }
     return out;
 }
@@ -299,27 +361,62 @@ void write_pnm_samples(const std::string& path, const Image<T>& image, int maxva
     file.commit();
 }
 
-}  // namespace
+// What the file's signature (not its name) says it is; throws for anything but PNG or PNM.
+enum class ImageFormat { png, pnm };
 
-DecodedImage read_image(const std::string& path) {
-    FilePtr f = open_for_reading(path);
+ImageFormat sniff_format(const std::string& path, std::FILE* f) {
     unsigned char sig[8] = {};
-    const std::size_t got = std::fread(sig, 1, 8, f.get());
-    if (got == 0 && std::ferror(f.get())) throw Error(path + ": cannot read: " + std::strerror(errno));
+    const std::size_t got = std::fread(sig, 1, 8, f);
+    if (got == 0 && std::ferror(f)) throw Error(path + ": cannot read: " + std::strerror(errno));
     if (got == 0) throw Error(path + ": empty file");
-    std::rewind(f.get());
-    if (got == 8 && png_sig_cmp(sig, 0, 8) == 0) return read_png(path, f.get());
+    std::rewind(f);
+    if (got == 8 && png_sig_cmp(sig, 0, 8) == 0) return ImageFormat::png;
     if (got >= 2 && sig[0] == 'P' && (sig[1] == '2' || sig[1] == '3' || sig[1] == '5' || sig[1] == '6'))
-        return read_pnm(path, f.get());
+        return ImageFormat::pnm;
     throw Error(path + ": not a PNG, PGM or PPM file (unrecognised signature)");
 }
 
-ImageU8 read_image8(const std::string& path) {
-    const DecodedImage d = read_image(path);
-    ImageU8 out(d.samples.width(), d.samples.height(), d.samples.channels());
-    const int shift = d.bit_depth == 16 ? 8 : 0;
-    for (std::size_t i = 0; i < out.size(); ++i) out.data()[i] = static_cast<std::uint8_t>(d.samples.data()[i] >> shift);
-    return out;
+// PNG or PNM as samples of type T.
+template <typename T>
+Decoded<T> read_any_image(const std::string& path) {
+    FilePtr f = open_for_reading(path);
+    return sniff_format(path, f.get()) == ImageFormat::png ? read_png<T>(path, f.get()) : read_pnm<T>(path, f.get());
+}
+
+}  // namespace
+
+DecodedImage read_image(const std::string& path) {
+    Decoded<std::uint16_t> d = read_any_image<std::uint16_t>(path);
+    return DecodedImage{std::move(d.samples), d.bit_depth};
+}
+
+ImageU8 read_image8(const std::string& path) { return std::move(read_any_image<std::uint8_t>(path).samples); }
+
+ImageInfo read_image_info(const std::string& path) {
+    FilePtr f = open_for_reading(path);
+    if (sniff_format(path, f.get()) == ImageFormat::pnm) {
+        PnmParser parser(path, f.get());
+        const PnmHeader h = read_pnm_header(path, f.get(), parser);
+        return {static_cast<int>(h.width), static_cast<int>(h.height), h.channels(), h.maxval > 255 ? 16 : 8};
+    }
+    check_png_header_size(path, f.get());
+    const PngHeader h = png_header(f.get());
+    if (!h.found) throw Error(path + ": corrupt PNG: its first chunk is not IHDR");
+    // As read_image gives it: a palette as RGB, alpha dropped.
+    const bool colour = h.color_type == PNG_COLOR_TYPE_RGB || h.color_type == PNG_COLOR_TYPE_RGB_ALPHA ||
+                        h.color_type == PNG_COLOR_TYPE_PALETTE;
+    return {static_cast<int>(h.width), static_cast<int>(h.height), colour ? 3 : 1, h.bit_depth == 16 ? 16 : 8};
+}
+
+ImageInfo check_stereo_pair_files(const std::string& left, const std::string& right, std::int64_t max_pixels) {
+    const ImageInfo l = read_image_info(left), r = read_image_info(right);
+    if (l.width != r.width || l.height != r.height)
+        throw Error(right + ": size " + size_text(r.width, r.height) + " differs from the left image " + left + " (" +
+                    size_text(l.width, l.height) + ")");
+    if (std::int64_t{l.width} * l.height > max_pixels)
+        throw Error(left + ": " + size_text(l.width, l.height) + " is more than the stereo matcher takes (" +
+                    std::to_string(max_pixels) + " pixels a view)");
+    return l;
 }
 
 ImageU8 read_gray8(const std::string& path) { return to_gray(read_image8(path)); }
@@ -388,11 +485,8 @@ void write_pfm(const std::string& path, const ImageF32& image) {
 ImageF32 read_disparity(const std::string& path, double disparity_scale) {
     char magic[2] = {0, 0};
     {
-        std::FILE* f = std::fopen(path.c_str(), "rb");
-        if (!f) throw Error(path + ": cannot open: " + std::strerror(errno));
-        const std::size_t got = std::fread(magic, 1, 2, f);
-        std::fclose(f);
-        if (got < 2) throw Error(path + ": empty or truncated file");
+        const FilePtr f = open_for_reading(path);
+        if (std::fread(magic, 1, 2, f.get()) < 2) throw Error(path + ": empty or truncated file");
     }
     if (magic[0] == 'P' && (magic[1] == 'f' || magic[1] == 'F')) {
         ImageF32 map = read_pfm(path);
