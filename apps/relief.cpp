@@ -15,6 +15,7 @@
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
 #include "videt/relief/export.hpp"
+#include "videt/relief/relief_input.hpp"
 #include "videt/relief/relief_model.hpp"
 #include "videt/relief/render.hpp"
 
@@ -92,7 +93,7 @@ int run_relief(ReliefOptions& o) {
                         std::to_string(texture.height()) + " does not match the disparity map (" +
                         std::to_string(disparity.width()) + "x" + std::to_string(disparity.height()) + ")");
     }
-    const relief::ReliefModel model = relief::ReliefModel::build(disparity, params);
+    const relief::ReliefModel model = relief::build_from_disparity(disparity, params, o.disparity_path);
     if (model.empty()) throw Error(o.disparity_path + ": no valid disparity left to model");
 
     const relief::ReliefStats& stats = model.stats();

@@ -44,7 +44,8 @@ std::int64_t fill_line(float* first, int count, std::ptrdiff_t stride) {
     return filled;
 }
 
-// Throws videt::Error unless the map is 1-channel and has at least 2x2 samples at `step` px.
+// Throws videt::Error unless the map is 1-channel and has from 2x2 to kMaxReliefGridPoints
+// samples at `step` px.
 void check_source(const ImageF32& disparity_px, int step) {
     if (disparity_px.channels() != 1)
         throw Error("disparity map: must have 1 channel (has " + std::to_string(disparity_px.channels()) + ")");
@@ -53,6 +54,11 @@ void check_source(const ImageF32& disparity_px, int step) {
     if (width < 1 || height < 1 || (width - 1) / step < 1 || (height - 1) / step < 1)
         throw Error("disparity map: " + std::to_string(width) + "x" + std::to_string(height) +
                     " is too small for --step " + std::to_string(step) + " (needs 2x2 samples)");
+    const std::int64_t points = std::int64_t{(width - 1) / step + 1} * ((height - 1) / step + 1);
+    if (points > kMaxReliefGridPoints)
+        throw Error("disparity map: " + std::to_string(width) + "x" + std::to_string(height) + " at --step " +
+                    std::to_string(step) + " gives " + std::to_string(points) + " grid points, more than the limit of " +
+                    std::to_string(kMaxReliefGridPoints) + " (use a larger step)");
 }
 
 // What sampling found: the range of the valid disparities (px) and the count of invalid samples.

@@ -21,7 +21,16 @@ struct ReliefInputOptions {
 // the file, or videt::ParameterError naming the ReliefInputOptions field, on bad input.
 std::shared_ptr<const ReliefModel> load_relief_input(const std::string& path, const ReliefInputOptions& options);
 
-// "X,Y,W,H" in pixels; throws videt::ParameterError naming `parameter` otherwise.
+// Whether the file is a PLY model (by its signature, "ply" and a line end); throws videt::Error
+// naming it when it cannot be opened.
+bool is_ply_model(const std::string& path);
+
+// ReliefModel::build of a map read from `path`: a map the builder cannot use (too small for
+// the step, more than one channel) is blamed on the file; a bad parameter stays a
+// videt::ParameterError naming the ReliefParams field.
+ReliefModel build_from_disparity(const ImageF32& map, const ReliefParams& params, const std::string& path);
+
+// "X,Y,W,H" in pixels, each an int; throws videt::ParameterError naming `parameter` otherwise.
 std::array<int, 4> parse_crop(const std::string& text, const std::string& parameter = "ReliefInputOptions::crop_px");
 
 }  // namespace videt::relief

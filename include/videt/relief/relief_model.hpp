@@ -40,6 +40,11 @@ namespace videt::relief {
 
 using Vec3 = Eigen::Vector3d;
 
+// The largest grid a model holds: 2^22 points (2048 x 2048; a 640 x 480 map at step 1 gives
+// 307,200, and a finger feels nothing of a finer grid over 160 mm). Building a model, its
+// exports and the haptic queries then stay within about 1 GB; a larger map needs a larger step.
+inline constexpr std::int64_t kMaxReliefGridPoints = std::int64_t{1} << 22;
+
 enum class InvalidSamples {
     fill_background,  // fill from the background side (smaller-disparity neighbour)
     drop_cells,       // drop every cell with an invalid corner
