@@ -70,13 +70,17 @@ int run_stereo(const StereoOptions& o) {
     if (o.threads < 0) throw Error("--threads: must be >= 0 (0 = all cores)");
     OutputSet files;
     declare_files(o, files);
+    // Sizes from the headers first: a mismatch or a view too large fails before anything is decoded.
+    const ImageInfo info = check_stereo_pair_files(o.left, o.right, stereo::kMaxStereoPixels);
+    o.params.validate(info.width, info.height);
+    if (!o.relief.empty() && std::int64_t{info.width} * info.height > relief::kMaxReliefGridPoints)
+        throw Error("--relief: a " + std::to_string(info.width) + "x" + std::to_string(info.height) +
+                    " map is more than a relief's " + std::to_string(relief::kMaxReliefGridPoints) +
+                    " grid points (make it with videt relief --step)");
     const ImageU8 left_image = read_image8(o.left);  // kept in colour as the relief's texture
     const ImageU8 left = to_gray(left_image);
     const ImageU8 right = read_gray8(o.right);
-    if (!left.same_size(right))
-        throw Error(o.right + ": size " + std::to_string(right.width()) + "x" + std::to_string(right.height()) +
-                    " differs from the left image " + o.left + " (" + std::to_string(left.width()) + "x" +
-                    std::to_string(left.height()) + ")");
+    if (!left.same_size(right)) throw Error(o.right + ": size differs from the left image " + o.left);
     ThreadPool pool(o.threads);
     stereo::StereoMatcher matcher(o.params, left.width(), left.height(), pool);
     stereo::StereoResult result;

@@ -7,6 +7,7 @@
 #include "videt/error.hpp"
 #include "videt/eval/benchmark.hpp"
 #include "videt/image_io.hpp"
+#include "videt/stereo/params.hpp"
 
 namespace videt::eval {
 namespace {
@@ -34,6 +35,7 @@ struct MeanAccumulator {
 }  // namespace
 
 SceneEvaluation evaluate_scene(const Scene& scene, const DisparityMethod& method) {
+    check_stereo_pair_files(scene.left.string(), scene.right.string(), stereo::kMaxStereoPixels);  // before decoding
     const GroundTruth gt = load_ground_truth(scene);
     const ImageU8 left = read_gray8(scene.left.string());
     const ImageU8 right = read_gray8(scene.right.string());

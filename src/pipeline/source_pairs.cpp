@@ -7,6 +7,7 @@
 #include "pipeline/file_sources.hpp"
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
+#include "videt/stereo/params.hpp"
 
 namespace videt::pipeline {
 namespace {
@@ -119,6 +120,7 @@ public:
 
 private:
     void read_pair(std::size_t k, StereoFrame& out) {
+        check_stereo_pair_files(left_files_[k], right_files_[k], stereo::kMaxStereoPixels);  // before decoding
         out.left = read_gray8(left_files_[k]);
         out.right = read_gray8(right_files_[k]);
         if (!out.left.same_size(out.right))

@@ -16,6 +16,9 @@ bool odd_in(int v, int lo, int hi) { return v % 2 == 1 && v >= lo && v <= hi; }
 void StereoParams::validate(int width, int height) const {
     if (!(width > 0 && height > 0))
         throw Error("image size " + std::to_string(width) + "x" + std::to_string(height) + " is empty");
+    if (std::int64_t{width} * height > kMaxStereoPixels)
+        throw Error("image size " + std::to_string(width) + "x" + std::to_string(height) + " is more than the matcher takes (" +
+                    std::to_string(kMaxStereoPixels) + " pixels a view)");
     require(min_disparity >= 0, "min_disparity", std::to_string(min_disparity) + " must be >= 0");
     require(max_disparity >= min_disparity, "max_disparity",
             std::to_string(max_disparity) + " must be >= the minimum disparity (" + std::to_string(min_disparity) + ")");

@@ -1,11 +1,18 @@
 #pragma once
 // StereoParams: every setting of the Videt Stereo Algorithm (VSA), with the project's defaults.
 // Disparities are in pixels, left-referenced: left (x, y) matches right (x - d, y).
+#include <cstdint>
 #include <string>
 
 #include "videt/simd.hpp"
 
 namespace videt::stereo {
+
+// The largest view the matcher takes: 2^24 pixels (4096 x 4096; the paper's cameras give
+// 640 x 480, Middlebury's full-size scenes about 3000 x 2000). Its buffers take about 20 bytes a
+// pixel, about 340 MB here. `videt stereo` and the pair sources check it from the files' headers
+// before decoding them (check_stereo_pair_files, image_io.hpp).
+inline constexpr std::int64_t kMaxStereoPixels = std::int64_t{1} << 24;
 
 // Defaults were chosen on the 13 bundled Middlebury scenes (docs/stereo.md): one set for all.
 struct StereoParams {
@@ -28,7 +35,8 @@ struct StereoParams {
 
     SimdLevel simd = SimdLevel::best;  // kernels used; every level gives identical maps
 
-    // Throws videt::Error naming the option when a value is out of range for `width`.
+    // Throws videt::ParameterError naming the field when a value is out of range for `width`,
+    // videt::Error when the size is empty or larger than kMaxStereoPixels.
     void validate(int width, int height) const;
 };
 
