@@ -62,6 +62,12 @@ int run_eval_scenes(const EvalOptions& o) {
     const eval::DisparityMethod vsa = [&](const eval::Scene& scene, const ImageU8& left, const ImageU8& right) {
         stereo::StereoParams params = o.params;
         params.max_disparity = scene.max_disparity;
+        try {  // the range comes from scene.json, not from a flag
+            params.validate(left.width(), left.height());
+        } catch (const ParameterError& e) {
+            if (e.parameter() != "StereoParams::max_disparity") throw;
+            throw Error((scene.folder / "scene.json").string() + ": max_disparity: " + e.problem());
+        }
         stereo::StereoMatcher matcher(params, left.width(), left.height(), pool);
         stereo::StereoResult result;
         std::vector<double> times_ms;

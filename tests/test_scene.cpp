@@ -95,7 +95,7 @@ TEST(Scene, RejectsBadSceneFolders) {
         const fs::path f = make_scene(dir.path(), folder, json);
         expect_throws_naming([&] { videt::eval::read_scene(f); }, (f / "scene.json").string(), problem);
     };
-    json_case("truncated", R"({"name": "s", "gt_scale": )", "invalid JSON");
+    json_case("truncated", R"({"name": "s", "gt_scale": )", "gt_scale: not valid JSON");
     json_case("array", R"([1, 2])", "JSON object");
     json_case("no_scale", R"({"name": "s", "max_disparity": 10})", "gt_scale");
     json_case("zero_scale", R"({"name": "s", "gt_scale": 0, "max_disparity": 10})", "gt_scale");
@@ -103,6 +103,8 @@ TEST(Scene, RejectsBadSceneFolders) {
     json_case("no_max", R"({"name": "s", "gt_scale": 4})", "max_disparity");
     json_case("negative_max", R"({"name": "s", "gt_scale": 4, "max_disparity": -1})", "max_disparity");
     json_case("fraction_max", R"({"name": "s", "gt_scale": 4, "max_disparity": 10.5})", "max_disparity");
+    json_case("huge_max", R"({"name": "s", "gt_scale": 4, "max_disparity": 99999})", "max_disparity");  // > 4000
+    json_case("overflow_scale", R"({"name": "s", "gt_scale": 1e999, "max_disparity": 10})", "gt_scale");
     json_case("no_name", R"({"gt_scale": 4, "max_disparity": 10})", "name");
     json_case("empty_name", R"({"name": "", "gt_scale": 4, "max_disparity": 10})", "name");
 

@@ -198,7 +198,7 @@ TEST(DeviceConfig, BadFilesNameTheFileAndKey) {
     const std::string anchors = write_file("anchors.json", R"({"anchors_mm": [[0, 0]]})");
     EXPECT_NE(load_error(anchors).find("anchors_mm[0]"), std::string::npos);
     const std::string broken = write_file("broken.json", R"({"name": )");
-    EXPECT_NE(load_error(broken).find("broken.json: not valid JSON"), std::string::npos);
+    EXPECT_NE(load_error(broken).find("broken.json: name: not valid JSON"), std::string::npos) << load_error(broken);
     const std::string collinear =
         write_file("collinear.json", R"({"anchors_mm": [[-200, 60, 100], [80, 60, 100], [360, 60, 100]]})");
     EXPECT_NE(load_error(collinear).find("collinear.json: three anchors nearly collinear"), std::string::npos);

@@ -4,17 +4,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <limits>
-#include <sstream>
 #include <utility>
 
+#include "core/json_file.hpp"
 #include "videt/error.hpp"
 
 namespace videt::eval {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr std::int64_t kMaxSceneFileBytes = std::int64_t{1} << 20;  // 1 MiB: data/stereo's are about 4 KB
+constexpr long long kMaxSceneDisparity = 4000;                        // as StereoParams::validate
 
 const nlohmann::json& required_field(const nlohmann::json& doc, const char* key, const fs::path& file) {
     const auto it = doc.find(key);
@@ -37,19 +38,16 @@ fs::path existing_file(const fs::path& folder, const char* name) {
 
 Scene read_scene(const fs::path& folder) {
     const fs::path json_path = folder / "scene.json";
-    std::ifstream in(json_path, std::ios::binary);
-    if (!in) throw Error(json_path.string() + ": cannot open");
-    std::stringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw Error(json_path.string() + ": read failed");
-    const nlohmann::json doc = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
-    if (doc.is_discarded()) throw Error(json_path.string() + ": invalid JSON");
+    const nlohmann::json doc = detail::read_json_file(json_path.string(), kMaxSceneFileBytes, "scene.json",
+                                                      /*allow_comments=*/false);
     if (!doc.is_object()) throw Error(json_path.string() + ": expected a JSON object");
 
     Scene scene;
     scene.folder = folder;
     const nlohmann::json& name = required_field(doc, "name", json_path);
-    if (!name.is_string() || name.get<std::string>().empty()) invalid_field("name", json_path, "a non-empty string");
+    if (!name.is_string() || name.get<std::string>().empty() || name.get<std::string>().size() > 200 ||
+        detail::printable_key(name.get<std::string>()) != name.get<std::string>())
+        invalid_field("name", json_path, "a non-empty string of at most 200 printable characters");
     scene.name = name.get<std::string>();
 
     const nlohmann::json& gt_scale = required_field(doc, "gt_scale", json_path);
@@ -59,8 +57,8 @@ Scene read_scene(const fs::path& folder) {
 
     const nlohmann::json& max_disparity = required_field(doc, "max_disparity", json_path);
     if (!max_disparity.is_number_integer() || max_disparity.get<long long>() < 0 ||
-        max_disparity.get<long long>() > std::numeric_limits<int>::max())
-        invalid_field("max_disparity", json_path, "an integer >= 0");
+        max_disparity.get<long long>() > kMaxSceneDisparity)
+        invalid_field("max_disparity", json_path, "an integer from 0 to " + std::to_string(kMaxSceneDisparity));
     scene.max_disparity = max_disparity.get<int>();
 
     scene.left = existing_file(folder, "left.png");

@@ -22,7 +22,8 @@ struct Scene {
 
 // Reads folder/scene.json and checks that left.png, right.png and gt.png exist. Throws
 // videt::Error naming the file on a missing file, invalid JSON or a missing or invalid field
-// (name: non-empty string; gt_scale: number > 0; max_disparity: integer >= 0).
+// (name: non-empty printable string, at most 200 characters; gt_scale: number > 0; max_disparity:
+// integer from 0 to 4000, the matcher's limit). scene.json must be a regular file of at most 1 MiB.
 Scene read_scene(const std::filesystem::path& folder);
 
 // Every sub-folder of root that holds a scene.json, read with read_scene, sorted by folder name.

@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include "core/json_file.hpp"
 #include "videt/error.hpp"
 
 namespace videt::haptics {
@@ -77,10 +78,10 @@ struct Reader {
     const std::string& file;
 
     [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-        throw Error(file + ": " + key + ": " + what);
+        throw Error(file + ": " + (key.empty() ? "" : detail::printable_key(key) + ": ") + what);
     }
     void only_keys(const json& obj, const std::string& where, std::initializer_list<const char*> keys) const {
-        if (!obj.is_object()) fail(where, "expected an object");
+        if (!obj.is_object()) fail(where, where.empty() ? "expected a JSON object" : "expected an object");
         for (auto it = obj.begin(); it != obj.end(); ++it) {
             bool known = false;
             for (const char* k : keys) known = known || it.key() == k;
@@ -296,14 +297,8 @@ void validate(const WireDeviceConfig& c, const std::string& source) {
 }
 
 WireDeviceConfig load_device_config(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path + ": cannot open device file");
-    json doc;
-    try {
-        doc = json::parse(in, nullptr, true, /*ignore_comments=*/true);
-    } catch (const json::parse_error& e) {
-        throw Error(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-    }
+    // Any failure of the parser itself (bad syntax, a number like 1e999) names the key it was in.
+    json doc = detail::read_json_file(path, kMaxDeviceFileBytes, "device file", /*allow_comments=*/true);
     Reader r{path};
     r.only_keys(doc, "", {"base", "name", "anchors_mm", "drum_radius_mm", "tension_min_n", "tension_max_n",
                           "motor", "cable", "tension_sensor", "encoder", "direction_sensor", "pid",
@@ -399,8 +394,7 @@ WireDeviceConfig resolve_device_config(const std::string& kind_or_path, const st
         validate(c, option + " " + kind_or_path);
         return c;
     }
-    std::ifstream probe(kind_or_path);
-    if (!probe)
+    if (!detail::readable(kind_or_path))  // not opened here: a FIFO would wait for a writer
         throw ParameterError(option, "'" + kind_or_path + "' is neither one-wire, three-wire, four-wire nor a readable device file");
     return load_device_config(kind_or_path);
 }

@@ -5,6 +5,7 @@
 // serves a real driver and the simulated device. Loaded from JSON; defaults for the 1-, 3- and
 // 4-wire devices of docs/haptics.md (every default there has its source or reason).
 #include <array>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -92,7 +93,10 @@ WireDeviceConfig default_device_config(std::string_view kind, const std::string&
 
 // A JSON device file. "base" (optional) names the built-in device to start from (default
 // "three-wire"); every other key overrides it (unknown keys are refused). Throws videt::Error
-// with one line naming the file and the key on any problem, including the checks of validate.
+// with one line naming the file and the key on any problem (a wrong type, a number that does not
+// fit a double such as 1e999), including the checks of validate. The file must be a regular file
+// of at most kMaxDeviceFileBytes.
+inline constexpr std::int64_t kMaxDeviceFileBytes = std::int64_t{1} << 20;  // 1 MiB
 WireDeviceConfig load_device_config(const std::string& path);
 
 // The built-in device of that name, or else the JSON file at that path.
