@@ -119,7 +119,7 @@ TEST(ExploreCli, BadInputIsOneLineAndNoOutput) {
     expect_refused(base + " --path line:1,2,3", "--path", trace);
     expect_refused(base + " --seconds -3", "--seconds", trace);
     expect_refused(base + " --crop-px 10,10,5000,20", "--crop-px", trace);
-    expect_refused(base + " --width-mm 400", "--path", trace);  // beyond the device's workspace
+    expect_refused(base + " --width-mm 400", "--width-mm", trace);  // the raster of a relief beyond the workspace
     expect_refused(base + " --export-relief " + tmp("x.stl"), "--export-relief", trace);
     expect_refused("explore " + kTeddy + " --seconds 1 --trace " + trace, "--disparity-scale", trace);
     expect_refused("explore /nonexistent.pfm --seconds 1 --trace " + trace, "/nonexistent.pfm", trace);

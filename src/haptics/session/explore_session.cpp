@@ -17,12 +17,10 @@ namespace {
 double highest_along(const Surface& surface, const ExplorationPath& path) {
     if (surface.empty()) return 0.0;
     double top = -std::numeric_limits<double>::infinity();
-    const double len = path.length_mm();
-    const int n = std::max(2, static_cast<int>(len / 0.5) + 1);
-    for (int k = 0; k < n; ++k) {
-        const Vec2 p = path.at(len * k / (n - 1));
-        top = std::max(top, surface.height_mm(p.x(), p.y()));
-    }
+    // Every 0.5 mm, in one walk along the path; past 2^20 samples (524 m) spread out, with the
+    // path's own points too, so that a long path costs what its points do.
+    path.for_each_sample(0.5, std::int64_t{1} << 20,
+                         [&](const Vec2& p) { top = std::max(top, surface.height_mm(p.x(), p.y())); });
     return std::isfinite(top) ? top : 0.0;
 }
 

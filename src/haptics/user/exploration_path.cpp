@@ -7,12 +7,25 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/input_file.hpp"
 #include "videt/error.hpp"
 
 namespace videt::haptics {
+namespace {
+
+std::string mm_text(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+}  // namespace
 
 ExplorationPath::ExplorationPath(std::vector<Vec2> points) : points_(std::move(points)) {
     if (points_.size() < 2) throw Error("exploration path: needs at least 2 points");
+    if (static_cast<std::int64_t>(points_.size()) > kMaxPathPoints)
+        throw Error("exploration path: " + std::to_string(points_.size()) + " points, more than the limit of " +
+                    std::to_string(kMaxPathPoints));
     cumulative_.resize(points_.size());
     cumulative_[0] = 0.0;
     for (std::size_t k = 1; k < points_.size(); ++k) {
@@ -20,14 +33,23 @@ ExplorationPath::ExplorationPath(std::vector<Vec2> points) : points_(std::move(p
         cumulative_[k] = cumulative_[k - 1] + (points_[k] - points_[k - 1]).norm();
     }
     if (!points_[0].allFinite()) throw Error("exploration path: point 1 is not finite");
+    if (!std::isfinite(cumulative_.back())) throw Error("exploration path: its length is not a finite number of mm");
     if (!(cumulative_.back() > 1e-6)) throw Error("exploration path: has zero length");
 }
 
 ExplorationPath ExplorationPath::raster(double x_min, double y_min, double x_max, double y_max, double spacing) {
-    if (!(x_max > x_min && y_max >= y_min) || !(spacing > 0.0))
-        throw Error("raster path: empty area or spacing not > 0");
+    if (!(x_max > x_min && y_max >= y_min)) throw Error("raster path: empty area");
+    const std::string name = "ExplorationPath::raster_spacing_mm";
+    if (!(spacing >= kMinRasterSpacingMm) || !std::isfinite(spacing))
+        throw ParameterError(name, "must be at least " + mm_text(kMinRasterSpacingMm) + " mm (a fingertip feels nothing finer)");
+    // The line count in floating point first: its conversion to an integer must not overflow.
+    const double lines_wanted = std::floor((y_max - y_min) / spacing + 1e-9) + 1.0;
+    if (!(2.0 * lines_wanted <= static_cast<double>(kMaxPathPoints)))
+        throw ParameterError(name, "a raster of lines " + mm_text(spacing) + " mm apart over " + mm_text(y_max - y_min) +
+                                       " mm needs more than " + std::to_string(kMaxPathPoints) + " points");
     std::vector<Vec2> pts;
-    const int lines = static_cast<int>(std::floor((y_max - y_min) / spacing + 1e-9)) + 1;
+    const int lines = static_cast<int>(lines_wanted);
+    pts.reserve(2 * static_cast<std::size_t>(lines));
     for (int k = 0; k < lines; ++k) {
         const double y = y_max - k * spacing;
         const bool rightward = (k % 2) == 0;
@@ -42,6 +64,7 @@ ExplorationPath ExplorationPath::line(const Vec2& from_mm, const Vec2& to_mm) {
 }
 
 ExplorationPath ExplorationPath::from_file(const std::string& path) {
+    detail::input_file_size(path, kMaxPathFileBytes, "path file");
     std::ifstream in(path);
     if (!in) throw Error(path + ": cannot open path file");
     std::vector<Vec2> pts;
@@ -59,6 +82,9 @@ ExplorationPath ExplorationPath::from_file(const std::string& path) {
         if (!(fx >> x) || !(fx >> std::ws).eof() || !(fields >> y) || (fields >> rest) || !std::isfinite(x) ||
             !std::isfinite(y))
             throw Error(path + ":" + std::to_string(line_no) + ": expected two numbers 'x y' in mm");
+        if (static_cast<std::int64_t>(pts.size()) == kMaxPathPoints)
+            throw Error(path + ":" + std::to_string(line_no) + ": more than " + std::to_string(kMaxPathPoints) +
+                        " points (the limit of a path)");
         pts.emplace_back(x, y);
     }
     if (pts.size() < 2) throw Error(path + ": a path file needs at least 2 points");
@@ -83,8 +109,7 @@ ExplorationPath ExplorationPath::parse(const std::string& spec, double x_min, do
             throw ParameterError(option, e.what());
         }
     }
-    std::ifstream probe(spec);
-    if (!probe) throw ParameterError(option, "'" + spec + "' is neither raster, line:X0,Y0,X1,Y1 nor a readable path file");
+    if (!detail::readable(spec)) throw ParameterError(option, "'" + spec + "' is neither raster, line:X0,Y0,X1,Y1 nor a readable path file");
     return from_file(spec);
 }
 
@@ -101,15 +126,36 @@ int ExplorationPath::segment_of(double along) const {
     return std::clamp(k, 0, static_cast<int>(points_.size()) - 2);
 }
 
-Vec2 ExplorationPath::at(double distance_mm) const {
-    bool backward = false;
-    const double along = fold(distance_mm, backward);
-    int k = segment_of(along);
+Vec2 ExplorationPath::point_on(int k, double along) const {
     // Skip zero-length segments (repeated points).
     const double seg = cumulative_[k + 1] - cumulative_[k];
     if (seg <= 0.0) return points_[k + 1];
     const double t = std::clamp((along - cumulative_[k]) / seg, 0.0, 1.0);
     return points_[k] + t * (points_[k + 1] - points_[k]);
+}
+
+Vec2 ExplorationPath::at(double distance_mm) const {
+    bool backward = false;
+    const double along = fold(distance_mm, backward);
+    return point_on(segment_of(along), along);
+}
+
+void ExplorationPath::for_each_sample(double step_mm, std::int64_t max_samples,
+                                      const std::function<void(const Vec2&)>& visit) const {
+    const double len = length_mm();
+    const bool capped = !(len / step_mm + 1.0 <= static_cast<double>(max_samples));
+    const std::int64_t n = capped ? max_samples : std::max<std::int64_t>(2, static_cast<std::int64_t>(len / step_mm) + 1);
+    const int last = static_cast<int>(points_.size()) - 2;
+    int k = 0;
+    for (std::int64_t i = 0; i < n; ++i) {
+        bool backward = false;
+        const double along = fold(len * static_cast<double>(i) / static_cast<double>(n - 1), backward);
+        if (along < cumulative_[k]) k = segment_of(along);  // never, the distances only grow; but exact if so
+        while (k < last && cumulative_[k + 1] <= along) ++k;  // as segment_of's binary search finds it
+        visit(point_on(k, along));
+    }
+    if (capped)
+        for (const Vec2& p : points_) visit(p);
 }
 
 Vec2 ExplorationPath::direction(double distance_mm) const {
