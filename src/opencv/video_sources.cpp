@@ -1,6 +1,7 @@
 // Video files and cameras through cv::VideoCapture, as StereoSources.
 #include "videt/opencv/video_sources.hpp"
 
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -163,6 +164,13 @@ std::unique_ptr<StereoSource> open(const std::string& kind, const std::string& a
 void register_opencv_sources() {
     // Our errors say what went wrong in one line; OpenCV's own warnings would only repeat it.
     cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    // The libraries below it print on stderr past that logger, each set before its first use
+    // (a value the user set wins): FFmpeg logs through its own av_log unless OpenCV's FFmpeg
+    // backend is given a level when it starts, AV_LOG_QUIET (-8); OpenCV's own MJPEG reader,
+    // tried after FFmpeg fails, prints its AVI parse errors ("Unexpected element") and reads
+    // nothing FFmpeg cannot, so it is left out.
+    ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);
+    ::setenv("OPENCV_VIDEOIO_PRIORITY_CV_MJPEG", "0", /*overwrite=*/0);
     pipeline::register_source_opener(&open);
 }
 
