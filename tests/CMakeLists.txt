@@ -77,6 +77,15 @@ videt_test(test_virtual_user)
 videt_test(test_explore_cli)
 add_dependencies(test_explore_cli videt_cli)
 videt_test(test_trace_pinned)
+# Inputs cannot crash or exhaust: crafted bad files and options for every loader, each run under a
+# 2 GB address-space limit (issue 12, part 2).
+videt_test(test_bad_inputs)
+target_link_libraries(test_bad_inputs PRIVATE PNG::PNG)  # writes big PNGs row by row
+if(VIDET_HAVE_OPENCV)  # videos: written with OpenCV, then cut
+  target_link_libraries(test_bad_inputs PRIVATE ${OpenCV_LIBS})
+  target_include_directories(test_bad_inputs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(test_bad_inputs PRIVATE VIDET_TEST_OPENCV=1)
+endif()
 videt_test(test_haptic_session)
 
 # Real-time pipeline: sources, synthetic scene, latest-value publication.
