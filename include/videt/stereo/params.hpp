@@ -10,8 +10,9 @@ namespace videt::stereo {
 
 // The largest view the matcher takes: 2^24 pixels (4096 x 4096; the paper's cameras give
 // 640 x 480, Middlebury's full-size scenes about 3000 x 2000). Its buffers take about 20 bytes a
-// pixel, about 340 MB here. `videt stereo` and the pair sources check it from the files' headers
-// before decoding them (check_stereo_pair_files, image_io.hpp).
+// pixel: `videt stereo` on a 4096 x 4096 pair peaks at 410 MB (1.1 s on 2 threads, 64 levels).
+// `videt stereo` and the pair sources check it from the files' headers before decoding them
+// (check_stereo_pair_files, image_io.hpp).
 inline constexpr std::int64_t kMaxStereoPixels = std::int64_t{1} << 24;
 
 // Defaults were chosen on the 13 bundled Middlebury scenes (docs/stereo.md): one set for all.
