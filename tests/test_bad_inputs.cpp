@@ -209,6 +209,16 @@ TEST_F(BadInput, AHugeImagePairIsRefusedFromItsHeaders) {
 // a corrupt PNG; the size mismatch must be reported first, from the header alone.
 std::string big_undecodable_png() { return png_header_only(8192, 8192, std::string(100000, '\x55')); }
 
+TEST_F(BadInput, AStillStereoImageWithViewsTooLargeIsRefusedFromItsHeader) {
+    // 16384 x 4096 side by side (two 8192 x 4096 views) and 8192 x 8192 interlaced, neither of
+    // which would decode: refused from the header, naming the file.
+    const std::string sbs = file("sbs.png", png_header_only(16384, 4096, std::string(100000, '\x55')));
+    expect_refused("run --simulated --seconds 0.2 --source sbs:" + sbs, {sbs, "more than the stereo matcher takes"});
+    const std::string interlaced = file("interlaced.png", png_header_only(8192, 8192, std::string(100000, '\x55')));
+    expect_refused("run --simulated --seconds 0.2 --source interlaced:" + interlaced,
+                   {interlaced, "more than the stereo matcher takes"});
+}
+
 TEST_F(BadInput, ASizeMismatchIsReportedBeforeTheSecondImageIsDecoded) {
     const std::string right = file("right.png", big_undecodable_png());
     const std::string left = data_path("stereo/teddy/left.png");
@@ -450,6 +460,15 @@ TEST_F(BadInput, ATruncatedOrFakeVideoGivesVidetsLineOnly) {
     expect_refused("run --simulated --seconds 0.2 --source sbs:" + fake, {fake});
     const std::string text = file("text.mp4", "not a video at all\n");
     expect_refused("run --simulated --seconds 0.2 --source sbs:" + text, {text});
+    // One 16384 x 4096 frame: two 8192 x 4096 views, more than the matcher takes.
+    const fs::path wide = in("wide.avi");
+    {
+        cv::VideoWriter writer(wide.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, cv::Size(16384, 4096), false);
+        ASSERT_TRUE(writer.isOpened());
+        writer.write(cv::Mat(4096, 16384, CV_8UC1, cv::Scalar(0)));
+    }
+    expect_refused("run --simulated --seconds 0.2 --source sbs:" + wide.string(),
+                   {wide.string(), "more than the stereo matcher takes"});
 }
 #endif
 

@@ -12,6 +12,7 @@
 
 #include "videt/error.hpp"
 #include "videt/pipeline/source.hpp"
+#include "videt/stereo/params.hpp"
 
 namespace videt::opencv {
 namespace {
@@ -66,6 +67,10 @@ public:
         if (!read(probe)) throw Error(name_ + ": delivers no frame");
         width_ = probe.left.width();
         height_ = probe.left.height();
+        if (std::int64_t{width_} * height_ > stereo::kMaxStereoPixels)
+            throw Error(name_ + ": its views (" + std::to_string(width_) + "x" + std::to_string(height_) +
+                        ") are more than the stereo matcher takes (" + std::to_string(stereo::kMaxStereoPixels) +
+                        " pixels a view)");
         pending_ = std::move(probe);
         have_pending_ = true;
     }

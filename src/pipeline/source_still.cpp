@@ -2,14 +2,27 @@
 #include "pipeline/file_sources.hpp"
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
+#include "videt/stereo/params.hpp"
 
 namespace videt::pipeline {
 namespace {
+
+// Each view of the still within the matcher's limit; videt::Error naming the file otherwise.
+void check_view_size(const std::string& path, StillLayout layout) {
+    const ImageInfo info = read_image_info(path);
+    const bool sbs = layout == StillLayout::side_by_side;
+    const std::int64_t view = sbs ? std::int64_t{info.width / 2} * info.height : std::int64_t{info.width} * (info.height / 2);
+    if (view > stereo::kMaxStereoPixels)
+        throw Error(path + ": its views (" + std::to_string(sbs ? info.width / 2 : info.width) + "x" +
+                    std::to_string(sbs ? info.height : info.height / 2) + ") are more than the stereo matcher takes (" +
+                    std::to_string(stereo::kMaxStereoPixels) + " pixels a view)");
+}
 
 class StillStereoImage final : public StereoSource {
 public:
     StillStereoImage(const std::string& path, StillLayout layout, const SourceOptions& o)
         : path_(path), layout_(layout), rate_(o.frame_rate_hz) {
+        check_view_size(path, layout);  // from the header, before decoding
         const ImageU8 frame = read_gray8(path);
         if (layout == StillLayout::side_by_side)
             split_side_by_side(frame, left_, right_, path);
