@@ -219,6 +219,18 @@ TEST_F(BadInput, AStillStereoImageWithViewsTooLargeIsRefusedFromItsHeader) {
                    {interlaced, "more than the stereo matcher takes"});
 }
 
+TEST_F(BadInput, ARunWhoseViewsMakeTooLargeAReliefNamesItsSource) {
+    // 2100 x 2100 views: within the matcher's limit, beyond a relief's 2^22 grid points.
+    fs::create_directories(in("l"));
+    fs::create_directories(in("r"));
+    write_zero_png(in("l/0.png"), 2100, 2100, 8);
+    write_zero_png(in("r/0.png"), 2100, 2100, 8);
+    expect_refused("run --simulated --seconds 0.2 --source pairs:" + in("l").string() + "," + in("r").string(),
+                   {in("l").string(), "grid points"});
+    expect_refused("run --simulated --seconds 0.2 --source synthetic:person --synthetic-size 3000x2000",
+                   {"synthetic:person", "grid points"});
+}
+
 TEST_F(BadInput, ASizeMismatchIsReportedBeforeTheSecondImageIsDecoded) {
     const std::string right = file("right.png", big_undecodable_png());
     const std::string left = data_path("stereo/teddy/left.png");

@@ -63,8 +63,19 @@ void check_options(const PipelineOptions& o, const StereoSource& source) {
     if (!(o.user.speed_mm_s >= 0.0 && o.user.speed_mm_s <= haptics::kMaxHandSpeedMmS))
         throw ParameterError("VirtualUserParams::speed_mm_s",
                              "must be in [0, " + std::to_string(static_cast<int>(haptics::kMaxHandSpeedMmS)) + "] mm/s");
-    o.stereo.validate(source.width(), source.height());
     o.relief.validate();
+    try {  // views the matcher cannot take are the source's fault, and named so
+        o.stereo.validate(source.width(), source.height());
+    } catch (const ParameterError&) {
+        throw;
+    } catch (const Error& e) {
+        throw Error(source.description() + ": " + e.what());
+    }
+    const int step = o.relief.step_px;
+    const std::int64_t grid = std::int64_t{(source.width() - 1) / step + 1} * ((source.height() - 1) / step + 1);
+    if (grid > relief::kMaxReliefGridPoints)
+        throw Error(source.description() + ": its views make a relief of " + std::to_string(grid) +
+                    " grid points, more than the limit of " + std::to_string(relief::kMaxReliefGridPoints));
     haptics::validate(o.device, "PipelineOptions::device");
 }
 
