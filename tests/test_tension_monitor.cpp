@@ -1,9 +1,9 @@
-// The over-tension cut-out and the physical ranges of a device, through the whole haptic chain:
-// the monitor trips on sustained excess tension or force rate (not on a single noisy reading),
-// holds the wires at minimum tension for its hold time, then lets forces ramp in again; device
-// descriptions far off their physical ranges are refused naming the key; a simulated plant that
-// goes non-finite stops the run; and a finger driven hard into a surface keeps the cables' true
-// tension within tension_max_n plus the monitor's margin on every device, any excursion reported.
+// The over-tension cut-out, through the whole haptic chain: the monitor trips on sustained excess
+// tension or force rate (not on a single noisy reading), holds the wires at minimum tension for
+// its hold time, then lets forces ramp in again; a simulated plant that goes non-finite stops the
+// run; and a finger driven hard into a surface keeps the cables' true tension within
+// tension_max_n plus the monitor's margin on every device, any excursion reported.
+// (The physical ranges of a device description are tested with the others in test_wire_geometry.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -63,50 +63,6 @@ TEST(TensionMonitor, TripsOnForceRateAndOnNonFiniteReadings) {
     EXPECT_FALSE(n.update(bad, Vec3::Zero()));
     EXPECT_FALSE(n.update(bad, Vec3::Zero()));
     EXPECT_TRUE(n.update(bad, Vec3::Zero()));
-}
-
-std::string validation_error(const WireDeviceConfig& d) {
-    try {
-        validate(d, "dev.json");
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
-TEST(DeviceConfig, RefusesParametersFarOffTheirPhysicalRange) {
-    struct Case {
-        const char* key;
-        void (*set)(WireDeviceConfig&);
-    };
-    const Case cases[] = {
-        {"motor.rotor_inertia_kg_m2", [](WireDeviceConfig& d) { d.motor.rotor_inertia_kg_m2 = 1e-300; }},
-        {"motor.rotor_inertia_kg_m2", [](WireDeviceConfig& d) { d.motor.rotor_inertia_kg_m2 = 1e-2; }},
-        {"cable.axial_stiffness_n", [](WireDeviceConfig& d) { d.cable.axial_stiffness_n = 1e300; }},
-        {"cable.axial_stiffness_n", [](WireDeviceConfig& d) { d.cable.axial_stiffness_n = 10.0; }},
-        {"cable.damping_n_s_per_mm", [](WireDeviceConfig& d) { d.cable.damping_n_s_per_mm = 1.0; }},
-        {"pid.kp", [](WireDeviceConfig& d) { d.pid.kp = 1e6; }},
-        {"pid.ki_per_s", [](WireDeviceConfig& d) { d.pid.ki_per_s = 1e4; }},
-        {"pid.kd_s", [](WireDeviceConfig& d) { d.pid.kd_s = 1.0; }},
-        {"tension_sensor.noise_n", [](WireDeviceConfig& d) { d.tension_sensor.noise_n = 1e6; }},
-        {"tension_sensor.bandwidth_hz", [](WireDeviceConfig& d) { d.tension_sensor.bandwidth_hz = 1.0; }},
-        {"drum_radius_mm", [](WireDeviceConfig& d) { d.drum_radius_mm = 0.5; }},
-        {"tension_max_n", [](WireDeviceConfig& d) {
-             d.tension_max_n = 1e4;
-             d.motor.torque_limit_nm = 100.0;
-         }},
-    };
-    for (const char* base : {"one-wire", "three-wire", "four-wire"})
-        for (const Case& c : cases) {
-            SCOPED_TRACE(std::string(base) + " " + c.key);
-            WireDeviceConfig d = default_device_config(base);
-            c.set(d);
-            const std::string e = validation_error(d);
-            EXPECT_EQ(e.rfind("dev.json: ", 0), 0u) << e;
-            EXPECT_NE(e.find(c.key), std::string::npos) << e;
-        }
-    for (const char* base : {"one-wire", "three-wire", "four-wire"})
-        EXPECT_EQ(validation_error(default_device_config(base)), "") << base;
 }
 
 // The finger pushed hard (5 N) into a plane and moved at the fastest hand speed allowed, on each

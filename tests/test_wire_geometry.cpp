@@ -147,6 +147,41 @@ TEST(DeviceConfig, RefusesBadValues) {
     EXPECT_NE(validation_error(d).find("direction_sensor"), std::string::npos);
 }
 
+TEST(DeviceConfig, RefusesParametersFarOffTheirPhysicalRange) {
+    struct Case {
+        const char* key;
+        void (*set)(WireDeviceConfig&);
+    };
+    const Case cases[] = {
+        {"motor.rotor_inertia_kg_m2", [](WireDeviceConfig& d) { d.motor.rotor_inertia_kg_m2 = 1e-300; }},
+        {"motor.rotor_inertia_kg_m2", [](WireDeviceConfig& d) { d.motor.rotor_inertia_kg_m2 = 1e-2; }},
+        {"cable.axial_stiffness_n", [](WireDeviceConfig& d) { d.cable.axial_stiffness_n = 1e300; }},
+        {"cable.axial_stiffness_n", [](WireDeviceConfig& d) { d.cable.axial_stiffness_n = 10.0; }},
+        {"cable.damping_n_s_per_mm", [](WireDeviceConfig& d) { d.cable.damping_n_s_per_mm = 1.0; }},
+        {"pid.kp", [](WireDeviceConfig& d) { d.pid.kp = 1e6; }},
+        {"pid.ki_per_s", [](WireDeviceConfig& d) { d.pid.ki_per_s = 1e4; }},
+        {"pid.kd_s", [](WireDeviceConfig& d) { d.pid.kd_s = 1.0; }},
+        {"tension_sensor.noise_n", [](WireDeviceConfig& d) { d.tension_sensor.noise_n = 1e6; }},
+        {"tension_sensor.bandwidth_hz", [](WireDeviceConfig& d) { d.tension_sensor.bandwidth_hz = 1.0; }},
+        {"drum_radius_mm", [](WireDeviceConfig& d) { d.drum_radius_mm = 0.5; }},
+        {"tension_max_n", [](WireDeviceConfig& d) {
+             d.tension_max_n = 1e4;
+             d.motor.torque_limit_nm = 100.0;
+         }},
+    };
+    for (const char* base : {"one-wire", "three-wire", "four-wire"})
+        for (const Case& c : cases) {
+            SCOPED_TRACE(std::string(base) + " " + c.key);
+            WireDeviceConfig d = default_device_config(base);
+            c.set(d);
+            const std::string e = validation_error(d);
+            EXPECT_EQ(e.rfind("dev.json: ", 0), 0u) << e;
+            EXPECT_NE(e.find(c.key), std::string::npos) << e;
+        }
+    for (const char* base : {"one-wire", "three-wire", "four-wire"})
+        EXPECT_EQ(validation_error(default_device_config(base)), "") << base;
+}
+
 std::string write_file(const std::string& name, const std::string& text) {
     const std::string path = testing::TempDir() + "/" + name;
     std::ofstream(path) << text;
