@@ -60,9 +60,7 @@ void check_options(const PipelineOptions& o, const StereoSource& source) {
         throw ParameterError("PipelineOptions::stereo_threads", "must be in [1, 64]");
     if (o.record_every < 0)
         throw ParameterError("PipelineOptions::record_every", "must be >= 0 (0: no disparity frames)");
-    if (!(o.user.speed_mm_s >= 0.0 && o.user.speed_mm_s <= haptics::kMaxHandSpeedMmS))
-        throw ParameterError("VirtualUserParams::speed_mm_s",
-                             "must be in [0, " + std::to_string(static_cast<int>(haptics::kMaxHandSpeedMmS)) + "] mm/s");
+    o.user.validate();
     o.relief.validate();
     try {  // views the matcher cannot take are the source's fault, and named so
         o.stereo.validate(source.width(), source.height());

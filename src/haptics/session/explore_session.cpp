@@ -30,9 +30,7 @@ void ExploreOptions::validate() const {
     if (!(seconds > 0.0) || !std::isfinite(seconds) || seconds > kMaxSessionSeconds)
         throw ParameterError("ExploreOptions::seconds",
                              "must be in (0, " + std::to_string(static_cast<long>(kMaxSessionSeconds)) + "] s");
-    if (!(user.speed_mm_s >= 0.0 && user.speed_mm_s <= kMaxHandSpeedMmS))
-        throw ParameterError("VirtualUserParams::speed_mm_s",
-                             "must be in [0, " + std::to_string(static_cast<int>(kMaxHandSpeedMmS)) + "] mm/s");
+    user.validate();
 }
 
 ExploreSession::ExploreSession(const WireDeviceConfig& device, const Surface& surface, const ExplorationPath& path,

@@ -3,8 +3,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "videt/error.hpp"
 
 namespace videt::haptics {
+
+void VirtualUserParams::validate() const {
+    if (!(speed_mm_s >= 0.0 && speed_mm_s <= kMaxHandSpeedMmS))
+        throw ParameterError("VirtualUserParams::speed_mm_s",
+                             "must be in [0, " + std::to_string(static_cast<int>(kMaxHandSpeedMmS)) + "] mm/s");
+}
 namespace {
 
 constexpr double kBackOffRate_per_s = 100.0;  // the draw-back closes its distance with a 10 ms time constant

@@ -65,6 +65,9 @@ struct VirtualUserParams {
     double cross_speed_ratio = 0.7;     // share of the speed while going over
     double clear_mm = 0.5;              // past where it stopped: over the obstacle
     double max_lift_mm = 60.0;          // the most it lifts above where it first bumped
+    // Throws videt::ParameterError naming VirtualUserParams::speed_mm_s unless it is in
+    // [0, kMaxHandSpeedMmS].
+    void validate() const;
 };
 
 // The fastest hand the virtual user moves along its path, mm/s. Careful tactile exploration is
