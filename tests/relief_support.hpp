@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "scratch_dir.hpp"
 #include "videt/image_io.hpp"
 
 namespace relief_test {
@@ -32,23 +33,7 @@ inline videt::ImageF32 load_gt_disparity(const std::string& scene) {
 
 inline videt::ImageU8 load_left(const std::string& scene) { return videt::read_image8(scene_dir(scene) + "/left.png"); }
 
-// A fresh directory under the system temp dir, removed when the object goes.
-class ScratchDir {
-public:
-    ScratchDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = std::filesystem::temp_directory_path() /
-                ("videt_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + std::to_string(::getpid()));
-        std::filesystem::remove_all(path_);
-        std::filesystem::create_directories(path_);
-    }
-    ~ScratchDir() { std::filesystem::remove_all(path_); }
-    std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-    const std::filesystem::path& path() const { return path_; }
-
-private:
-    std::filesystem::path path_;
-};
+using ScratchDir = ::ScratchDir;  // a scratch folder per test (scratch_dir.hpp)
 
 struct CommandResult {
     int exit_code = -1;

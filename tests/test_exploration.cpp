@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "scratch_dir.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/session/explore_session.hpp"
 #include "videt/haptics/contact/surface.hpp"
@@ -27,6 +28,7 @@ TEST(ExplorationPath, RasterLine) {
 }
 
 TEST(ExplorationPath, BadSpecsNameTheOption) {
+    const ScratchDir scratch;
     for (const char* spec : {"line:1,2,3", "line:a,b,c,d", "zigzag", "line:1,1,1,1"}) {
         try {
             ExplorationPath::parse(spec, 0, 0, 100, 100, 10);
@@ -35,7 +37,7 @@ TEST(ExplorationPath, BadSpecsNameTheOption) {
             EXPECT_EQ(std::string(e.what()).rfind("path: ", 0), 0u) << e.what();
         }
     }
-    const std::string file = testing::TempDir() + "/path_bad.txt";
+    const std::string file = scratch.file("path_bad.txt");
     std::ofstream(file) << "# x y\n10 20\n30 forty\n";
     try {
         ExplorationPath::from_file(file);
@@ -43,12 +45,13 @@ TEST(ExplorationPath, BadSpecsNameTheOption) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("path_bad.txt:3"), std::string::npos) << e.what();
     }
-    const std::string good = testing::TempDir() + "/path_good.txt";
+    const std::string good = scratch.file("path_good.txt");
     std::ofstream(good) << "# x y\n10 20\n30,40\n\n50 20\n";
     EXPECT_EQ(ExplorationPath::from_file(good).points().size(), 3u);
 }
 
 std::string run_trace(std::uint64_t seed, ExploreMetrics& metrics) {
+    const ScratchDir scratch;
     const WireDeviceConfig d = default_device_config("three-wire");
     const ProfileSurface step = ProfileSurface::step(80.0, 5.0, 12.0);
     const ExplorationPath path = ExplorationPath::line(Vec2(40, 60), Vec2(120, 60));
@@ -56,7 +59,7 @@ std::string run_trace(std::uint64_t seed, ExploreMetrics& metrics) {
     o.seconds = 3.0;
     o.seed = seed;
     ExploreSession session(d, step, path, o);
-    const std::string file = testing::TempDir() + "/trace_" + std::to_string(seed) + ".csv";
+    const std::string file = scratch.file("trace_" + std::to_string(seed) + ".csv");
     std::FILE* f = std::fopen(file.c_str(), "w");
     metrics = session.run(f);
     std::fclose(f);

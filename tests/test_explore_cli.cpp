@@ -15,47 +15,26 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_runner.hpp"
+#include "scratch_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using videt::test::CliResult;
+using videt::test::read_text;
 
-struct CliResult {
-    int code = 0;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-CliResult videt(const std::string& args) {
-    const std::string dir = testing::TempDir();
-    const std::string out = dir + "/cli_out.txt", err = dir + "/cli_err.txt";
-    const std::string cmd = std::string(VIDET_CLI) + " " + args + " >" + out + " 2>" + err;
-    CliResult r;
-    const int status = std::system(cmd.c_str());
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-}
+// Each test writes only in its own scratch folder (CTest runs them in parallel).
+CliResult videt(const std::string& args, const ScratchDir& dir) { return videt::test::run_cli(args, dir.path()); }
 
 const std::string kTeddy = std::string(VIDET_DATA_DIR) + "/stereo/teddy/gt.png";
 
-std::string tmp(const std::string& name) {
-    const std::string p = testing::TempDir() + "/" + name;
-    fs::remove(p);
-    return p;
-}
-
 TEST(ExploreCli, ShortRunWritesTraceJsonPlotAndRelief) {
-    const std::string trace = tmp("teddy.csv"), plot = tmp("teddy.svg"), ply = tmp("teddy.ply");
+    const ScratchDir dir;
+    const std::string trace = dir.file("teddy.csv"), plot = dir.file("teddy.svg"), ply = dir.file("teddy.ply");
     const CliResult r = videt("explore " + kTeddy + " --gt-scale 4 --device three-wire --seconds 2 --trace " + trace +
-                        " --plot " + plot + " --export-relief " + ply + " --seed 3 --json");
-    ASSERT_EQ(r.code, 0) << r.err;
+                        " --plot " + plot + " --export-relief " + ply + " --seed 3 --json", dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
     for (const char* key : {"rms_z_minus_surface_in_contact_mm", "max_abs_z_minus_surface_in_contact_mm",
                             "contact_share", "max_penetration_mm", "clipped_share", "tension_min_n", "tension_max_n",
@@ -63,17 +42,17 @@ TEST(ExploreCli, ShortRunWritesTraceJsonPlotAndRelief) {
         EXPECT_TRUE(j.contains(key)) << key;
     EXPECT_EQ(j["ticks"], 2000);
     EXPECT_EQ(j["device"], "three-wire");
-    const std::string csv = slurp(trace);
+    const std::string csv = read_text(trace);
     EXPECT_EQ(csv.rfind("t_s,x_mm,y_mm,z_mm,proxy_x_mm", 0), 0u);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2001);
-    EXPECT_NE(slurp(plot).find("<svg"), std::string::npos);
-    EXPECT_EQ(slurp(ply).rfind("ply\n", 0), 0u);
+    EXPECT_NE(read_text(plot).find("<svg"), std::string::npos);
+    EXPECT_EQ(read_text(ply).rfind("ply\n", 0), 0u);
 
     // The exported relief, explored again, renders the same surface: the same trace.
-    const std::string trace2 = tmp("teddy_ply.csv");
-    const CliResult again = videt("explore " + ply + " --device three-wire --seconds 2 --trace " + trace2 + " --seed 3");
-    ASSERT_EQ(again.code, 0) << again.err;
-    const std::string csv2 = slurp(trace2);
+    const std::string trace2 = dir.file("teddy_ply.csv");
+    const CliResult again = videt("explore " + ply + " --device three-wire --seconds 2 --trace " + trace2 + " --seed 3", dir);
+    ASSERT_EQ(again.exit_code, 0) << again.err;
+    const std::string csv2 = read_text(trace2);
     // Heights round-trip through float: the two runs agree to float precision, tick by tick.
     std::istringstream a(csv), b(csv2);
     std::string la, lb;
@@ -97,36 +76,39 @@ TEST(ExploreCli, ShortRunWritesTraceJsonPlotAndRelief) {
 }
 
 TEST(ExploreCli, DeterministicForASeed) {
-    const std::string a = tmp("det_a.csv"), b = tmp("det_b.csv");
-    ASSERT_EQ(videt("explore " + kTeddy + " --gt-scale 4 --device four-wire --seconds 1 --trace " + a + " --seed 9").code, 0);
-    ASSERT_EQ(videt("explore " + kTeddy + " --gt-scale 4 --device four-wire --seconds 1 --trace " + b + " --seed 9").code, 0);
-    EXPECT_EQ(slurp(a), slurp(b));
+    const ScratchDir dir;
+    const std::string a = dir.file("det_a.csv"), b = dir.file("det_b.csv");
+    ASSERT_EQ(videt("explore " + kTeddy + " --gt-scale 4 --device four-wire --seconds 1 --trace " + a + " --seed 9", dir).exit_code, 0);
+    ASSERT_EQ(videt("explore " + kTeddy + " --gt-scale 4 --device four-wire --seconds 1 --trace " + b + " --seed 9", dir).exit_code, 0);
+    EXPECT_EQ(read_text(a), read_text(b));
 }
 
-void expect_refused(const std::string& args, const std::string& names, const std::string& output) {
-    const CliResult r = videt(args);
-    EXPECT_NE(r.code, 0) << args;
+void expect_refused(const ScratchDir& dir, const std::string& args, const std::string& names,
+                    const std::string& output) {
+    const CliResult r = videt(args, dir);
+    EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_NE(r.err.find(names), std::string::npos) << args << "\nstderr: " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(output)) << output;
 }
 
 TEST(ExploreCli, BadInputIsOneLineAndNoOutput) {
-    const std::string trace = tmp("bad.csv");
+    const ScratchDir dir;
+    const std::string trace = dir.file("bad.csv");
     const std::string base = "explore " + kTeddy + " --gt-scale 4 --seconds 1 --trace " + trace;
-    expect_refused(base + " --device five-wire", "--device", trace);
-    expect_refused(base + " --path zigzag", "--path", trace);
-    expect_refused(base + " --path line:1,2,3", "--path", trace);
-    expect_refused(base + " --seconds -3", "--seconds", trace);
-    expect_refused(base + " --crop-px 10,10,5000,20", "--crop-px", trace);
-    expect_refused(base + " --width-mm 400", "--width-mm", trace);  // the raster of a relief beyond the workspace
-    expect_refused(base + " --export-relief " + tmp("x.stl"), "--export-relief", trace);
-    expect_refused("explore " + kTeddy + " --seconds 1 --trace " + trace, "--disparity-scale", trace);
-    expect_refused("explore /nonexistent.pfm --seconds 1 --trace " + trace, "/nonexistent.pfm", trace);
-    const std::string device = testing::TempDir() + "/collinear.json";
+    expect_refused(dir, base + " --device five-wire", "--device", trace);
+    expect_refused(dir, base + " --path zigzag", "--path", trace);
+    expect_refused(dir, base + " --path line:1,2,3", "--path", trace);
+    expect_refused(dir, base + " --seconds -3", "--seconds", trace);
+    expect_refused(dir, base + " --crop-px 10,10,5000,20", "--crop-px", trace);
+    expect_refused(dir, base + " --width-mm 400", "--width-mm", trace);  // the raster of a relief beyond the workspace
+    expect_refused(dir, base + " --export-relief " + dir.file("x.stl"), "--export-relief", trace);
+    expect_refused(dir, "explore " + kTeddy + " --seconds 1 --trace " + trace, "--disparity-scale", trace);
+    expect_refused(dir, "explore /nonexistent.pfm --seconds 1 --trace " + trace, "/nonexistent.pfm", trace);
+    const std::string device = dir.file("collinear.json");
     std::ofstream(device) << R"({"anchors_mm": [[-200, 60, 100], [80, 60, 100], [360, 60, 100]]})";
-    expect_refused(base + " --device " + device, "collinear.json", trace);
-    expect_refused("explore " + kTeddy + " --gt-scale 4 --seconds 1 --trace /nonexistent-dir/t.csv", "/nonexistent-dir",
+    expect_refused(dir, base + " --device " + device, "collinear.json", trace);
+    expect_refused(dir, "explore " + kTeddy + " --gt-scale 4 --seconds 1 --trace /nonexistent-dir/t.csv", "/nonexistent-dir",
                    "/nonexistent-dir/t.csv");
 }
 

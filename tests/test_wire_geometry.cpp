@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "scratch_dir.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/device/random.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
@@ -182,8 +183,8 @@ TEST(DeviceConfig, RefusesParametersFarOffTheirPhysicalRange) {
         EXPECT_EQ(validation_error(default_device_config(base)), "") << base;
 }
 
-std::string write_file(const std::string& name, const std::string& text) {
-    const std::string path = testing::TempDir() + "/" + name;
+std::string write_file(const ScratchDir& dir, const std::string& name, const std::string& text) {
+    const std::string path = dir.file(name);
     std::ofstream(path) << text;
     return path;
 }
@@ -198,7 +199,8 @@ std::string load_error(const std::string& path) {
 }
 
 TEST(DeviceConfig, LoadsJsonOverADefault) {
-    const std::string path = write_file("spidar.json", R"({
+    const ScratchDir dir;
+    const std::string path = write_file(dir, "spidar.json", R"({
         // comments are allowed
         "base": "four-wire", "name": "my spidar", "tension_min_n": 0.3,
         "motor": {"torque_limit_nm": 0.2}, "pid": {"kp": 0.7}
@@ -213,8 +215,9 @@ TEST(DeviceConfig, LoadsJsonOverADefault) {
 }
 
 TEST(DeviceConfig, JsonRoundTrip) {
+    const ScratchDir dir;
     const WireDeviceConfig d = default_device_config("three-wire");
-    const std::string path = write_file("round.json", to_json(d));
+    const std::string path = write_file(dir, "round.json", to_json(d));
     const WireDeviceConfig e = load_device_config(path);
     EXPECT_EQ(e.wire_count, 3);
     for (int k = 0; k < 3; ++k) EXPECT_LT((e.anchors_mm[k] - d.anchors_mm[k]).norm(), 1e-9);
@@ -224,20 +227,21 @@ TEST(DeviceConfig, JsonRoundTrip) {
 }
 
 TEST(DeviceConfig, BadFilesNameTheFileAndKey) {
-    const std::string typo = write_file("typo.json", R"({"tension_mx_n": 3})");
+    const ScratchDir dir;
+    const std::string typo = write_file(dir, "typo.json", R"({"tension_mx_n": 3})");
     EXPECT_NE(load_error(typo).find("typo.json: tension_mx_n: unknown key"), std::string::npos) << load_error(typo);
-    const std::string nested = write_file("nested.json", R"({"motor": {"inertia": 1}})");
+    const std::string nested = write_file(dir, "nested.json", R"({"motor": {"inertia": 1}})");
     EXPECT_NE(load_error(nested).find("motor.inertia: unknown key"), std::string::npos) << load_error(nested);
-    const std::string type = write_file("type.json", R"({"drum_radius_mm": "six"})");
+    const std::string type = write_file(dir, "type.json", R"({"drum_radius_mm": "six"})");
     EXPECT_NE(load_error(type).find("drum_radius_mm: expected a number"), std::string::npos);
-    const std::string anchors = write_file("anchors.json", R"({"anchors_mm": [[0, 0]]})");
+    const std::string anchors = write_file(dir, "anchors.json", R"({"anchors_mm": [[0, 0]]})");
     EXPECT_NE(load_error(anchors).find("anchors_mm[0]"), std::string::npos);
-    const std::string broken = write_file("broken.json", R"({"name": )");
+    const std::string broken = write_file(dir, "broken.json", R"({"name": )");
     EXPECT_NE(load_error(broken).find("broken.json: name: not valid JSON"), std::string::npos) << load_error(broken);
     const std::string collinear =
-        write_file("collinear.json", R"({"anchors_mm": [[-200, 60, 100], [80, 60, 100], [360, 60, 100]]})");
+        write_file(dir, "collinear.json", R"({"anchors_mm": [[-200, 60, 100], [80, 60, 100], [360, 60, 100]]})");
     EXPECT_NE(load_error(collinear).find("collinear.json: three anchors nearly collinear"), std::string::npos);
-    EXPECT_NE(load_error(testing::TempDir() + "/missing.json").find("cannot open"), std::string::npos);
+    EXPECT_NE(load_error(dir.file("missing.json")).find("cannot open"), std::string::npos);
     for (const std::string& msg : {load_error(typo), load_error(broken), load_error(collinear)})
         EXPECT_EQ(msg.find('\n'), std::string::npos);
 }
