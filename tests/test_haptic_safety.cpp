@@ -4,9 +4,11 @@
 // changes under the finger.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "videt/haptics/control/force_safety.hpp"
 #include "videt/haptics/control/haptic_controller.hpp"
@@ -159,6 +161,58 @@ TEST(HapticSafety, ForceRateBoundedWhenTheModelRisesUnderTheFinger) {
     EXPECT_GT(t.ideal_force_n.norm(), steady + 10.0);  // the ideal force jumped …
     EXPECT_LE(peak_rate, params.safety.max_force_rate_n_per_s * (1 + 1e-9));  // … the rendered one did not
     EXPECT_NEAR(t.safe_force_n.norm(), params.safety.max_force_n, 1e-6);
+}
+
+// The whole chain (controller, simulated motors and cables) asked for more than the wires can
+// give: a finger held 30 mm deep in a stiff plane, with the force cap raised to 60 N. On every
+// device the set-points reach tension_max_n and stay there (never above it), the force is
+// clipped, and the cables' true tension stays within tension_max_n plus the cut-out's margin or
+// the cut-out trips and says so.
+TEST(HapticSafety, TheUpperTensionLimitIsReachedAndHeldOnEveryDevice) {
+    for (const char* name : {"one-wire", "three-wire", "four-wire"}) {
+        SCOPED_TRACE(name);
+        const WireDeviceConfig d = default_device_config(name);
+        RenderParams params;
+        params.safety.max_force_n = 60.0;
+        params.safety.max_force_rate_n_per_s = 2000.0;
+        const Vec3 thimble(80, 60, 10);
+        PlaneSurface plane(thimble.z() + 30.0);
+        SimulatedWireDevice sim(d, 2);
+        sim.reset(thimble, d.tension_min_n);
+        HapticController ctl(d, params);
+        ctl.set_surface(&plane);
+        HapticTick t;
+        const int substeps = d.physics_substeps();
+        const double dt = d.control_period_s() / substeps;
+        double setpoint_max = 0.0, true_max = 0.0;
+        int ticks_at_limit = 0, clipped = 0, holds = 0;
+        for (int k = 0; k < 2000; ++k) {
+            ctl.tick(sim, t);
+            for (int s = 0; s < substeps; ++s) sim.step(dt, thimble, Vec3::Zero());
+            double tick_max = 0.0;
+            for (int w = 0; w < d.wire_count; ++w) {
+                ASSERT_LE(t.setpoint_n[w], d.tension_max_n) << "tick " << k;
+                ASSERT_GE(t.setpoint_n[w], d.tension_min_n) << "tick " << k;
+                tick_max = std::max(tick_max, t.setpoint_n[w]);
+                true_max = std::max(true_max, sim.true_tension_n(w));
+            }
+            setpoint_max = std::max(setpoint_max, tick_max);
+            ticks_at_limit += tick_max == d.tension_max_n;
+            clipped += t.clipped;
+            holds += t.safety_hold;
+        }
+        EXPECT_EQ(setpoint_max, d.tension_max_n);
+        EXPECT_GT(ticks_at_limit, 1000);  // held at the limit, not touched once
+        EXPECT_GT(clipped, 1000);
+        const double limit = d.tension_max_n + params.monitor.over_tension_margin_n;
+        if (ctl.safety_trips() == 0) {
+            EXPECT_LE(true_max, limit);
+        } else {
+            EXPECT_GT(holds, 0);
+        }
+        EXPECT_GT(true_max, d.tension_max_n - 2.0);  // the cables did carry it
+        RecordProperty(std::string(name) + "_true_tension_max_n", std::to_string(true_max));
+    }
 }
 
 TEST(ForceSafety, NonFiniteForceIsIdleAndRestartsFromZero) {

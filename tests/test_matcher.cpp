@@ -116,6 +116,37 @@ TEST(Matcher, EveryRejectedSemiDensePixelHasAReason) {
     for (int x = 0; x < l.width(); ++x) EXPECT_EQ(res.rejection(x, 100) == 1, x < 4);
 }
 
+TEST(Matcher, LeftRightToleranceIsTheOneAsked) {
+    // On a real scene every px of tolerance lets more pixels through the left-right check: the
+    // counts of left-right rejections fall strictly from 0 to 3 px, and with the check off there
+    // are none.
+    const ImageU8 l = read_gray8(scene("teddy", "left.png"));
+    const ImageU8 r = read_gray8(scene("teddy", "right.png"));
+    StereoParams p;
+    p.max_disparity = 53;
+    ThreadPool pool(2);
+    auto left_right_rejections = [&](const StereoParams& params) {
+        StereoResult res;
+        StereoMatcher(params, l.width(), l.height(), pool).compute(l, r, res);
+        long n = 0;
+        for (std::size_t i = 0; i < res.rejection.size(); ++i)
+            n += res.rejection.data()[i] == static_cast<std::uint8_t>(Rejection::left_right);
+        return n;
+    };
+    long previous = -1;
+    for (int tolerance : {0, 1, 2, 3}) {
+        p.left_right_tolerance_px = tolerance;
+        const long n = left_right_rejections(p);
+        if (previous >= 0) {
+            EXPECT_LT(n, previous) << "tolerance " << tolerance;
+        }
+        EXPECT_GT(n, 0) << "tolerance " << tolerance;
+        previous = n;
+    }
+    p.left_right_check = false;
+    EXPECT_EQ(left_right_rejections(p), 0);
+}
+
 TEST(Matcher, RefusesBadParametersAndInputs) {
     ThreadPool pool(1);
     StereoParams p;

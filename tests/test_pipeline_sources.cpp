@@ -163,35 +163,40 @@ TEST(LatestValue, TheReaderGetsTheNewestAndDropsAreCounted) {
     EXPECT_EQ(v.read_slot(), 3);
 }
 
-TEST(LatestValue, TwoThreadsNeverShareASlot) {
-    // The writer fills a whole slot with one number; the reader must never see a mix, and the
-    // numbers it sees only grow.
+TEST(LatestValue, TwoThreadsNeverShareASlotAndEveryValueIsTakenOrCountedDropped) {
+    // The writer fills a whole slot with one number; the reader must never see a mix, each value
+    // it takes is newer than the last, and every value published is either taken by the reader or
+    // reported dropped by publish(), never both: seen + dropped = published. (On x86 a weaker
+    // memory order than the buffer's would not show here; the ThreadSanitizer build in CI runs
+    // this test and reports the race it would make.)
     struct Block {
         std::int64_t values[64];
     };
     LatestValue<Block> v;
     constexpr std::int64_t kCount = 200000;
     std::atomic<bool> done{false};
+    std::int64_t dropped = 0;
     std::thread writer([&] {
         for (std::int64_t i = 1; i <= kCount; ++i) {
             for (auto& x : v.write_slot().values) x = i;
-            v.publish();
+            dropped += v.publish();
         }
         done = true;
     });
     std::int64_t last = 0, seen = 0;
-    bool torn = false, backwards = false;
+    bool torn = false, not_newer = false;
     while (!done.load() || v.fresh()) {
         if (!v.refresh()) continue;
         const Block& b = v.read_slot();
         for (auto x : b.values) torn |= x != b.values[0];
-        backwards |= b.values[0] < last;
+        not_newer |= b.values[0] <= last;
         last = b.values[0];
         ++seen;
     }
     writer.join();
     EXPECT_FALSE(torn);
-    EXPECT_FALSE(backwards);
+    EXPECT_FALSE(not_newer);
     EXPECT_EQ(last, kCount);
     EXPECT_GT(seen, 0);
+    EXPECT_EQ(seen + dropped, kCount) << seen << " seen, " << dropped << " dropped";
 }

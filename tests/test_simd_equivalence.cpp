@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
+#include <sstream>
+#include <string>
 
 #include "stereo/kernels/kernels.hpp"
 #include "reference.hpp"
@@ -46,7 +49,9 @@ void expect_same(const StereoResult& a, const StereoResult& b, const std::string
 
 TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
     std::mt19937 rng(21);
-    for (auto [w, min_d, count] : {std::tuple{37, 0, 5}, {61, 3, 32}, {100, 0, 64}, {45, 7, 33}, {20, 0, 20}, {300, 2, 97}}) {
+    for (const auto& [width, first_d, disparities] :
+         {std::tuple{37, 0, 5}, {61, 3, 32}, {100, 0, 64}, {45, 7, 33}, {20, 0, 20}, {300, 2, 97}}) {
+        const int w = width, min_d = first_d, count = disparities;  // a lambda may not capture a structured binding (clang 14)
         const int stride = SadRowCost::padded_disparities(count);
         std::uniform_int_distribution<int> cost(0, 40);  // small range: many ties
         std::vector<std::uint16_t> costs(static_cast<std::size_t>(w) * stride);
@@ -107,8 +112,11 @@ TEST_P(SimdEquivalence, MatcherOnRandomPairsOfOddSizes) {
         p.max_disparity = max_d;
         p.min_disparity = min_d;
         p.window = window;
-        expect_same(run(l, r, p, SimdLevel::scalar), run(l, r, p, GetParam(), 2),
-                    std::to_string(w) + "x" + std::to_string(h));
+        for (int tolerance : {0, 1, 2, 3}) {
+            p.left_right_tolerance_px = tolerance;
+            expect_same(run(l, r, p, SimdLevel::scalar), run(l, r, p, GetParam(), 2),
+                        std::to_string(w) + "x" + std::to_string(h) + " tolerance " + std::to_string(tolerance));
+        }
     }
 }
 
@@ -132,13 +140,13 @@ TEST_P(SimdEquivalence, ValidationEqualsTheChecksInSequence) {
     // The matcher's validation (own checks of the level, then the claims of the accepted pixels)
     // against the plain checks one after the other.
     // Ranges up to 64 and beyond (the AVX-512 level reads right winners in a window of 64 px),
-    // rows shorter and longer than that window.
+    // rows shorter and longer than that window; left-right tolerances 0 to 3 px.
     std::mt19937 rng(5);
     for (int trial = 0; trial < 600; ++trial) {
         const int max_disparity = trial % 3 == 0 ? 12 : trial % 3 == 1 ? 64 : 65 + trial % 100;
         const auto row = test::random_validation_row(rng, trial % 2 ? 17 + trial % 53 : 70 + trial % 230, max_disparity);
-        for (int variant = 0; variant < 8; ++variant) {
-            const test::Checks checks{(variant & 4) != 0, (variant & 1) != 0, (variant & 2) != 0};
+        for (int variant = 0; variant < 32; ++variant) {
+            const test::Checks checks{(variant & 4) != 0, (variant & 1) != 0, (variant & 2) != 0, variant >> 3};
             ASSERT_EQ(test::reasons_in_sequence(row, checks),
                       test::reasons_as_the_matcher(row, checks, kernels::kernels_for(GetParam())))
                 << "trial " << trial << " variant " << variant;
@@ -148,3 +156,28 @@ TEST_P(SimdEquivalence, ValidationEqualsTheChecksInSequence) {
 
 INSTANTIATE_TEST_SUITE_P(Levels, SimdEquivalence, ::testing::ValuesIn(kVectorLevels),
                          [](const auto& info) { return std::string(simd_name(info.param)); });
+
+// The levels above skip where the CPU lacks them; none may skip where it has them. The kernel's
+// own list of CPU flags (read independently of the library's detection) names what this machine
+// runs: each level it allows must be supported, so that its tests above ran.
+TEST(SimdLevels, EveryLevelThisCpuHasIsTested) {
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    ASSERT_TRUE(cpuinfo) << "/proc/cpuinfo";
+    std::set<std::string> flags;
+    for (std::string line; std::getline(cpuinfo, line);)
+        if (line.rfind("flags", 0) == 0) {
+            std::istringstream words(line.substr(line.find(':') + 1));
+            for (std::string w; words >> w;) flags.insert(w);
+            break;
+        }
+    ASSERT_FALSE(flags.empty());
+    auto has = [&](std::initializer_list<const char*> names) {
+        for (const char* n : names)
+            if (!flags.count(n)) return false;
+        return true;
+    };
+    EXPECT_EQ(simd_supported(SimdLevel::sse2), has({"sse2"}));
+    EXPECT_EQ(simd_supported(SimdLevel::avx2), has({"avx2"}));
+    EXPECT_EQ(simd_supported(SimdLevel::avx512), has({"avx512f", "avx512bw", "avx512vl"}));
+    RecordProperty("best_level", simd_name(resolve_simd(SimdLevel::best)));
+}

@@ -21,42 +21,96 @@ TEST(Subpixel, EquiangularFitOfAVShapedCost) {
     EXPECT_EQ(subpixel_offset_quarters(40, 10, 40), 0);  // symmetric
 }
 
-TEST(Subpixel, MatcherRecoversAQuarterPixelShiftOfASmoothTexture) {
+namespace {
+// A smooth texture and the same texture shifted left by `shift` px in the right view.
+void shifted_pair(double shift, int w, int h, ImageU8& left, ImageU8& right) {
     const test::SmoothTexture tex(42);
-    const int w = 160, h = 120;
-    const double shift = 3.25;
-    ImageU8 left(w, h), right(w, h);
+    left = ImageU8(w, h);
+    right = ImageU8(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             left(x, y) = static_cast<std::uint8_t>(std::lround(tex(x, y)));
             right(x, y) = static_cast<std::uint8_t>(std::lround(tex(x + shift, y)));
         }
+}
+}  // namespace
+
+TEST(Subpixel, MatcherRecoversQuarterHalfAndThreeQuarterShiftsEitherSideOfAnInteger) {
+    // Shifts of 5 ± 1/4, 1/2, 3/4 px: the offsets the fit gives are in [-1/2, 1/2] around the
+    // integer winner, so both signs are needed.
+    const int w = 160, h = 120;
     StereoParams p;
     p.max_disparity = 15;
     ThreadPool pool(1);
     StereoMatcher matcher(p, w, h, pool);
-    StereoResult r;
-    matcher.compute(left, right, r);
-    double sum = 0;
-    int n = 0, exact = 0;
-    for (int y = 10; y < h - 10; ++y)
-        for (int x = 30; x < w - 10; ++x) {
-            const float d = r.semi_dense(x, y);
-            if (!std::isfinite(d)) continue;
-            sum += d;
-            ++n;
-            exact += d == 3.25f;
-        }
-    ASSERT_GT(n, (h - 20) * (w - 40) * 9 / 10);  // nearly all interior pixels matched
-    EXPECT_NEAR(sum / n, shift, 0.1);
-    EXPECT_GT(exact, n / 2);  // and most land on the exact quarter
-    // Without refinement the answer is an integer.
+    for (int q : {-3, -2, -1, 1, 2, 3}) {
+        const double shift = 5.0 + q / 4.0;
+        SCOPED_TRACE(shift);
+        ImageU8 left, right;
+        shifted_pair(shift, w, h, left, right);
+        StereoResult r;
+        matcher.compute(left, right, r);
+        double sum = 0;
+        int n = 0, exact = 0;
+        for (int y = 10; y < h - 10; ++y)
+            for (int x = 30; x < w - 10; ++x) {
+                const float d = r.semi_dense(x, y);
+                if (!std::isfinite(d)) continue;
+                sum += d;
+                ++n;
+                exact += d == static_cast<float>(shift);
+            }
+        ASSERT_GT(n, (h - 20) * (w - 40) * 9 / 10);  // nearly all interior pixels matched
+        EXPECT_NEAR(sum / n, shift, 0.1);
+        EXPECT_GT(exact, n / 2);  // and most land on the exact quarter
+    }
+}
+
+TEST(Subpixel, WithoutRefinementTheAnswerIsAnInteger) {
+    const int w = 160, h = 120;
+    ImageU8 left, right;
+    shifted_pair(3.25, w, h, left, right);
+    StereoParams p;
+    p.max_disparity = 15;
     p.subpixel = false;
-    StereoMatcher integer(p, w, h, pool);
-    integer.compute(left, right, r);
+    ThreadPool pool(1);
+    StereoResult r;
+    StereoMatcher(p, w, h, pool).compute(left, right, r);
+    int n = 0;
     for (int y = 10; y < h - 10; ++y)
         for (int x = 30; x < w - 10; ++x)
             if (std::isfinite(r.semi_dense(x, y))) {
                 ASSERT_EQ(r.semi_dense(x, y), std::round(r.semi_dense(x, y)));
+                ++n;
             }
+    EXPECT_GT(n, (h - 20) * (w - 40) / 2);
+}
+
+TEST(Subpixel, WinnersAtBothEndsOfTheRangeAreFound) {
+    // Random dots shifted by exactly the smallest and the largest disparity searched: the
+    // winners sit at the ends of the range, where the fit has one neighbour only.
+    const int w = 140, h = 60, min_d = 4, max_d = 20;
+    for (int shift : {min_d, max_d}) {
+        SCOPED_TRACE(shift);
+        const ImageU8 base = test::random_image(w + shift, h, 31);
+        ImageU8 l(w, h), r(w, h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                l(x, y) = base(x, y);
+                r(x, y) = base(x + shift, y);  // right(x) = left(x + shift): left(x) is right(x - shift)
+            }
+        StereoParams p;
+        p.min_disparity = min_d;
+        p.max_disparity = max_d;
+        ThreadPool pool(1);
+        StereoResult res;
+        StereoMatcher(p, w, h, pool).compute(l, r, res);
+        int exact = 0, interior = 0;
+        for (int y = 5; y < h - 5; ++y)
+            for (int x = max_d + 5; x < w - 5; ++x) {
+                ++interior;
+                exact += res.semi_dense(x, y) == static_cast<float>(shift);
+            }
+        EXPECT_GT(exact, interior * 95 / 100);
+    }
 }

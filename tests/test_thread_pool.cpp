@@ -4,6 +4,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <set>
 #include <thread>
 #include <stdexcept>
 #include <vector>
@@ -69,5 +72,26 @@ TEST(ThreadPool, WakesWorkersThatStoppedSpinning) {
         ThreadPool blocked(2);
         blocked.parallel_for(2, [](int) {});
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+}
+
+TEST(ThreadPool, EveryWorkerTakesPartAfterBlocking) {
+    // Each task waits until as many distinct threads as the pool has have entered a task:
+    // only a pool that wakes its blocked workers gets there (a caller running every task itself
+    // never does). The wait is bounded so that a broken pool fails instead of hanging.
+    constexpr int kThreads = 4;
+    ThreadPool pool(kThreads);
+    for (int round = 0; round < 3; ++round) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));  // workers stop spinning and block
+        std::mutex m;
+        std::condition_variable all_in;
+        std::set<std::thread::id> seen;
+        pool.parallel_for(kThreads, [&](int) {
+            std::unique_lock lock(m);
+            seen.insert(std::this_thread::get_id());
+            all_in.notify_all();
+            all_in.wait_for(lock, std::chrono::seconds(10), [&] { return static_cast<int>(seen.size()) == kThreads; });
+        });
+        EXPECT_EQ(static_cast<int>(seen.size()), kThreads) << "round " << round;
     }
 }

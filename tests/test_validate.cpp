@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 #include <vector>
 
@@ -118,14 +119,46 @@ TEST(Validate, UniquenessKeepsTheBetterOfTwoClaimsOnOneRightPixel) {
     EXPECT_EQ(run(90, 40), std::pair(kNone, kNone));
 }
 
+TEST(Validate, UniquenessEvictionChains) {
+    // Pixels 10, 11, 12 and 13 (d 3, 4, 5, 6) all claim right pixel 7, in that order: each
+    // claim is judged against the current holder, the one that evicted the last.
+    std::vector<std::int16_t> d(20, 0);
+    for (int x = 10; x <= 13; ++x) d[x] = static_cast<std::int16_t>(x - 7);
+    const auto u = static_cast<std::uint8_t>(Rejection::uniqueness);
+    auto run = [&](std::array<std::uint16_t, 4> costs) {
+        std::vector<std::uint16_t> cost(20, 100);
+        for (int k = 0; k < 4; ++k) cost[10 + k] = costs[k];
+        std::vector<std::uint8_t> reason(20, static_cast<std::uint8_t>(Rejection::texture));
+        for (int x = 10; x <= 13; ++x) reason[x] = kNone;
+        std::vector<std::int32_t> claimed(20);
+        std::vector<std::uint16_t> claimed_cost(20);
+        uniqueness_check(20, d.data(), cost.data(), reason.data(), claimed.data(), claimed_cost.data());
+        // The matcher's path gives the same.
+        std::vector<std::uint8_t> matcher_reason(20, static_cast<std::uint8_t>(Rejection::texture));
+        const std::int32_t accepted[] = {10, 11, 12, 13}, accepted_xr[] = {7, 7, 7, 7};
+        claim_accepted(accepted, accepted_xr, 4, 20, cost.data(), matcher_reason.data(), claimed.data(),
+                       claimed_cost.data());
+        for (int x = 10; x <= 13; ++x) matcher_reason[x] = matcher_reason[x] == u ? u : kNone;
+        std::array<std::uint8_t, 4> r{reason[10], reason[11], reason[12], reason[13]};
+        EXPECT_EQ(r, (std::array<std::uint8_t, 4>{matcher_reason[10], matcher_reason[11], matcher_reason[12],
+                                                  matcher_reason[13]}));
+        return r;
+    };
+    using R = std::array<std::uint8_t, 4>;
+    EXPECT_EQ(run({90, 60, 30, 10}), (R{u, u, u, kNone}));  // each better claim evicts the last holder
+    EXPECT_EQ(run({90, 40, 60, 50}), (R{u, kNone, u, u}));  // the evictor now holds: worse claims fail
+    EXPECT_EQ(run({90, 40, 60, 20}), (R{u, u, u, kNone}));  // and a better one evicts the evictor
+    EXPECT_EQ(run({30, 40, 30, 30}), (R{kNone, u, u, u}));  // ties keep the holder
+}
+
 TEST(Validate, TheMatchersPathEqualsTheChecksInSequence) {
     // The matcher validates a row in two steps: each pixel's own checks (scalar reference kernel
     // here; every SIMD level in test_simd_equivalence), then the claims of the accepted pixels.
     std::mt19937 rng(8);
     for (int trial = 0; trial < 200; ++trial) {
         const auto row = videt::test::random_validation_row(rng, 50 + trial % 17);
-        for (int variant = 0; variant < 8; ++variant) {
-            const videt::test::Checks checks{(variant & 4) != 0, (variant & 1) != 0, (variant & 2) != 0};
+        for (int variant = 0; variant < 32; ++variant) {  // every set of checks, tolerances 0 to 3 px
+            const videt::test::Checks checks{(variant & 4) != 0, (variant & 1) != 0, (variant & 2) != 0, variant >> 3};
             ASSERT_EQ(videt::test::reasons_in_sequence(row, checks),
                       videt::test::reasons_as_the_matcher(row, checks, kernels::scalar_kernels()))
                 << "trial " << trial << " variant " << variant;

@@ -41,9 +41,10 @@ inline ValidationRow random_validation_row(std::mt19937& rng, int w, int max_dis
     return r;
 }
 
-// Which checks run.
+// Which checks run, and the left-right tolerance (px).
 struct Checks {
     bool texture = true, left_right = true, uniqueness = true;
+    int left_right_tolerance_px = 1;
 };
 
 inline std::vector<std::uint8_t> reasons_in_sequence(const ValidationRow& r, Checks checks) {
@@ -53,7 +54,8 @@ inline std::vector<std::uint8_t> reasons_in_sequence(const ValidationRow& r, Che
     std::vector<std::uint16_t> claimed_cost(w);
     stereo::reject_border_and_texture(w, r.disparity.data(), checks.texture ? r.texture_ok.data() : nullptr,
                                       reason.data());
-    if (checks.left_right) stereo::left_right_check(w, r.disparity.data(), r.right_disparity.data(), 1, reason.data());
+    if (checks.left_right) stereo::left_right_check(w, r.disparity.data(), r.right_disparity.data(), checks.left_right_tolerance_px,
+                                                  reason.data());
     if (checks.uniqueness)
         stereo::uniqueness_check(w, r.disparity.data(), r.cost.data(), reason.data(), claimed.data(), claimed_cost.data());
     return reason;
@@ -69,7 +71,7 @@ inline std::vector<std::uint8_t> reasons_as_the_matcher(const ValidationRow& r, 
     own.disparity = r.disparity.data();
     own.texture_ok = checks.texture ? r.texture_ok.data() : nullptr;
     own.right_d = checks.left_right ? r.right_disparity.data() : nullptr;
-    own.tolerance = 1;
+    own.tolerance = checks.left_right_tolerance_px;
     own.max_disparity = r.max_disparity;
     own.width = w;
     own.reason = reason.data();
