@@ -10,10 +10,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "child_process.hpp"
+#include "scratch_dir.hpp"
 #include "videt/image_io.hpp"
 
 namespace fs = std::filesystem;
@@ -172,42 +176,65 @@ TEST(RunCli, RealTimeRunAndDemoWriteTheirOutputs) {
     std::ifstream metrics(d / "metrics.json");
     const nlohmann::json j = nlohmann::json::parse(metrics);
     EXPECT_GT(j["frames"].get<int>(), 0);
-    EXPECT_GT(j["haptic_ticks"].get<int>(), 1000);
+    // The trace holds one whole row per haptic tick the metrics count (how many ticks 1.5 s gave
+    // depends on the machine, and is not asserted).
+    EXPECT_GT(j["haptic_ticks"].get<long long>(), 0);
+    EXPECT_EQ(videt::test::whole_rows((d / "trace.csv").string()), j["trace_rows"].get<long long>());
     fs::remove_all(d);
 }
 
-TEST(RunCli, CtrlCLeavesCompleteRecordings) {
-    const fs::path d = fresh_dir("sigint");
-    const fs::path rec = d / "rec", pid_file = d / "pid";
-    const std::string cmd = std::string(VIDET_CLI) + " run --source synthetic:person --seconds 30 --record-every 5 --record " +
-                            rec.string() + " >/dev/null 2>/dev/null & echo $! > " + pid_file.string();
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
-    std::ifstream pid_in(pid_file);
-    int pid = 0;
-    pid_in >> pid;
-    ASSERT_GT(pid, 0);
-    // Wait for the recording to start, then interrupt as Ctrl-C would.
-    for (int i = 0; i < 100 && !fs::exists(rec / "metrics.json"); ++i) ::usleep(50000);
-    ::kill(pid, SIGINT);
-    for (int i = 0; i < 200 && ::kill(pid, 0) == 0; ++i) ::usleep(50000);
-    ASSERT_NE(::kill(pid, 0), 0) << "videt run did not stop on SIGINT";
-    std::ifstream metrics(rec / "metrics.json");
-    const nlohmann::json j = nlohmann::json::parse(metrics);
+// SIGINT (Ctrl-C) and SIGTERM during a recorded real-time run: once the recording holds frames,
+// the signal ends the run with exit 130, and every file of the recording reads back whole: the
+// frame table and the trace have the rows metrics.json counts, and each frame the table lists
+// whose index is a multiple of the recording stride has its disparity PFM, of the scene's size,
+// with no other file there.
+class RunSignals : public ::testing::TestWithParam<int> {};
+
+TEST_P(RunSignals, RecordingReadsBackFileByFile) {
+    const ScratchDir dir;
+    const fs::path rec = dir.path() / "rec";
+    videt::test::Child child(dir.path(), {"run", "--source", "synthetic:person", "--seconds", "600", "--record-every",
+                                          "3", "--record", rec.string()});
+    ASSERT_TRUE(videt::test::wait_until(child, [&] { return videt::test::whole_rows((rec / "frames.csv").string()) >= 4; }))
+        << child.err();
+    child.signal(GetParam());
+    ASSERT_EQ(child.wait(), 130) << child.err();
+    EXPECT_NE(child.out().find("(interrupted)"), std::string::npos) << child.out();  // the summary says so
+    const nlohmann::json j = nlohmann::json::parse(videt::test::read_text(rec / "metrics.json"));
     EXPECT_EQ(j["end_reason"], "interrupted");
-    std::ifstream trace(rec / "trace.csv");
+    const long long frames = j["frames"].get<long long>();
+    EXPECT_GE(frames, 4);
+    EXPECT_EQ(videt::test::whole_rows((rec / "frames.csv").string()), frames);
+    EXPECT_EQ(videt::test::whole_rows((rec / "trace.csv").string()), j["trace_rows"].get<long long>());
+    EXPECT_GT(j["trace_rows"].get<long long>(), 0);
+    // The frames listed, and the PFMs the stride asks for.
+    std::ifstream table(rec / "frames.csv");
     std::string line;
-    std::getline(trace, line);
-    const auto columns = std::count(line.begin(), line.end(), ',') + 1;
-    int rows = 0;
-    while (std::getline(trace, line)) {
-        ++rows;
-        ASSERT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns);
+    std::getline(table, line);
+    std::set<std::string> expected;
+    long long previous = -1;
+    while (std::getline(table, line)) {
+        // The source's frame index: rising, with gaps where the matcher was busy and the source
+        // dropped frames (real time).
+        const long long index = std::stoll(line.substr(0, line.find(',')));
+        EXPECT_GT(index, previous);
+        previous = index;
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%06lld.pfm", index);
+        if (index % 3 == 0) expected.insert(name);
     }
-    EXPECT_EQ(rows, j["trace_rows"].get<int>());
-    for (const auto& entry : fs::directory_iterator(rec / "disparity"))  // no temporary file left behind
-        EXPECT_EQ(entry.path().extension(), ".pfm") << entry.path();
-    fs::remove_all(d);
+    std::set<std::string> found;
+    for (const auto& entry : fs::directory_iterator(rec / "disparity")) {
+        found.insert(entry.path().filename().string());
+        const videt::ImageF32 disparity = videt::read_pfm(entry.path().string());  // whole, or this throws
+        EXPECT_EQ(disparity.width(), j["width"].get<int>());
+        EXPECT_EQ(disparity.height(), j["height"].get<int>());
+    }
+    EXPECT_EQ(found, expected);
 }
+
+INSTANTIATE_TEST_SUITE_P(RunCli, RunSignals, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& info) { return info.param == SIGINT ? "Sigint" : "Sigterm"; });
 
 TEST(RunCli, SyntheticSceneSize) {
     Result r = run("run --source synthetic:person --synthetic-size 320x240 --max-disparity 31 --simulated --seconds 0.2 --json");
