@@ -12,6 +12,12 @@ endif()
 option(VIDET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VIDET_BUILD_TESTS "Build the tests" ON)
 option(VIDET_BUILD_BENCH "Build the benchmarks" ON)
+# ON (scripts/setup.sh, CI): a test whose outside tool (validator, reader, codec, ctags) is
+# missing fails instead of skipping.
+# ON (clang-14 only; scripts/fuzz.sh): the library is built for libFuzzer and fuzz/ makes one
+# libFuzzer binary per loader. OFF: fuzz/ makes replay programs that CTest runs on the seeds.
+option(VIDET_FUZZ "Build the fuzz targets for libFuzzer (clang)" OFF)
+option(VIDET_REQUIRE_TEST_TOOLS "Tests fail, not skip, where an outside tool they need is missing" OFF)
 set(VIDET_OPENCV "AUTO" CACHE STRING "Build the OpenCV adapter and the tools that need it: AUTO, ON or OFF")
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -20,6 +26,12 @@ add_compile_options(-Wall -Wextra)
 if(VIDET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(VIDET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VIDET_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14 (scripts/fuzz.sh does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(PNG REQUIRED)
@@ -57,3 +69,4 @@ endif()
 if(VIDET_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(fuzz)

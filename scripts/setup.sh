@@ -6,8 +6,8 @@ cd "$(dirname "$0")/.."
 build_dir=${1:-build}
 
 packages=(
-  # toolchain
-  g++ cmake ninja-build pkg-config git
+  # toolchain; clang-14 and its runtimes build the ASan + UBSan suite and the libFuzzer targets
+  g++ cmake ninja-build pkg-config git clang-14 libclang-rt-14-dev
   # core library and tools
   libeigen3-dev libpng-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   # tests and benchmarks (universal-ctags: the function-length test, scripts/function_lengths.sh)
@@ -32,17 +32,18 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # --- relief export tests: the Khronos glTF validator (npm gltf-validator) into tools/gltf ---
-# (Node.js and npm come from Debian, above, where the machine has no npm.) Without the npm
-# registry the glTF validator test skips with a message.
-if command -v npm >/dev/null 2>&1; then
-  if [ ! -f tools/gltf/node_modules/gltf-validator/package.json ]; then
-    npm install --prefix tools/gltf gltf-validator@2.0.0-dev.3.10 --no-audit --no-fund >/dev/null 2>&1 ||
-      echo "setup: npm could not install gltf-validator; the glTF validator test will be skipped" >&2
+# (Node.js and npm come from Debian, above, where the machine has no npm.) The tests need it:
+# this script stops here, loudly, when it cannot be installed.
+if [ ! -f tools/gltf/node_modules/gltf-validator/package.json ]; then
+  npm_log=$(mktemp)
+  if ! npm install --prefix tools/gltf gltf-validator@2.0.0-dev.3.10 --no-audit --no-fund >"$npm_log" 2>&1; then
+    cat "$npm_log" >&2
+    echo "setup: npm could not install gltf-validator@2.0.0-dev.3.10 into tools/gltf (log above); the relief export tests need it" >&2
+    exit 1
   fi
-else
-  echo "setup: npm not found; the glTF validator test will be skipped" >&2
+  rm -f "$npm_log"
 fi
 # --- end relief block ---
 
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIDET_OPENCV=ON >/dev/null
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIDET_OPENCV=ON -DVIDET_REQUIRE_TEST_TOOLS=ON >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"

@@ -74,7 +74,7 @@ set_source_files_properties(stereo/kernels/kernels_sse2.cpp PROPERTIES COMPILE_O
 set_source_files_properties(stereo/kernels/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
 # (-Wno-maybe-uninitialized: GCC 12 warns inside its own AVX-512 headers about _mm*_undefined_*.)
 set_source_files_properties(stereo/kernels/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
-                            "-mavx512f;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized")
+                            "-mavx512f;-mavx512bw;-mavx512vl;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 # The public headers from the source tree when building, from <prefix>/include once installed
 # (cmake/VidetInstall.cmake); src/ stays private to the build.
 target_include_directories(videt PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -5,13 +5,24 @@ include(GoogleTest)
 # videt_test(name [ENVIRONMENT VAR=VALUE ...]): one test program, its tests registered one by one.
 function(videt_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "ENVIRONMENT")
+  # Under the sanitizers: OpenCV's video and camera probing (a video source, `camera:N`) leaks
+  # inside libgphoto2 and libusb, which LeakSanitizer would report at the CLI's exit; lsan.supp
+  # names those libraries (full unwinding, so that the frames of the since-unloaded camera plugin
+  # are seen).
+  if(VIDET_SANITIZE)
+    list(APPEND arg_ENVIRONMENT
+         "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0")
+  endif()
   add_executable(${name} ${name}.cpp ${arg_UNPARSED_ARGUMENTS})
   add_dependencies(${name} videt_cli)
   target_link_libraries(${name} PRIVATE videt GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}"
-                             VIDET_CLI="$<TARGET_FILE:videt_cli>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${arg_ENVIRONMENT}")
+                             VIDET_CLI="$<TARGET_FILE:videt_cli>"
+                             VIDET_REQUIRE_TEST_TOOLS=$<BOOL:${VIDET_REQUIRE_TEST_TOOLS}>
+                             VIDET_SANITIZED=$<BOOL:${VIDET_SANITIZE}>)
+  # Each test is labelled with its program's name (ctest -L test_run_cli runs that program's tests).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ENVIRONMENT "${arg_ENVIRONMENT}")
 endfunction()
 
 videt_test(test_image_io)
@@ -46,7 +57,9 @@ videt_test(test_middlebury_regression)
 # names each one that is (skipped where universal-ctags is not installed).
 add_test(NAME FunctionLength.NoFunctionOutsideTheSimdKernelsIsLongerThan100Lines
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/function_lengths.sh --check 100)
-set_tests_properties(FunctionLength.NoFunctionOutsideTheSimdKernelsIsLongerThan100Lines PROPERTIES SKIP_RETURN_CODE 77)
+if(NOT VIDET_REQUIRE_TEST_TOOLS)
+  set_tests_properties(FunctionLength.NoFunctionOutsideTheSimdKernelsIsLongerThan100Lines PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 
 # Relief model, queries, exports (independent readers where installed) and pictures.
 videt_test(test_relief_model)
@@ -54,6 +67,9 @@ videt_test(test_relief_queries)
 videt_test(test_relief_export)
 target_compile_definitions(test_relief_export PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(tinyobjloader CONFIG QUIET)  # Debian libtinyobjloader-dev: the independent OBJ reader
+if(VIDET_REQUIRE_TEST_TOOLS AND NOT tinyobjloader_FOUND)
+  message(FATAL_ERROR "VIDET_REQUIRE_TEST_TOOLS: tinyobjloader not found (Debian package libtinyobjloader-dev)")
+endif()
 if(tinyobjloader_FOUND)
   target_link_libraries(test_relief_export PRIVATE tinyobjloader::tinyobjloader)
   target_compile_definitions(test_relief_export PRIVATE VIDET_HAVE_TINYOBJLOADER=1)
@@ -93,15 +109,7 @@ videt_test(test_synthetic_scene)
 videt_test(test_pipeline_sources)
 videt_test(test_pipeline_dynamic)
 videt_test(test_haptic_loop)
-# Under the sanitizers: OpenCV's camera probing (for `camera:N`) leaks inside libgphoto2 and
-# libusb, which LeakSanitizer would report at the CLI's exit; lsan.supp names those libraries
-# (full unwinding, so that the frames of the since-unloaded camera plugin are seen).
-if(VIDET_SANITIZE)
-  videt_test(test_run_cli ENVIRONMENT
-             "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0")
-else()
-  videt_test(test_run_cli)
-endif()
+videt_test(test_run_cli)
 if(VIDET_HAVE_OPENCV)
   videt_test(test_opencv_sources)
   target_link_libraries(test_opencv_sources PRIVATE videt_opencv ${OpenCV_LIBS})

@@ -7,6 +7,8 @@
 // inputs byte-identical, no output and no `.part` created. Then the library-level checks: checked
 // arithmetic, the JSON key path, crop parsing, the path limits and the one-walk path sampling.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <png.h>
 #include <sys/stat.h>
 #include <zlib.h>
@@ -148,7 +150,15 @@ protected:
         SCOPED_TRACE(args);
         const auto before = snapshot(scratch_.path() / "in");
         // (timeout: a reader that waits on a FIFO fails the case instead of hanging the suite)
+#if VIDET_SANITIZED
+        // AddressSanitizer maps terabytes of shadow memory, so an address-space limit would stop
+        // every run: its own limits stand in (a larger allocation or resident size is a report).
+        const std::string asan = std::getenv("ASAN_OPTIONS") ? std::getenv("ASAN_OPTIONS") + std::string(":") : "";
+        const std::string limited = "ASAN_OPTIONS=" + asan + "max_allocation_size_mb=" + std::to_string(limit_kb / 1000) +
+                                    ":hard_rss_limit_mb=" + std::to_string(limit_kb / 1000 + 500) + " timeout 120 " VIDET_CLI;
+#else
         const std::string limited = "ulimit -v " + std::to_string(limit_kb) + " && timeout 60 " VIDET_CLI;
+#endif
         const auto r = videt::test::run_program(limited, args, scratch_.path() / "cap");
         EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2) << "exit " << r.exit_code << ": " << r.err;
         EXPECT_EQ(r.err_lines(), 1) << r.err;

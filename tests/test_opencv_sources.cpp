@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "require_tool.hpp"
 #include "videt/opencv/video_sources.hpp"
 #include "videt/pipeline/source.hpp"
 
@@ -60,7 +61,7 @@ TEST(OpenCvVideo, SideBySideAndInterlacedVideosEnd) {
     fs::create_directories(dir);
     for (bool interlaced : {false, true}) {
         const fs::path file = write_video(dir / (interlaced ? "inter.avi" : "sbs.avi"), interlaced, 6);
-        if (file.empty()) GTEST_SKIP() << "this OpenCV cannot write MJPG AVI";
+        if (file.empty()) VIDET_SKIP_WITHOUT("this OpenCV cannot write MJPG AVI");
         auto source = pipeline::open_source((interlaced ? "interlaced:" : "sbs:") + file.string(), {});
         EXPECT_EQ(source->width(), 64);
         EXPECT_EQ(source->height(), 48);

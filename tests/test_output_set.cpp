@@ -94,7 +94,8 @@ TEST(OutputSet, AnOutputThatIsNotARegularFileOrHasNoFolderIsRefused) {
         {"/dev/null", "exists and is a character device, not a regular file"},
         {dir.file("missing/p.png"), "the folder " + dir.file("missing") + " does not exist"},
     };
-    for (const auto& [path, why] : cases) {
+    for (const auto& [output, why] : cases) {
+        const std::string path = output;  // a lambda may not capture a structured binding (clang 14)
         OutputSet files;
         const std::string message = refusal([&] { files.output(path, "--preview"); });
         EXPECT_EQ(message, "--preview " + path + ": " + why + (why.rfind("exists", 0) == 0 ? "; refusing to replace it" : ""))

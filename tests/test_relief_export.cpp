@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "relief_support.hpp"
+#include "require_tool.hpp"
 #include "videt/error.hpp"
 
 #ifdef VIDET_HAVE_TINYOBJLOADER
@@ -115,9 +116,9 @@ TEST(ReliefExport, GlbHasTheModelsGeometryAndEmbeddedTexture) {
 TEST(ReliefExport, GlbPassesTheKhronosValidator) {
     const std::string script = source_dir() + "/tools/gltf_validate.js";
     if (!relief_test::have_program("node"))
-        GTEST_SKIP() << "node is not installed: cannot run the Khronos glTF validator";
+        VIDET_SKIP_WITHOUT("node is not installed: cannot run the Khronos glTF validator");
     if (!std::filesystem::exists(source_dir() + "/tools/gltf/node_modules/gltf-validator/package.json"))
-        GTEST_SKIP() << "gltf-validator is not installed under tools/gltf (scripts/setup.sh installs it with npm)";
+        VIDET_SKIP_WITHOUT("gltf-validator is not installed under tools/gltf (scripts/setup.sh installs it with npm)");
     relief_test::ScratchDir dir;
     write_relief(dir / "textured.glb", teddy_model(), teddy_texture());
     write_relief(dir / "plain.glb", teddy_model(InvalidSamples::drop_cells));
@@ -188,7 +189,7 @@ TEST(ReliefExport, StlIsAClosedSolidWithBase) {
 }
 
 TEST(ReliefExport, StlPassesAdmesh) {
-    if (!relief_test::have_program("admesh")) GTEST_SKIP() << "admesh is not installed (Debian package admesh)";
+    if (!relief_test::have_program("admesh")) VIDET_SKIP_WITHOUT("admesh is not installed (Debian package admesh)");
     relief_test::ScratchDir dir;
     for (const auto invalid : {InvalidSamples::fill_background, InvalidSamples::drop_cells}) {
         write_relief(dir / "teddy.stl", teddy_model(invalid), {}, ExportOptions{kBaseMm});
@@ -248,7 +249,7 @@ TEST(ReliefExport, VrmlHasTheTexturedModel) {
 
 TEST(ReliefExport, VrmlIsReadByTovrmlx3dWithoutErrorOrWarning) {
     if (!relief_test::have_program("tovrmlx3d"))
-        GTEST_SKIP() << "tovrmlx3d is not installed (Debian package view3dscene)";
+        VIDET_SKIP_WITHOUT("tovrmlx3d is not installed (Debian package view3dscene)");
     relief_test::ScratchDir dir;
     write_relief(dir / "textured.wrl", teddy_model(), teddy_texture());
     write_relief(dir / "plain.wrl", teddy_model(InvalidSamples::drop_cells));
@@ -266,7 +267,7 @@ TEST(ReliefExport, VrmlIsReadByTovrmlx3dWithoutErrorOrWarning) {
 
 TEST(ReliefExport, ObjIsReadByTinyobjloader) {
 #ifndef VIDET_HAVE_TINYOBJLOADER
-    GTEST_SKIP() << "tinyobjloader is not installed (Debian package libtinyobjloader-dev)";
+    VIDET_SKIP_WITHOUT("tinyobjloader is not installed (Debian package libtinyobjloader-dev)");
 #else
     relief_test::ScratchDir dir;
     const ReliefModel& m = teddy_model();

@@ -17,7 +17,8 @@ TEST(Smooth, SeparableMedianEqualsBruteForceOnEverySimdLevel) {
     std::uniform_int_distribution<int> v(-1, 300);
     for (SimdLevel level : {SimdLevel::scalar, SimdLevel::sse2, SimdLevel::avx2, SimdLevel::avx512}) {
         if (!simd_supported(level)) continue;
-        for (auto [w, h, window] : {std::tuple{71, 23, 15}, {40, 19, 3}, {7, 30, 9}, {33, 5, 11}, {1, 4, 5}}) {
+        for (const auto& [width, height, window] : {std::tuple{71, 23, 15}, {40, 19, 3}, {7, 30, 9}, {33, 5, 11}, {1, 4, 5}}) {
+            const int w = width, h = height;  // a lambda may not capture a structured binding (clang 14)
             DisparityQ in(w, h), mid(w, h), out(w, h);
             for (std::size_t i = 0; i < in.size(); ++i) in.data()[i] = static_cast<std::int16_t>(v(rng));
             std::vector<std::int16_t> scratch(static_cast<std::size_t>(horizontal_median_scratch(w, window)));
