@@ -104,14 +104,16 @@ int run_demo(const DemoOptions& o) {
             "exact disparity\n"
             "  latency capture -> relief in the haptic loop: p50 %.1f ms, p95 %.1f ms, max %.1f ms\n"
             "  haptic loop %.1f Hz, period deviation p99 %.3f ms, %lld overruns > 1 ms\n"
-            "  finger in contact %.0f%% of the time, max force %.2f N, tensions %.2f..%.2f N (limits %.2f..%.2f)\n"
+            "  finger in contact %.0f%% of the time, max force applied %.2f N (commanded %.2f N)\n"
+            "  tensions measured %.2f..%.2f N, true %.2f..%.2f N (limits %.2f..%.2f), %lld safety trips\n"
             "wrote %s: left.png, disparity.png, disparity_color.png, ground_truth.png, relief.wrl, relief.png, "
             "trace.csv, trace.svg, frames.csv, metrics.json, disparity/\n",
             m.source.c_str(), m.seconds, m.stereo_fps, static_cast<long long>(m.frames),
             static_cast<long long>(m.dropped_frames), m.stereo_ms_mean, 100.0 * m.bad_1px_share_mean, m.latency_ms_p50,
             m.latency_ms_p95, m.latency_ms_max, m.haptic_rate_hz, m.haptic_period_p99_dev_ms,
-            static_cast<long long>(m.haptic_overruns_over_1ms), 100.0 * m.contact_share, m.max_force_n, m.tension_min_n,
-            m.tension_max_n, m.tension_limit_min_n, m.tension_limit_max_n, o.out.c_str());
+            static_cast<long long>(m.haptic_overruns_over_1ms), 100.0 * m.contact_share, m.max_force_n,
+            m.max_commanded_force_n, m.tension_min_n, m.tension_max_n, m.true_tension_min_n, m.true_tension_max_n,
+            m.tension_limit_min_n, m.tension_limit_max_n, static_cast<long long>(m.safety_trips), o.out.c_str());
     }
     if (!interrupted) return 0;
     std::fprintf(stderr, "videt demo: interrupted after %.1f s; %s holds the recording up to there%s\n", m.seconds,
