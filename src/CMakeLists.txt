@@ -36,6 +36,7 @@ add_library(videt STATIC
   haptics/control/force_safety.cpp
   haptics/control/haptic_controller.cpp
   haptics/control/tension_monitor.cpp
+  haptics/control/tension_loop_check.cpp
   haptics/user/exploration_path.cpp
   haptics/user/virtual_user.cpp
   haptics/session/trace.cpp

@@ -13,6 +13,8 @@
 
 #include "core/json_file.hpp"
 #include "videt/error.hpp"
+#include "videt/haptics/control/force_safety.hpp"
+#include "videt/haptics/control/tension_loop_check.hpp"
 
 namespace videt::haptics {
 namespace {
@@ -294,6 +296,8 @@ void validate(const WireDeviceConfig& c, const std::string& source) {
         if (!(ev.maxCoeff() > 0.0) || std::sqrt(std::max(ev.minCoeff(), 0.0) / ev.maxCoeff()) < 0.1)
             fail("anchors nearly coplanar: " + std::to_string(n) + " wires need anchors spanning 3D space");
     }
+    // In range, and together a stable tension loop (tension_loop_check.hpp; the controller's force-rate bound):
+    check_tension_loop(c, SafetyParams{}.max_force_rate_n_per_s, source);
 }
 
 WireDeviceConfig load_device_config(const std::string& path) {
