@@ -5,13 +5,11 @@ include(GoogleTest)
 # videt_test(name [ENVIRONMENT VAR=VALUE ...]): one test program, its tests registered one by one.
 function(videt_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "ENVIRONMENT")
-  # Under the sanitizers: OpenCV's video and camera probing (a video source, `camera:N`) leaks
-  # inside libgphoto2 and libusb, which LeakSanitizer would report at the CLI's exit; lsan.supp
-  # names those libraries (full unwinding, so that the frames of the since-unloaded camera plugin
-  # are seen).
+  # Under the sanitizers: the OpenCV adapter opens files through FFmpeg and cameras through V4L2
+  # by name, so that OpenCV never probes gphoto2 cameras (whose libraries, libgphoto2 and libusb,
+  # leak at exit); lsan.supp names those libraries in case another OpenCV build still does.
   if(VIDET_SANITIZE)
-    list(APPEND arg_ENVIRONMENT
-         "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0")
+    list(APPEND arg_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
   endif()
   add_executable(${name} ${name}.cpp ${arg_UNPARSED_ARGUMENTS})
   add_dependencies(${name} videt_cli)

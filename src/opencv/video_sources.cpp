@@ -140,7 +140,9 @@ std::unique_ptr<StereoSource> open(const std::string& kind, const std::string& a
     if (kind == "sbs" || kind == "interlaced") {
         auto source = std::make_unique<CaptureSource>(
             spec, kind == "sbs" ? Layout::side_by_side : Layout::line_interlaced, false, o.frame_rate_hz, o.loop);
-        if (!source->first().open(argument))
+        // FFmpeg by name: OpenCV's default (CAP_ANY) also probes gphoto2 cameras through libusb
+        // for a file name, which takes time and leaks at exit.
+        if (!source->first().open(argument, cv::CAP_FFMPEG))
             throw Error(argument + ": cannot open the video (missing, or not a video OpenCV reads)");
         source->use_device_rate();
         source->start();
@@ -153,9 +155,10 @@ std::unique_ptr<StereoSource> open(const std::string& kind, const std::string& a
         const int b = pair ? parse_camera_index(argument.substr(comma + 1), spec) : -1;
         auto source = std::make_unique<CaptureSource>(spec, pair ? Layout::pair : Layout::side_by_side, true,
                                                       o.frame_rate_hz, false);
-        if (!source->first().open(a))
+        // Video4Linux by name, not CAP_ANY's probe through gphoto2 and libusb (see above).
+        if (!source->first().open(a, cv::CAP_V4L2))
             throw ParameterError("source", spec + ": camera " + std::to_string(a) + " is not there (cannot open it)");
-        if (pair && !source->second().open(b))
+        if (pair && !source->second().open(b, cv::CAP_V4L2))
             throw ParameterError("source", spec + ": camera " + std::to_string(b) + " is not there (cannot open it)");
         source->use_device_rate();
         source->start();
