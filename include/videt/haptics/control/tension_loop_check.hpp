@@ -1,8 +1,9 @@
 #pragma once
 // Whether a device's tension loop is stable: one wire's TensionController driving its simulated
 // WireActuator (the thimble held still, so that the cable is as stiff as it gets at that
-// length), its set-point ramped from tension_min_n to tension_max_n at ramp_n_per_s, held 0.4 s,
-// and ramped back, at the shortest and at the longest wire the workspace allows.
+// length), its set-point ramped from tension_min_n to tension_max_n at ramp_n_per_s, held there
+// until 0.4 s after the ramp began and ramped back, at the shortest and at the longest wire the
+// workspace allows.
 // Parameters each within its physical range can combine into a loop that rings far beyond the
 // limit: a drum-cable mode too fast for the 1 kHz loop (a 1e-7 kg m^2 rotor on a 1e4 N cable
 // peaks at 660 N against 20 N here, and reached 76 N in `videt explore`). No cut-out can hold a
