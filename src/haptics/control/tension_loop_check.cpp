@@ -17,23 +17,17 @@ constexpr double kLowS = 0.1, kHighS = 0.4, kBackS = 0.4;  // phases: t_min, t_m
 constexpr double kWindowS = 0.1;                           // the last part of a phase judged
 constexpr double kMaxPeakShare = 1.5, kMaxSwingShare = 0.5;  // of tension_max_n (the header says why)
 
-// Shortest and longest distance from any anchor to the workspace box (mm).
-}  // namespace
-
-std::pair<double, double> wire_length_range_mm(const WireDeviceConfig& d) {
-    double shortest = 1e300, longest = 0.0;
-    for (int i = 0; i < d.wire_count; ++i) {
-        const Vec3& a = d.anchors_mm[i];
-        shortest = std::min(shortest, (a - a.cwiseMax(d.workspace_min_mm).cwiseMin(d.workspace_max_mm)).norm());
-        for (int corner = 0; corner < 8; ++corner) {
-            const Vec3 c((corner & 1) ? d.workspace_max_mm.x() : d.workspace_min_mm.x(),
-                         (corner & 2) ? d.workspace_max_mm.y() : d.workspace_min_mm.y(),
-                         (corner & 4) ? d.workspace_max_mm.z() : d.workspace_min_mm.z());
-            longest = std::max(longest, (a - c).norm());
-        }
+// Least, greatest and sum of the tensions seen in one judged window.
+struct WindowStats {
+    double min = 1e300, max = -1e300, sum = 0.0;
+    void add(double t) {
+        min = std::min(min, t);
+        max = std::max(max, t);
+        sum += t;
     }
-    return {shortest, longest};
-}
+};
+
+}  // namespace
 
 TensionStepResponse tension_step_response(const WireDeviceConfig& d, double wire_length_mm, double ramp_n_per_s) {
     WireActuator wire(d);
@@ -46,7 +40,7 @@ TensionStepResponse tension_step_response(const WireDeviceConfig& d, double wire
     const int low_from = static_cast<int>(std::lround((kLowS + kHighS) * d.control_rate_hz));
     const int window = static_cast<int>(std::lround(kWindowS * d.control_rate_hz));
     TensionStepResponse r;
-    double high_min = 1e300, high_max = -1e300, high_sum = 0.0, low_min = 1e300, low_max = -1e300, low_sum = 0.0;
+    WindowStats high, low;
     PerWire setpoint{}, measured{}, torque{}, used{};
     for (int k = 0; k < ticks; ++k) {
         // The set-point ramps between the limits at ramp_n_per_s (a step would be no haptic
@@ -64,21 +58,13 @@ TensionStepResponse tension_step_response(const WireDeviceConfig& d, double wire
             return r;
         }
         r.peak_n = std::max(r.peak_n, t);
-        if (k >= low_from - window && k < low_from) {
-            high_min = std::min(high_min, t);
-            high_max = std::max(high_max, t);
-            high_sum += t;
-        }
-        if (k >= ticks - window) {
-            low_min = std::min(low_min, t);
-            low_max = std::max(low_max, t);
-            low_sum += t;
-        }
+        if (k >= low_from - window && k < low_from) high.add(t);
+        if (k >= ticks - window) low.add(t);
     }
-    r.high_swing_n = high_max - high_min;
-    r.high_mean_n = high_sum / window;
-    r.low_swing_n = low_max - low_min;
-    r.low_mean_n = low_sum / window;
+    r.high_swing_n = high.max - high.min;
+    r.high_mean_n = high.sum / window;
+    r.low_swing_n = low.max - low.min;
+    r.low_mean_n = low.sum / window;
     return r;
 }
 

@@ -129,6 +129,21 @@ bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 }  // namespace
 
+std::pair<double, double> wire_length_range_mm(const WireDeviceConfig& c) {
+    double shortest = 1e300, longest = 0.0;
+    for (int i = 0; i < c.wire_count; ++i) {
+        const Vec3& a = c.anchors_mm[i];
+        shortest = std::min(shortest, (a - a.cwiseMax(c.workspace_min_mm).cwiseMin(c.workspace_max_mm)).norm());
+        for (int corner = 0; corner < 8; ++corner) {
+            const Vec3 k((corner & 1) ? c.workspace_max_mm.x() : c.workspace_min_mm.x(),
+                         (corner & 2) ? c.workspace_max_mm.y() : c.workspace_min_mm.y(),
+                         (corner & 4) ? c.workspace_max_mm.z() : c.workspace_min_mm.z());
+            longest = std::max(longest, (a - k).norm());
+        }
+    }
+    return {shortest, longest};
+}
+
 int WireDeviceConfig::physics_substeps() const {
     return static_cast<int>(std::lround(physics_rate_hz / control_rate_hz));
 }
@@ -180,12 +195,7 @@ void check_physical_ranges(const WireDeviceConfig& c, const std::string& source)
     // The stiffest mode of the plant, drum on cable at the shortest wire (an anchor's distance to
     // the workspace): omega = r sqrt(EA / (L J)). Semi-implicit Euler resolves it only with
     // omega · dt well under 2; require 0.5.
-    double shortest_m = 1e300;
-    for (int i = 0; i < c.wire_count; ++i) {
-        const Vec3& a = c.anchors_mm[i];
-        const Vec3 nearest = a.cwiseMax(c.workspace_min_mm).cwiseMin(c.workspace_max_mm);
-        shortest_m = std::min(shortest_m, (a - nearest).norm() * 1e-3);
-    }
+    const double shortest_m = wire_length_range_mm(c).first * 1e-3;
     const double omega = c.drum_radius_m() * std::sqrt(c.cable.axial_stiffness_n / (shortest_m * m.rotor_inertia_kg_m2));
     const double step = omega / c.physics_rate_hz;
     if (!(step <= 0.5)) {

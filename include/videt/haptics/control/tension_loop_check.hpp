@@ -12,7 +12,6 @@
 // at its shortest wire (179 mm), holds 20 N swinging by 5 N and peaks at 22.1 N; in a session the
 // finger's compliance damps that, and what is left is the cut-out's (TensionMonitor) to catch.
 #include <string>
-#include <utility>
 
 #include "videt/haptics/device/wire_device_config.hpp"
 
@@ -28,8 +27,6 @@ struct TensionStepResponse {
     double low_swing_n = 0.0, low_mean_n = 0.0;
 };
 TensionStepResponse tension_step_response(const WireDeviceConfig& device, double wire_length_mm, double ramp_n_per_s);
-// Shortest and longest distance from an anchor to the workspace box, mm.
-std::pair<double, double> wire_length_range_mm(const WireDeviceConfig& device);
 
 // Throws videt::Error naming `source` unless, at both lengths, the tension stays finite, peaks at
 // most 1.5 tension_max_n and swings by at most 0.5 tension_max_n over the last 100 ms at

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "videt/haptics/common.hpp"
 
@@ -107,6 +108,10 @@ WireDeviceConfig resolve_device_config(const std::string& kind_or_path, const st
 // the workspace, three anchors nearly collinear or a workspace that crosses their plane (the two
 // mirror position solutions would be ambiguous), four or more anchors nearly coplanar.
 void validate(const WireDeviceConfig& config, const std::string& source);
+
+// The shortest and the longest wire the workspace allows, mm: the least distance from an anchor
+// to the workspace box, and the greatest from an anchor to a corner of it.
+std::pair<double, double> wire_length_range_mm(const WireDeviceConfig& config);
 
 // The device as JSON (same keys as the file format), for reports and round trips.
 std::string to_json(const WireDeviceConfig& config);
