@@ -135,21 +135,10 @@ TEST(RunCli, ASequenceThatEndsStopsCleanlyWithCompleteRecordings) {
         const videt::ImageF32 disparity = videt::read_pfm((rec / "disparity" / name).string());
         EXPECT_EQ(disparity.width(), 160);
     }
-    std::ifstream frames(rec / "frames.csv");
-    std::string line;
-    int frame_rows = -1;
-    while (std::getline(frames, line)) ++frame_rows;
-    EXPECT_EQ(frame_rows, 4);
-    std::ifstream trace(rec / "trace.csv");
-    std::getline(trace, line);
-    EXPECT_EQ(line.rfind("t_s,x_mm,y_mm,z_mm,proxy_x_mm", 0), 0u);
-    const auto columns = std::count(line.begin(), line.end(), ',') + 1;
-    int rows = 0;
-    while (std::getline(trace, line)) {
-        ++rows;
-        ASSERT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns);
-    }
-    EXPECT_EQ(rows, j["haptic_ticks"].get<int>());
+    // (whole_rows: the data rows, -2 if one has not the header's columns)
+    EXPECT_EQ(videt::test::whole_rows((rec / "frames.csv").string()), 4);
+    EXPECT_EQ(videt::test::read_text(rec / "trace.csv").rfind("t_s,x_mm,y_mm,z_mm,proxy_x_mm", 0), 0u);
+    EXPECT_EQ(videt::test::whole_rows((rec / "trace.csv").string()), j["haptic_ticks"].get<long long>());
     std::ifstream metrics(rec / "metrics.json");
     EXPECT_EQ(nlohmann::json::parse(metrics)["frames"], 4);
     fs::remove_all(d);
