@@ -12,6 +12,7 @@ add_executable(videt_cli
   run.cpp
   explore.cpp
   stop_signals.cpp
+  serve.cpp
 )
 set_target_properties(videt_cli PROPERTIES OUTPUT_NAME videt RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(videt_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -23,6 +24,13 @@ target_link_libraries(videt_cli PRIVATE videt videt_eval_report CLI11::CLI11 nlo
 if(VIDET_HAVE_OPENCV)
   target_link_libraries(videt_cli PRIVATE videt_opencv)
   target_compile_definitions(videt_cli PRIVATE VIDET_HAVE_OPENCV=1)
+endif()
+
+# The live viewer: `--serve` on run and demo, and `videt view`.
+if(VIDET_HAVE_VIEWER)
+  target_sources(videt_cli PRIVATE view.cpp)
+  target_link_libraries(videt_cli PRIVATE videt_viewer)
+  target_compile_definitions(videt_cli PRIVATE VIDET_HAVE_VIEWER=1)
 endif()
 
 # OpenCV baselines (docs/stereo.md): a separate tool, so the core library and `videt` never link OpenCV.

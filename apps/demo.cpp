@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "serve.hpp"
 #include "image/atomic_file.hpp"
 #include "image/output_set.hpp"
 #include "stop_signals.hpp"
@@ -31,6 +32,7 @@ struct DemoOptions {
     std::string out = "videt-demo";
     double seconds = 10.0;
     bool json = false;
+    ServeOptions serve;
 };
 
 // What the recorder fills while the run goes (live) and the pictures, model and plot made at the
@@ -83,11 +85,14 @@ int run_demo(const DemoOptions& o) {
     po.record_dir = o.out;
     po.record_every = 30;  // one disparity frame a second (disparity/frame_NNNNNN.pfm)
     po.status = ::isatty(2) ? stderr : nullptr;
+    ServedViewer viewer(o.serve, "demo");
+    viewer.attach(po);
     // SIGINT or SIGTERM ends the run early: the recording is whole up to there, and the final
     // files show the last frame VSA took.
     StopSignals stop;
     po.stop = stop.flag();
-    const pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
+    pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
+    viewer.fill(r.metrics);
     const pipeline::PipelineMetrics& m = r.metrics;
     if (m.end_reason == "error") throw Error(m.error);
     const bool interrupted = m.end_reason == "interrupted";
@@ -130,6 +135,7 @@ void add_demo_command(CLI::App& app, Action& action) {
     cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
     cmd->add_option("--seconds", o->seconds, "Run length, s")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the metrics as JSON");
+    add_serve_options(cmd, o->serve);
     cmd->callback([o, &action] { action = [o] { return run_demo(*o); }; });
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "serve.hpp"
 #include "image/output_set.hpp"
 #include "stop_signals.hpp"
 #include "videt/error.hpp"
@@ -41,6 +42,7 @@ struct RunOptions {
     bool no_pin = false;
     bool no_realtime_priority = false;
     double spin_us = 850.0;
+    ServeOptions serve;
 };
 
 void print_summary(const pipeline::PipelineMetrics& m) {
@@ -125,10 +127,13 @@ int run(const RunOptions& o) {
     po.haptic_spin_s = o.spin_us * 1e-6;
     po.status = !o.simulated && ::isatty(2) ? stderr : nullptr;
     const auto source = pipeline::open_source(o.source, so);
+    ServedViewer viewer(o.serve, "run");
+    viewer.attach(po);
 
     const StopSignals stop;
     po.stop = stop.flag();
-    const pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
+    pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
+    viewer.fill(r.metrics);
 
     const pipeline::PipelineMetrics& m = r.metrics;
     if (o.json)
@@ -180,6 +185,7 @@ void add_run_command(CLI::App& app, Action& action) {
                     "The haptic thread spins this long before each deadline (at most 90% of the period), us")
         ->capture_default_str();
     cmd->add_flag("--no-realtime-priority", o->no_realtime_priority, "Do not ask for SCHED_FIFO");
+    add_serve_options(cmd, o->serve);
     cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

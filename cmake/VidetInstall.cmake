@@ -11,10 +11,12 @@ set(VIDET_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/videt" CACHE STRING
 # Headers: the whole include/videt tree as it is (never a list of files). The OpenCV adapter's
 # header only where its library is built.
 if(VIDET_HAVE_OPENCV)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/videt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/videt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN viewer EXCLUDE)
 else()
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/videt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN opencv EXCLUDE)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/videt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN opencv EXCLUDE
+          PATTERN viewer EXCLUDE)
 endif()
+# (The live viewer's headers stay out: its library is the `videt` command's, not installed.)
 
 # A sanitized static library needs the sanitizer runtimes wherever it is linked.
 if(VIDET_SANITIZE)

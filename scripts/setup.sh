@@ -14,6 +14,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev universal-ctags
   # OpenCV adapter, baseline comparison and benchmarks (the core library never links it)
   libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
+  # the live viewer (docs/viewer.md): HTTP + WebSocket server, frame compression, the page's
+  # three.js; Chromium runs the viewer's browser test (tests/browser)
+  libcivetweb-dev zlib1g-dev libjs-three chromium
   # independent readers the relief export tests run: ADMesh (STL), tovrmlx3d (VRML), tinyobjloader (OBJ)
   admesh view3dscene libtinyobjloader-dev
 )
@@ -45,5 +48,5 @@ if [ ! -f tools/gltf/node_modules/gltf-validator/package.json ]; then
 fi
 # --- end relief block ---
 
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIDET_OPENCV=ON -DVIDET_REQUIRE_TEST_TOOLS=ON >/dev/null
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIDET_OPENCV=ON -DVIDET_VIEWER=ON -DVIDET_REQUIRE_TEST_TOOLS=ON >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"

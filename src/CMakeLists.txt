@@ -90,3 +90,21 @@ if(VIDET_HAVE_OPENCV)
   target_link_libraries(videt_opencv PUBLIC videt PRIVATE ${OpenCV_LIBS})
   target_include_directories(videt_opencv SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()
+
+# The live viewer (docs/viewer.md): its server and messages, and the page's files copied into
+# share/videt/viewer beside the `videt` program, where the server reads them (viewer_assets_dir).
+if(VIDET_HAVE_VIEWER)
+  add_library(videt_viewer STATIC viewer/messages.cpp viewer/server.cpp viewer/live_viewer.cpp viewer/replay.cpp)
+  target_link_libraries(videt_viewer PUBLIC videt PRIVATE videt_civetweb ZLIB::ZLIB nlohmann_json::nlohmann_json)
+  target_include_directories(videt_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set(viewer_files ${PROJECT_SOURCE_DIR}/web/index.html ${PROJECT_SOURCE_DIR}/web/viewer.js
+      ${PROJECT_SOURCE_DIR}/web/viewer.css ${VIDET_THREE_JS} ${VIDET_ORBIT_CONTROLS_JS})
+  set(viewer_dir ${PROJECT_BINARY_DIR}/share/videt/viewer)
+  add_custom_command(OUTPUT ${viewer_dir}/index.html
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${viewer_dir}
+    COMMAND ${CMAKE_COMMAND} -E copy ${viewer_files} ${viewer_dir}/
+    DEPENDS ${viewer_files} COMMENT "The viewer's page into share/videt/viewer")
+  add_custom_target(videt_viewer_page ALL DEPENDS ${viewer_dir}/index.html)
+  add_dependencies(videt_viewer videt_viewer_page)
+  install(FILES ${viewer_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/videt/viewer)
+endif()

@@ -22,7 +22,7 @@ std::unique_ptr<haptics::HapticSession> make_session(const PipelineOptions& o, c
 
 HapticSide::HapticSide(const PipelineOptions& o, LatestValue<ReliefSlot>& reliefs, const haptics::ExplorationPath& path,
                        std::int64_t planned_ticks)
-    : session_(make_session(o, path, planned_ticks)), reliefs_(reliefs), latency_ms_(0.01, 200000) {}
+    : session_(make_session(o, path, planned_ticks)), reliefs_(reliefs), steering_(o.steering), latency_ms_(0.01, 200000) {}
 
 void HapticSide::tick(double clock_s, haptics::TraceRow& row) {
     if (reliefs_.refresh()) {
@@ -32,6 +32,7 @@ void HapticSide::tick(double clock_s, haptics::TraceRow& row) {
         latency_ms_.add(latency_ms);
         last_latency_ms_.store(latency_ms, std::memory_order_relaxed);
     }
+    if (steering_ && steering_->refresh()) session_->steer(steering_->current());
     session_->tick(row);
 }
 

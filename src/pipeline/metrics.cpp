@@ -76,6 +76,17 @@ std::string PipelineMetrics::to_json(int indent) const {
         {"bad_1px_share_mean", bad_1px_share_mean},
     };
     if (!error.empty()) j["error"] = error;
+    if (!viewer_url.empty()) {
+        j["viewer_url"] = viewer_url;
+        j["viewer_clients_max"] = viewer_clients_max;
+        j["viewer_frames_sent"] = viewer_frames_sent;
+        j["viewer_frames_dropped"] = viewer_frames_dropped;
+        j["viewer_bytes_sent"] = viewer_bytes_sent;
+        j["viewer_control_accepted"] = viewer_control_accepted;
+        j["viewer_control_rejected"] = viewer_control_rejected;
+        j["viewer_encode_ms_mean"] = viewer_encode_ms_mean;
+        j["viewer_encode_cpu_ms_mean"] = viewer_encode_cpu_ms_mean;
+    }
     return j.dump(indent);
 }
 

@@ -110,6 +110,7 @@ PipelineResult run_simulated(StereoSource& source, const PipelineOptions& o, Pip
             if (m.end_reason != "time") break;
             haptic.tick(t, row);
             if (recorder) recorder->trace_row(row);
+            if (o.view && k % kLiveViewTickStride == 0) o.view->haptic(row);
         }
     } catch (const Error& e) {
         m.end_reason = "error";
@@ -142,8 +143,19 @@ PipelineResult run_pipeline(StereoSource& source, const PipelineOptions& o) {
     check_workspace(o, path);
     std::unique_ptr<Recorder> recorder;
     if (!o.record_dir.empty()) recorder = std::make_unique<Recorder>(o.record_dir, o.device.wire_count);
-    if (o.clock == ClockMode::simulated) return run_simulated(source, o, std::move(m), path, recorder.get());
-    return run_real_time(source, o, std::move(m), path, recorder.get());
+    if (o.view) {
+        LiveRunInfo info;
+        info.device = &o.device;
+        info.relief_width_mm = shape.extent_x_mm();
+        info.relief_height_mm = o.relief.height_mm;
+        info.duration_s = o.seconds;
+        info.simulated_user = o.hardware == nullptr;
+        o.view->begin(info);
+    }
+    PipelineResult r = o.clock == ClockMode::simulated ? run_simulated(source, o, std::move(m), path, recorder.get())
+                                                       : run_real_time(source, o, std::move(m), path, recorder.get());
+    if (o.view) o.view->end(r.metrics);
+    return r;
 }
 
 }  // namespace videt::pipeline

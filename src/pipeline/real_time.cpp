@@ -137,7 +137,7 @@ public:
 
     std::string run() {
         MonotonicClock clock;
-        double next_status = origin_ + 0.25, next_metrics = origin_ + 1.0;
+        double next_status = origin_ + 0.25, next_metrics = origin_ + 1.0, next_view = origin_ + 0.25;
         for (;;) {
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
             const double t = clock.now_s();
@@ -151,6 +151,10 @@ public:
                 std::fflush(o_.status);
                 next_status += 0.25;
             }
+            if (o_.view && t >= next_view) {
+                o_.view->metrics(live(t - origin_));
+                next_view += 0.25;
+            }
             if (recorder_ && t >= next_metrics) {
                 recorder_->metrics(live(t - origin_));
                 next_metrics += 1.0;
@@ -161,6 +165,7 @@ public:
     void drain() {
         ring_.drain([&](const haptics::TraceRow& row) {
             if (recorder_) recorder_->trace_row(row);
+            if (o_.view && trace_rows_ % kLiveViewTickStride == 0) o_.view->haptic(row);
             ++trace_rows_;
         });
         if (recorder_) recorder_->flush();

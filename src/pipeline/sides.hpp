@@ -60,6 +60,8 @@ private:
     Recorder* recorder_;
     int record_every_;
     double origin_s_;
+    LiveView* view_;
+    int max_disparity_px_;
     std::int64_t frames_ = 0, reliefs_unused_ = 0, scored_ = 0;
     std::vector<double> stereo_ms_;
     double relief_ms_sum_ = 0.0, relief_ms_max_ = 0.0, bad_sum_ = 0.0;
@@ -84,6 +86,7 @@ public:
 private:
     std::unique_ptr<haptics::HapticSession> session_;
     LatestValue<ReliefSlot>& reliefs_;
+    haptics::SteeringInput* steering_;
     FixedHistogram latency_ms_;
     std::atomic<double> last_latency_ms_{0.0};
 };

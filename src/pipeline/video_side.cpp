@@ -56,7 +56,9 @@ VideoSide::VideoSide(const PipelineOptions& o, int width, int height, LatestValu
       reliefs_(reliefs),
       recorder_(recorder),
       record_every_(o.record_every),
-      origin_s_(clock_origin_s) {
+      origin_s_(clock_origin_s),
+      view_(o.view),
+      max_disparity_px_(o.stereo.max_disparity) {
     stereo_ms_.reserve(1 << 16);
 }
 
@@ -70,6 +72,10 @@ void VideoSide::process(const FrameSlot& f) {
     r.frame = f.frame.index;
     const double t2 = clock_now_s();
     if (reliefs_.publish()) ++reliefs_unused_;
+    // The viewer copies what it shows from the published slot, which only this thread rebuilds.
+    if (view_)
+        view_->frame({f.frame.index, f.capture_s - origin_s_, &f.frame.left, &result_.disparity, r.model.get(),
+                      static_cast<float>(max_disparity_px_)});
     if (frames_ == 0) first_capture_s_ = f.capture_s;
     last_capture_s_ = f.capture_s;
     ++frames_;

@@ -87,6 +87,14 @@ struct PipelineMetrics {
     // Ground truth (synthetic sources): bad > 1 px of the dense map, mean over the frames scored.
     std::int64_t frames_scored = 0;
     double bad_1px_share_mean = 0.0;
+    // The live viewer (`--serve`; in the JSON only with one): its URL; the most pages at once;
+    // messages of every kind sent over all clients, and those a slow client never got (replaced
+    // by newer ones); bytes sent; control messages taken and refused; the time and the CPU time
+    // the encoder spent per stereo frame, ms.
+    std::string viewer_url;
+    std::int64_t viewer_clients_max = 0, viewer_frames_sent = 0, viewer_frames_dropped = 0, viewer_bytes_sent = 0;
+    std::int64_t viewer_control_accepted = 0, viewer_control_rejected = 0;
+    double viewer_encode_ms_mean = 0.0, viewer_encode_cpu_ms_mean = 0.0;
 
     std::string to_json(int indent = 2) const;
     // One line for a terminal, from the counters kept live during a run (seconds, stereo_fps,

@@ -29,6 +29,8 @@
 #include "videt/haptics/session/haptic_session.hpp"
 #include "videt/haptics/session/trace.hpp"
 #include "videt/haptics/user/virtual_user.hpp"
+#include "videt/haptics/user/steering.hpp"
+#include "videt/pipeline/live_view.hpp"
 #include "videt/pipeline/metrics.hpp"
 #include "videt/pipeline/source.hpp"
 #include "videt/relief/relief_model.hpp"
@@ -74,6 +76,12 @@ struct PipelineOptions {
     std::FILE* status = nullptr;               // live status line (a terminal), null: none
     const std::atomic<bool>* stop = nullptr;   // set (by a signal handler) to end the run early
     int plot_every_ticks = 2;        // keep one trace row in this many for plots (more for long runs)
+    // A live viewer (live_view.hpp), told about every frame, the haptic state and the metrics as
+    // the run goes; not owned, null: none.
+    LiveView* view = nullptr;
+    // Steering of the virtual user's hand from outside (the viewer), read by the haptic loop
+    // every tick; not owned, null: none.
+    haptics::SteeringInput* steering = nullptr;
 };
 
 // The virtual user's finger starts this far above the relief's top, mm.

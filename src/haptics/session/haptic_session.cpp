@@ -77,6 +77,15 @@ void HapticSession::tick(TraceRow& row) {
     if (simulated_) step_plant();
 }
 
+bool HapticSession::steer(const SteeringCommand& command) {
+    if (!simulated_) return false;
+    const Vec2 target(command.x_mm, command.y_mm);
+    simulated_->user.steer(command.active ? &target : nullptr);
+    return true;
+}
+
+bool HapticSession::steered() const { return simulated_ && simulated_->user.steered(); }
+
 void HapticSession::record(const Vec3& truth_mm, const Vec3& applied_force_n, TraceRow& row) {
     const HapticTick& t = tick_;
     const Surface* surface = controller_.surface();
@@ -140,6 +149,7 @@ void HapticSession::record(const Vec3& truth_mm, const Vec3& applied_force_n, Tr
         row.torque_nm[w] = w < n ? t.torque_nm[w] : 0.0;
     }
     row.safety_hold = t.safety_hold;
+    row.steered = simulated_ && simulated_->user.steered();
     history_.add(ticks_, row);
     ++ticks_;
     ticks_shared_.store(ticks_, std::memory_order_relaxed);

@@ -13,6 +13,9 @@ void VirtualUserParams::validate() const {
     if (!(speed_mm_s >= 0.0 && speed_mm_s <= kMaxHandSpeedMmS))
         throw ParameterError("VirtualUserParams::speed_mm_s",
                              "must be in [0, " + std::to_string(static_cast<int>(kMaxHandSpeedMmS)) + "] mm/s");
+    if (!(steer_speed_mm_s > 0.0 && steer_speed_mm_s <= kMaxHandSpeedMmS))
+        throw ParameterError("VirtualUserParams::steer_speed_mm_s",
+                             "must be in (0, " + std::to_string(static_cast<int>(kMaxHandSpeedMmS)) + "] mm/s");
 }
 namespace {
 
@@ -46,6 +49,40 @@ void VirtualUser::reset(double start_z_mm, const Vec3& initial_device_force_n) {
     rested_ = false;
     settled_s_ = last_push_n_ = 0.0;
     last_dir_ = path_.direction(0.0);
+    hand_mode_ = HandMode::path;
+    hand_xy_ = p;
+    steer_target_ = p;
+    steer_dir_ = last_dir_;
+}
+
+void VirtualUser::steer(const Vec2* target_mm) {
+    if (target_mm) {
+        if (!target_mm->allFinite()) return;
+        if (hand_mode_ == HandMode::path) {
+            hand_xy_ = Vec2(hand_.x(), hand_.y());
+            reflex_ = Reflex::follow;  // whatever the reflex was doing, the person's hand now leads
+            armed_ = false;
+        }
+        hand_mode_ = HandMode::steered;
+        steer_target_ = *target_mm;
+    } else if (hand_mode_ == HandMode::steered) {
+        hand_mode_ = HandMode::returning;
+    }
+}
+
+void VirtualUser::move_steered_hand(double dt_s, Vec2& hand_v) {
+    const Vec2 goal = hand_mode_ == HandMode::steered ? steer_target_ : path_.at(travelled_mm_);
+    const Vec2 to_goal = goal - hand_xy_;
+    const double distance = to_goal.norm(), reach = params_.steer_speed_mm_s * dt_s;
+    if (distance <= reach) {
+        hand_v = dt_s > 0.0 ? Vec2(to_goal / dt_s) : Vec2::Zero();
+        hand_xy_ = goal;
+        if (hand_mode_ == HandMode::returning) hand_mode_ = HandMode::path;
+    } else {
+        steer_dir_ = to_goal / distance;
+        hand_v = params_.steer_speed_mm_s * steer_dir_;
+        hand_xy_ += reach * steer_dir_;
+    }
 }
 
 double VirtualUser::hand_speed(const Vec2& dir, const Vec2& hand_xy, double dt_s) {
@@ -119,10 +156,13 @@ double VirtualUser::hand_speed(const Vec2& dir, const Vec2& hand_xy, double dt_s
 void VirtualUser::step(double dt_s, const Vec3& device_force_n) {
     const VirtualUserParams& q = params_;
     const bool hold = time_s_ < q.hold_s;
-    // Hand point: still while holding, then along the path at the steady speed.
-    const Vec2 hand_xy = path_.at(travelled_mm_);
+    // Hand point: still while holding, then along the path at the steady speed (or where the
+    // person steering it takes it).
+    const bool steering = hand_mode_ != HandMode::path && !hold;
     Vec2 hand_v = Vec2::Zero();
-    if (!hold) {
+    if (steering) move_steered_hand(dt_s, hand_v);
+    const Vec2 hand_xy = steering ? hand_xy_ : path_.at(travelled_mm_);
+    if (!hold && !steering) {
         const Vec2 dir = path_.direction(travelled_mm_);
         const double v = std::max(hand_speed(dir, hand_xy, dt_s), -travelled_mm_ / dt_s);
         hand_v = v * dir;
@@ -163,7 +203,7 @@ void VirtualUser::step(double dt_s, const Vec3& device_force_n) {
         } else {
             // Vertical force regulation: the push (downward spring load) tracks the wanted push,
             // which gives way to a lift when the finger meets resistance along its way.
-            const Vec2 dir = path_.direction(travelled_mm_);
+            const Vec2 dir = steering ? steer_dir_ : path_.direction(travelled_mm_);
             const double resistance = dir.x() * spring.x() + dir.y() * spring.y();
             push_wanted_ = q.push_n - q.lift_gain * std::max(0.0, resistance - q.lift_threshold_n);
             // It rises faster than regulation_speed_mm_s only as far as the finger itself is pushed

@@ -19,6 +19,7 @@
 #include "videt/haptics/device/wire_device_config.hpp"
 #include "videt/haptics/session/trace.hpp"
 #include "videt/haptics/user/exploration_path.hpp"
+#include "videt/haptics/user/steering.hpp"
 #include "videt/haptics/user/virtual_user.hpp"
 
 namespace videt::haptics {
@@ -98,6 +99,12 @@ public:
     // One controller tick on the device, its row, then (simulated) the plant until the next tick.
     // Throws videt::Error if the simulated plant goes non-finite (the run must stop).
     void tick(TraceRow& row);
+
+    // Steering (the live viewer): the virtual user's hand goes to command's point while it is
+    // active, back to its path when not. Returns false (and does nothing) on a real device,
+    // which has no virtual user. No allocation: the haptic loop calls it.
+    bool steer(const SteeringCommand& command);
+    bool steered() const;
 
     SessionStatistics statistics() const;
     const TraceHistory& history() const { return history_; }

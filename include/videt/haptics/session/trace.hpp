@@ -32,6 +32,7 @@ struct TraceRow {
     double tension_n[kMaxWires] = {};
     double torque_nm[kMaxWires] = {};
     bool safety_hold = false;
+    bool steered = false;  // the virtual user's hand was steered from the live viewer (not in the CSV)
 };
 
 // The CSV header line (without newline) for a device of `wires` wires.

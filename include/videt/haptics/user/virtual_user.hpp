@@ -65,8 +65,11 @@ struct VirtualUserParams {
     double cross_speed_ratio = 0.7;     // share of the speed while going over
     double clear_mm = 0.5;              // past where it stopped: over the obstacle
     double max_lift_mm = 60.0;          // the most it lifts above where it first bumped
-    // Throws videt::ParameterError naming VirtualUserParams::speed_mm_s unless it is in
-    // [0, kMaxHandSpeedMmS].
+    // Steered from outside (the live viewer's mouse, steer()): the hand goes to the given point
+    // at most this fast, and back to its path at the same speed when let go.
+    double steer_speed_mm_s = 60.0;
+    // Throws videt::ParameterError naming VirtualUserParams::speed_mm_s (or steer_speed_mm_s)
+    // unless it is in [0, kMaxHandSpeedMmS].
     void validate() const;
 };
 
@@ -100,9 +103,20 @@ public:
     long long bumps() const { return bumps_; }  // lifts the reflex has made so far
     const VirtualUserParams& params() const { return params_; }
 
+    // Steering (a sighted person moving the finger from the live viewer): with a target, the
+    // hand leaves its path and goes to target_mm (x, y) at steer_speed_mm_s, pressing on the
+    // surface as it does on the path (the wall reflex rests); without one, it goes back to
+    // where it left the path at the same speed and then follows the path on. Never steered, the
+    // user moves exactly as before.
+    void steer(const Vec2* target_mm);
+    bool steered() const { return hand_mode_ == HandMode::steered; }
+
 private:
     // The hand's speed along the path now (negative: drawing back); runs the wall reflex.
     double hand_speed(const Vec2& dir, const Vec2& hand_xy, double dt_s);
+    // Steered or returning: moves hand_xy_ toward its goal; the hand's velocity into hand_v.
+    void move_steered_hand(double dt_s, Vec2& hand_v);
+    enum class HandMode { path, steered, returning };
     VirtualUserParams params_;
     const ExplorationPath& path_;
     Vec3 position_ = Vec3::Zero(), velocity_ = Vec3::Zero();
@@ -128,6 +142,11 @@ private:
     double settled_s_ = 0.0;           // how long the finger has rested on the surface and moved on
     double last_push_n_ = 0.0;         // the arm's push at the last step
     Vec2 last_dir_ = Vec2::UnitX();     // the path's direction at the last step
+    // Steering.
+    HandMode hand_mode_ = HandMode::path;
+    Vec2 hand_xy_ = Vec2::Zero();       // the hand's (x, y) while steered or returning
+    Vec2 steer_target_ = Vec2::Zero();
+    Vec2 steer_dir_ = Vec2::UnitX();    // the steered hand's direction of travel (its resistance)
 };
 
 }  // namespace videt::haptics

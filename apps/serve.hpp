@@ -1,0 +1,36 @@
+#pragma once
+// `--serve [ADDR:]PORT` and `--allow-control` for the commands that run the pipeline (run, demo):
+// the live viewer (docs/viewer.md) started before the run, its URL on stderr, its counters in the
+// metrics. A videt built without the viewer refuses --serve with one line saying so.
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <string>
+
+#include "videt/pipeline/pipeline.hpp"
+
+namespace videt::cli {
+
+struct ServeOptions {
+    std::string listen;          // empty: no viewer
+    bool allow_control = false;
+};
+
+void add_serve_options(CLI::App* command, ServeOptions& options);
+
+// The viewer of one run: plugged into the pipeline's options, its counters into the metrics.
+class ServedViewer {
+public:
+    // Starts it when options.listen is set (else a no-op); prints "videt COMMAND: viewer at URL"
+    // on stderr. Throws videt::Error (a port in use, a bad address, a missing page file).
+    ServedViewer(const ServeOptions& options, const char* command);
+    ~ServedViewer();
+    void attach(pipeline::PipelineOptions& options);  // view and steering
+    void fill(pipeline::PipelineMetrics& metrics) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace videt::cli

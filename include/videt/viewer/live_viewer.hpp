@@ -1,0 +1,101 @@
+#pragma once
+// LiveViewer: the pipeline's LiveView served to web pages (docs/viewer.md). The video thread's
+// frame() only samples the frame into a free slot of a latest-wins buffer; the haptic rows and
+// the metrics come from the pipeline's calling thread into a short queue; a thread of the
+// viewer's own encodes them and offers them to every page (ViewerServer: a slow page drops
+// messages, it never holds anyone up). Control messages from the pages are checked here: they
+// steer the virtual user's hand (SteeringInput, read by the haptic loop) only with
+// allow_control, or drive a replay's timeline.
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "videt/haptics/user/steering.hpp"
+#include "videt/pipeline/latest.hpp"
+#include "videt/pipeline/live_view.hpp"
+#include "videt/viewer/messages.hpp"
+#include "videt/viewer/server.hpp"
+
+namespace videt::viewer {
+
+struct LiveViewerOptions {
+    ServerOptions server;
+    bool allow_control = false;  // pages may take the finger (--allow-control)
+    bool replay = false;         // a recording played back (ReplayPlayer drives it)
+    int deflate_level = 1;       // zlib level of frame messages (0: none)
+};
+
+class LiveViewer final : public pipeline::LiveView {
+public:
+    // Starts the server (throws videt::Error as ViewerServer does). `steering` (not owned) is
+    // what take / move / release drive; null: they are refused.
+    LiveViewer(const LiveViewerOptions& options, haptics::SteeringInput* steering);
+    ~LiveViewer() override;
+
+    std::string url() const { return server_->url(); }
+
+    void begin(const pipeline::LiveRunInfo& run) override;
+    void frame(const pipeline::LiveFrame& frame) override;
+    void haptic(const haptics::TraceRow& row) override;
+    void metrics(const pipeline::PipelineMetrics& live) override;
+    void end(const pipeline::PipelineMetrics& final_metrics) override;
+
+    // Replay: seek / play / pause from a page go to `handler` (on that page's thread), and the
+    // timeline's state goes out to every page.
+    void set_replay_handler(std::function<void(const ControlMessage&)> handler);
+    void replay_status(double t_s, double duration_s, bool playing);
+    // Replay: the recording's metrics.json (compact JSON), sent to the pages as metrics.
+    void recorded_metrics(const std::string& json);
+
+    // The viewer's counters into m (viewer_url and the viewer_* fields).
+    void fill(pipeline::PipelineMetrics& m) const;
+
+private:
+    void encode_loop();
+    void encode_frame_now();
+    std::optional<std::string> api(const std::string& path, const std::string& query);
+    void on_text(std::uint64_t client, std::string_view text);
+    void reject(std::uint64_t client, const std::string& reason);
+    std::string state_json();
+
+    LiveViewerOptions options_;
+    haptics::SteeringInput* steering_;
+    int wires_ = 0;
+    double haptic_rate_hz_ = 0.0;
+    haptics::WireDeviceConfig device_;
+    bool simulated_user_ = true;
+
+    // Video thread → encoder.
+    pipeline::LatestValue<FrameSnapshot> snapshots_;
+    // Calling thread → encoder (and the control handlers' view of the newest row).
+    std::mutex pending_mutex_;
+    std::condition_variable pending_wake_;
+    std::vector<haptics::TraceRow> pending_haptic_;
+    std::string pending_metrics_;
+    bool have_row_ = false;
+    haptics::TraceRow last_row_;
+    bool stop_ = false;
+    // The newest frames sent, for /api/relief (encoder writes, page threads read).
+    mutable std::mutex kept_mutex_;
+    std::deque<std::shared_ptr<const FrameSnapshot>> kept_;
+    std::int64_t frames_encoded_ = 0;
+    double encode_ms_sum_ = 0.0, encode_cpu_ms_sum_ = 0.0;
+    std::atomic<std::uint32_t> sequence_[kMessageKinds] = {};  // per kind (any thread)
+    std::atomic<std::int64_t> control_accepted_{0}, control_rejected_{0};
+    std::function<void(const ControlMessage&)> replay_handler_;
+    std::mutex replay_mutex_;
+
+    std::thread encoder_;
+    std::unique_ptr<ViewerServer> server_;
+};
+
+// How many of the newest frames /api/relief can answer for.
+inline constexpr std::size_t kKeptFrames = 32;
+
+}  // namespace videt::viewer

@@ -1,0 +1,270 @@
+// The live viewer: frames sampled on the video thread, encoded and sent from the viewer's own
+// thread; /api/state and /api/relief; control messages checked (live_viewer.hpp).
+#include "videt/viewer/live_viewer.hpp"
+
+#include <civetweb.h>
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace videt::viewer {
+namespace {
+
+double cpu_now_ms() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+double wall_now_ms() {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The haptic rows waiting for the encoder before the oldest are dropped (simulated runs go
+// faster than real time; a page shows the newest).
+constexpr std::size_t kMaxPendingRows = 256;
+
+std::optional<double> query_number(const std::string& query, const char* name) {
+    char value[64];
+    if (mg_get_var(query.c_str(), query.size(), name, value, sizeof value) <= 0) return std::nullopt;
+    char* end = nullptr;
+    const double v = std::strtod(value, &end);
+    if (end == value || *end != '\0' || !std::isfinite(v)) return std::nullopt;
+    return v;
+}
+
+}  // namespace
+
+LiveViewer::LiveViewer(const LiveViewerOptions& options, haptics::SteeringInput* steering)
+    : options_(options), steering_(steering) {
+    pending_haptic_.reserve(kMaxPendingRows);
+    server_ = std::make_unique<ViewerServer>(
+        options.server, [this](std::uint64_t client, std::string_view text) { on_text(client, text); },
+        [this](const std::string& path, const std::string& query) { return api(path, query); });
+    encoder_ = std::thread([this] { encode_loop(); });
+}
+
+LiveViewer::~LiveViewer() {
+    {
+        const std::lock_guard lock(pending_mutex_);
+        stop_ = true;
+    }
+    pending_wake_.notify_one();
+    encoder_.join();
+    server_.reset();  // its page threads call back into this object: it goes first
+}
+
+void LiveViewer::begin(const pipeline::LiveRunInfo& run) {
+    device_ = *run.device;
+    wires_ = device_.wire_count;
+    haptic_rate_hz_ = device_.control_rate_hz;
+    simulated_user_ = run.simulated_user;
+    const std::string hello = hello_json(run, options_.replay, options_.allow_control && steering_ != nullptr,
+                                         device_.control_rate_hz);
+    server_->set_hello(std::make_shared<const std::vector<std::uint8_t>>(
+        encode_json(MessageKind::hello, hello, sequence_[static_cast<int>(MessageKind::hello)]++)));
+}
+
+void LiveViewer::frame(const pipeline::LiveFrame& frame) {
+    snapshot_frame(frame, snapshots_.write_slot());
+    snapshots_.publish();
+    pending_wake_.notify_one();
+}
+
+void LiveViewer::haptic(const haptics::TraceRow& row) {
+    const std::lock_guard lock(pending_mutex_);
+    if (pending_haptic_.size() >= kMaxPendingRows) pending_haptic_.erase(pending_haptic_.begin());
+    pending_haptic_.push_back(row);
+    last_row_ = row;
+    have_row_ = true;
+}
+
+void LiveViewer::metrics(const pipeline::PipelineMetrics& live) {
+    pipeline::PipelineMetrics m = live;
+    fill(m);
+    std::string json = m.to_json(-1);
+    const std::lock_guard lock(pending_mutex_);
+    pending_metrics_ = std::move(json);
+}
+
+void LiveViewer::end(const pipeline::PipelineMetrics& final_metrics) { metrics(final_metrics); }
+
+void LiveViewer::encode_frame_now() {
+    const double wall0 = wall_now_ms(), cpu0 = cpu_now_ms();
+    const FrameSnapshot& s = snapshots_.read_slot();
+    auto message = std::make_shared<const std::vector<std::uint8_t>>(
+        encode_frame(s, sequence_[static_cast<int>(MessageKind::frame)]++, options_.deflate_level));
+    const double wall1 = wall_now_ms(), cpu1 = cpu_now_ms();
+    auto kept = std::make_shared<FrameSnapshot>();
+    kept->index = s.index;
+    kept->capture_s = s.capture_s;
+    kept->relief_columns = s.relief_columns;
+    kept->relief_rows = s.relief_rows;
+    kept->relief_spacing_mm = s.relief_spacing_mm;
+    kept->height_per_unit_mm = s.height_per_unit_mm;
+    kept->relief = s.relief;
+    {
+        const std::lock_guard lock(kept_mutex_);
+        kept_.push_back(std::move(kept));
+        if (kept_.size() > kKeptFrames) kept_.pop_front();
+        ++frames_encoded_;
+        encode_ms_sum_ += wall1 - wall0;
+        encode_cpu_ms_sum_ += cpu1 - cpu0;
+    }
+    server_->broadcast(MessageKind::frame, message);
+}
+
+void LiveViewer::encode_loop() {
+    lower_thread_priority();
+    std::vector<haptics::TraceRow> rows;
+    rows.reserve(kMaxPendingRows);
+    std::string metrics_json;
+    for (;;) {
+        {
+            std::unique_lock lock(pending_mutex_);
+            // Woken by a frame, or every 16 ms for the haptic rows (about 60 messages a second).
+            pending_wake_.wait_for(lock, std::chrono::milliseconds(16));
+            if (stop_) return;
+            rows.swap(pending_haptic_);
+            metrics_json.swap(pending_metrics_);
+            pending_metrics_.clear();
+        }
+        if (snapshots_.refresh()) encode_frame_now();
+        if (!rows.empty()) {
+            server_->broadcast(MessageKind::haptic,
+                               std::make_shared<const std::vector<std::uint8_t>>(encode_haptic(
+                                   rows, wires_, sequence_[static_cast<int>(MessageKind::haptic)]++)));
+            rows.clear();
+        }
+        if (!metrics_json.empty()) {
+            server_->broadcast(MessageKind::metrics,
+                               std::make_shared<const std::vector<std::uint8_t>>(encode_json(
+                                   MessageKind::metrics, metrics_json, sequence_[static_cast<int>(MessageKind::metrics)]++)));
+            metrics_json.clear();
+        }
+    }
+}
+
+void LiveViewer::set_replay_handler(std::function<void(const ControlMessage&)> handler) {
+    const std::lock_guard lock(replay_mutex_);
+    replay_handler_ = std::move(handler);
+}
+
+void LiveViewer::replay_status(double t_s, double duration_s, bool playing) {
+    const nlohmann::json j = {{"t_s", t_s}, {"duration_s", duration_s}, {"playing", playing}};
+    server_->broadcast(MessageKind::replay, std::make_shared<const std::vector<std::uint8_t>>(encode_json(
+                                                MessageKind::replay, j.dump(), sequence_[static_cast<int>(MessageKind::replay)]++)));
+}
+
+void LiveViewer::recorded_metrics(const std::string& json) {
+    {
+        const std::lock_guard lock(pending_mutex_);
+        pending_metrics_ = json;
+    }
+    pending_wake_.notify_one();
+}
+
+void LiveViewer::fill(pipeline::PipelineMetrics& m) const {
+    const ServerCounters c = server_->counters();
+    m.viewer_url = server_->url();
+    m.viewer_clients_max = c.clients_max;
+    m.viewer_frames_sent = c.frames_sent;
+    m.viewer_frames_dropped = c.frames_dropped;
+    m.viewer_bytes_sent = c.bytes_sent;
+    m.viewer_control_accepted = control_accepted_.load();
+    m.viewer_control_rejected = control_rejected_.load();
+    const std::lock_guard lock(kept_mutex_);
+    m.viewer_encode_ms_mean = frames_encoded_ ? encode_ms_sum_ / frames_encoded_ : 0.0;
+    m.viewer_encode_cpu_ms_mean = frames_encoded_ ? encode_cpu_ms_sum_ / frames_encoded_ : 0.0;
+}
+
+std::string LiveViewer::state_json() {
+    const ServerCounters c = server_->counters();
+    nlohmann::json j = {{"mode", options_.replay ? "replay" : "live"},
+                        {"clients", c.clients_now},
+                        {"clients_max", c.clients_max},
+                        {"frames_sent", c.frames_sent},
+                        {"frames_dropped", c.frames_dropped},
+                        {"messages_dropped", c.messages_dropped},
+                        {"bytes_sent", c.bytes_sent},
+                        {"control_accepted", control_accepted_.load()},
+                        {"control_rejected", control_rejected_.load()}};
+    {
+        const std::lock_guard lock(kept_mutex_);
+        j["frame"] = kept_.empty() ? -1 : kept_.back()->index;
+        j["frames_encoded"] = frames_encoded_;
+    }
+    const std::lock_guard lock(pending_mutex_);
+    if (have_row_) {
+        const haptics::TraceRow& r = last_row_;
+        j["haptic"] = {{"t_s", r.t_s},
+                       {"thimble_mm", {r.thimble_mm[0], r.thimble_mm[1], r.thimble_mm[2]}},
+                       {"contact", r.contact},
+                       {"steered", r.steered}};
+    }
+    return j.dump();
+}
+
+std::optional<std::string> LiveViewer::api(const std::string& path, const std::string& query) {
+    if (path == "/api/state") return state_json();
+    if (path != "/api/relief") return std::nullopt;
+    const auto frame = query_number(query, "frame"), x = query_number(query, "x_mm"), y = query_number(query, "y_mm");
+    if (!frame || !x || !y) return std::nullopt;
+    std::shared_ptr<const FrameSnapshot> held;
+    {
+        const std::lock_guard lock(kept_mutex_);
+        for (const auto& s : kept_)
+            if (static_cast<double>(s->index) == *frame) held = s;
+    }
+    if (!held) return std::nullopt;
+    const std::optional<double> h = held->height_at_mm(*x, *y);
+    if (!h) return std::nullopt;
+    return nlohmann::json({{"frame", held->index}, {"height_mm", *h}}).dump();
+}
+
+void LiveViewer::reject(std::uint64_t client, const std::string& reason) {
+    control_rejected_.fetch_add(1);
+    const std::string json = nlohmann::json({{"reason", reason}}).dump();
+    server_->send_to(client, MessageKind::rejected,
+                     std::make_shared<const std::vector<std::uint8_t>>(encode_json(
+                         MessageKind::rejected, json, sequence_[static_cast<int>(MessageKind::rejected)]++)));
+}
+
+void LiveViewer::on_text(std::uint64_t client, std::string_view text) {
+    const ControlParse parsed = parse_control(text);
+    if (!parsed.message) return reject(client, parsed.error);
+    const ControlMessage& m = *parsed.message;
+    using Type = ControlMessage::Type;
+    if (m.type == Type::seek || m.type == Type::play || m.type == Type::pause) {
+        const std::lock_guard lock(replay_mutex_);
+        if (!options_.replay || !replay_handler_) return reject(client, "seek, play and pause are for a replay (videt view)");
+        replay_handler_(m);
+        control_accepted_.fetch_add(1);
+        return;
+    }
+    if (options_.replay) return reject(client, "a replay has no finger to steer");
+    if (!options_.allow_control) return reject(client, "control is off: start videt with --allow-control");
+    if (!steering_ || !simulated_user_) return reject(client, "no virtual user to take the finger from (a real device)");
+    if (m.type == Type::release) {
+        steering_->release();
+    } else if (m.type == Type::take) {
+        haptics::TraceRow row;
+        {
+            const std::lock_guard lock(pending_mutex_);
+            if (!have_row_) return reject(client, "the haptic loop has not started yet");
+            row = last_row_;
+        }
+        steering_->steer_to(row.thimble_mm[0], row.thimble_mm[1]);  // the hand stays where the finger is
+    } else {
+        const haptics::Vec3& lo = device_.workspace_min_mm;
+        const haptics::Vec3& hi = device_.workspace_max_mm;
+        if (m.x_mm < lo.x() || m.x_mm > hi.x() || m.y_mm < lo.y() || m.y_mm > hi.y())
+            return reject(client, "move to (" + std::to_string(m.x_mm) + ", " + std::to_string(m.y_mm) +
+                                      ") mm: outside the device's workspace");
+        steering_->steer_to(m.x_mm, m.y_mm);
+    }
+    control_accepted_.fetch_add(1);
+}
+
+}  // namespace videt::viewer
