@@ -11,6 +11,7 @@
 
 #include "videt/haptics/session/explore_session.hpp"
 #include "videt/haptics/contact/surface.hpp"
+#include "videt/haptics/session/haptic_session.hpp"
 
 namespace videt::haptics {
 namespace {
@@ -101,6 +102,55 @@ TEST(VirtualUser, LowersTheFingerGently) {
         EXPECT_LT(r.metrics.max_penetration_mm, 1.0);
         EXPECT_TRUE(r.samples.back().contact);
     }
+}
+
+}  // namespace
+}  // namespace videt::haptics
+
+namespace videt::haptics {
+namespace {
+
+// Steering (the live viewer's mouse): the hand leaves the path for the point it is given, the
+// finger follows it there pressing on the surface, and when let go it goes back to the path and
+// on along it.
+TEST(Steering, TheFingerGoesWhereItIsSteeredInContactAndBackToThePathWhenLetGo) {
+    const ProfileSurface flat = ProfileSurface::step(1000.0, 5.0, 5.0);
+    const ExplorationPath path = ExplorationPath::line(Vec2(20, 60), Vec2(170, 60));
+    HapticSessionOptions o;
+    o.start_z_mm = 15.0;
+    o.surface = &flat;
+    HapticSession session(default_device_config("three-wire"), path, o);
+    TraceRow row;
+    const auto run_ticks = [&](int ticks) {
+        int contact = 0;
+        for (int k = 0; k < ticks; ++k) {
+            session.tick(row);
+            contact += row.contact;
+        }
+        return contact;
+    };
+    run_ticks(1500);  // the hold, then 1 s along the path
+    EXPECT_FALSE(session.steered());
+    ASSERT_TRUE(session.steer({true, 100.0, 100.0}));
+    // 60 mm/s over ~75 mm: there in ~1.3 s; 3 s lets the finger settle.
+    const int contact = run_ticks(3000);
+    EXPECT_TRUE(session.steered());
+    EXPECT_TRUE(row.steered);
+    EXPECT_NEAR(row.thimble_mm[0], 100.0, 2.0);
+    EXPECT_NEAR(row.thimble_mm[1], 100.0, 2.0);
+    EXPECT_TRUE(row.contact);
+    EXPECT_GT(contact, 2700) << "the steered finger kept pressing on the surface";
+    session.steer({false, 0.0, 0.0});
+    run_ticks(3000);
+    EXPECT_FALSE(session.steered());
+    EXPECT_FALSE(row.steered);
+    EXPECT_NEAR(row.thimble_mm[1], 60.0, 2.0) << "back on the path's line";
+    const double x_back = row.thimble_mm[0];
+    run_ticks(1000);
+    EXPECT_GT(row.thimble_mm[0], x_back + 20.0) << "and on along it (30 mm/s)";
+    // A target that is not finite leaves the hand where it is going.
+    ASSERT_TRUE(session.steer({true, std::nan(""), 0.0}));
+    EXPECT_FALSE(session.steered());
 }
 
 }  // namespace
