@@ -1,0 +1,90 @@
+// What the live viewer costs (docs/viewer.md, "Cost"): `videt run` on the synthetic scene for
+// SECONDS without the viewer, with it and no page, then with CLIENTS pages (raw WebSocket readers on loopback that read and
+// count every message, as light as a client can be, so that the numbers are the server's), and
+// the metrics side by side: bytes per second per client, the encoder's time and CPU time per
+// frame, capture → relief latency, the haptic loop's period deviation and overruns.
+// Usage: node bench/viewer_cost.mjs BUILD/videt [SECONDS=20] [CLIENTS=3]   (prints JSON)
+import { spawn } from 'node:child_process';
+import net from 'node:net';
+import crypto from 'node:crypto';
+
+const [videt, seconds = '20', clients = '3'] = process.argv.slice(2);
+if (!videt) {
+  console.error('usage: node bench/viewer_cost.mjs BUILD/videt [SECONDS] [CLIENTS]');
+  process.exit(2);
+}
+
+// A page that reads everything: the handshake, then WebSocket frames counted by kind.
+function reader(port) {
+  const counts = { bytes: 0, frames: 0, haptic: 0, metrics: 0 };
+  const socket = net.connect(port, '127.0.0.1');
+  let pending = Buffer.alloc(0), upgraded = false;
+  socket.on('connect', () => socket.write(
+    'GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n' +
+    `Sec-WebSocket-Key: ${crypto.randomBytes(16).toString('base64')}\r\nSec-WebSocket-Version: 13\r\n\r\n`));
+  socket.on('data', (chunk) => {
+    counts.bytes += chunk.length;
+    pending = Buffer.concat([pending, chunk]);
+    if (!upgraded) {
+      const end = pending.indexOf('\r\n\r\n');
+      if (end < 0) return;
+      upgraded = true;
+      pending = pending.subarray(end + 4);
+    }
+    for (;;) {
+      if (pending.length < 2) return;
+      let length = pending[1] & 0x7f, head = 2;
+      if (length === 126) { if (pending.length < 4) return; length = pending.readUInt16BE(2); head = 4; }
+      else if (length === 127) { if (pending.length < 10) return; length = Number(pending.readBigUInt64BE(2)); head = 10; }
+      if (pending.length < head + length) return;
+      const kind = (pending[0] & 0x0f) === 2 ? pending[head + 4] : 0;
+      if (kind === 2) counts.frames++; else if (kind === 3) counts.haptic++; else if (kind === 4) counts.metrics++;
+      pending = pending.subarray(head + length);
+    }
+  });
+  socket.on('error', () => {});
+  return { counts, socket };
+}
+
+// pages < 0: without --serve.
+function run(pages) {
+  return new Promise((resolve, reject) => {
+    const args = ['run', '--source', 'synthetic:person', '--seconds', seconds, '--json'];
+    if (pages >= 0) args.push('--serve', '127.0.0.1:0');
+    const child = spawn(videt, args, { stdio: ['ignore', 'pipe', 'pipe'] });
+    let out = '', err = '';
+    const readers = [];
+    child.stdout.on('data', (d) => { out += d; });
+    child.stderr.on('data', (d) => {
+      err += d;
+      const m = /viewer at http:\/\/127\.0\.0\.1:(\d+)\//.exec(err);
+      if (m && readers.length === 0) for (let i = 0; i < pages; i++) readers.push(reader(Number(m[1])));
+    });
+    child.on('exit', (code) => {
+      readers.forEach((r) => r.socket.destroy());
+      if (code !== 0) return reject(new Error(`videt run exited ${code}: ${err}`));
+      const m = JSON.parse(out);
+      resolve({
+        viewer: pages >= 0,
+        clients: Math.max(pages, 0),
+        bytes_per_s_per_client: pages > 0 ? readers.reduce((s, r) => s + r.counts.bytes, 0) / pages / m.seconds : 0,
+        frames_per_s_per_client: pages > 0 ? readers.reduce((s, r) => s + r.counts.frames, 0) / pages / m.seconds : 0,
+        viewer_encode_ms_mean: m.viewer_encode_ms_mean,
+        viewer_encode_cpu_ms_mean: m.viewer_encode_cpu_ms_mean,
+        viewer_frames_sent: m.viewer_frames_sent,
+        viewer_frames_dropped: m.viewer_frames_dropped,
+        viewer_bytes_sent: m.viewer_bytes_sent,
+        stereo_fps: m.stereo_fps,
+        latency_ms_p50: m.latency_ms_p50,
+        latency_ms_p95: m.latency_ms_p95,
+        haptic_period_p99_dev_ms: m.haptic_period_p99_dev_ms,
+        haptic_period_max_dev_ms: m.haptic_period_max_dev_ms,
+        haptic_overruns_over_1ms: m.haptic_overruns_over_1ms,
+      });
+    });
+  });
+}
+
+const rows = [];
+for (const pages of [-1, 0, Number(clients)]) rows.push(await run(pages));
+console.log(JSON.stringify({ seconds: Number(seconds), runs: rows }, null, 2));
