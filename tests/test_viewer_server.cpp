@@ -14,6 +14,9 @@
 #include <string>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
+#include "child_process.hpp"
 #include "cli_runner.hpp"
 #include "scratch_dir.hpp"
 #include "videt/error.hpp"
@@ -251,6 +254,43 @@ TEST(LiveViewer, BadControlMessagesAreAnsweredCountedAndGoNowhere) {
     viewer.fill(m);
     EXPECT_EQ(m.viewer_control_rejected, 6);
     EXPECT_EQ(m.viewer_control_accepted, 1);
+}
+
+// A whole `videt run --serve`: one page that reads, one that never does. The reading page gets
+// the hello, the frames and the haptic state all along; the run's own metrics show what the
+// stalled one missed, and that the haptic loop kept its 1 kHz.
+TEST(ServeOption, ARunServesItsPagesWhileOneOfThemNeverReads) {
+    const ScratchDir dir;
+    test::Child run(dir.path(), {"run", "--source", "synthetic:person", "--seconds", "6", "--serve", "127.0.0.1:0", "--json"});
+    int port = 0;
+    ASSERT_TRUE(test::wait_until(run, [&] {
+        const std::string err = run.err();
+        const auto at = err.find("videt run: viewer at http://127.0.0.1:");
+        if (at == std::string::npos || err.find("/\n", at) == std::string::npos) return false;
+        port = std::stoi(err.substr(at + std::strlen("videt run: viewer at http://127.0.0.1:")));
+        return true;
+    })) << run.err();
+    WsClient stalled(port, 4096), page(port);
+    int frames = 0, haptic = 0, hello = 0;
+    for (std::string m; !(m = page.next()).empty();) {
+        ASSERT_GE(m.size(), kHeaderBytes);
+        ASSERT_EQ(m.substr(0, 4), "VDT1");
+        const auto kind = static_cast<MessageKind>(m[4]);
+        hello += kind == MessageKind::hello;
+        frames += kind == MessageKind::frame;
+        haptic += kind == MessageKind::haptic;
+    }  // until the run ends and closes it
+    EXPECT_EQ(run.wait(), 0) << run.err();
+    EXPECT_EQ(hello, 1);
+    EXPECT_GE(frames, 5);
+    EXPECT_GE(haptic, 50) << "about 60 a second";
+    const nlohmann::json m = nlohmann::json::parse(run.out());
+    EXPECT_EQ(m["viewer_url"], "http://127.0.0.1:" + std::to_string(port) + "/");
+    EXPECT_EQ(m["viewer_clients_max"], 2);
+    EXPECT_GT(m["viewer_frames_dropped"].get<long long>(), 0) << "the page that never reads missed frames";
+    EXPECT_GE(m["viewer_frames_sent"].get<long long>(), frames);
+    EXPECT_GT(m["viewer_bytes_sent"].get<long long>(), 0);
+    EXPECT_NEAR(m["haptic_ticks"].get<double>() / m["seconds"].get<double>(), 1000.0, 50.0) << "the loop kept its rate";
 }
 
 }  // namespace
