@@ -324,8 +324,7 @@ void ViewerServer::on_ws_close(const mg_connection* conn, void* self_ptr) {
 }
 
 void ViewerServer::set_hello(Message hello) {
-    const std::lock_guard lock(mutex_);
-    newest_[static_cast<std::size_t>(MessageKind::hello)] = std::move(hello);
+    broadcast(MessageKind::hello, hello);  // pages that came before it get it now
 }
 
 void ViewerServer::broadcast(MessageKind kind, const Message& message) {

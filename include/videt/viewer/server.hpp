@@ -62,7 +62,8 @@ public:
     std::string url() const { return url_; }
     int port() const { return port_; }
 
-    // The message every page gets first when it connects (replaces the previous one).
+    // The message every page gets first when it connects (replaces the previous one), and at
+    // once every page already connected.
     void set_hello(Message hello);
     // Offers a message to every page (any thread, never waits for a page). A page that connects
     // later gets the newest frame, metrics and replay messages at once, after the hello.
