@@ -282,7 +282,7 @@ TEST(ServeOption, ARunServesItsPagesWhileOneOfThemNeverReads) {
     }  // until the run ends and closes it
     EXPECT_EQ(run.wait(), 0) << run.err();
     EXPECT_EQ(hello, 1);
-    EXPECT_GE(frames, 2);
+    EXPECT_GE(frames, VIDET_SANITIZED ? 1 : 20) << "(at nice 10, the encoder gets little of a sanitized run)";
     EXPECT_GE(haptic, 50) << "about 60 a second";
     const nlohmann::json m = nlohmann::json::parse(run.out());
     EXPECT_EQ(m["viewer_url"], "http://127.0.0.1:" + std::to_string(port) + "/");
