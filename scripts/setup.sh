@@ -48,5 +48,19 @@ if [ ! -f tools/gltf/node_modules/gltf-validator/package.json ]; then
 fi
 # --- end relief block ---
 
+# --- viewer browser test: playwright-core (npm, pinned in tests/browser/package-lock.json) ---
+# tests/browser/viewer_test.mjs drives Debian's /usr/bin/chromium with it (no browser download);
+# the test needs it: this script stops here, loudly, when it cannot be installed.
+if [ ! -f tests/browser/node_modules/playwright-core/package.json ]; then
+  npm_log=$(mktemp)
+  if ! npm ci --prefix tests/browser --no-audit --no-fund >"$npm_log" 2>&1; then
+    cat "$npm_log" >&2
+    echo "setup: npm ci could not install tests/browser's packages (playwright-core, log above); the browser test needs them" >&2
+    exit 1
+  fi
+  rm -f "$npm_log"
+fi
+# --- end viewer browser block ---
+
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIDET_OPENCV=ON -DVIDET_VIEWER=ON -DVIDET_REQUIRE_TEST_TOOLS=ON >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"
