@@ -134,3 +134,14 @@ add_test(NAME install_consumer
                  "-DSTEREO_ARGS=--min-disparity 1 --max-disparity 15 --window 7 --norm-window 9 --threads 2"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
+
+# The live viewer (docs/viewer.md): its messages, its server through raw sockets, and the page in
+# a real browser (tests/browser).
+if(VIDET_HAVE_VIEWER)
+  videt_test(test_viewer_messages)
+  target_link_libraries(test_viewer_messages PRIVATE videt_viewer ZLIB::ZLIB)
+  videt_test(test_viewer_server)
+  target_link_libraries(test_viewer_server PRIVATE videt_viewer)
+  target_compile_definitions(test_viewer_server PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer")
+  add_subdirectory(browser)
+endif()

@@ -186,7 +186,7 @@
     noteSequence(kind, sequence);
     switch (kind) {
       case KIND_HELLO: onHello(parseJson(payload, 'hello')); break;
-      case KIND_FRAME: onFrame(parseFrame(payload)); break;
+      case KIND_FRAME: onFrame(parseFrame(payload)); send({ type: 'ack' }); break;  // flow control (docs/viewer.md)
       case KIND_HAPTIC: onHaptic(parseHaptic(payload)); break;
       case KIND_METRICS: onMetrics(parseJson(payload, 'metrics')); break;
       case KIND_REPLAY: onReplay(parseJson(payload, 'replay')); break;

@@ -80,15 +80,57 @@ void LiveViewer::haptic(const haptics::TraceRow& row) {
     have_row_ = true;
 }
 
+// While the run goes, the pipeline keeps only some counters live (PipelineMetrics::status_line's):
+// those alone go out, so that a page never shows a statistic not yet computed as a zero. The
+// run's end sends them all.
+namespace {
+
+std::string live_metrics_json(const pipeline::PipelineMetrics& m) {
+    const nlohmann::json j = {{"source", m.source},
+                              {"clock", m.clock},
+                              {"end_reason", m.end_reason},
+                              {"width", m.width},
+                              {"height", m.height},
+                              {"max_disparity", m.max_disparity},
+                              {"seconds", m.seconds},
+                              {"frames", m.frames},
+                              {"frames_captured", m.frames_captured},
+                              {"dropped_frames", m.dropped_frames},
+                              {"stereo_fps", m.stereo_fps},
+                              {"latency_ms_last", m.latency_ms_last},
+                              {"haptic_ticks", m.haptic_ticks},
+                              {"haptic_rate_hz", m.haptic_rate_hz},
+                              {"haptic_overruns_over_1ms", m.haptic_overruns_over_1ms},
+                              {"force_n", m.max_force_n},  // the live counters hold the current force here
+                              {"viewer_url", m.viewer_url},
+                              {"viewer_clients_max", m.viewer_clients_max},
+                              {"viewer_frames_sent", m.viewer_frames_sent},
+                              {"viewer_frames_dropped", m.viewer_frames_dropped},
+                              {"viewer_bytes_sent", m.viewer_bytes_sent},
+                              {"viewer_control_accepted", m.viewer_control_accepted},
+                              {"viewer_control_rejected", m.viewer_control_rejected},
+                              {"viewer_encode_ms_mean", m.viewer_encode_ms_mean},
+                              {"viewer_encode_cpu_ms_mean", m.viewer_encode_cpu_ms_mean}};
+    return j.dump();
+}
+
+}  // namespace
+
 void LiveViewer::metrics(const pipeline::PipelineMetrics& live) {
     pipeline::PipelineMetrics m = live;
+    fill(m);
+    std::string json = live_metrics_json(m);
+    const std::lock_guard lock(pending_mutex_);
+    pending_metrics_ = std::move(json);
+}
+
+void LiveViewer::end(const pipeline::PipelineMetrics& final_metrics) {
+    pipeline::PipelineMetrics m = final_metrics;
     fill(m);
     std::string json = m.to_json(-1);
     const std::lock_guard lock(pending_mutex_);
     pending_metrics_ = std::move(json);
 }
-
-void LiveViewer::end(const pipeline::PipelineMetrics& final_metrics) { metrics(final_metrics); }
 
 void LiveViewer::encode_frame_now() {
     const double wall0 = wall_now_ms(), cpu0 = cpu_now_ms();

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cerrno>
 #include <condition_variable>
 #include <cstring>
@@ -41,9 +42,14 @@ constexpr AssetFile kAssets[] = {
     {"/OrbitControls.js", "OrbitControls.js", "text/javascript; charset=utf-8"},
 };
 
-// Haptic messages a page may have waiting before the oldest is dropped (about half a second).
-constexpr std::size_t kMaxQueuedHaptic = 32;
+// Haptic messages a page may have waiting before the oldest is dropped, and how old a waiting
+// one may grow before it is dropped unsent (a page that falls behind sees the present, not the past).
+constexpr std::size_t kMaxQueuedHaptic = 16;
+constexpr auto kMaxHapticAge = std::chrono::milliseconds(250);
 constexpr std::size_t kMaxQueuedReplies = 8;
+// Frames a page that acknowledges them ({"type":"ack"}) may have unacknowledged in flight.
+constexpr int kMaxFramesInFlight = 2;
+constexpr std::string_view kAck = R"({"type":"ack"})";
 
 std::string read_whole(const fs::path& path, const std::string& option) {
     std::ifstream in(path, std::ios::binary);
@@ -121,8 +127,14 @@ struct ViewerServer::Client {
     std::mutex mutex;
     std::condition_variable wake;
     std::array<Message, kMessageKinds> latest{};  // hello, frame, metrics, replay: the newest wins
-    std::deque<Message> haptic, replies;
+    std::deque<std::pair<std::chrono::steady_clock::time_point, Message>> haptic;
+    std::deque<Message> replies;
     bool closing = false;
+    // Flow control: once a page acknowledges frames, at most kMaxFramesInFlight go unacknowledged;
+    // newer ones replace the one waiting (a page that draws slowly gets the newest, not a backlog).
+    bool acknowledges = false;
+    int frames_in_flight = 0;
+    std::int64_t stale_haptic = 0;  // dropped unsent for their age
     std::thread sender;
 
     // Returns whether a message waiting in that slot was replaced (dropped).
@@ -132,12 +144,19 @@ struct ViewerServer::Client {
             const std::lock_guard lock(mutex);
             if (closing) return false;
             if (kind == MessageKind::haptic || kind == MessageKind::rejected) {
-                auto& queue = kind == MessageKind::haptic ? haptic : replies;
-                if (queue.size() >= (kind == MessageKind::haptic ? kMaxQueuedHaptic : kMaxQueuedReplies)) {
-                    queue.pop_front();
-                    dropped = true;
+                if (kind == MessageKind::haptic) {
+                    if (haptic.size() >= kMaxQueuedHaptic) {
+                        haptic.pop_front();
+                        dropped = true;
+                    }
+                    haptic.emplace_back(std::chrono::steady_clock::now(), m);
+                } else {
+                    if (replies.size() >= kMaxQueuedReplies) {
+                        replies.pop_front();
+                        dropped = true;
+                    }
+                    replies.push_back(m);
                 }
-                queue.push_back(m);
             } else {
                 Message& slot = latest[static_cast<std::size_t>(kind)];
                 dropped = slot != nullptr;
@@ -162,12 +181,21 @@ struct ViewerServer::Client {
                 replies.pop_front();
                 return {MessageKind::rejected, m};
             }
+            const auto too_old = std::chrono::steady_clock::now() - kMaxHapticAge;
+            while (!haptic.empty() && haptic.front().first < too_old) {
+                haptic.pop_front();
+                ++stale_haptic;
+            }
             if (!haptic.empty()) {
-                Message m = haptic.front();
+                Message m = haptic.front().second;
                 haptic.pop_front();
                 return {MessageKind::haptic, m};
             }
-            for (MessageKind k : {MessageKind::frame, MessageKind::metrics, MessageKind::replay})
+            if (latest[static_cast<std::size_t>(MessageKind::frame)] && (!acknowledges || frames_in_flight < kMaxFramesInFlight)) {
+                ++frames_in_flight;
+                return take(MessageKind::frame);
+            }
+            for (MessageKind k : {MessageKind::metrics, MessageKind::replay})
                 if (latest[static_cast<std::size_t>(k)]) return take(k);
             wake.wait(lock);
         }
@@ -187,6 +215,15 @@ struct ViewerServer::Client {
             }
             server->count_sent(kind, m->size());
         }
+    }
+
+    void acknowledge() {
+        {
+            const std::lock_guard lock(mutex);
+            acknowledges = true;
+            frames_in_flight = std::max(0, frames_in_flight - 1);
+        }
+        wake.notify_one();
     }
 
     void close() {
@@ -297,12 +334,21 @@ int ViewerServer::on_ws_data(mg_connection* conn, int bits, char* data, std::siz
     if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
     if (opcode == MG_WEBSOCKET_OPCODE_PING || opcode == MG_WEBSOCKET_OPCODE_PONG) return 1;
     std::uint64_t id = 0;
+    std::shared_ptr<Client> client;
+    {
+        const std::lock_guard lock(self->mutex_);
+        const auto it = self->clients_.find(conn);
+        if (it != self->clients_.end()) client = it->second;
+    }
+    if (client && opcode == MG_WEBSOCKET_OPCODE_TEXT && std::string_view(data, length) == kAck) {
+        client->acknowledge();  // flow control, not a control message
+        return 1;
+    }
     {
         const std::lock_guard lock(self->mutex_);
         ++self->counters_.control_received;
-        const auto it = self->clients_.find(conn);
-        if (it != self->clients_.end()) id = it->second->id;
     }
+    if (client) id = client->id;
     // Binary frames and continuation fragments are not control messages: the handler refuses them.
     const std::string_view text = opcode == MG_WEBSOCKET_OPCODE_TEXT ? std::string_view(data, length) : std::string_view();
     self->on_text_(id, opcode == MG_WEBSOCKET_OPCODE_TEXT ? text : std::string_view("\x01not a text frame"));

@@ -2,6 +2,11 @@
 # playwright-core (npm, pinned in package-lock.json; scripts/setup.sh installs it) against a real
 # `videt run --serve` and `videt view --serve`. Registered only where node, playwright-core and
 # /usr/bin/chromium are all there; with VIDET_REQUIRE_TEST_TOOLS a missing one stops the configure.
+# Not in sanitized builds: there the viewer's server runs through test_viewer_server, and a
+# sanitized run beside Chromium on a small machine would only test patience.
+if(VIDET_SANITIZE)
+  return()
+endif()
 find_program(VIDET_NODE node)
 set(browser_missing)
 if(NOT VIDET_NODE)
