@@ -88,9 +88,9 @@ struct PipelineMetrics {
     std::int64_t frames_scored = 0;
     double bad_1px_share_mean = 0.0;
     // The live viewer (`--serve`; in the JSON only with one): its URL; the most pages at once;
-    // messages of every kind sent over all clients, and those a slow client never got (replaced
-    // by newer ones); bytes sent; control messages taken and refused; the time and the CPU time
-    // the encoder spent per stereo frame, ms.
+    // frame messages sent, summed over the pages, and those a page never got (replaced by newer
+    // ones while it was slow); bytes sent (every kind); control messages taken and refused; the
+    // time and the CPU time the encoder spent per stereo frame, ms.
     std::string viewer_url;
     std::int64_t viewer_clients_max = 0, viewer_frames_sent = 0, viewer_frames_dropped = 0, viewer_bytes_sent = 0;
     std::int64_t viewer_control_accepted = 0, viewer_control_rejected = 0;
