@@ -5,6 +5,7 @@
 // frame, capture → relief latency, the haptic loop's period deviation and overruns.
 // Usage: node bench/viewer_cost.mjs BUILD/videt [SECONDS=20] [CLIENTS=3]   (prints JSON)
 import { spawn } from 'node:child_process';
+import fs from 'node:fs';
 import net from 'node:net';
 import crypto from 'node:crypto';
 
@@ -54,6 +55,15 @@ function run(pages) {
     const child = spawn(videt, args, { stdio: ['ignore', 'pipe', 'pipe'] });
     let out = '', err = '';
     const readers = [];
+    // The process's CPU time (user + system, all threads), read from /proc while it runs.
+    let cpu_s = 0;
+    const ticks_per_s = 100;  // USER_HZ on Linux
+    const sample = setInterval(() => {
+      try {
+        const fields = fs.readFileSync(`/proc/${child.pid}/stat`, 'utf8').split(') ')[1].split(' ');
+        cpu_s = (Number(fields[11]) + Number(fields[12])) / ticks_per_s;
+      } catch { /* it has ended */ }
+    }, 200);
     child.stdout.on('data', (d) => { out += d; });
     child.stderr.on('data', (d) => {
       err += d;
@@ -61,6 +71,7 @@ function run(pages) {
       if (m && readers.length === 0) for (let i = 0; i < pages; i++) readers.push(reader(Number(m[1])));
     });
     child.on('exit', (code) => {
+      clearInterval(sample);
       readers.forEach((r) => r.socket.destroy());
       if (code !== 0) return reject(new Error(`videt run exited ${code}: ${err}`));
       const m = JSON.parse(out);
@@ -74,6 +85,9 @@ function run(pages) {
         viewer_frames_sent: m.viewer_frames_sent,
         viewer_frames_dropped: m.viewer_frames_dropped,
         viewer_bytes_sent: m.viewer_bytes_sent,
+        process_cpu_s: cpu_s,
+        process_cpu_ms_per_frame: m.frames ? (1e3 * cpu_s) / m.frames : 0,
+        frames: m.frames,
         stereo_fps: m.stereo_fps,
         latency_ms_p50: m.latency_ms_p50,
         latency_ms_p95: m.latency_ms_p95,
