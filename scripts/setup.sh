@@ -17,6 +17,8 @@ packages=(
   # the live viewer (docs/viewer.md): HTTP + WebSocket server, frame compression, the page's
   # three.js; Chromium runs the viewer's browser test (tests/browser)
   libcivetweb-dev zlib1g-dev libjs-three chromium
+  # the wire device core built freestanding for a Cortex-M7, as a firmware builds it (docs/device-protocol.md)
+  gcc-arm-none-eabi
   # independent readers the relief export tests run: ADMesh (STL), tovrmlx3d (VRML), tinyobjloader (OBJ)
   admesh view3dscene libtinyobjloader-dev
 )

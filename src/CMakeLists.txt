@@ -42,6 +42,9 @@ add_library(videt STATIC
   haptics/session/trace.cpp
   haptics/session/haptic_session.cpp
   haptics/session/explore_session.cpp
+  # the wire device's serial protocol and its device side (freestanding: a firmware builds them too)
+  device_core/protocol.cpp
+  device_core/device_core.cpp
   relief/relief_input.cpp
   relief/import_ply.cpp
   plot/trace_plot.cpp

@@ -135,6 +135,19 @@ add_test(NAME install_consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
 
+# The wire device's serial protocol and device core (docs/device-protocol.md), and the device core
+# built as a firmware would build it: freestanding for a Cortex-M7 with Debian's
+# arm-none-eabi-g++ (scripts/setup.sh installs gcc-arm-none-eabi; without it the test fails under
+# VIDET_REQUIRE_TEST_TOOLS, else skips).
+videt_test(test_device_core)
+find_program(VIDET_ARM_GXX arm-none-eabi-g++)
+add_test(NAME DeviceCore.BuildsFreestandingForCortexM7
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/build_device_core_freestanding.sh
+                 ${VIDET_ARM_GXX} ${CMAKE_CURRENT_BINARY_DIR}/device_core_cortex_m7)
+if(NOT VIDET_REQUIRE_TEST_TOOLS)
+  set_tests_properties(DeviceCore.BuildsFreestandingForCortexM7 PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # The live viewer (docs/viewer.md): its messages, its server through raw sockets, and the page in
 # a real browser (tests/browser).
 if(VIDET_HAVE_VIEWER)
