@@ -42,6 +42,7 @@ add_library(videt STATIC
   haptics/session/trace.cpp
   haptics/session/haptic_session.cpp
   haptics/session/explore_session.cpp
+  haptics/device/serial_wire_device.cpp
   # the wire device's serial protocol and its device side (freestanding: a firmware builds them too)
   device_core/protocol.cpp
   device_core/device_core.cpp

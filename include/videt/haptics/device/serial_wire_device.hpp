@@ -1,0 +1,109 @@
+#pragma once
+// SerialWireDevice: a physical wire device on a serial line (USB CDC-ACM or a UART), speaking
+// the wire device protocol v1 (docs/device-protocol.md) — the host driver behind the generic
+// WireDevice interface. Opening it says hello and waits for the handshake, whose calibration and
+// limits make the device's WireDeviceConfig. Then a thread of its own reads the line (poll, a
+// 1 ms timeout), parses and checks each state and publishes the newest through a LatestValue;
+// read() takes it and write_torques() writes one command frame without blocking, from the
+// haptic loop, neither ever allocating.
+//
+// Host-side safety: a state older than 2 control periods at a read counts as missed; after 10 ms
+// without a state the device is lost (lost(): the run must end); a state flagged emergency stop
+// latches emergency_stopped() and every later command says "disable, zero torque". A reading out
+// of range (a tension beyond the sensor's range, an encoder jump no wire can make in a period)
+// is refused, counted, and the previous reading kept.
+#include <atomic>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <thread>
+
+#include "videt/device_core/protocol.hpp"
+#include "videt/haptics/device/wire_device.hpp"
+#include "videt/pipeline/latest.hpp"
+#include "videt/pipeline/metrics.hpp"
+
+namespace videt::haptics {
+
+struct SerialDeviceOptions {
+    std::string path;                 // the serial line (a tty: /dev/ttyACM0, a pseudo-terminal's link)
+    std::string config_file;          // a device JSON file: the device only sends a calibration id, or to
+                                      // override the built-in device's other parameters (workspace, …)
+    double handshake_timeout_s = 1.0;
+    double lost_after_s = 0.010;      // silence after which the device is lost (kDeviceLostAfterS)
+    std::string option = "--device";  // named in errors
+};
+
+// What the link counted (from any thread).
+struct SerialLinkStatistics {
+    std::int64_t frames_received = 0, crc_errors = 0, bad_frames = 0;  // valid frames; CRC failures; bad lengths or messages
+    std::int64_t states = 0, missed_states = 0, rejected_readings = 0, faults = 0;
+    std::int64_t commands_sent = 0, commands_not_sent = 0;  // the line would have blocked
+    double round_trip_ms_p50 = 0.0, round_trip_ms_p99 = 0.0, round_trip_ms_max = 0.0;
+    bool lost = false, emergency_stop = false;
+    double silence_ms_when_lost = 0.0;  // from the last state to being declared lost
+};
+
+// The longest a state may be missing before the device is lost, s.
+inline constexpr double kDeviceLostAfterS = 0.010;
+// The fastest a wire can run in or out, mm/s: an encoder reading that moved more in a period is refused.
+inline constexpr double kMaxWireSpeedMmS = 5000.0;
+
+class SerialWireDevice final : public WireDevice {
+public:
+    // Opens the line and does the handshake. Throws videt::Error naming the path and the problem:
+    // no such path, not a tty, no handshake in time, another protocol version, a handshake with
+    // impossible values, a device the configuration cannot describe.
+    explicit SerialWireDevice(const SerialDeviceOptions& options);
+    ~SerialWireDevice() override;
+    SerialWireDevice(const SerialWireDevice&) = delete;
+    SerialWireDevice& operator=(const SerialWireDevice&) = delete;
+
+    const WireDeviceConfig& config() const override { return config_; }
+    void read(DeviceReadings& out) override;
+    void write_torques(std::span<const double> torque_nm) override;
+
+    const device_core::Handshake& handshake() const { return handshake_; }
+    bool lost() const { return lost_.load(std::memory_order_relaxed); }
+    bool emergency_stopped() const { return estop_.load(std::memory_order_relaxed); }
+    SerialLinkStatistics statistics() const;
+
+private:
+    struct Sample {
+        DeviceReadings readings;
+        std::uint16_t status = 0;
+        double received_s = 0.0;
+    };
+    void do_handshake(double timeout_s);
+    void io_loop();
+    void take_state(const device_core::State& s, double now_s);
+
+    SerialDeviceOptions options_;
+    int fd_ = -1;
+    device_core::Handshake handshake_;
+    WireDeviceConfig config_;
+    device_core::FrameParser parser_;  // the I/O thread's (and the handshake's, before it)
+    pipeline::LatestValue<Sample> latest_;
+    Sample current_;                   // the haptic thread's
+    bool have_state_ = false;
+    // The I/O thread's view of the newest reading, for the range checks.
+    DeviceReadings previous_;
+    bool have_previous_ = false;
+    double last_state_s_ = 0.0;
+    // Round trip: when each command was sent, by its sequence number (mod kSentSlots).
+    static constexpr int kSentSlots = 1024;
+    std::atomic<double> sent_s_[kSentSlots];
+    std::uint16_t sequence_ = 0, last_echo_ = 0;
+    bool have_echo_ = false;
+    pipeline::FixedHistogram round_trip_ms_{0.01, 20000};
+    mutable std::atomic<std::int64_t> states_{0}, missed_{0}, rejected_{0}, faults_{0}, sent_{0}, not_sent_{0};
+    mutable std::atomic<std::int64_t> frames_{0}, crc_errors_{0}, bad_frames_{0};
+    std::atomic<double> rt_p50_{0.0}, rt_p99_{0.0}, rt_max_{0.0}, silence_ms_{0.0};
+    std::atomic<bool> lost_{false}, estop_{false}, stop_{false};
+    std::thread io_;
+};
+
+// "serial:PATH" → PATH; empty for anything else.
+std::string serial_device_path(const std::string& device);
+
+}  // namespace videt::haptics

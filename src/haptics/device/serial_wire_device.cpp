@@ -1,0 +1,293 @@
+// The host driver of a wire device on a serial line (serial_wire_device.hpp).
+#include "videt/haptics/device/serial_wire_device.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "videt/error.hpp"
+
+namespace videt::haptics {
+namespace {
+
+namespace dc = device_core;
+
+double now_s() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string version_text(const dc::Handshake& h) {
+    return std::to_string(h.firmware[0]) + "." + std::to_string(h.firmware[1]) + "." + std::to_string(h.firmware[2]);
+}
+
+// Why a handshake cannot describe a device; empty when it can.
+std::string handshake_problem(const dc::Handshake& h) {
+    const auto positive = [](float v) { return std::isfinite(v) && v > 0.0f; };
+    if (h.wires < 1 || h.wires > dc::kMaxWires) return std::to_string(h.wires) + " wires (1 to 4)";
+    if (!positive(h.counts_per_mm)) return "encoder counts per mm " + std::to_string(h.counts_per_mm);
+    if (!positive(h.tension_n_per_count)) return "tension scale " + std::to_string(h.tension_n_per_count) + " N per count";
+    if (!positive(h.tension_sensor_max_n)) return "tension sensor range " + std::to_string(h.tension_sensor_max_n) + " N";
+    if (!positive(h.torque_max_nm)) return "largest torque " + std::to_string(h.torque_max_nm) + " N·m";
+    if (!positive(h.drum_radius_mm)) return "drum radius " + std::to_string(h.drum_radius_mm) + " mm";
+    if (!(std::isfinite(h.tension_min_n) && h.tension_min_n >= 0.0f && std::isfinite(h.tension_max_n) &&
+          h.tension_min_n < h.tension_max_n))
+        return "tension limits " + std::to_string(h.tension_min_n) + " .. " + std::to_string(h.tension_max_n) + " N";
+    if (h.has_anchors)
+        for (int w = 0; w < h.wires; ++w)
+            for (float a : h.anchors_mm[w])
+                if (!std::isfinite(a)) return "anchor " + std::to_string(w + 1) + " is not finite";
+    return "";
+}
+
+// The device's configuration: the built-in device of its wire count (or the file), with the
+// handshake's calibration and limits.
+WireDeviceConfig config_from(const dc::Handshake& h, const SerialDeviceOptions& o) {
+    WireDeviceConfig c;
+    if (!o.config_file.empty()) {
+        c = load_device_config(o.config_file);
+        if (c.wire_count != h.wires)
+            throw Error(o.config_file + ": " + std::to_string(c.wire_count) + " wires, the device at " + o.path + " has " +
+                        std::to_string(h.wires));
+    } else if (!h.has_anchors) {
+        throw Error(o.option + " serial:" + o.path + ": the device sends only its calibration id " +
+                    std::to_string(h.calibration_id) + ": give its device file with --device-config FILE");
+    } else {
+        const char* builtin[] = {"", "one-wire", "", "three-wire", "four-wire"};
+        if (h.wires == 2) throw Error(o.option + " serial:" + o.path + ": no built-in 2-wire device: give --device-config FILE");
+        c = default_device_config(builtin[h.wires]);
+    }
+    c.name = "serial:" + o.path;
+    c.wire_count = h.wires;
+    c.drum_radius_mm = h.drum_radius_mm;
+    c.tension_min_n = h.tension_min_n;
+    c.tension_max_n = h.tension_max_n;
+    c.motor.torque_limit_nm = h.torque_max_nm;
+    if (h.has_anchors)
+        for (int w = 0; w < h.wires; ++w) c.anchors_mm[w] = Vec3(h.anchors_mm[w][0], h.anchors_mm[w][1], h.anchors_mm[w][2]);
+    validate(c, o.option + " serial:" + o.path);
+    return c;
+}
+
+}  // namespace
+
+std::string serial_device_path(const std::string& device) {
+    return device.rfind("serial:", 0) == 0 ? device.substr(7) : "";
+}
+
+SerialWireDevice::SerialWireDevice(const SerialDeviceOptions& options) : options_(options) {
+    for (auto& s : sent_s_) s.store(-1.0);
+    const std::string name = options.option + " serial:" + options.path;
+    fd_ = ::open(options.path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd_ < 0) throw Error(name + ": cannot open: " + std::strerror(errno));
+    if (!::isatty(fd_)) {
+        ::close(fd_);
+        throw Error(name + ": not a serial line (a tty)");
+    }
+    termios t{};
+    ::tcgetattr(fd_, &t);
+    ::cfmakeraw(&t);
+    ::cfsetispeed(&t, B921600);
+    ::cfsetospeed(&t, B921600);
+    t.c_cc[VMIN] = 0;
+    t.c_cc[VTIME] = 0;
+    ::tcsetattr(fd_, TCSANOW, &t);
+    ::tcflush(fd_, TCIOFLUSH);
+    try {
+        do_handshake(options.handshake_timeout_s);
+        config_ = config_from(handshake_, options);
+    } catch (...) {
+        ::close(fd_);
+        throw;
+    }
+    last_state_s_ = now_s();
+    io_ = std::thread([this] { io_loop(); });
+}
+
+SerialWireDevice::~SerialWireDevice() {
+    stop_ = true;
+    if (io_.joinable()) io_.join();
+    if (fd_ >= 0) ::close(fd_);
+}
+
+void SerialWireDevice::do_handshake(double timeout_s) {
+    const std::string name = options_.option + " serial:" + options_.path;
+    std::uint8_t payload[dc::kMaxPayloadBytes], frame[dc::kMaxFrameBytes];
+    const std::size_t hello = dc::write_frame(dc::MessageType::hello, sequence_++, payload,
+                                              dc::encode(dc::Hello{}, payload), frame, sizeof frame);
+    const double start = now_s();
+    double next_hello = start;
+    bool version_fault = false;
+    for (;;) {
+        const double t = now_s();
+        if (t >= next_hello) {  // said again every 100 ms: a device may have missed the first
+            if (::write(fd_, frame, hello) < 0 && errno != EAGAIN) throw Error(name + ": cannot write: " + std::strerror(errno));
+            next_hello = t + 0.1;
+        }
+        if (t - start > timeout_s)
+            throw Error(name + ": no handshake from the device in " + std::to_string(timeout_s).substr(0, 4) +
+                        " s (is it a videt wire device, protocol " + std::to_string(dc::kProtocolVersion) + "?)");
+        pollfd p{fd_, POLLIN, 0};
+        ::poll(&p, 1, 10);
+        std::uint8_t bytes[256];
+        const ssize_t n = ::read(fd_, bytes, sizeof bytes);
+        for (ssize_t i = 0; i < n; ++i) {
+            if (!parser_.feed(bytes[i])) continue;
+            const dc::Frame& f = parser_.frame();
+            if (f.type == dc::MessageType::fault) version_fault = true;
+            if (f.type != dc::MessageType::handshake) continue;
+            dc::Handshake h;
+            if (f.version != dc::kProtocolVersion || f.payload_bytes < 1 || f.payload[0] != dc::kProtocolVersion)
+                throw Error(name + ": the device speaks protocol version " +
+                            std::to_string(f.payload_bytes ? f.payload[0] : f.version) +
+                            ", this videt speaks " + std::to_string(dc::kProtocolVersion));
+            if (!dc::decode(f.payload, f.payload_bytes, h))
+                throw Error(name + ": impossible handshake: " + std::to_string(f.payload_bytes) + " bytes, " +
+                            std::to_string(f.payload_bytes > 4 ? f.payload[4] : 0) + " wires");
+            if (const std::string problem = handshake_problem(h); !problem.empty())
+                throw Error(name + ": impossible handshake (firmware " + version_text(h) + "): " + problem);
+            handshake_ = h;
+            (void)version_fault;
+            return;
+        }
+    }
+}
+
+void SerialWireDevice::take_state(const device_core::State& s, double t) {
+    Sample& out = latest_.write_slot();
+    out.readings = previous_;
+    out.readings.time_s = t;
+    bool rejected = s.wires != handshake_.wires;
+    for (int w = 0; w < handshake_.wires && !rejected; ++w) {
+        const double length = s.encoder_counts[w] / static_cast<double>(handshake_.counts_per_mm);
+        const double tension = s.tension_counts[w] * static_cast<double>(handshake_.tension_n_per_count);
+        const double max_step = kMaxWireSpeedMmS * (have_previous_ ? std::max(t - last_state_s_, config_.control_period_s()) : 1e9);
+        if (std::fabs(tension) > handshake_.tension_sensor_max_n ||
+            (have_previous_ && std::fabs(length - previous_.length_mm[w]) > max_step))
+            rejected = true;
+        out.readings.length_mm[w] = length;
+        out.readings.tension_n[w] = tension;
+    }
+    if (rejected) {  // the previous reading stays
+        rejected_.fetch_add(1, std::memory_order_relaxed);
+        out.readings = previous_;
+        out.readings.time_s = t;
+    } else {
+        previous_ = out.readings;
+        have_previous_ = true;
+    }
+    out.status = s.status;
+    out.received_s = t;
+    latest_.publish();
+    states_.fetch_add(1, std::memory_order_relaxed);
+    if (s.status & dc::kEmergencyStop) estop_ = true;
+    // Round trip: the first state that echoes a command, from that command's sending.
+    if (!have_echo_ || s.last_command_sequence != last_echo_) {
+        const double sent = sent_s_[s.last_command_sequence % kSentSlots].exchange(-1.0);
+        if (sent >= 0.0) {
+            round_trip_ms_.add((t - sent) * 1e3);
+            if (round_trip_ms_.count() % 64 == 1) {  // the quantiles walk the histogram: not every state
+                rt_p50_.store(round_trip_ms_.quantile(0.5), std::memory_order_relaxed);
+                rt_p99_.store(round_trip_ms_.quantile(0.99), std::memory_order_relaxed);
+            }
+            rt_max_.store(round_trip_ms_.max(), std::memory_order_relaxed);
+        }
+        last_echo_ = s.last_command_sequence;
+        have_echo_ = true;
+    }
+}
+
+void SerialWireDevice::io_loop() {
+    std::uint8_t bytes[512];
+    std::int64_t bad_messages = 0;
+    while (!stop_.load()) {
+        pollfd p{fd_, POLLIN, 0};
+        ::poll(&p, 1, 1);
+        const double t = now_s();
+        const ssize_t n = ::read(fd_, bytes, sizeof bytes);
+        for (ssize_t i = 0; i < n; ++i) {
+            if (!parser_.feed(bytes[i])) continue;
+            const device_core::Frame& f = parser_.frame();
+            if (f.type == device_core::MessageType::state) {
+                device_core::State s;
+                if (!device_core::decode(f.payload, f.payload_bytes, s)) {
+                    ++bad_messages;
+                    continue;
+                }
+                take_state(s, t);
+                last_state_s_ = t;
+            } else if (f.type == device_core::MessageType::fault) {
+                faults_.fetch_add(1, std::memory_order_relaxed);
+                device_core::Fault fault;
+                if (device_core::decode(f.payload, f.payload_bytes, fault) && fault.code == device_core::FaultCode::emergency_stop)
+                    estop_ = true;
+            }
+        }
+        frames_.store(parser_.frames(), std::memory_order_relaxed);
+        crc_errors_.store(parser_.crc_errors(), std::memory_order_relaxed);
+        bad_frames_.store(parser_.bad_lengths() + bad_messages, std::memory_order_relaxed);
+        if (!lost_.load(std::memory_order_relaxed) && t - last_state_s_ > options_.lost_after_s) {
+            silence_ms_.store((t - last_state_s_) * 1e3);
+            lost_ = true;
+        }
+    }
+}
+
+void SerialWireDevice::read(DeviceReadings& out) {
+    const double t = now_s();
+    if (latest_.refresh()) {
+        current_ = latest_.read_slot();
+        have_state_ = true;
+    } else if (have_state_ && t - current_.received_s > 2.0 * config_.control_period_s()) {
+        missed_.fetch_add(1, std::memory_order_relaxed);
+    }
+    out = current_.readings;
+}
+
+void SerialWireDevice::write_torques(std::span<const double> torque_nm) {
+    device_core::Command c;
+    c.wires = static_cast<std::uint8_t>(handshake_.wires);
+    c.enable = !estop_.load(std::memory_order_relaxed) && !lost();
+    for (int w = 0; w < handshake_.wires; ++w) {
+        const double v = w < static_cast<int>(torque_nm.size()) && c.enable ? torque_nm[w] : 0.0;
+        c.torque_nm[w] = std::isfinite(v) ? static_cast<float>(std::clamp(v, -config_.motor.torque_limit_nm,
+                                                                          config_.motor.torque_limit_nm))
+                                          : 0.0f;
+    }
+    std::uint8_t payload[device_core::kMaxPayloadBytes], frame[device_core::kMaxFrameBytes];
+    const std::uint16_t sequence = sequence_++;
+    const std::size_t n = device_core::write_frame(device_core::MessageType::command, sequence, payload,
+                                                   device_core::encode(c, payload), frame, sizeof frame);
+    sent_s_[sequence % kSentSlots].store(now_s(), std::memory_order_relaxed);
+    if (::write(fd_, frame, n) == static_cast<ssize_t>(n))
+        sent_.fetch_add(1, std::memory_order_relaxed);
+    else
+        not_sent_.fetch_add(1, std::memory_order_relaxed);
+}
+
+SerialLinkStatistics SerialWireDevice::statistics() const {
+    SerialLinkStatistics s;
+    s.frames_received = frames_.load();
+    s.crc_errors = crc_errors_.load();
+    s.bad_frames = bad_frames_.load();
+    s.states = states_.load();
+    s.missed_states = missed_.load();
+    s.rejected_readings = rejected_.load();
+    s.faults = faults_.load();
+    s.commands_sent = sent_.load();
+    s.commands_not_sent = not_sent_.load();
+    s.round_trip_ms_p50 = rt_p50_.load();
+    s.round_trip_ms_p99 = rt_p99_.load();
+    s.round_trip_ms_max = rt_max_.load();
+    s.lost = lost();
+    s.emergency_stop = emergency_stopped();
+    s.silence_ms_when_lost = silence_ms_.load();
+    return s;
+}
+
+}  // namespace videt::haptics

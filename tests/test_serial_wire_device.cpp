@@ -1,0 +1,302 @@
+// The serial wire device's host driver (haptics/device/serial_wire_device.hpp) over a real
+// pseudo-terminal, against the device core (device_core/) running as a firmware would on the
+// other end: the handshake makes the configuration; commands reach the device and states come
+// back, with the round trip measured; corrupt frames, out-of-range readings, silence and an
+// emergency stop are each counted or reported; bad paths and impossible handshakes are one clear
+// error each.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+#include "scratch_dir.hpp"
+#include "videt/device_core/device_core.hpp"
+#include "videt/error.hpp"
+#include "videt/haptics/device/serial_wire_device.hpp"
+
+namespace videt::haptics {
+namespace {
+
+namespace dc = device_core;
+
+dc::Handshake three_wire_handshake() {
+    const WireDeviceConfig c = default_device_config("three-wire");
+    dc::Handshake h;
+    h.firmware[0] = 2;
+    h.wires = 3;
+    h.has_anchors = true;
+    h.calibration_id = 7;
+    h.counts_per_mm = 100.0f;
+    h.tension_n_per_count = 0.001f;
+    h.tension_sensor_max_n = 30.0f;
+    h.torque_max_nm = static_cast<float>(c.motor.torque_limit_nm);
+    h.tension_min_n = static_cast<float>(c.tension_min_n);
+    h.tension_max_n = static_cast<float>(c.tension_max_n);
+    h.drum_radius_mm = static_cast<float>(c.drum_radius_mm);
+    for (int w = 0; w < 3; ++w)
+        for (int a = 0; a < 3; ++a) h.anchors_mm[w][a] = static_cast<float>(c.anchors_mm[w][a]);
+    return h;
+}
+
+// A firmware on the device end of a pseudo-terminal: the device core at 1 kHz, with faults to
+// inject. The host opens path().
+class Firmware {
+public:
+    struct Faults {
+        int corrupt_every = 0;         // flip a bit in every N-th state frame
+        int silent_after_states = -1;  // send nothing after this many states
+        int bad_tension_every = 0;     // a tension beyond the sensor's range in every N-th state
+        int estop_after_states = -1;
+        bool answer = true;            // false: never answer the hello
+    };
+    explicit Firmware(const dc::Handshake& h) : Firmware(h, Faults()) {}
+    Firmware(const dc::Handshake& h, Faults faults) : core_(h), handshake_(h), faults_(faults) {
+        master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
+        ::grantpt(master_);
+        ::unlockpt(master_);
+        path_ = ::ptsname(master_);
+        ::fcntl(master_, F_SETFL, O_NONBLOCK);
+        thread_ = std::thread([this] { run(); });
+    }
+    ~Firmware() {
+        stop_ = true;
+        thread_.join();
+        ::close(master_);
+    }
+    const std::string& path() const { return path_; }
+    // Sends nothing more (so that what was sent can be counted exactly once it has arrived).
+    void quiet() { quiet_ = true; }
+    int corrupted() const { return corrupted_.load(); }
+    int bad_tensions() const { return bad_tensions_.load(); }
+    std::uint32_t commands() const { return commands_.load(); }
+    float largest_applied_nm() const { return largest_applied_.load(); }
+    float last_torque_nm(int w) const { return last_torque_[w].load(); }
+
+private:
+    void run() {
+        using clock = std::chrono::steady_clock;
+        const auto start = clock::now();
+        auto next = start;
+        int states = 0;
+        while (!stop_) {
+            next += std::chrono::microseconds(1000);
+            std::this_thread::sleep_until(next);
+            const auto now_us = static_cast<std::uint32_t>(
+                std::chrono::duration_cast<std::chrono::microseconds>(clock::now() - start).count());
+            std::uint8_t in[512];
+            for (ssize_t n; (n = ::read(master_, in, sizeof in)) > 0;)
+                if (faults_.answer) core_.receive(in, static_cast<std::size_t>(n), now_us);
+            float torque[dc::kMaxWires];
+            core_.control(now_us, torque);
+            for (int w = 0; w < 3; ++w) last_torque_[w] = torque[w];
+            commands_ = core_.commands();
+            largest_applied_ = core_.largest_applied_torque_nm();
+            std::uint8_t out[dc::kMaxFrameBytes];
+            for (std::size_t n; (n = core_.next_reply(out, sizeof out)) > 0;) (void)!::write(master_, out, n);
+            if (!core_.commanded() && core_.commands() == 0) continue;  // states once commanded
+            if (quiet_ || (faults_.silent_after_states >= 0 && states >= faults_.silent_after_states)) continue;
+            if (faults_.estop_after_states >= 0 && states == faults_.estop_after_states) core_.emergency_stop();
+            ++states;
+            std::int32_t encoder[dc::kMaxWires], tension[dc::kMaxWires];
+            for (int w = 0; w < 3; ++w) {
+                encoder[w] = static_cast<std::int32_t>((300.0 + w) * handshake_.counts_per_mm);
+                tension[w] = static_cast<std::int32_t>(1.5 / handshake_.tension_n_per_count);
+            }
+            if (faults_.bad_tension_every > 0 && states % faults_.bad_tension_every == 0) {
+                tension[1] = static_cast<std::int32_t>(50.0 / handshake_.tension_n_per_count);  // beyond the 30 N range
+                ++bad_tensions_;
+            }
+            const std::size_t n = core_.state_frame(now_us, encoder, tension, 0, out, sizeof out);
+            if (faults_.corrupt_every > 0 && states % faults_.corrupt_every == 0) {
+                out[10] ^= 0x08;
+                ++corrupted_;
+            }
+            (void)!::write(master_, out, n);
+        }
+    }
+
+    dc::DeviceCore core_;
+    dc::Handshake handshake_;
+    Faults faults_;
+    int master_ = -1;
+    std::string path_;
+    std::atomic<bool> stop_{false}, quiet_{false};
+    std::atomic<int> corrupted_{0}, bad_tensions_{0};
+    std::atomic<std::uint32_t> commands_{0};
+    std::atomic<float> largest_applied_{0.0f};
+    std::atomic<float> last_torque_[3] = {};
+    std::thread thread_;
+};
+
+// Tests that are not about losing the device allow it 0.5 s of silence: on a loaded machine
+// (CI runs tests side by side on two cores) a thread may wait that long for a CPU.
+SerialDeviceOptions options_for(const std::string& path, double lost_after_s = 0.5) {
+    SerialDeviceOptions o;
+    o.path = path;
+    o.handshake_timeout_s = 1.0;
+    o.lost_after_s = lost_after_s;
+    return o;
+}
+
+// The host's side of a period: read, then write a command; `ticks` of them at 1 kHz.
+void run_host(SerialWireDevice& device, int ticks, double torque_nm, DeviceReadings& last) {
+    auto next = std::chrono::steady_clock::now();
+    const double torques[3] = {torque_nm, torque_nm, torque_nm};
+    for (int k = 0; k < ticks; ++k) {
+        next += std::chrono::microseconds(1000);
+        std::this_thread::sleep_until(next);
+        device.read(last);
+        device.write_torques(torques);
+    }
+}
+
+TEST(SerialWireDevice, TheHandshakeMakesTheConfigurationAndCommandsAndStatesFlow) {
+    Firmware firmware(three_wire_handshake());
+    SerialWireDevice device(options_for(firmware.path()));
+    const WireDeviceConfig& c = device.config();
+    EXPECT_EQ(c.wire_count, 3);
+    EXPECT_EQ(c.name, "serial:" + firmware.path());
+    EXPECT_NEAR(c.anchors_mm[2].x(), default_device_config("three-wire").anchors_mm[2].x(), 1e-3);
+    EXPECT_EQ(device.handshake().firmware[0], 2);
+    DeviceReadings r;
+    run_host(device, 500, 0.05, r);
+    EXPECT_NEAR(r.length_mm[0], 300.0, 1e-9);
+    EXPECT_NEAR(r.length_mm[2], 302.0, 1e-9);
+    EXPECT_NEAR(r.tension_n[1], 1.5, 1.1e-3) << "to one count of the sensor";
+    EXPECT_GT(firmware.commands(), 400u);
+    EXPECT_FLOAT_EQ(firmware.largest_applied_nm(), 0.05f) << "the commanded torque reached the motors";
+    const SerialLinkStatistics s = device.statistics();
+    EXPECT_GT(s.states, 400);
+    EXPECT_EQ(s.crc_errors, 0);
+    EXPECT_EQ(s.rejected_readings, 0);
+    EXPECT_FALSE(s.lost);
+    EXPECT_GT(s.round_trip_ms_p50, 0.0);
+    EXPECT_LT(s.round_trip_ms_p50, 20.0);
+    // A torque beyond the limit never leaves the host, and the device would clamp it anyway.
+    run_host(device, 50, 1e6, r);
+    EXPECT_LE(firmware.largest_applied_nm(), static_cast<float>(c.motor.torque_limit_nm));
+}
+
+TEST(SerialWireDevice, CorruptFramesAreDroppedAndCountedExactly) {
+    Firmware::Faults f;
+    f.corrupt_every = 10;
+    Firmware firmware(three_wire_handshake(), f);
+    SerialWireDevice device(options_for(firmware.path()));
+    DeviceReadings r;
+    run_host(device, 600, 0.02, r);
+    EXPECT_FALSE(device.lost()) << "the run goes on with good states";
+    EXPECT_NEAR(r.length_mm[1], 301.0, 1e-9);
+    firmware.quiet();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // what was sent has arrived
+    const int injected = firmware.corrupted();
+    EXPECT_GT(injected, 40);
+    EXPECT_EQ(device.statistics().crc_errors, injected) << "every corrupted frame, no other";
+}
+
+TEST(SerialWireDevice, ReadingsOutOfTheSensorsRangeAreRefusedAndCounted) {
+    Firmware::Faults f;
+    f.bad_tension_every = 7;
+    Firmware firmware(three_wire_handshake(), f);
+    SerialWireDevice device(options_for(firmware.path()));
+    DeviceReadings r;
+    double largest = 0.0;
+    auto next = std::chrono::steady_clock::now();
+    const double torques[3] = {0.02, 0.02, 0.02};
+    for (int k = 0; k < 500; ++k) {
+        next += std::chrono::microseconds(1000);
+        std::this_thread::sleep_until(next);
+        device.read(r);
+        largest = std::max(largest, r.tension_n[1]);
+        device.write_torques(torques);
+    }
+    firmware.quiet();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_GT(firmware.bad_tensions(), 30);
+    EXPECT_EQ(device.statistics().rejected_readings, firmware.bad_tensions());
+    EXPECT_LE(largest, 1.5 + 1e-9) << "no refused reading reached the controller";
+}
+
+TEST(SerialWireDevice, SilenceMakesTheDeviceLostAfterTenMilliseconds) {
+    Firmware::Faults f;
+    f.silent_after_states = 300;
+    Firmware firmware(three_wire_handshake(), f);
+    SerialWireDevice device(options_for(firmware.path(), kDeviceLostAfterS));
+    DeviceReadings r;
+    run_host(device, 250, 0.02, r);
+    int ticks_until_lost = 0;
+    auto next = std::chrono::steady_clock::now();
+    const double torques[3] = {0.02, 0.02, 0.02};
+    while (!device.lost() && ticks_until_lost < 2000) {
+        next += std::chrono::microseconds(1000);
+        std::this_thread::sleep_until(next);
+        device.read(r);
+        device.write_torques(torques);
+        ++ticks_until_lost;
+    }
+    EXPECT_TRUE(device.lost());
+    const SerialLinkStatistics s = device.statistics();
+    EXPECT_GE(s.silence_ms_when_lost, 1e3 * kDeviceLostAfterS);
+    // The I/O thread looks every millisecond, once it has a CPU: on a loaded machine that can
+    // take a scheduling slice or two more.
+    EXPECT_LT(s.silence_ms_when_lost, 1e3 * kDeviceLostAfterS + 25.0);
+    EXPECT_GT(s.missed_states, 5) << "the ticks between its last state and being lost";
+    EXPECT_LT(ticks_until_lost, 2000);
+}
+
+TEST(SerialWireDevice, AnEmergencyStopIsLatchedAndStopsTheCommands) {
+    Firmware::Faults f;
+    f.estop_after_states = 100;
+    Firmware firmware(three_wire_handshake(), f);
+    SerialWireDevice device(options_for(firmware.path()));
+    DeviceReadings r;
+    run_host(device, 300, 0.05, r);
+    EXPECT_TRUE(device.emergency_stopped());
+    EXPECT_TRUE(device.statistics().emergency_stop);
+    EXPECT_EQ(firmware.last_torque_nm(0), 0.0f);
+}
+
+void expect_error(const SerialDeviceOptions& o, const std::string& part) {
+    try {
+        SerialWireDevice device(o);
+        FAIL() << "opened " << o.path;
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("serial:" + o.path), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line";
+    }
+}
+
+TEST(SerialWireDevice, BadPathsAndSilentOrImpossibleDevicesAreOneClearError) {
+    const ScratchDir dir;
+    expect_error(options_for(dir / "no-such-device"), "cannot open");
+    std::ofstream(dir / "plain-file") << "x";
+    expect_error(options_for(dir / "plain-file"), "not a serial line");
+    {
+        Firmware::Faults f;
+        f.answer = false;
+        Firmware silent(three_wire_handshake(), f);
+        SerialDeviceOptions o = options_for(silent.path());
+        o.handshake_timeout_s = 0.3;
+        expect_error(o, "no handshake from the device in 0.30 s");
+    }
+    const auto impossible = [&](auto change, const std::string& part) {
+        dc::Handshake h = three_wire_handshake();
+        change(h);
+        Firmware firmware(h);
+        expect_error(options_for(firmware.path()), part);
+    };
+    impossible([](dc::Handshake& h) { std::swap(h.tension_min_n, h.tension_max_n); }, "impossible handshake (firmware 2.0.0): tension limits");
+    impossible([](dc::Handshake& h) { h.counts_per_mm = NAN; }, "impossible handshake (firmware 2.0.0): encoder counts per mm");
+    impossible([](dc::Handshake& h) { h.anchors_mm[1][2] = INFINITY; }, "anchor 2 is not finite");
+    impossible([](dc::Handshake& h) { h.has_anchors = false; }, "sends only its calibration id 7");
+}
+
+}  // namespace
+}  // namespace videt::haptics
