@@ -14,6 +14,7 @@
 #include "image/output_set.hpp"
 #include "stop_signals.hpp"
 #include "videt/error.hpp"
+#include "videt/haptics/device/serial_wire_device.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
 #include "videt/pipeline/pipeline.hpp"
 #include "videt/pipeline/source.hpp"
@@ -27,6 +28,7 @@ namespace {
 struct RunOptions {
     std::string source;
     std::string device = "three-wire";
+    std::string device_config;  // with serial:PATH
     double seconds = 10.0;
     std::string record_dir;
     int record_every = 1;
@@ -44,6 +46,17 @@ struct RunOptions {
     double spin_us = 850.0;
     ServeOptions serve;
 };
+
+void fill_device_link(const haptics::SerialWireDevice& d, pipeline::PipelineMetrics& m) {
+    const haptics::SerialLinkStatistics s = d.statistics();
+    m.device_link = true;
+    m.device_frames_received = s.frames_received;
+    m.device_crc_errors = s.crc_errors;
+    m.device_missed_states = s.missed_states;
+    m.device_rejected_readings = s.rejected_readings;
+    m.device_round_trip_ms_p50 = s.round_trip_ms_p50;
+    m.device_round_trip_ms_p99 = s.round_trip_ms_p99;
+}
 
 void print_summary(const pipeline::PipelineMetrics& m) {
     std::printf(
@@ -80,7 +93,10 @@ void declare_files(const RunOptions& o, OutputSet& files) {
     } else if (kind == "sbs" || kind == "interlaced") {
         files.input(argument, "--source");
     }
-    if (o.device != "one-wire" && o.device != "three-wire" && o.device != "four-wire") files.input(o.device, "--device");
+    if (!o.device_config.empty()) files.input(o.device_config, "--device-config");
+    if (o.device != "one-wire" && o.device != "three-wire" && o.device != "four-wire" &&
+        haptics::serial_device_path(o.device).empty())
+        files.input(o.device, "--device");
     if (o.path != "raster" && o.path.rfind("row:", 0) != 0 && o.path.rfind("line:", 0) != 0) files.input(o.path, "--path");
     if (o.record_dir.empty()) return;
     files.output_folder(o.record_dir, "--record");
@@ -116,7 +132,20 @@ int run(const RunOptions& o) {
     po.seconds = o.seconds;
     po.stereo.max_disparity = o.max_disparity;
     po.stereo_threads = o.stereo_threads;
-    po.device = haptics::resolve_device_config(o.device, "--device");
+    // A device on a serial line: its driver, and its configuration from the handshake.
+    std::unique_ptr<haptics::SerialWireDevice> serial;
+    if (const std::string path = haptics::serial_device_path(o.device); !path.empty()) {
+        if (o.simulated) throw Error("--simulated: not with a real device (" + o.device + ")");
+        haptics::SerialDeviceOptions so_serial;
+        so_serial.path = path;
+        so_serial.config_file = o.device_config;
+        serial = std::make_unique<haptics::SerialWireDevice>(so_serial);
+        po.device = serial->config();
+        po.hardware = serial.get();
+    } else {
+        if (!o.device_config.empty()) throw Error("--device-config: only with --device serial:PATH");
+        po.device = haptics::resolve_device_config(o.device, "--device");
+    }
     po.path = o.path;
     po.seed = o.seed;
     po.record_dir = o.record_dir;
@@ -134,6 +163,7 @@ int run(const RunOptions& o) {
     po.stop = stop.flag();
     pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
     viewer.fill(r.metrics);
+    if (serial) fill_device_link(*serial, r.metrics);
 
     const pipeline::PipelineMetrics& m = r.metrics;
     if (o.json)
@@ -143,6 +173,12 @@ int run(const RunOptions& o) {
     if (m.end_reason == "error") {
         std::fprintf(stderr, "videt: error: %s (stopped after %lld frames%s)\n", m.error.c_str(),
                      static_cast<long long>(m.frames), o.record_dir.empty() ? "" : "; the recording is complete up to there");
+        return 1;
+    }
+    if (m.end_reason == "device_lost" || m.end_reason == "emergency_stop") {
+        std::fprintf(stderr, "videt: error: %s: %s after %.2f s%s\n", o.device.c_str(),
+                     m.end_reason == "device_lost" ? "lost (no state for 10 ms)" : "emergency stop",
+                     m.seconds, o.record_dir.empty() ? "" : "; the recording is complete up to there");
         return 1;
     }
     if (m.end_reason == "source_ended")
@@ -163,8 +199,12 @@ void add_run_command(CLI::App& app, Action& action) {
                     "synthetic:person | pairs:LEFT,RIGHT (printf patterns or folders) | sbs:FILE | interlaced:FILE | "
                     "camera:N[,M]")
         ->required();
-    cmd->add_option("--device", o->device, "one-wire, three-wire, four-wire or a JSON device file (simulated)")
+    cmd->add_option("--device", o->device,
+                    "one-wire, three-wire, four-wire or a JSON device file (simulated), or serial:PATH (a real device, "
+                    "docs/device-protocol.md)")
         ->capture_default_str();
+    cmd->add_option("--device-config", o->device_config,
+                    "With serial:PATH: the device's JSON file (for a device that sends only a calibration id)");
     cmd->add_option("--seconds", o->seconds, "Run length, s")->capture_default_str();
     cmd->add_option("--record", o->record_dir, "Record disparity frames, frames.csv, trace.csv and metrics.json here");
     cmd->add_option("--record-every", o->record_every, "Record every N-th disparity frame (0: none)")->capture_default_str();

@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Any sanitizer: VIDET_SANITIZE (ASan + UBSan) or one in the flags (scripts/test.sh's ThreadSanitizer build).
+set(videt_sanitized ${VIDET_SANITIZE})
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set(videt_sanitized ON)
+endif()
+
 # One test program per unit; each is registered with CTest test by test.
 # videt_test(name [ENVIRONMENT VAR=VALUE ...]): one test program, its tests registered one by one.
 function(videt_test name)
@@ -18,7 +24,7 @@ function(videt_test name)
   target_compile_definitions(${name} PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}"
                              VIDET_CLI="$<TARGET_FILE:videt_cli>"
                              VIDET_REQUIRE_TEST_TOOLS=$<BOOL:${VIDET_REQUIRE_TEST_TOOLS}>
-                             VIDET_SANITIZED=$<BOOL:${VIDET_SANITIZE}>)
+                             VIDET_SANITIZED=$<BOOL:${videt_sanitized}>)
   # Each test is labelled with its program's name (ctest -L test_run_cli runs that program's tests).
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ENVIRONMENT "${arg_ENVIRONMENT}")
 endfunction()

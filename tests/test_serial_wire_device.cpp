@@ -16,6 +16,9 @@
 #include <fstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
+#include "child_process.hpp"
 #include "scratch_dir.hpp"
 #include "videt/device_core/device_core.hpp"
 #include "videt/error.hpp"
@@ -100,7 +103,7 @@ private:
             largest_applied_ = core_.largest_applied_torque_nm();
             std::uint8_t out[dc::kMaxFrameBytes];
             for (std::size_t n; (n = core_.next_reply(out, sizeof out)) > 0;) (void)!::write(master_, out, n);
-            if (!core_.commanded() && core_.commands() == 0) continue;  // states once commanded
+            if (!core_.in_session()) continue;  // states once a hello started a session
             if (quiet_ || (faults_.silent_after_states >= 0 && states >= faults_.silent_after_states)) continue;
             if (faults_.estop_after_states >= 0 && states == faults_.estop_after_states) core_.emergency_stop();
             ++states;
@@ -296,6 +299,47 @@ TEST(SerialWireDevice, BadPathsAndSilentOrImpossibleDevicesAreOneClearError) {
     impossible([](dc::Handshake& h) { h.counts_per_mm = NAN; }, "impossible handshake (firmware 2.0.0): encoder counts per mm");
     impossible([](dc::Handshake& h) { h.anchors_mm[1][2] = INFINITY; }, "anchor 2 is not finite");
     impossible([](dc::Handshake& h) { h.has_anchors = false; }, "sends only its calibration id 7");
+}
+
+// `videt run --device serial:PATH`: the run goes through the driver, its --json has the link's
+// counters; when the device falls silent the run ends with device_lost — one line on stderr, a
+// non-zero exit, the JSON still printed, the recording whole — and an emergency stop ends it too.
+TEST(SerialRun, ARunEndsWhenItsDeviceIsLostOrStoppedWithItsRecordingWhole) {
+    for (const bool estop : {false, true}) {
+        SCOPED_TRACE(estop ? "emergency stop" : "silence");
+        const ScratchDir dir;
+        Firmware::Faults f;
+        (estop ? f.estop_after_states : f.silent_after_states) = 1500;
+        Firmware firmware(three_wire_handshake(), f);
+        test::Child run(dir.path(), {"run", "--source", "synthetic:person", "--device", "serial:" + firmware.path(),
+                                     "--seconds", "20", "--json", "--record", dir / "rec", "--no-realtime-priority"});
+        EXPECT_EQ(run.wait(), 1) << run.err();
+        const std::string err = run.err();
+        EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+        EXPECT_NE(err.find("serial:" + firmware.path()), std::string::npos) << err;
+        EXPECT_NE(err.find(estop ? "emergency stop" : "lost (no state for 10 ms)"), std::string::npos) << err;
+        const nlohmann::json m = nlohmann::json::parse(run.out());
+        EXPECT_EQ(m["end_reason"], estop ? "emergency_stop" : "device_lost");
+        EXPECT_LT(m["seconds"].get<double>(), 10.0) << "it did not run its 20 s";
+        EXPECT_GT(m["device_frames_received"].get<long long>(), 1000);
+        EXPECT_EQ(m["device_crc_errors"], 0);
+        EXPECT_GT(m["device_round_trip_ms_p50"].get<double>(), 0.0);
+        EXPECT_GE(m["device_round_trip_ms_p99"].get<double>(), m["device_round_trip_ms_p50"].get<double>());
+        EXPECT_GT(test::whole_rows(dir / "rec/trace.csv"), 1000) << "the trace is whole up to the end";
+        EXPECT_GT(test::whole_rows(dir / "rec/frames.csv"), 0);
+        EXPECT_TRUE(std::filesystem::exists(dir / "rec/metrics.json"));
+    }
+}
+
+TEST(SerialRun, ADeviceThatIsNotThereIsOneLineAndNothingWritten) {
+    const ScratchDir dir;
+    const auto r = test::run_cli("run --source synthetic:person --device serial:" + (dir / "nothing") + " --seconds 2 --record " +
+                                     (dir / "rec"),
+                                 dir.path());
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("--device serial:" + (dir / "nothing") + ": cannot open"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "rec"));
 }
 
 }  // namespace

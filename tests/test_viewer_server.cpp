@@ -289,11 +289,13 @@ TEST(ServeOption, ARunServesItsPagesWhileOneOfThemNeverReads) {
     EXPECT_EQ(m["viewer_clients_max"], 2);
     // ~75 KB a frame: 100 frames are more than the socket buffers of a page that never reads hold
     // (a sanitized build makes fewer).
-    if (frames >= 100) EXPECT_GT(m["viewer_frames_dropped"].get<long long>(), 0) << "the page that never reads missed frames";
+    if (frames >= 100) {
+        EXPECT_GT(m["viewer_frames_dropped"].get<long long>(), 0) << "the page that never reads missed frames";
+    }
     EXPECT_GE(m["viewer_frames_sent"].get<long long>(), frames);
     EXPECT_GT(m["viewer_bytes_sent"].get<long long>(), 0);
 #if !VIDET_SANITIZED  // (a sanitized haptic tick may not fit its period)
-    EXPECT_NEAR(m["haptic_ticks"].get<double>() / m["seconds"].get<double>(), 1000.0, 50.0) << "the loop kept its rate";
+    EXPECT_NEAR(m["haptic_rate_hz"].get<double>(), 1000.0, 50.0) << "the loop kept its rate";
 #endif
 }
 

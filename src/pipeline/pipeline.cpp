@@ -58,6 +58,8 @@ void check_options(const PipelineOptions& o, const StereoSource& source) {
                              "must be in (0, " + std::to_string(static_cast<long>(haptics::kMaxSessionSeconds)) + "] s");
     if (o.stereo_threads < 1 || o.stereo_threads > 64)
         throw ParameterError("PipelineOptions::stereo_threads", "must be in [1, 64]");
+    if (o.hardware && o.clock != ClockMode::real_time)
+        throw ParameterError("PipelineOptions::clock", "a real device runs on the real clock only");
     if (o.record_every < 0)
         throw ParameterError("PipelineOptions::record_every", "must be >= 0 (0: no disparity frames)");
     o.user.validate();

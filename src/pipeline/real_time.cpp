@@ -144,6 +144,8 @@ public:
             drain();
             if (o_.stop && o_.stop->load()) return "interrupted";
             if (!s_.error_text().empty()) return "error";
+            if (o_.hardware && o_.hardware->lost()) return "device_lost";
+            if (o_.hardware && o_.hardware->emergency_stopped()) return "emergency_stop";
             if (s_.video_done.load()) return "source_ended";
             if (t - origin_ >= o_.seconds) return "time";
             if (o_.status && t >= next_status) {

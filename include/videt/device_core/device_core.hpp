@@ -41,6 +41,7 @@ public:
 
     int wires() const { return description_.wires; }
     bool commanded() const { return session_ && !watchdog_tripped_ && !estop_; }
+    bool in_session() const { return session_; }  // a hello started one (the watchdog may have tripped since)
     uint16_t status() const;
     const FrameParser& parser() const { return parser_; }
     // Frames the parser found valid that were not a message the device takes (unknown type,

@@ -39,7 +39,7 @@ private:
 struct PipelineMetrics {
     std::string source;
     std::string clock;        // "real_time" or "simulated"
-    std::string end_reason;   // "time", "source_ended", "interrupted" or "error"
+    std::string end_reason;   // "time", "source_ended", "interrupted", "error", "device_lost" or "emergency_stop"
     std::string error;        // the message when end_reason is "error"
     int width = 0, height = 0, max_disparity = 0, stereo_threads = 1;
     double seconds = 0.0;     // how long the run lasted (wall or simulated)
@@ -95,6 +95,12 @@ struct PipelineMetrics {
     std::int64_t viewer_clients_max = 0, viewer_frames_sent = 0, viewer_frames_dropped = 0, viewer_bytes_sent = 0;
     std::int64_t viewer_control_accepted = 0, viewer_control_rejected = 0;
     double viewer_encode_ms_mean = 0.0, viewer_encode_cpu_ms_mean = 0.0;
+    // A device on a serial line (`--device serial:PATH`; in the JSON only with one): valid frames
+    // received, CRC failures, states missing at a haptic tick, readings refused, the command →
+    // state round trip.
+    bool device_link = false;
+    std::int64_t device_frames_received = 0, device_crc_errors = 0, device_missed_states = 0, device_rejected_readings = 0;
+    double device_round_trip_ms_p50 = 0.0, device_round_trip_ms_p99 = 0.0;
 
     std::string to_json(int indent = 2) const;
     // One line for a terminal, from the counters kept live during a run (seconds, stereo_fps,

@@ -18,6 +18,8 @@ namespace {
 
 namespace dc = device_core;
 
+constexpr double kKeepAliveS = 0.005;
+
 double now_s() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -118,7 +120,7 @@ SerialWireDevice::~SerialWireDevice() {
 void SerialWireDevice::do_handshake(double timeout_s) {
     const std::string name = options_.option + " serial:" + options_.path;
     std::uint8_t payload[dc::kMaxPayloadBytes], frame[dc::kMaxFrameBytes];
-    const std::size_t hello = dc::write_frame(dc::MessageType::hello, sequence_++, payload,
+    const std::size_t hello = dc::write_frame(dc::MessageType::hello, sequence_.fetch_add(1), payload,
                                               dc::encode(dc::Hello{}, payload), frame, sizeof frame);
     const double start = now_s();
     double next_hello = start;
@@ -231,6 +233,12 @@ void SerialWireDevice::io_loop() {
         frames_.store(parser_.frames(), std::memory_order_relaxed);
         crc_errors_.store(parser_.crc_errors(), std::memory_order_relaxed);
         bad_frames_.store(parser_.bad_lengths() + bad_messages, std::memory_order_relaxed);
+        if (t - last_command_s_.load(std::memory_order_relaxed) > kKeepAliveS) {  // the loop is not writing
+            device_core::Command hold;
+            hold.enable = false;
+            hold.wires = static_cast<std::uint8_t>(handshake_.wires);
+            send_command(hold);
+        }
         if (!lost_.load(std::memory_order_relaxed) && t - last_state_s_ > options_.lost_after_s) {
             silence_ms_.store((t - last_state_s_) * 1e3);
             lost_ = true;
@@ -259,11 +267,17 @@ void SerialWireDevice::write_torques(std::span<const double> torque_nm) {
                                                                           config_.motor.torque_limit_nm))
                                           : 0.0f;
     }
+    send_command(c);
+}
+
+void SerialWireDevice::send_command(const device_core::Command& c) {
     std::uint8_t payload[device_core::kMaxPayloadBytes], frame[device_core::kMaxFrameBytes];
-    const std::uint16_t sequence = sequence_++;
+    const std::uint16_t sequence = sequence_.fetch_add(1, std::memory_order_relaxed);
     const std::size_t n = device_core::write_frame(device_core::MessageType::command, sequence, payload,
                                                    device_core::encode(c, payload), frame, sizeof frame);
-    sent_s_[sequence % kSentSlots].store(now_s(), std::memory_order_relaxed);
+    const double t = now_s();
+    sent_s_[sequence % kSentSlots].store(t, std::memory_order_relaxed);
+    last_command_s_.store(t, std::memory_order_relaxed);
     if (::write(fd_, frame, n) == static_cast<ssize_t>(n))
         sent_.fetch_add(1, std::memory_order_relaxed);
     else

@@ -7,6 +7,9 @@
 // read() takes it and write_torques() writes one command frame without blocking, from the
 // haptic loop, neither ever allocating.
 //
+// Until the haptic loop writes its first command (the run is still being set up), and whenever it
+// has written none for 5 ms, the I/O thread sends "hold" commands (disable: minimum tension) so
+// that the device's 20 ms watchdog does not end the session.
 // Host-side safety: a state older than 2 control periods at a read counts as missed; after 10 ms
 // without a state the device is lost (lost(): the run must end); a state flagged emergency stop
 // latches emergency_stopped() and every later command says "disable, zero torque". A reading out
@@ -64,8 +67,8 @@ public:
     void write_torques(std::span<const double> torque_nm) override;
 
     const device_core::Handshake& handshake() const { return handshake_; }
-    bool lost() const { return lost_.load(std::memory_order_relaxed); }
-    bool emergency_stopped() const { return estop_.load(std::memory_order_relaxed); }
+    bool lost() const override { return lost_.load(std::memory_order_relaxed); }
+    bool emergency_stopped() const override { return estop_.load(std::memory_order_relaxed); }
     SerialLinkStatistics statistics() const;
 
 private:
@@ -77,6 +80,7 @@ private:
     void do_handshake(double timeout_s);
     void io_loop();
     void take_state(const device_core::State& s, double now_s);
+    void send_command(const device_core::Command& c);
 
     SerialDeviceOptions options_;
     int fd_ = -1;
@@ -93,7 +97,9 @@ private:
     // Round trip: when each command was sent, by its sequence number (mod kSentSlots).
     static constexpr int kSentSlots = 1024;
     std::atomic<double> sent_s_[kSentSlots];
-    std::uint16_t sequence_ = 0, last_echo_ = 0;
+    std::atomic<std::uint16_t> sequence_{0};
+    std::atomic<double> last_command_s_{0.0};  // when write_torques last wrote (the keep-alive's clock)
+    std::uint16_t last_echo_ = 0;
     bool have_echo_ = false;
     pipeline::FixedHistogram round_trip_ms_{0.01, 20000};
     mutable std::atomic<std::int64_t> states_{0}, missed_{0}, rejected_{0}, faults_{0}, sent_{0}, not_sent_{0};

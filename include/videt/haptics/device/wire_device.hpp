@@ -32,6 +32,10 @@ public:
     // Sets the torque of every motor (one per wire, N·m). The device clamps each to its torque
     // limit and treats a non-finite value as 0. Real-time: never allocates.
     virtual void write_torques(std::span<const double> torque_nm) = 0;
+    // A real device's link (any thread): lost (no word from it for too long: the run must end),
+    // or stopped by its emergency stop. A simulated device is never either.
+    virtual bool lost() const { return false; }
+    virtual bool emergency_stopped() const { return false; }
 };
 
 }  // namespace videt::haptics
