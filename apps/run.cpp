@@ -29,6 +29,7 @@ struct RunOptions {
     std::string source;
     std::string device = "three-wire";
     std::string device_config;  // with serial:PATH
+    double device_timeout_ms = 10.0;  // with serial:PATH: silence after which the device is lost
     double seconds = 10.0;
     std::string record_dir;
     int record_every = 1;
@@ -139,6 +140,9 @@ int run(const RunOptions& o) {
         haptics::SerialDeviceOptions so_serial;
         so_serial.path = path;
         so_serial.config_file = o.device_config;
+        if (!(o.device_timeout_ms >= 2.0 && o.device_timeout_ms <= 1000.0))
+            throw Error("--device-timeout-ms: must be in [2, 1000] ms");
+        so_serial.lost_after_s = o.device_timeout_ms * 1e-3;
         serial = std::make_unique<haptics::SerialWireDevice>(so_serial);
         po.device = serial->config();
         po.hardware = serial.get();
@@ -176,9 +180,11 @@ int run(const RunOptions& o) {
         return 1;
     }
     if (m.end_reason == "device_lost" || m.end_reason == "emergency_stop") {
-        std::fprintf(stderr, "videt: error: %s: %s after %.2f s%s\n", o.device.c_str(),
-                     m.end_reason == "device_lost" ? "lost (no state for 10 ms)" : "emergency stop",
-                     m.seconds, o.record_dir.empty() ? "" : "; the recording is complete up to there");
+        const std::string what = m.end_reason == "device_lost"
+                                     ? "lost (no state for " + std::to_string(static_cast<int>(o.device_timeout_ms)) + " ms)"
+                                     : "emergency stop";
+        std::fprintf(stderr, "videt: error: %s: %s after %.2f s%s\n", o.device.c_str(), what.c_str(), m.seconds,
+                     o.record_dir.empty() ? "" : "; the recording is complete up to there");
         return 1;
     }
     if (m.end_reason == "source_ended")
@@ -205,6 +211,9 @@ void add_run_command(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_option("--device-config", o->device_config,
                     "With serial:PATH: the device's JSON file (for a device that sends only a calibration id)");
+    cmd->add_option("--device-timeout-ms", o->device_timeout_ms,
+                    "With serial:PATH: the device is lost after this long without a state, ms")
+        ->capture_default_str();
     cmd->add_option("--seconds", o->seconds, "Run length, s")->capture_default_str();
     cmd->add_option("--record", o->record_dir, "Record disparity frames, frames.csv, trace.csv and metrics.json here");
     cmd->add_option("--record-every", o->record_every, "Record every N-th disparity frame (0: none)")->capture_default_str();

@@ -108,9 +108,12 @@ private:
             if (faults_.estop_after_states >= 0 && states == faults_.estop_after_states) core_.emergency_stop();
             ++states;
             std::int32_t encoder[dc::kMaxWires], tension[dc::kMaxWires];
+            // (A firmware with an impossible calibration — the handshake tests — reads 0.)
+            const bool calibrated = std::isfinite(handshake_.counts_per_mm) && std::isfinite(handshake_.tension_n_per_count) &&
+                                    handshake_.tension_n_per_count > 0;
             for (int w = 0; w < 3; ++w) {
-                encoder[w] = static_cast<std::int32_t>((300.0 + w) * handshake_.counts_per_mm);
-                tension[w] = static_cast<std::int32_t>(1.5 / handshake_.tension_n_per_count);
+                encoder[w] = calibrated ? static_cast<std::int32_t>((300.0 + w) * handshake_.counts_per_mm) : 0;
+                tension[w] = calibrated ? static_cast<std::int32_t>(1.5 / handshake_.tension_n_per_count) : 0;
             }
             if (faults_.bad_tension_every > 0 && states % faults_.bad_tension_every == 0) {
                 tension[1] = static_cast<std::int32_t>(50.0 / handshake_.tension_n_per_count);  // beyond the 30 N range
@@ -311,13 +314,16 @@ TEST(SerialRun, ARunEndsWhenItsDeviceIsLostOrStoppedWithItsRecordingWhole) {
         Firmware::Faults f;
         (estop ? f.estop_after_states : f.silent_after_states) = 1500;
         Firmware firmware(three_wire_handshake(), f);
+        // 300 ms: the firmware here is a thread beside a whole run on a small machine, which may
+        // wait longer than the 10 ms default for a CPU (the 10 ms itself: the driver's own test).
         test::Child run(dir.path(), {"run", "--source", "synthetic:person", "--device", "serial:" + firmware.path(),
-                                     "--seconds", "20", "--json", "--record", dir / "rec", "--no-realtime-priority"});
+                                     "--seconds", "20", "--json", "--record", dir / "rec", "--no-realtime-priority",
+                                     "--device-timeout-ms", "300"});
         EXPECT_EQ(run.wait(), 1) << run.err();
         const std::string err = run.err();
         EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
         EXPECT_NE(err.find("serial:" + firmware.path()), std::string::npos) << err;
-        EXPECT_NE(err.find(estop ? "emergency stop" : "lost (no state for 10 ms)"), std::string::npos) << err;
+        EXPECT_NE(err.find(estop ? "emergency stop" : "lost (no state for 300 ms)"), std::string::npos) << err;
         const nlohmann::json m = nlohmann::json::parse(run.out());
         EXPECT_EQ(m["end_reason"], estop ? "emergency_stop" : "device_lost");
         EXPECT_LT(m["seconds"].get<double>(), 10.0) << "it did not run its 20 s";
