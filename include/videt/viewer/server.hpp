@@ -4,7 +4,8 @@
 // owner, and the WebSocket stream at /ws.
 //
 // Each connected page has a sender thread of its own and, for each message kind, a slot the
-// newest message replaces (latest wins; haptic messages queue, a few dozen at most): a slow or
+// newest message replaces (latest wins; haptic messages queue, 16 at most and none older than
+// 250 ms; a page that acknowledges frames has at most 2 in flight): a slow or
 // stalled page only ever blocks its own sender and misses messages, counted as dropped; the
 // threads that offer messages never wait for a page.
 #include <array>
