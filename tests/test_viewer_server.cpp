@@ -26,8 +26,10 @@
 namespace videt::viewer {
 namespace {
 
-int connect_to(int port) {
+// A loopback TCP connection (receive_buffer > 0: that small a receive buffer, set before connecting).
+int connect_to(int port, int receive_buffer = 0) {
     const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (receive_buffer > 0) ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<std::uint16_t>(port));
@@ -57,16 +59,7 @@ int http_status(int port, const std::string& request_line, std::string* body = n
 struct WsClient {
     int fd = -1;
     std::string pending;
-    explicit WsClient(int port, int receive_buffer = 0) {
-        fd = ::socket(AF_INET, SOCK_STREAM, 0);
-        if (receive_buffer > 0) ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
-        sockaddr_in a{};
-        a.sin_family = AF_INET;
-        a.sin_port = htons(static_cast<std::uint16_t>(port));
-        a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-        timeval timeout{10, 0};
-        ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-        EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    explicit WsClient(int port, int receive_buffer = 0) : fd(connect_to(port, receive_buffer)) {
         send_all(fd, "GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
                      "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n");
         while (pending.find("\r\n\r\n") == std::string::npos) EXPECT_TRUE(fill());
@@ -297,6 +290,20 @@ TEST(ServeOption, ARunServesItsPagesWhileOneOfThemNeverReads) {
 #if !VIDET_SANITIZED  // (a sanitized haptic tick may not fit its period)
     EXPECT_NEAR(m["haptic_rate_hz"].get<double>(), 1000.0, 50.0) << "the loop kept its rate";
 #endif
+}
+
+// A recording whose frames.csv has a frame number or capture time no recording has: one line
+// naming the file and line, exit 1.
+TEST(ViewCommand, ABadFramesCsvIsOneLineNamingItsLine) {
+    const ScratchDir dir;
+    for (const char* row : {"nan,0,0.1,1,1,0", "1e300,0,0.1,1,1,0", "-3,0,0.1,1,1,0", "0,0,inf,1,1,0"}) {
+        std::filesystem::create_directories(dir.path() / "rec/disparity");
+        std::ofstream(dir / "rec/frames.csv") << "frame,source_time_s,capture_s,stereo_ms,relief_ms,bad_1px_share\n" << row << "\n";
+        const auto r = test::run_cli("view " + (dir / "rec") + " --seconds 1", dir.path());
+        EXPECT_EQ(r.exit_code, 1) << row;
+        EXPECT_EQ(r.err_lines(), 1) << row << ": " << r.err;
+        EXPECT_NE(r.err.find("frames.csv:2: "), std::string::npos) << r.err;
+    }
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/checked.hpp"
 #include "core/json_file.hpp"
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
@@ -53,8 +54,12 @@ std::vector<Recording::Frame> read_frames(const fs::path& dir) {
         const std::string where = csv.string() + ":" + std::to_string(number);
         if (cells.size() < 3) throw Error(where + ": expected frame,source_time_s,capture_s,…");
         Recording::Frame f;
-        f.index = static_cast<std::int64_t>(cell_number(cells[0], where));
+        // (converting a NaN or a huge number to an integer would be undefined behaviour)
+        if (!detail::rounded_within(cell_number(cells[0], where), 0, std::int64_t{1} << 53, f.index))
+            throw Error(where + ": the frame number \"" + cells[0].substr(0, 40) + "\" is not a whole number >= 0");
         f.capture_s = cell_number(cells[2], where);
+        if (!std::isfinite(f.capture_s) || (!frames.empty() && f.capture_s < frames.back().capture_s))
+            throw Error(where + ": capture_s must be finite and never go back in time");
         char name[64];
         std::snprintf(name, sizeof name, "frame_%06lld.pfm", static_cast<long long>(f.index));
         f.disparity_path = (dir / "disparity" / name).string();
