@@ -151,16 +151,26 @@ SerialDeviceOptions options_for(const std::string& path, double lost_after_s = 0
     return o;
 }
 
-// The host's side of a period: read, then write a command; `ticks` of them at 1 kHz.
-void run_host(SerialWireDevice& device, int ticks, double torque_nm, DeviceReadings& last) {
+// The host's side of a period: read, then write a command; at most `ticks` of them at 1 kHz,
+// until `go_on(readings)`, called after each read, says stop. Returns the ticks run.
+template <typename GoOn>
+int run_host(SerialWireDevice& device, int ticks, double torque_nm, DeviceReadings& last, GoOn go_on) {
     auto next = std::chrono::steady_clock::now();
     const double torques[3] = {torque_nm, torque_nm, torque_nm};
-    for (int k = 0; k < ticks; ++k) {
+    int k = 0;
+    while (k < ticks) {
         next += std::chrono::microseconds(1000);
         std::this_thread::sleep_until(next);
         device.read(last);
+        const bool more = go_on(last);
         device.write_torques(torques);
+        ++k;
+        if (!more) break;
     }
+    return k;
+}
+int run_host(SerialWireDevice& device, int ticks, double torque_nm, DeviceReadings& last) {
+    return run_host(device, ticks, torque_nm, last, [](const DeviceReadings&) { return true; });
 }
 
 TEST(SerialWireDevice, TheHandshakeMakesTheConfigurationAndCommandsAndStatesFlow) {
@@ -213,15 +223,10 @@ TEST(SerialWireDevice, ReadingsOutOfTheSensorsRangeAreRefusedAndCounted) {
     SerialWireDevice device(options_for(firmware.path()));
     DeviceReadings r;
     double largest = 0.0;
-    auto next = std::chrono::steady_clock::now();
-    const double torques[3] = {0.02, 0.02, 0.02};
-    for (int k = 0; k < 500; ++k) {
-        next += std::chrono::microseconds(1000);
-        std::this_thread::sleep_until(next);
-        device.read(r);
-        largest = std::max(largest, r.tension_n[1]);
-        device.write_torques(torques);
-    }
+    run_host(device, 500, 0.02, r, [&](const DeviceReadings& now) {
+        largest = std::max(largest, now.tension_n[1]);
+        return true;
+    });
     firmware.quiet();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     EXPECT_GT(firmware.bad_tensions(), 30);
@@ -236,16 +241,7 @@ TEST(SerialWireDevice, SilenceMakesTheDeviceLostAfterTenMilliseconds) {
     SerialWireDevice device(options_for(firmware.path(), kDeviceLostAfterS));
     DeviceReadings r;
     run_host(device, 250, 0.02, r);
-    int ticks_until_lost = 0;
-    auto next = std::chrono::steady_clock::now();
-    const double torques[3] = {0.02, 0.02, 0.02};
-    while (!device.lost() && ticks_until_lost < 2000) {
-        next += std::chrono::microseconds(1000);
-        std::this_thread::sleep_until(next);
-        device.read(r);
-        device.write_torques(torques);
-        ++ticks_until_lost;
-    }
+    const int ticks_until_lost = run_host(device, 2000, 0.02, r, [&](const DeviceReadings&) { return !device.lost(); });
     EXPECT_TRUE(device.lost());
     const SerialLinkStatistics s = device.statistics();
     EXPECT_GE(s.silence_ms_when_lost, 1e3 * kDeviceLostAfterS);

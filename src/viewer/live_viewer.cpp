@@ -116,20 +116,24 @@ std::string live_metrics_json(const pipeline::PipelineMetrics& m) {
 
 }  // namespace
 
+void LiveViewer::post_metrics(std::string json) {
+    {
+        const std::lock_guard lock(pending_mutex_);
+        pending_metrics_ = std::move(json);
+    }
+    pending_wake_.notify_one();
+}
+
 void LiveViewer::metrics(const pipeline::PipelineMetrics& live) {
     pipeline::PipelineMetrics m = live;
     fill(m);
-    std::string json = live_metrics_json(m);
-    const std::lock_guard lock(pending_mutex_);
-    pending_metrics_ = std::move(json);
+    post_metrics(live_metrics_json(m));
 }
 
 void LiveViewer::end(const pipeline::PipelineMetrics& final_metrics) {
     pipeline::PipelineMetrics m = final_metrics;
     fill(m);
-    std::string json = m.to_json(-1);
-    const std::lock_guard lock(pending_mutex_);
-    pending_metrics_ = std::move(json);
+    post_metrics(m.to_json(-1));
 }
 
 void LiveViewer::encode_frame_now() {
@@ -199,13 +203,7 @@ void LiveViewer::replay_status(double t_s, double duration_s, bool playing) {
                                                 MessageKind::replay, j.dump(), sequence_[static_cast<int>(MessageKind::replay)]++)));
 }
 
-void LiveViewer::recorded_metrics(const std::string& json) {
-    {
-        const std::lock_guard lock(pending_mutex_);
-        pending_metrics_ = json;
-    }
-    pending_wake_.notify_one();
-}
+void LiveViewer::recorded_metrics(const std::string& json) { post_metrics(json); }
 
 void LiveViewer::fill(pipeline::PipelineMetrics& m) const {
     const ServerCounters c = server_->counters();

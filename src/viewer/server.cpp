@@ -333,25 +333,22 @@ int ViewerServer::on_ws_data(mg_connection* conn, int bits, char* data, std::siz
     const int opcode = bits & 0x0f;
     if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
     if (opcode == MG_WEBSOCKET_OPCODE_PING || opcode == MG_WEBSOCKET_OPCODE_PONG) return 1;
-    std::uint64_t id = 0;
+    // Binary frames and continuation fragments are not control messages: the handler refuses them.
+    const std::string_view text =
+        opcode == MG_WEBSOCKET_OPCODE_TEXT ? std::string_view(data, length) : std::string_view("\x01not a text frame");
+    const bool ack = opcode == MG_WEBSOCKET_OPCODE_TEXT && text == kAck;  // flow control, not a control message
     std::shared_ptr<Client> client;
     {
         const std::lock_guard lock(self->mutex_);
         const auto it = self->clients_.find(conn);
         if (it != self->clients_.end()) client = it->second;
+        if (!ack) ++self->counters_.control_received;
     }
-    if (client && opcode == MG_WEBSOCKET_OPCODE_TEXT && std::string_view(data, length) == kAck) {
-        client->acknowledge();  // flow control, not a control message
+    if (ack) {
+        if (client) client->acknowledge();
         return 1;
     }
-    {
-        const std::lock_guard lock(self->mutex_);
-        ++self->counters_.control_received;
-    }
-    if (client) id = client->id;
-    // Binary frames and continuation fragments are not control messages: the handler refuses them.
-    const std::string_view text = opcode == MG_WEBSOCKET_OPCODE_TEXT ? std::string_view(data, length) : std::string_view();
-    self->on_text_(id, opcode == MG_WEBSOCKET_OPCODE_TEXT ? text : std::string_view("\x01not a text frame"));
+    self->on_text_(client ? client->id : 0, text);
     return 1;
 }
 

@@ -62,6 +62,7 @@ private:
     std::optional<std::string> api(const std::string& path, const std::string& query);
     void on_text(std::uint64_t client, std::string_view text);
     void reject(std::uint64_t client, const std::string& reason);
+    void post_metrics(std::string json);  // the metrics message the encoder sends next
     std::string state_json();
 
     LiveViewerOptions options_;

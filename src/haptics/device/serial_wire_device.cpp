@@ -124,7 +124,6 @@ void SerialWireDevice::do_handshake(double timeout_s) {
                                               dc::encode(dc::Hello{}, payload), frame, sizeof frame);
     const double start = now_s();
     double next_hello = start;
-    bool version_fault = false;
     for (;;) {
         const double t = now_s();
         if (t >= next_hello) {  // said again every 100 ms: a device may have missed the first
@@ -141,7 +140,6 @@ void SerialWireDevice::do_handshake(double timeout_s) {
         for (ssize_t i = 0; i < n; ++i) {
             if (!parser_.feed(bytes[i])) continue;
             const dc::Frame& f = parser_.frame();
-            if (f.type == dc::MessageType::fault) version_fault = true;
             if (f.type != dc::MessageType::handshake) continue;
             dc::Handshake h;
             if (f.version != dc::kProtocolVersion || f.payload_bytes < 1 || f.payload[0] != dc::kProtocolVersion)
@@ -154,7 +152,6 @@ void SerialWireDevice::do_handshake(double timeout_s) {
             if (const std::string problem = handshake_problem(h); !problem.empty())
                 throw Error(name + ": impossible handshake (firmware " + version_text(h) + "): " + problem);
             handshake_ = h;
-            (void)version_fault;
             return;
         }
     }
