@@ -10,6 +10,7 @@ add_executable(videt_cli
   eval.cpp
   relief.cpp
   run.cpp
+  device_emulator.cpp
   explore.cpp
   stop_signals.cpp
   serve.cpp

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     videt::cli::add_relief_command(app, action);
     videt::cli::add_explore_command(app, action);
     videt::cli::add_run_command(app, action);
+    videt::cli::add_device_emulator_command(app, action);
 #ifdef VIDET_HAVE_VIEWER
     videt::cli::add_view_command(app, action);
 #endif

@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <tuple>
 
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "serve.hpp"
 #include "image/output_set.hpp"
@@ -54,6 +56,7 @@ void fill_device_link(const haptics::SerialWireDevice& d, pipeline::PipelineMetr
     m.device_frames_received = s.frames_received;
     m.device_crc_errors = s.crc_errors;
     m.device_missed_states = s.missed_states;
+    m.device_stale_reads = s.stale_reads;
     m.device_rejected_readings = s.rejected_readings;
     m.device_round_trip_ms_p50 = s.round_trip_ms_p50;
     m.device_round_trip_ms_p99 = s.round_trip_ms_p99;
@@ -114,20 +117,7 @@ int run(const RunOptions& o) {
     so.loop = o.loop;
     so.seed = o.seed;
     so.max_disparity = o.max_disparity;
-    {
-        const auto x = o.synthetic_size.find('x');
-        try {
-            if (x == std::string::npos) throw std::invalid_argument("no x");
-            std::size_t used_w = 0, used_h = 0;
-            so.width = std::stoi(o.synthetic_size.substr(0, x), &used_w);
-            so.height = std::stoi(o.synthetic_size.substr(x + 1), &used_h);
-            if (used_w != x || used_h != o.synthetic_size.size() - x - 1) throw std::invalid_argument("trailing");
-        } catch (const std::exception&) {
-            throw Error("--synthetic-size " + o.synthetic_size + ": expected WIDTHxHEIGHT, e.g. 640x480");
-        }
-        if (so.width < 64 || so.height < 48 || so.width > 4096 || so.height > 4096)
-            throw Error("--synthetic-size " + o.synthetic_size + ": from 64x48 to 4096x4096");
-    }
+    std::tie(so.width, so.height) = parse_image_size(o.synthetic_size, "--synthetic-size");
     pipeline::PipelineOptions po;
     po.clock = o.simulated ? pipeline::ClockMode::simulated : pipeline::ClockMode::real_time;
     po.seconds = o.seconds;
@@ -143,6 +133,7 @@ int run(const RunOptions& o) {
         if (!(o.device_timeout_ms >= 2.0 && o.device_timeout_ms <= 1000.0))
             throw Error("--device-timeout-ms: must be in [2, 1000] ms");
         so_serial.lost_after_s = o.device_timeout_ms * 1e-3;
+        so_serial.realtime_priority = !o.no_realtime_priority;
         serial = std::make_unique<haptics::SerialWireDevice>(so_serial);
         po.device = serial->config();
         po.hardware = serial.get();

@@ -40,9 +40,11 @@ add_library(videt STATIC
   haptics/user/exploration_path.cpp
   haptics/user/virtual_user.cpp
   haptics/session/trace.cpp
+  haptics/session/simulated_plant.cpp
   haptics/session/haptic_session.cpp
   haptics/session/explore_session.cpp
   haptics/device/serial_wire_device.cpp
+  haptics/emulator/device_emulator.cpp
   # the wire device's serial protocol and its device side (freestanding: a firmware builds them too)
   device_core/protocol.cpp
   device_core/device_core.cpp

@@ -94,11 +94,11 @@ TEST(Messages, EveryMessageDecodesBackToItself) {
     Command c;
     c.wires = 3;
     c.enable = false;
-    c.torque_nm[1] = -0.125f;
+    c.value[1] = -0.125f;
     Command c2;
     ASSERT_TRUE(decode(p, encode(c, p), c2));
     EXPECT_FALSE(c2.enable);
-    EXPECT_EQ(c2.torque_nm[1], -0.125f);
+    EXPECT_EQ(c2.value[1], -0.125f);
     Fault f{FaultCode::emergency_stop, 2, 1.5f}, f2;
     ASSERT_TRUE(decode(p, encode(f, p), f2));
     EXPECT_EQ(f2.code, FaultCode::emergency_stop);
@@ -134,7 +134,7 @@ TEST(FrameParser, FindsFramesThroughNoiseAndCountsWhatItDrops) {
     EXPECT_EQ(frames[0].sequence, 7);
     Command c;
     ASSERT_TRUE(decode(payloads[1].data(), payloads[1].size(), c));
-    EXPECT_FLOAT_EQ(c.torque_nm[2], 0.3f);
+    EXPECT_FLOAT_EQ(c.value[2], 0.3f);
     EXPECT_EQ(p.frames(), 2u);
     EXPECT_EQ(p.crc_errors(), 1u);
     EXPECT_EQ(p.bad_lengths(), 1u);
@@ -162,7 +162,7 @@ struct Session {
     }
     void tick(uint32_t us = 1000) {
         now_us += us;
-        core.control(now_us, torque);
+        core.control(now_us, nullptr, torque);
     }
 };
 
@@ -244,7 +244,7 @@ TEST(DeviceCore, RefusesCommandsOutsideASessionOrForAnotherDevice) {
     float torque[kMaxWires];
     const auto c = message_frame(MessageType::command, Command{true, 3, {0.1f, 0.1f, 0.1f}});
     core.receive(c.data(), c.size(), 0);
-    core.control(1000, torque);
+    core.control(1000, nullptr, torque);
     EXPECT_FALSE(core.commanded());
     EXPECT_LE(torque[0], core.holding_torque_nm());
     EXPECT_EQ(core.commands(), 0u);

@@ -97,7 +97,7 @@ private:
             for (ssize_t n; (n = ::read(master_, in, sizeof in)) > 0;)
                 if (faults_.answer) core_.receive(in, static_cast<std::size_t>(n), now_us);
             float torque[dc::kMaxWires];
-            core_.control(now_us, torque);
+            core_.control(now_us, nullptr, torque);
             for (int w = 0; w < 3; ++w) last_torque_[w] = torque[w];
             commands_ = core_.commands();
             largest_applied_ = core_.largest_applied_torque_nm();
@@ -183,14 +183,18 @@ TEST(SerialWireDevice, TheHandshakeMakesTheConfigurationAndCommandsAndStatesFlow
     EXPECT_EQ(device.handshake().firmware[0], 2);
     DeviceReadings r;
     run_host(device, 500, 0.05, r);
-    EXPECT_NEAR(r.length_mm[0], 300.0, 1e-9);
-    EXPECT_NEAR(r.length_mm[2], 302.0, 1e-9);
+    // The encoders' free lengths, corrected for the stretch under the measured tension.
+    const double stretch = 1.0 + r.tension_n[0] / c.cable.axial_stiffness_n;
+    EXPECT_NEAR(r.length_mm[0], 300.0 * stretch, 1e-9);
+    EXPECT_NEAR(r.length_mm[2], 302.0 * stretch, 1e-9);
+    EXPECT_GT(stretch, 1.0 + 1e-4);
     EXPECT_NEAR(r.tension_n[1], 1.5, 1.1e-3) << "to one count of the sensor";
     EXPECT_GT(firmware.commands(), 400u);
     EXPECT_FLOAT_EQ(firmware.largest_applied_nm(), 0.05f) << "the commanded torque reached the motors";
     const SerialLinkStatistics s = device.statistics();
     EXPECT_GT(s.states, 400);
     EXPECT_EQ(s.crc_errors, 0);
+    EXPECT_EQ(s.missed_states, 0) << "every frame the device numbered arrived";
     EXPECT_EQ(s.rejected_readings, 0);
     EXPECT_FALSE(s.lost);
     EXPECT_GT(s.round_trip_ms_p50, 0.0);
@@ -208,12 +212,13 @@ TEST(SerialWireDevice, CorruptFramesAreDroppedAndCountedExactly) {
     DeviceReadings r;
     run_host(device, 600, 0.02, r);
     EXPECT_FALSE(device.lost()) << "the run goes on with good states";
-    EXPECT_NEAR(r.length_mm[1], 301.0, 1e-9);
+    EXPECT_NEAR(r.length_mm[1], 301.0 * (1.0 + r.tension_n[1] / device.config().cable.axial_stiffness_n), 1e-9);
     firmware.quiet();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));  // what was sent has arrived
     const int injected = firmware.corrupted();
     EXPECT_GT(injected, 40);
     EXPECT_EQ(device.statistics().crc_errors, injected) << "every corrupted frame, no other";
+    EXPECT_EQ(device.statistics().missed_states, injected) << "each a state that never arrived intact";
 }
 
 TEST(SerialWireDevice, ReadingsOutOfTheSensorsRangeAreRefusedAndCounted) {
@@ -248,7 +253,7 @@ TEST(SerialWireDevice, SilenceMakesTheDeviceLostAfterTenMilliseconds) {
     // The I/O thread looks every millisecond, once it has a CPU: on a loaded machine that can
     // take a scheduling slice or two more.
     EXPECT_LT(s.silence_ms_when_lost, 1e3 * kDeviceLostAfterS + 25.0);
-    EXPECT_GT(s.missed_states, 5) << "the ticks between its last state and being lost";
+    EXPECT_GT(s.stale_reads, 5) << "the ticks between its last state and being lost";
     EXPECT_LT(ticks_until_lost, 2000);
 }
 

@@ -9,7 +9,18 @@ float clamp(float x, float lo, float hi) { return x < lo ? lo : x > hi ? hi : x;
 
 }  // namespace
 
-DeviceCore::DeviceCore(const Handshake& description) : description_(description) {
+namespace {
+
+TensionLoopParams<float> loop_params_or_none(const TensionLoopParams<float>* p) {
+    TensionLoopParams<float> none;
+    return p ? *p : none;
+}
+
+}  // namespace
+
+DeviceCore::DeviceCore(const Handshake& description, const TensionLoopParams<float>* tension_loop)
+    : description_(description), loop_(loop_params_or_none(tension_loop)) {
+    description_.closes_tension_loop = tension_loop != nullptr;
     holding_nm_ = description.tension_min_n * description.drum_radius_mm * 1e-3f;
     if (holding_nm_ > description.torque_max_nm) holding_nm_ = description.torque_max_nm;
 }
@@ -33,6 +44,7 @@ void DeviceCore::take(const Frame& f, uint32_t now_us) {
             return;
         }
         session_ = true;
+        ++sessions_;
         watchdog_tripped_ = false;
         enabled_ = false;  // holding until the first command
         last_command_us_ = now_us;
@@ -44,7 +56,8 @@ void DeviceCore::take(const Frame& f, uint32_t now_us) {
         return;
     }
     Command c;
-    if (!decode(f.payload, f.payload_bytes, c) || c.wires != description_.wires) {
+    if (!decode(f.payload, f.payload_bytes, c) || c.wires != description_.wires ||
+        (c.tension_setpoints && !description_.closes_tension_loop)) {
         ++rejected_;
         queue_fault(FaultCode::bad_command, c.wires, static_cast<float>(f.payload_bytes));
         return;
@@ -59,9 +72,19 @@ void DeviceCore::take(const Frame& f, uint32_t now_us) {
     last_command_sequence_ = f.sequence;
     enabled_ = c.enable;
     clamped_ = false;
+    tension_mode_ = c.tension_setpoints;
+    if (tension_mode_) {  // the loop clamps them to [t_min, t_max] (a non-finite one: t_min)
+        for (int w = 0; w < c.wires; ++w) {
+            const float t = c.value[w];
+            setpoint_n_[w] = t;
+            if (finite(t) && magnitude(t) > largest_setpoint_n_) largest_setpoint_n_ = magnitude(t);
+            clamped_ = clamped_ || !finite(t) || t < description_.tension_min_n || t > description_.tension_max_n;
+        }
+        return;
+    }
     const float limit = description_.torque_max_nm;
     for (int w = 0; w < c.wires; ++w) {
-        const float t = c.torque_nm[w];
+        const float t = c.value[w];
         if (!finite(t)) {
             commanded_nm_[w] = holding_nm_;
             clamped_ = true;
@@ -73,7 +96,7 @@ void DeviceCore::take(const Frame& f, uint32_t now_us) {
     }
 }
 
-void DeviceCore::control(uint32_t now_us, float* torque_nm) {
+void DeviceCore::control(uint32_t now_us, const float* measured_tension_n, float* torque_nm) {
     const float dt_s = controlled_once_ ? static_cast<float>(now_us - last_control_us_) * 1e-6f : 0.0f;
     controlled_once_ = true;
     last_control_us_ = now_us;
@@ -83,12 +106,21 @@ void DeviceCore::control(uint32_t now_us, float* torque_nm) {
         queue_fault(FaultCode::watchdog, 0, static_cast<float>(now_us - last_command_us_) * 1e-3f);
     }
     const float step = description_.torque_max_nm / kHoldRampSeconds * dt_s;  // how far a held wire moves now
+    const bool looping = driven() && tension_mode_ && measured_tension_n != nullptr;
+    if (looping) {  // the device's own tension loop, started afresh after any pause
+        if (!loop_running_) loop_.reset();
+        float measured[kMaxWires] = {}, used[kMaxWires];
+        for (int w = 0; w < description_.wires; ++w) measured[w] = measured_tension_n[w];
+        loop_.update(setpoint_n_, measured, commanded_nm_, used);
+    }
+    loop_running_ = looping;
+    const float limit = description_.torque_max_nm;
     for (int w = 0; w < description_.wires; ++w) {
         float& a = applied_nm_[w];
         if (estop_) {
             a = 0.0f;
-        } else if (commanded() && enabled_) {
-            a = commanded_nm_[w];
+        } else if (driven() && (!tension_mode_ || looping)) {
+            a = clamp(commanded_nm_[w], -limit, limit);
         } else {  // toward the holding torque, never past it
             a = a < holding_nm_ ? (a + step < holding_nm_ ? a + step : holding_nm_)
                                 : (a - step > holding_nm_ ? a - step : holding_nm_);

@@ -69,7 +69,7 @@ size_t encode(const Handshake& m, uint8_t* out) {
     out[0] = m.protocol;
     for (int i = 0; i < 3; ++i) out[1 + i] = m.firmware[i];
     out[4] = m.wires;
-    out[5] = m.has_anchors ? 1 : 0;
+    out[5] = static_cast<uint8_t>((m.has_anchors ? 1 : 0) | (m.closes_tension_loop ? 2 : 0));
     put_u16(out + 6, 0);
     put_u32(out + 8, m.calibration_id);
     const float values[] = {m.counts_per_mm, m.tension_n_per_count, m.tension_sensor_max_n, m.torque_max_nm,
@@ -88,6 +88,7 @@ bool decode(const uint8_t* p, size_t n, Handshake& m) {
     for (int i = 0; i < 3; ++i) m.firmware[i] = p[1 + i];
     m.wires = p[4];
     m.has_anchors = (p[5] & 1) != 0;
+    m.closes_tension_loop = (p[5] & 2) != 0;
     m.calibration_id = get_u32(p + 8);
     float* values[] = {&m.counts_per_mm, &m.tension_n_per_count, &m.tension_sensor_max_n, &m.torque_max_nm,
                        &m.tension_min_n, &m.tension_max_n,      &m.drum_radius_mm};
@@ -127,19 +128,20 @@ bool decode(const uint8_t* p, size_t n, State& m) {
 }
 
 size_t encode(const Command& m, uint8_t* out) {
-    out[0] = m.enable ? 1 : 0;
+    out[0] = static_cast<uint8_t>((m.enable ? 1 : 0) | (m.tension_setpoints ? 2 : 0));
     out[1] = m.wires;
     put_u16(out + 2, 0);
     size_t n = kCommandBytes;
-    for (int w = 0; w < m.wires && w < kMaxWires; ++w, n += 4) put_f32(out + n, m.torque_nm[w]);
+    for (int w = 0; w < m.wires && w < kMaxWires; ++w, n += 4) put_f32(out + n, m.value[w]);
     return n;
 }
 
 bool decode(const uint8_t* p, size_t n, Command& m) {
     if (n < kCommandBytes || !valid_wires(p[1]) || n != kCommandBytes + 4u * p[1]) return false;
     m.enable = (p[0] & 1) != 0;
+    m.tension_setpoints = (p[0] & 2) != 0;
     m.wires = p[1];
-    for (int w = 0; w < m.wires; ++w) m.torque_nm[w] = get_f32(p + kCommandBytes + 4 * w);
+    for (int w = 0; w < m.wires; ++w) m.value[w] = get_f32(p + kCommandBytes + 4 * w);
     return true;
 }
 

@@ -45,6 +45,7 @@ void HapticSide::fill(PipelineMetrics& m) const {
     m.latency_ms_max = latency_ms_.max();
     m.latency_ms_last = last_latency_ms();
     m.contact_share = s.contact_share;
+    m.rms_z_error_mm = s.rms_z_error_mm;
     m.max_force_n = s.max_force_n;
     m.max_force_rate_n_per_s = s.max_force_rate_n_per_s;
     m.max_commanded_force_n = s.max_commanded_force_n;

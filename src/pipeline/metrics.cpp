@@ -59,6 +59,7 @@ std::string PipelineMetrics::to_json(int indent) const {
         {"memory_locked", memory_locked},
         {"haptic_cpu", haptic_cpu},
         {"contact_share", contact_share},
+        {"rms_z_error_mm", rms_z_error_mm},
         {"max_force_n", max_force_n},
         {"max_force_rate_n_per_s", max_force_rate_n_per_s},
         {"max_commanded_force_n", max_commanded_force_n},
@@ -80,6 +81,7 @@ std::string PipelineMetrics::to_json(int indent) const {
         j["device_frames_received"] = device_frames_received;
         j["device_crc_errors"] = device_crc_errors;
         j["device_missed_states"] = device_missed_states;
+        j["device_stale_reads"] = device_stale_reads;
         j["device_rejected_readings"] = device_rejected_readings;
         j["device_round_trip_ms_p50"] = device_round_trip_ms_p50;
         j["device_round_trip_ms_p99"] = device_round_trip_ms_p99;

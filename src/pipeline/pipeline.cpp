@@ -15,41 +15,10 @@ namespace {
 using haptics::Vec2;
 using haptics::Vec3;
 
-// The virtual user's path over a model of `shape`'s extents (PipelineOptions::path).
-haptics::ExplorationPath make_path(const PipelineOptions& o, const relief::ReliefModel& shape) {
-    const double ex = shape.extent_x_mm(), ey = shape.extent_y_mm(), m = o.margin_mm;
-    if (o.path.rfind("row:", 0) == 0) {
-        const std::string fraction = o.path.substr(4);
-        std::size_t used = 0;
-        double f = -1.0;
-        try {
-            f = std::stod(fraction, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        if (used != fraction.size() || !(f >= 0.0 && f <= 1.0))
-            throw ParameterError("PipelineOptions::path", o.path + ": expected row:F with F in [0, 1]");
-        const double y = ey * (1.0 - f);
-        return haptics::ExplorationPath::line({m, y}, {ex - m, y});
-    }
-    return haptics::ExplorationPath::parse(o.path, m, m, ex - m, ey - m, 20.0, "PipelineOptions::path");
-}
-
-// The virtual user's path and the relief must lie where the device can measure the thimble.
-void check_workspace(const PipelineOptions& o, const haptics::ExplorationPath& path) {
-    if (o.hardware) return;
-    const Vec3& lo = o.device.workspace_min_mm;
-    const Vec3& hi = o.device.workspace_max_mm;
-    for (const Vec2& p : path.points())
-        if (p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y())
-            throw ParameterError("PipelineOptions::path", "point (" + std::to_string(p.x()) + ", " +
-                                                              std::to_string(p.y()) +
-                                                              ") mm lies outside the workspace of device " + o.device.name);
-    if (o.relief.height_mm + kStartAboveReliefMm > hi.z())
-        throw ParameterError("PipelineOptions::device",
-                             o.device.name + ": the relief (" + std::to_string(o.relief.height_mm) +
-                                 " mm high) and the finger's start above it do not fit under the workspace top (" +
-                                 std::to_string(hi.z()) + " mm)");
+// The model the source's views make, flat (for its extents).
+relief::ReliefModel relief_shape(const PipelineOptions& o, int width, int height) {
+    return relief::ReliefModel::build(ImageF32(width, height, 1, static_cast<float>(o.stereo.max_disparity)),
+                                      video_relief_params(o));
 }
 
 void check_options(const PipelineOptions& o, const StereoSource& source) {
@@ -80,6 +49,41 @@ void check_options(const PipelineOptions& o, const StereoSource& source) {
 }
 
 }  // namespace
+
+haptics::ExplorationPath exploration_path(const PipelineOptions& o, int width, int height) {
+    const relief::ReliefModel shape = relief_shape(o, width, height);
+    const double ex = shape.extent_x_mm(), ey = shape.extent_y_mm(), m = o.margin_mm;
+    if (o.path.rfind("row:", 0) == 0) {
+        const std::string fraction = o.path.substr(4);
+        std::size_t used = 0;
+        double f = -1.0;
+        try {
+            f = std::stod(fraction, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != fraction.size() || !(f >= 0.0 && f <= 1.0))
+            throw ParameterError("PipelineOptions::path", o.path + ": expected row:F with F in [0, 1]");
+        const double y = ey * (1.0 - f);
+        return haptics::ExplorationPath::line({m, y}, {ex - m, y});
+    }
+    return haptics::ExplorationPath::parse(o.path, m, m, ex - m, ey - m, 20.0, "PipelineOptions::path");
+}
+
+void check_exploration_path(const PipelineOptions& o, const haptics::ExplorationPath& path) {
+    const Vec3& lo = o.device.workspace_min_mm;
+    const Vec3& hi = o.device.workspace_max_mm;
+    for (const Vec2& p : path.points())
+        if (p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y())
+            throw ParameterError("PipelineOptions::path", "point (" + std::to_string(p.x()) + ", " +
+                                                              std::to_string(p.y()) +
+                                                              ") mm lies outside the workspace of device " + o.device.name);
+    if (o.relief.height_mm + kStartAboveReliefMm > hi.z())
+        throw ParameterError("PipelineOptions::device",
+                             o.device.name + ": the relief (" + std::to_string(o.relief.height_mm) +
+                                 " mm high) and the finger's start above it do not fit under the workspace top (" +
+                                 std::to_string(hi.z()) + " mm)");
+}
 
 PipelineResult run_simulated(StereoSource& source, const PipelineOptions& o, PipelineMetrics m,
                              const haptics::ExplorationPath& path, Recorder* recorder) {
@@ -138,17 +142,14 @@ PipelineResult run_pipeline(StereoSource& source, const PipelineOptions& o) {
     m.height = source.height();
     m.max_disparity = o.stereo.max_disparity;
     m.stereo_threads = o.stereo_threads;
-    // The model's extents (for the user's path) from a flat map of the source's size.
-    const relief::ReliefModel shape = relief::ReliefModel::build(
-        ImageF32(source.width(), source.height(), 1, static_cast<float>(o.stereo.max_disparity)), video_relief_params(o));
-    const haptics::ExplorationPath path = make_path(o, shape);
-    check_workspace(o, path);
+    const haptics::ExplorationPath path = exploration_path(o, source.width(), source.height());
+    if (!o.hardware) check_exploration_path(o, path);  // a real device: a real finger
     std::unique_ptr<Recorder> recorder;
     if (!o.record_dir.empty()) recorder = std::make_unique<Recorder>(o.record_dir, o.device.wire_count);
     if (o.view) {
         LiveRunInfo info;
         info.device = &o.device;
-        info.relief_width_mm = shape.extent_x_mm();
+        info.relief_width_mm = relief_shape(o, source.width(), source.height()).extent_x_mm();
         info.relief_height_mm = o.relief.height_mm;
         info.duration_s = o.seconds;
         info.simulated_user = o.hardware == nullptr;

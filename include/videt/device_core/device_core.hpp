@@ -5,29 +5,37 @@
 // exceptions, no RTTI, no threads: the firmware's loop feeds it the bytes it received, asks it
 // each control period for the torques to apply, and sends what it gives back.
 //
+// A device that closes its tension loop itself (a TensionLoop, the same algorithm as the host's)
+// takes commands of tension set-points: each period its loop turns them and the measured
+// tensions into torques. Otherwise commands carry the torques.
+//
 // Safety: before a hello, after the watchdog trips (no valid command for kWatchdogUs) and while
 // a command says disable, every wire ramps to its minimum holding torque (tension_min_n at the
 // drum) and never above; a new hello starts a session again. An emergency stop sets every torque
 // to 0 at once and holds it until release_emergency_stop(). Whatever the host sends, no applied
-// torque exceeds torque_max_nm, and a non-finite one is the holding torque.
+// torque exceeds torque_max_nm, and a non-finite one is the holding torque (a non-finite
+// set-point: t_min).
 #include <stddef.h>
 #include <stdint.h>
 
 #include "videt/device_core/protocol.hpp"
+#include "videt/device_core/tension_loop.hpp"
 
 namespace videt::device_core {
 
 class DeviceCore {
 public:
     // `description`: what the handshake says (wires, calibration, limits); its values are the
-    // firmware's own and are trusted.
-    explicit DeviceCore(const Handshake& description);
+    // firmware's own and are trusted. `tension_loop`: the device's own tension loop (its gains and
+    // per-period coefficients; null: none) — the handshake then says the device closes it.
+    explicit DeviceCore(const Handshake& description, const TensionLoopParams<float>* tension_loop = nullptr);
 
     // Bytes received from the host, in any pieces, at device time now_us.
     void receive(const uint8_t* bytes, size_t n, uint32_t now_us);
     // Once per control period: runs the watchdog and writes the torque to apply to each wire
-    // (wires() values, N·m) into torque_nm.
-    void control(uint32_t now_us, float* torque_nm);
+    // (wires() values, N·m) into torque_nm. measured_tension_n (wires() values, N; null on a
+    // device without its own tension loop) feeds the loop.
+    void control(uint32_t now_us, const float* measured_tension_n, float* torque_nm);
     // The firmware's emergency-stop input: torques 0 at once, latched until released.
     void emergency_stop();
     void release_emergency_stop();
@@ -42,6 +50,8 @@ public:
     int wires() const { return description_.wires; }
     bool commanded() const { return session_ && !watchdog_tripped_ && !estop_; }
     bool in_session() const { return session_; }  // a hello started one (the watchdog may have tripped since)
+    bool driven() const { return commanded() && enabled_; }  // the host's torques drive the motors
+    uint32_t sessions() const { return sessions_; }  // hellos that started a session
     uint16_t status() const;
     const FrameParser& parser() const { return parser_; }
     // Frames the parser found valid that were not a message the device takes (unknown type,
@@ -53,6 +63,9 @@ public:
     float largest_commanded_torque_nm() const { return largest_commanded_nm_; }
     float largest_applied_torque_nm() const { return largest_applied_nm_; }
     float holding_torque_nm() const { return holding_nm_; }
+    // The largest tension set-point a command asked for, N (applied clamped to [t_min, t_max]).
+    float largest_commanded_tension_n() const { return largest_setpoint_n_; }
+    bool closes_tension_loop() const { return description_.closes_tension_loop; }
 
 private:
     void take(const Frame& f, uint32_t now_us);
@@ -70,6 +83,9 @@ private:
     FrameParser parser_;
     float holding_nm_ = 0;
     bool session_ = false, watchdog_tripped_ = false, estop_ = false, clamped_ = false, enabled_ = false;
+    bool tension_mode_ = false;  // the last command carried set-points
+    TensionLoop<float, kMaxWires> loop_;
+    bool loop_running_ = false;
     uint32_t last_command_us_ = 0, last_control_us_ = 0;
     bool controlled_once_ = false;
     uint16_t last_command_sequence_ = 0, sequence_ = 0;
@@ -77,8 +93,9 @@ private:
     float applied_nm_[kMaxWires] = {};
     Reply replies_[kReplies];
     int reply_head_ = 0, reply_count_ = 0;
-    uint32_t rejected_ = 0, commands_ = 0, watchdog_trips_ = 0;
-    float largest_commanded_nm_ = 0, largest_applied_nm_ = 0;
+    uint32_t rejected_ = 0, commands_ = 0, watchdog_trips_ = 0, sessions_ = 0;
+    float largest_commanded_nm_ = 0, largest_applied_nm_ = 0, largest_setpoint_n_ = 0;
+    float setpoint_n_[kMaxWires] = {};
 };
 
 // How fast a wire goes to its holding torque when the device stops being commanded: the whole

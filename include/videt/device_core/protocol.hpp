@@ -57,6 +57,7 @@ struct Handshake {
     uint8_t firmware[3] = {0, 0, 0};  // major, minor, patch
     uint8_t wires = 0;
     bool has_anchors = false;             // false: the host looks the calibration id up (a device file)
+    bool closes_tension_loop = false;     // the device runs its own tension loop: commands may carry tension set-points
     uint32_t calibration_id = 0;
     float counts_per_mm = 0;              // encoder counts per mm of wire
     float tension_n_per_count = 0;        // tension sensor scale
@@ -77,9 +78,10 @@ struct State {
 };
 
 struct Command {
-    bool enable = true;  // false: hold at minimum tension
+    bool enable = true;              // false: hold at minimum tension
     uint8_t wires = 0;
-    float torque_nm[kMaxWires] = {};
+    float value[kMaxWires] = {};     // per wire: motor torque (N·m), or tension set-point (N) with tension_setpoints
+    bool tension_setpoints = false;  // for a device that closes its tension loop itself
 };
 
 struct Ack {

@@ -71,6 +71,7 @@ struct PipelineMetrics {
     bool haptic_realtime_priority = false;      // SCHED_FIFO granted
     int haptic_cpu = -1;                        // pinned to this CPU (−1: not pinned)
     double contact_share = 0.0;
+    double rms_z_error_mm = 0.0;                // in contact: RMS of the finger's height above the surface under it
     // Forces on the thimble: applied = the simulated cables' pull (or, on a real device, what the
     // measured tensions make); commanded = Σ set-point · direction.
     double max_force_n = 0.0;                   // largest |applied force|
@@ -96,10 +97,12 @@ struct PipelineMetrics {
     std::int64_t viewer_control_accepted = 0, viewer_control_rejected = 0;
     double viewer_encode_ms_mean = 0.0, viewer_encode_cpu_ms_mean = 0.0;
     // A device on a serial line (`--device serial:PATH`; in the JSON only with one): valid frames
-    // received, CRC failures, states missing at a haptic tick, readings refused, the command →
-    // state round trip.
+    // received, CRC failures, frames the device sent that never arrived intact (missed: gaps in
+    // its sequence numbers), haptic ticks whose newest state was older than 2 periods (stale),
+    // readings refused, the command → state round trip.
     bool device_link = false;
     std::int64_t device_frames_received = 0, device_crc_errors = 0, device_missed_states = 0, device_rejected_readings = 0;
+    std::int64_t device_stale_reads = 0;
     double device_round_trip_ms_p50 = 0.0, device_round_trip_ms_p99 = 0.0;
 
     std::string to_json(int indent = 2) const;

@@ -89,6 +89,15 @@ struct PipelineOptions {
 // The virtual user's finger starts this far above the relief's top, mm.
 inline constexpr double kStartAboveReliefMm = 10.0;
 
+// The virtual user's path (options.path, margin_mm) over the relief that options make of a
+// width × height source, as run_pipeline makes it — and as a device emulator's virtual user
+// follows it on the device side of a serial line. Throws videt::ParameterError naming
+// PipelineOptions::path for a path it cannot read.
+haptics::ExplorationPath exploration_path(const PipelineOptions& options, int width, int height);
+// Refuses (videt::ParameterError) a path that leaves options.device's workspace, or a relief
+// and the finger's start above it that do not fit under the workspace's top.
+void check_exploration_path(const PipelineOptions& options, const haptics::ExplorationPath& path);
+
 struct PipelineResult {
     PipelineMetrics metrics;
     ImageU8 last_left;                 // the last frame VSA took, left view

@@ -1,6 +1,7 @@
 // One haptic tick: sensors → position → proxy → safety → tensions → PID → torques.
 #include "videt/haptics/control/haptic_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace videt::haptics {
@@ -80,11 +81,25 @@ void HapticController::tick(WireDevice& device, HapticTick& out) {
     } else {
         for (int k = 0; k < n; ++k) request[k] = config_.tension_min_n;
     }
-    tension_control_.update(request, readings_.tension_n, out.torque_nm, out.setpoint_n);
+    const bool device_loop = device.closes_tension_loop();
+    if (device_loop) {  // the device turns set-points into torques itself: no torque here
+        for (int k = 0; k < kMaxWires; ++k) {
+            out.setpoint_n[k] = k < n ? (std::isfinite(request[k]) ? std::clamp(request[k], config_.tension_min_n,
+                                                                                 config_.tension_max_n)
+                                                                   : config_.tension_min_n)
+                                      : 0.0;
+            out.torque_nm[k] = 0.0;
+        }
+    } else {
+        tension_control_.update(request, readings_.tension_n, out.torque_nm, out.setpoint_n);
+    }
     out.applied_force_n = Vec3::Zero();
     for (int k = 0; k < n; ++k) out.applied_force_n += out.setpoint_n[k] * directions_.col(k);
     out.clipped = (out.applied_force_n - out.ideal_force_n).norm() > params_.clip_tolerance_n;
-    device.write_torques(std::span<const double>(out.torque_nm.data(), static_cast<std::size_t>(n)));
+    if (device_loop)
+        device.write_tensions(std::span<const double>(out.setpoint_n.data(), static_cast<std::size_t>(n)));
+    else
+        device.write_torques(std::span<const double>(out.torque_nm.data(), static_cast<std::size_t>(n)));
 }
 
 }  // namespace videt::haptics

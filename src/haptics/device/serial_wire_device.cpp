@@ -3,6 +3,8 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -51,6 +53,9 @@ std::string handshake_problem(const dc::Handshake& h) {
 // handshake's calibration and limits.
 WireDeviceConfig config_from(const dc::Handshake& h, const SerialDeviceOptions& o) {
     WireDeviceConfig c;
+    if (h.wires < 3)  // a one-wire device needs its wire-direction sensor, which protocol 1 does not carry
+        throw Error(o.option + " serial:" + o.path + ": " + std::to_string(h.wires) + " wire(s): protocol " +
+                    std::to_string(dc::kProtocolVersion) + " carries no wire-direction sensor, 3 or more wires needed");
     if (!o.config_file.empty()) {
         c = load_device_config(o.config_file);
         if (c.wire_count != h.wires)
@@ -60,9 +65,7 @@ WireDeviceConfig config_from(const dc::Handshake& h, const SerialDeviceOptions& 
         throw Error(o.option + " serial:" + o.path + ": the device sends only its calibration id " +
                     std::to_string(h.calibration_id) + ": give its device file with --device-config FILE");
     } else {
-        const char* builtin[] = {"", "one-wire", "", "three-wire", "four-wire"};
-        if (h.wires == 2) throw Error(o.option + " serial:" + o.path + ": no built-in 2-wire device: give --device-config FILE");
-        c = default_device_config(builtin[h.wires]);
+        c = default_device_config(h.wires == 3 ? "three-wire" : "four-wire");
     }
     c.name = "serial:" + o.path;
     c.wire_count = h.wires;
@@ -135,10 +138,10 @@ void SerialWireDevice::do_handshake(double timeout_s) {
                         " s (is it a videt wire device, protocol " + std::to_string(dc::kProtocolVersion) + "?)");
         pollfd p{fd_, POLLIN, 0};
         ::poll(&p, 1, 10);
-        std::uint8_t bytes[256];
-        const ssize_t n = ::read(fd_, bytes, sizeof bytes);
-        for (ssize_t i = 0; i < n; ++i) {
-            if (!parser_.feed(bytes[i])) continue;
+        // One byte at a time: what follows the handshake stays on the line for the I/O thread.
+        std::uint8_t byte = 0;
+        while (::read(fd_, &byte, 1) == 1) {
+            if (!parser_.feed(byte)) continue;
             const dc::Frame& f = parser_.frame();
             if (f.type != dc::MessageType::handshake) continue;
             dc::Handshake h;
@@ -152,6 +155,7 @@ void SerialWireDevice::do_handshake(double timeout_s) {
             if (const std::string problem = handshake_problem(h); !problem.empty())
                 throw Error(name + ": impossible handshake (firmware " + version_text(h) + "): " + problem);
             handshake_ = h;
+            last_device_sequence_ = f.sequence;
             return;
         }
     }
@@ -163,8 +167,10 @@ void SerialWireDevice::take_state(const device_core::State& s, double t) {
     out.readings.time_s = t;
     bool rejected = s.wires != handshake_.wires;
     for (int w = 0; w < handshake_.wires && !rejected; ++w) {
-        const double length = s.encoder_counts[w] / static_cast<double>(handshake_.counts_per_mm);
         const double tension = s.tension_counts[w] * static_cast<double>(handshake_.tension_n_per_count);
+        const double free_length = s.encoder_counts[w] / static_cast<double>(handshake_.counts_per_mm);
+        const double length = config_.stretch_compensation ? free_length * (1.0 + tension / config_.cable.axial_stiffness_n)
+                                                           : free_length;
         const double max_step = kMaxWireSpeedMmS * (have_previous_ ? std::max(t - last_state_s_, config_.control_period_s()) : 1e9);
         if (std::fabs(tension) > handshake_.tension_sensor_max_n ||
             (have_previous_ && std::fabs(length - previous_.length_mm[w]) > max_step))
@@ -202,6 +208,11 @@ void SerialWireDevice::take_state(const device_core::State& s, double t) {
 }
 
 void SerialWireDevice::io_loop() {
+    if (options_.realtime_priority) {
+        sched_param p{};
+        p.sched_priority = 75;
+        pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);  // refused without the right: runs as it is
+    }
     std::uint8_t bytes[512];
     std::int64_t bad_messages = 0;
     while (!stop_.load()) {
@@ -212,6 +223,7 @@ void SerialWireDevice::io_loop() {
         for (ssize_t i = 0; i < n; ++i) {
             if (!parser_.feed(bytes[i])) continue;
             const device_core::Frame& f = parser_.frame();
+            count_sequence(f.sequence);
             if (f.type == device_core::MessageType::state) {
                 device_core::State s;
                 if (!device_core::decode(f.payload, f.payload_bytes, s)) {
@@ -243,13 +255,22 @@ void SerialWireDevice::io_loop() {
     }
 }
 
+// Frames are numbered one by one: the numbers skipped since the last frame are frames lost on the
+// way (dropped, or corrupt and refused by the CRC). A jump backwards or of more than half the
+// range is the device starting again, not a loss.
+void SerialWireDevice::count_sequence(std::uint16_t sequence) {
+    const auto skipped = static_cast<std::uint16_t>(sequence - last_device_sequence_ - 1);
+    if (skipped < 0x8000) missed_.fetch_add(skipped, std::memory_order_relaxed);
+    last_device_sequence_ = sequence;
+}
+
 void SerialWireDevice::read(DeviceReadings& out) {
     const double t = now_s();
     if (latest_.refresh()) {
         current_ = latest_.read_slot();
         have_state_ = true;
     } else if (have_state_ && t - current_.received_s > 2.0 * config_.control_period_s()) {
-        missed_.fetch_add(1, std::memory_order_relaxed);
+        stale_.fetch_add(1, std::memory_order_relaxed);
     }
     out = current_.readings;
 }
@@ -260,9 +281,22 @@ void SerialWireDevice::write_torques(std::span<const double> torque_nm) {
     c.enable = !estop_.load(std::memory_order_relaxed) && !lost();
     for (int w = 0; w < handshake_.wires; ++w) {
         const double v = w < static_cast<int>(torque_nm.size()) && c.enable ? torque_nm[w] : 0.0;
-        c.torque_nm[w] = std::isfinite(v) ? static_cast<float>(std::clamp(v, -config_.motor.torque_limit_nm,
+        c.value[w] = std::isfinite(v) ? static_cast<float>(std::clamp(v, -config_.motor.torque_limit_nm,
                                                                           config_.motor.torque_limit_nm))
                                           : 0.0f;
+    }
+    send_command(c);
+}
+
+void SerialWireDevice::write_tensions(std::span<const double> tension_n) {
+    device_core::Command c;
+    c.wires = static_cast<std::uint8_t>(handshake_.wires);
+    c.tension_setpoints = true;
+    c.enable = !estop_.load(std::memory_order_relaxed) && !lost();
+    for (int w = 0; w < handshake_.wires; ++w) {
+        const double v = w < static_cast<int>(tension_n.size()) && c.enable ? tension_n[w] : config_.tension_min_n;
+        c.value[w] = static_cast<float>(std::isfinite(v) ? std::clamp(v, config_.tension_min_n, config_.tension_max_n)
+                                                         : config_.tension_min_n);
     }
     send_command(c);
 }
@@ -288,6 +322,7 @@ SerialLinkStatistics SerialWireDevice::statistics() const {
     s.bad_frames = bad_frames_.load();
     s.states = states_.load();
     s.missed_states = missed_.load();
+    s.stale_reads = stale_.load();
     s.rejected_readings = rejected_.load();
     s.faults = faults_.load();
     s.commands_sent = sent_.load();

@@ -10,16 +10,6 @@
 
 namespace videt::haptics {
 
-// The virtual user's finger on the simulated device; the path is kept here because the user
-// follows it by reference.
-struct HapticSession::Simulation {
-    ExplorationPath path;
-    VirtualUser user;
-    SimulatedWireDevice device;
-    Simulation(const WireDeviceConfig& config, const ExplorationPath& p, const HapticSessionOptions& o)
-        : path(p), user(o.user, path), device(config, o.seed) {}
-};
-
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -38,22 +28,14 @@ double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 HapticSession::HapticSession(const WireDeviceConfig& device, const ExplorationPath& path,
                              const HapticSessionOptions& options)
     : config_(device),
-      simulated_(std::make_unique<Simulation>(device, path, options)),
-      device_(&simulated_->device),
+      simulated_(std::make_unique<SimulatedPlant>(device, path, options.user, options.seed, options.start_z_mm)),
+      device_(&simulated_->device()),
       controller_(device, options.render),
       history_(options.planned_ticks, options.plot_every_ticks),
-      substeps_(device.physics_substeps()),
-      dt_s_(device.control_period_s() / device.physics_substeps()),
       measure_distance_(options.measure_distance),
       extremes_(empty_extremes()) {
-    // The finger at rest at the path's start; the device's cables at minimum tension on it; the
-    // arm already carrying that pull.
-    VirtualUser& user = simulated_->user;
-    user.reset(options.start_z_mm);
-    simulated_->device.reset(user.position_mm(), config_.tension_min_n);
-    user.reset(options.start_z_mm, simulated_->device.cable_force_n());
     controller_.set_surface(options.surface);
-    controller_.reset(user.position_mm());
+    controller_.reset(simulated_->user().position_mm());
 }
 
 HapticSession::HapticSession(WireDevice& device, const HapticSessionOptions& options)
@@ -70,21 +52,21 @@ HapticSession::HapticSession(WireDevice& device, const HapticSessionOptions& opt
 HapticSession::~HapticSession() = default;
 
 void HapticSession::tick(TraceRow& row) {
-    const Vec3 truth = simulated_ ? simulated_->device.true_thimble_mm() : Vec3::Constant(std::nan(""));
+    const Vec3 truth = simulated_ ? simulated_->device().true_thimble_mm() : Vec3::Constant(std::nan(""));
     controller_.tick(*device_, tick_);
-    const Vec3 applied = simulated_ ? simulated_->device.cable_force_n() : tick_.measured_force_n;
+    const Vec3 applied = simulated_ ? simulated_->device().cable_force_n() : tick_.measured_force_n;
     record(truth, applied, row);
-    if (simulated_) step_plant();
+    if (simulated_) simulated_->advance();
 }
 
 bool HapticSession::steer(const SteeringCommand& command) {
     if (!simulated_) return false;
     const Vec2 target(command.x_mm, command.y_mm);
-    simulated_->user.steer(command.active ? &target : nullptr);
+    simulated_->user().steer(command.active ? &target : nullptr);
     return true;
 }
 
-bool HapticSession::steered() const { return simulated_ && simulated_->user.steered(); }
+bool HapticSession::steered() const { return simulated_ && simulated_->user().steered(); }
 
 void HapticSession::record(const Vec3& truth_mm, const Vec3& applied_force_n, TraceRow& row) {
     const HapticTick& t = tick_;
@@ -149,34 +131,11 @@ void HapticSession::record(const Vec3& truth_mm, const Vec3& applied_force_n, Tr
         row.torque_nm[w] = w < n ? t.torque_nm[w] : 0.0;
     }
     row.safety_hold = t.safety_hold;
-    row.steered = simulated_ && simulated_->user.steered();
+    row.steered = simulated_ && simulated_->user().steered();
     history_.add(ticks_, row);
     ++ticks_;
     ticks_shared_.store(ticks_, std::memory_order_relaxed);
     last_force_n_.store(force, std::memory_order_relaxed);
-}
-
-// Physics until the next tick: cables and finger, the motor torques held.
-void HapticSession::step_plant() {
-    SimulatedWireDevice& device = simulated_->device;
-    VirtualUser& user = simulated_->user;
-    SessionStatistics& m = extremes_;
-    bool finite = true;
-    for (int s = 0; s < substeps_; ++s) {
-        const Vec3 f = device.step(dt_s_, user.position_mm(), user.velocity_mm_s());
-        user.step(dt_s_, f);
-        for (int w = 0; w < config_.wire_count; ++w) {
-            const double t = device.true_tension_n(w);
-            finite &= std::isfinite(t);
-            m.true_tension_min_n = std::min(m.true_tension_min_n, t);
-            m.true_tension_max_n = std::max(m.true_tension_max_n, t);
-        }
-    }
-    // A plant that left the finite numbers cannot be rendered or trusted: the run stops here.
-    if (!finite || !device.true_thimble_mm().allFinite() || !device.cable_force_n().allFinite() ||
-        !user.position_mm().allFinite())
-        throw Error("the simulation of device " + config_.name + " went non-finite at t = " +
-                    std::to_string(device.time_s()) + " s (check its physical parameters)");
 }
 
 SessionStatistics HapticSession::statistics() const {
@@ -189,7 +148,11 @@ SessionStatistics HapticSession::statistics() const {
     for (double* v : {&m.measured_tension_min_n, &m.measured_tension_max_n, &m.true_tension_min_n,
                       &m.true_tension_max_n, &m.setpoint_min_n, &m.setpoint_max_n})
         *v = finite_or_zero(*v);
-    m.reflex_lifts = simulated_ ? simulated_->user.bumps() : 0;
+    if (simulated_) {
+        m.true_tension_min_n = finite_or_zero(simulated_->true_tension_min_n());
+        m.true_tension_max_n = finite_or_zero(simulated_->true_tension_max_n());
+    }
+    m.reflex_lifts = simulated_ ? simulated_->user().bumps() : 0;
     m.safety_trips = controller_.safety_trips();
     m.safety_hold_ticks = hold_ticks_;
     if (ticks_ > 0) {

@@ -43,7 +43,7 @@ struct HapticTick {
     PerWire setpoint_n{};               // within [t_min, t_max]
     PerWire measured_tension_n{};
     Vec3 measured_force_n = Vec3::Zero();  // Σ measured tension · direction: what the sensors say the wires pull
-    PerWire torque_nm{};                // within ±torque limit
+    PerWire torque_nm{};                // within ±torque limit (0 on a device that closes its tension loop itself)
 };
 
 class HapticController {

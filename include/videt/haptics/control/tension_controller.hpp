@@ -1,45 +1,36 @@
 #pragma once
 // TensionController: one PID per wire that turns a tension set-point (N) and the measured
 // tension (N) into a motor torque (N·m), at the control rate (paper §3: tension is the
-// set-point, motor torque the input). Per wire, in tension units:
-//     T_ref = prefilter(T_set)  (critically damped, second order, setpoint_filter_hz),
-//     u = T_ref (feed-forward) + kp·e + I − kd·d(T_meas)/dt,   e = T_ref − T_meas,
-//     I ← clamp(I + ki·e·T, ±integral_limit)   (held while the torque saturates the same way),
-//     torque = clamp(r · u, ±torque_limit),
-// the derivative taken on the measurement (no kick on set-point steps) through a first-order
-// filter. Set-points are clamped to [t_min, t_max] first, whatever the caller asks; a
-// non-finite set-point counts as t_min, a non-finite measurement drops that wire to
-// feed-forward only and resets its PID. Never allocates.
+// set-point, motor torque the input) — the device core's TensionLoop (device_core/
+// tension_loop.hpp, where the algorithm is written out) in double, with the gains, limits and
+// rates of a WireDeviceConfig. A device that closes its tension loop itself runs the same loop
+// in float. Never allocates.
+#include "videt/device_core/tension_loop.hpp"
 #include "videt/haptics/common.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
 
 namespace videt::haptics {
+
+// The loop's parameters for a device: its limits, gains and per-period filter coefficients.
+device_core::TensionLoopParams<double> tension_loop_params(const WireDeviceConfig& device);
 
 class TensionController {
 public:
     explicit TensionController(const WireDeviceConfig& device);
 
     // Clears integrators and derivative filters; the next measurement starts the derivative.
-    void reset();
+    void reset() { loop_.reset(); }
 
     // One control tick. `setpoint_n` and `measured_n` per wire; writes `torque_nm` per wire and
     // the set-points actually used (after clamping) into `used_setpoint_n`.
-    void update(const PerWire& setpoint_n, const PerWire& measured_n, PerWire& torque_nm, PerWire& used_setpoint_n);
+    void update(const PerWire& setpoint_n, const PerWire& measured_n, PerWire& torque_nm, PerWire& used_setpoint_n) {
+        loop_.update(setpoint_n.data(), measured_n.data(), torque_nm.data(), used_setpoint_n.data());
+    }
 
-    int wire_count() const { return wire_count_; }
+    int wire_count() const { return loop_.params().wires; }
 
 private:
-    int wire_count_;
-    TensionPidParams pid_;
-    double t_min_, t_max_, radius_m_, torque_limit_, period_s_;
-    double derivative_alpha_;  // first-order filter coefficient per tick
-    double prefilter_a_;       // per-tick coefficient of each of the two cascaded first-order stages
-    PerWire stage1_n_{}, stage2_n_{};
-    PerWire integral_n_{};
-    PerWire previous_measured_n_{};
-    PerWire filtered_rate_n_s_{};
-    std::array<bool, kMaxWires> primed_{};            // derivative has a previous measurement
-    std::array<bool, kMaxWires> prefilter_primed_{};  // prefilter started
+    device_core::TensionLoop<double, kMaxWires> loop_;
 };
 
 }  // namespace videt::haptics

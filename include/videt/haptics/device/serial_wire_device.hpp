@@ -10,8 +10,11 @@
 // Until the haptic loop writes its first command (the run is still being set up), and whenever it
 // has written none for 5 ms, the I/O thread sends "hold" commands (disable: minimum tension) so
 // that the device's 20 ms watchdog does not end the session.
-// Host-side safety: a state older than 2 control periods at a read counts as missed; after 10 ms
-// without a state the device is lost (lost(): the run must end); a state flagged emergency stop
+// Encoders give the free wire length; with the device's stretch_compensation the driver corrects
+// it for the cable's stretch under the measured tension, as the simulated device does.
+// Host-side safety: every frame the device numbered that did not arrive intact (a gap in its
+// sequence numbers: dropped on the line or corrupt) is a missed state; a read whose newest state
+// is older than 2 control periods is stale (counted); after 10 ms without a state the device is lost (lost(): the run must end); a state flagged emergency stop
 // latches emergency_stopped() and every later command says "disable, zero torque". A reading out
 // of range (a tension beyond the sensor's range, an encoder jump no wire can make in a period)
 // is refused, counted, and the previous reading kept.
@@ -35,12 +38,15 @@ struct SerialDeviceOptions {
     double handshake_timeout_s = 1.0;
     double lost_after_s = 0.010;      // silence after which the device is lost (kDeviceLostAfterS)
     std::string option = "--device";  // named in errors
+    // The I/O thread asks for SCHED_FIFO (priority 75, under the haptic loop's 80): a line read
+    // late looks like a lost device.
+    bool realtime_priority = false;
 };
 
 // What the link counted (from any thread).
 struct SerialLinkStatistics {
     std::int64_t frames_received = 0, crc_errors = 0, bad_frames = 0;  // valid frames; CRC failures; bad lengths or messages
-    std::int64_t states = 0, missed_states = 0, rejected_readings = 0, faults = 0;
+    std::int64_t states = 0, missed_states = 0, stale_reads = 0, rejected_readings = 0, faults = 0;
     std::int64_t commands_sent = 0, commands_not_sent = 0;  // the line would have blocked
     double round_trip_ms_p50 = 0.0, round_trip_ms_p99 = 0.0, round_trip_ms_max = 0.0;
     bool lost = false, emergency_stop = false;
@@ -65,6 +71,8 @@ public:
     const WireDeviceConfig& config() const override { return config_; }
     void read(DeviceReadings& out) override;
     void write_torques(std::span<const double> torque_nm) override;
+    bool closes_tension_loop() const override { return handshake_.closes_tension_loop; }
+    void write_tensions(std::span<const double> tension_n) override;
 
     const device_core::Handshake& handshake() const { return handshake_; }
     bool lost() const override { return lost_.load(std::memory_order_relaxed); }
@@ -101,8 +109,10 @@ private:
     std::atomic<double> last_command_s_{0.0};  // when write_torques last wrote (the keep-alive's clock)
     std::uint16_t last_echo_ = 0;
     bool have_echo_ = false;
+    std::uint16_t last_device_sequence_ = 0;  // the newest frame's from the device (the I/O thread's)
+    void count_sequence(std::uint16_t sequence);
     pipeline::FixedHistogram round_trip_ms_{0.01, 20000};
-    mutable std::atomic<std::int64_t> states_{0}, missed_{0}, rejected_{0}, faults_{0}, sent_{0}, not_sent_{0};
+    mutable std::atomic<std::int64_t> states_{0}, missed_{0}, stale_{0}, rejected_{0}, faults_{0}, sent_{0}, not_sent_{0};
     mutable std::atomic<std::int64_t> frames_{0}, crc_errors_{0}, bad_frames_{0};
     std::atomic<double> rt_p50_{0.0}, rt_p99_{0.0}, rt_max_{0.0}, silence_ms_{0.0};
     std::atomic<bool> lost_{false}, estop_{false}, stop_{false};

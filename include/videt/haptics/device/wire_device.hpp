@@ -32,6 +32,11 @@ public:
     // Sets the torque of every motor (one per wire, N·m). The device clamps each to its torque
     // limit and treats a non-finite value as 0. Real-time: never allocates.
     virtual void write_torques(std::span<const double> torque_nm) = 0;
+    // A device that closes its tension loop itself (its firmware runs the tension PID on fresh
+    // readings; a loop through a serial line's delay would not be stable) takes tension set-points
+    // (N, one per wire, within [t_min, t_max]) instead of torques. Real-time: never allocates.
+    virtual bool closes_tension_loop() const { return false; }
+    virtual void write_tensions(std::span<const double> tension_n) { (void)tension_n; }
     // A real device's link (any thread): lost (no word from it for too long: the run must end),
     // or stopped by its emergency stop. A simulated device is never either.
     virtual bool lost() const { return false; }

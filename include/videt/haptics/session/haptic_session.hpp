@@ -14,9 +14,9 @@
 
 #include "videt/haptics/control/haptic_controller.hpp"
 #include "videt/haptics/contact/surface.hpp"
-#include "videt/haptics/device/simulated_wire_device.hpp"
 #include "videt/haptics/device/wire_device.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
+#include "videt/haptics/session/simulated_plant.hpp"
 #include "videt/haptics/session/trace.hpp"
 #include "videt/haptics/user/exploration_path.hpp"
 #include "videt/haptics/user/steering.hpp"
@@ -117,18 +117,14 @@ public:
     double last_force_n() const { return last_force_n_.load(std::memory_order_relaxed); }
 
 private:
-    struct Simulation;
     void record(const Vec3& truth_mm, const Vec3& applied_force_n, TraceRow& row);
-    void step_plant();
 
     WireDeviceConfig config_;
-    std::unique_ptr<Simulation> simulated_;  // the virtual user and the simulated device
+    std::unique_ptr<SimulatedPlant> simulated_;  // the virtual user on the simulated device
     WireDevice* device_ = nullptr;
     HapticController controller_;
     HapticTick tick_;
     TraceHistory history_;
-    int substeps_ = 1;
-    double dt_s_ = 0.0;
     bool measure_distance_ = true;
     // Accumulators.
     long long ticks_ = 0, contact_ticks_ = 0, clipped_ = 0, clipped_contact_ = 0, idle_ = 0, hold_ticks_ = 0;
