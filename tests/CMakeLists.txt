@@ -147,6 +147,7 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
 # VIDET_REQUIRE_TEST_TOOLS, else skips).
 videt_test(test_device_core)
 videt_test(test_serial_wire_device)  # the host driver over a real pseudo-terminal
+videt_test(test_device_emulator)     # `videt device-emulator` and `videt run --device serial:` together
 find_program(VIDET_ARM_GXX arm-none-eabi-g++)
 add_test(NAME DeviceCore.BuildsFreestandingForCortexM7
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/build_device_core_freestanding.sh

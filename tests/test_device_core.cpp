@@ -5,11 +5,13 @@
 // emergency stop — including random bytes thrown at it: no applied torque ever leaves the limits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "videt/device_core/device_core.hpp"
+#include "videt/haptics/control/tension_controller.hpp"
 
 namespace videt::device_core {
 namespace {
@@ -141,30 +143,113 @@ TEST(FrameParser, FindsFramesThroughNoiseAndCountsWhatItDrops) {
     EXPECT_GE(p.skipped_bytes(), 2u);
 }
 
-// A device core with a session started: the hello answered by the handshake.
+// A device core with a session started: the hello answered by the handshake (kept).
 struct Session {
-    DeviceCore core{three_wire()};
+    DeviceCore core;
+    Handshake handshake;
     uint32_t now_us = 0;
     uint16_t sequence = 0;
     float torque[kMaxWires] = {};
-    Session() {
+    explicit Session(const TensionLoopParams<float>* loop = nullptr) : core(three_wire(), loop) {
         send(message_frame(MessageType::hello, Hello{}));
         std::vector<uint8_t> reply(kMaxFrameBytes);
         reply.resize(core.next_reply(reply.data(), reply.size()));
         FrameParser p;
-        const auto frames = parse_all(p, reply, nullptr);
+        std::vector<std::vector<uint8_t>> payloads;
+        const auto frames = parse_all(p, reply, &payloads);
         EXPECT_EQ(frames.size(), 1u);
-        EXPECT_TRUE(!frames.empty() && frames[0].type == MessageType::handshake);
+        EXPECT_TRUE(!frames.empty() && frames[0].type == MessageType::handshake &&
+                    decode(payloads[0].data(), payloads[0].size(), handshake));
     }
     void send(const std::vector<uint8_t>& bytes) { core.receive(bytes.data(), bytes.size(), now_us); }
     void command(float t0, float t1, float t2, bool enable = true) {
         send(message_frame(MessageType::command, Command{enable, 3, {t0, t1, t2}}, ++sequence));
     }
-    void tick(uint32_t us = 1000) {
+    void setpoints(float t0, float t1, float t2) {
+        send(message_frame(MessageType::command, Command{true, 3, {t0, t1, t2}, true}, ++sequence));
+    }
+    void tick(uint32_t us = 1000, const float* measured_n = nullptr) {
         now_us += us;
-        core.control(now_us, nullptr, torque);
+        core.control(now_us, measured_n, torque);
     }
 };
+
+// The tension loop of the three-wire device (the host's gains and coefficients) in float, with
+// the limits of three_wire().
+TensionLoopParams<float> three_wire_loop() {
+    const TensionLoopParams<double> d = haptics::tension_loop_params(haptics::default_device_config("three-wire"));
+    TensionLoopParams<float> f;
+    f.wires = 3;
+    f.tension_min_n = 0.25f;
+    f.tension_max_n = 20.0f;
+    f.drum_radius_m = 6e-3f;
+    f.torque_limit_nm = 0.15f;
+    f.period_s = static_cast<float>(d.period_s);
+    f.kp = static_cast<float>(d.kp);
+    f.ki_per_s = static_cast<float>(d.ki_per_s);
+    f.kd_s = static_cast<float>(d.kd_s);
+    f.integral_limit_n = static_cast<float>(d.integral_limit_n);
+    f.feedforward = d.feedforward;
+    f.derivative_alpha = static_cast<float>(d.derivative_alpha);
+    f.prefilter_a = static_cast<float>(d.prefilter_a);
+    return f;
+}
+
+// A device that closes its tension loop says so, takes set-points, and computes from them and
+// its readings the torques the host's TensionController (double) computes from the same.
+TEST(DeviceCore, ItsOwnTensionLoopComputesWhatTheHostsControllerDoes) {
+    const TensionLoopParams<float> loop = three_wire_loop();
+    Session s(&loop);
+    EXPECT_TRUE(s.handshake.closes_tension_loop);
+    haptics::WireDeviceConfig c = haptics::default_device_config("three-wire");
+    c.tension_min_n = 0.25;
+    c.tension_max_n = 20.0;
+    c.drum_radius_mm = 6.0;
+    c.motor.torque_limit_nm = 0.15;
+    haptics::TensionController host(c);
+    haptics::PerWire setpoint{}, measured{}, torque{}, used{};
+    float measured_f[kMaxWires] = {};
+    double largest_gap = 0.0;
+    float largest_sent = 0.0f;
+    for (int k = 0; k < 400; ++k) {
+        for (int w = 0; w < 3; ++w) {
+            setpoint[w] = static_cast<float>(1.0 + w + 0.8 * std::sin(0.03 * k + w));
+            // The wire follows the last torque with a lag, plus a ripple the loop must answer.
+            measured_f[w] = static_cast<float>(0.9 * measured[w] + 0.1 * torque[w] / 6e-3 + 0.05 * std::sin(0.7 * k));
+            measured[w] = measured_f[w];
+        }
+        s.setpoints(static_cast<float>(setpoint[0]), static_cast<float>(setpoint[1]), static_cast<float>(setpoint[2]));
+        for (int w = 0; w < 3; ++w) largest_sent = std::max(largest_sent, static_cast<float>(setpoint[w]));
+        s.tick(1000, measured_f);
+        host.update(setpoint, measured, torque, used);
+        for (int w = 0; w < 3; ++w) largest_gap = std::max(largest_gap, std::fabs(s.torque[w] - torque[w]));
+    }
+    EXPECT_LT(largest_gap, 2e-6) << "N·m: float against double";
+    EXPECT_GT(std::fabs(torque[2]), 0.005) << "the loop did drive the motor";
+    EXPECT_FLOAT_EQ(s.core.largest_commanded_tension_n(), largest_sent);
+}
+
+// Set-points are held within [t_min, t_max] (a non-finite one: t_min), so no torque leaves the
+// limits; a device without its own loop refuses them.
+TEST(DeviceCore, TensionSetPointsAreHeldWithinItsLimitsAndRefusedWithoutALoop) {
+    const TensionLoopParams<float> loop = three_wire_loop();
+    Session s(&loop);
+    const float measured[kMaxWires] = {0.3f, 0.3f, 0.3f};
+    for (int k = 0; k < 300; ++k) {
+        s.setpoints(1e6f, -5.0f, NAN);
+        s.tick(1000, measured);
+        for (int w = 0; w < 3; ++w) ASSERT_LE(std::fabs(s.torque[w]), 0.15f);
+    }
+    EXPECT_TRUE(s.core.status() & kCommandClamped);
+    EXPECT_FLOAT_EQ(s.core.largest_commanded_tension_n(), 1e6f);
+    EXPECT_FLOAT_EQ(s.torque[0], 0.15f) << "20 N asked of a wire reading 0.3 N: the torque limit";
+    EXPECT_LT(s.torque[1], 0.25f * 6e-3f + 1e-3f) << "-5 N: held at t_min";
+    Session plain;
+    EXPECT_FALSE(plain.handshake.closes_tension_loop);
+    plain.setpoints(1.0f, 1.0f, 1.0f);
+    EXPECT_EQ(plain.core.commands(), 0u);
+    EXPECT_EQ(plain.core.rejected_messages(), 1u);
+}
 
 TEST(DeviceCore, AppliesCommandsClampedToItsOwnLimits) {
     Session s;

@@ -56,6 +56,7 @@ public:
         int corrupt_every = 0;         // flip a bit in every N-th state frame
         int silent_after_states = -1;  // send nothing after this many states
         int bad_tension_every = 0;     // a tension beyond the sensor's range in every N-th state
+        int bad_encoder_every = 0;     // an encoder 100 mm off (no wire runs that fast) in every N-th state
         int estop_after_states = -1;
         bool answer = true;            // false: never answer the hello
     };
@@ -77,7 +78,7 @@ public:
     // Sends nothing more (so that what was sent can be counted exactly once it has arrived).
     void quiet() { quiet_ = true; }
     int corrupted() const { return corrupted_.load(); }
-    int bad_tensions() const { return bad_tensions_.load(); }
+    int bad_states() const { return bad_states_.load(); }  // states with a bad tension or encoder
     std::uint32_t commands() const { return commands_.load(); }
     float largest_applied_nm() const { return largest_applied_.load(); }
     float last_torque_nm(int w) const { return last_torque_[w].load(); }
@@ -115,10 +116,11 @@ private:
                 encoder[w] = calibrated ? static_cast<std::int32_t>((300.0 + w) * handshake_.counts_per_mm) : 0;
                 tension[w] = calibrated ? static_cast<std::int32_t>(1.5 / handshake_.tension_n_per_count) : 0;
             }
-            if (faults_.bad_tension_every > 0 && states % faults_.bad_tension_every == 0) {
-                tension[1] = static_cast<std::int32_t>(50.0 / handshake_.tension_n_per_count);  // beyond the 30 N range
-                ++bad_tensions_;
-            }
+            const bool bad_tension = faults_.bad_tension_every > 0 && states % faults_.bad_tension_every == 0;
+            const bool bad_encoder = faults_.bad_encoder_every > 0 && states % faults_.bad_encoder_every == 0;
+            if (bad_tension) tension[1] = static_cast<std::int32_t>(50.0 / handshake_.tension_n_per_count);  // beyond the 30 N range
+            if (bad_encoder) encoder[2] += static_cast<std::int32_t>(100.0 * handshake_.counts_per_mm);
+            if (bad_tension || bad_encoder) ++bad_states_;
             const std::size_t n = core_.state_frame(now_us, encoder, tension, 0, out, sizeof out);
             if (faults_.corrupt_every > 0 && states % faults_.corrupt_every == 0) {
                 out[10] ^= 0x08;
@@ -134,7 +136,7 @@ private:
     int master_ = -1;
     std::string path_;
     std::atomic<bool> stop_{false}, quiet_{false};
-    std::atomic<int> corrupted_{0}, bad_tensions_{0};
+    std::atomic<int> corrupted_{0}, bad_states_{0};
     std::atomic<std::uint32_t> commands_{0};
     std::atomic<float> largest_applied_{0.0f};
     std::atomic<float> last_torque_[3] = {};
@@ -221,22 +223,27 @@ TEST(SerialWireDevice, CorruptFramesAreDroppedAndCountedExactly) {
     EXPECT_EQ(device.statistics().missed_states, injected) << "each a state that never arrived intact";
 }
 
+// A tension beyond the sensor's range (every 7th state) and an encoder jump of 100 mm in a period
+// (every 5th): each such state refused and counted once, the previous reading kept.
 TEST(SerialWireDevice, ReadingsOutOfTheSensorsRangeAreRefusedAndCounted) {
     Firmware::Faults f;
     f.bad_tension_every = 7;
+    f.bad_encoder_every = 5;
     Firmware firmware(three_wire_handshake(), f);
     SerialWireDevice device(options_for(firmware.path()));
     DeviceReadings r;
-    double largest = 0.0;
+    double largest_tension = 0.0, largest_length = 0.0;
     run_host(device, 500, 0.02, r, [&](const DeviceReadings& now) {
-        largest = std::max(largest, now.tension_n[1]);
+        largest_tension = std::max(largest_tension, now.tension_n[1]);
+        largest_length = std::max(largest_length, now.length_mm[2]);
         return true;
     });
     firmware.quiet();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    EXPECT_GT(firmware.bad_tensions(), 30);
-    EXPECT_EQ(device.statistics().rejected_readings, firmware.bad_tensions());
-    EXPECT_LE(largest, 1.5 + 1e-9) << "no refused reading reached the controller";
+    EXPECT_GT(firmware.bad_states(), 100);
+    EXPECT_EQ(device.statistics().rejected_readings, firmware.bad_states());
+    EXPECT_LE(largest_tension, 1.5 + 1e-9) << "no refused tension reached the controller";
+    EXPECT_LT(largest_length, 303.0) << "no refused encoder reading reached the controller";
 }
 
 TEST(SerialWireDevice, SilenceMakesTheDeviceLostAfterTenMilliseconds) {

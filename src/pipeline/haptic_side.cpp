@@ -51,6 +51,7 @@ void HapticSide::fill(PipelineMetrics& m) const {
     m.max_commanded_force_n = s.max_commanded_force_n;
     m.tension_min_n = s.measured_tension_min_n;
     m.tension_max_n = s.measured_tension_max_n;
+    m.tension_mean_n = s.measured_tension_mean_n;
     m.true_tension_min_n = s.true_tension_min_n;
     m.true_tension_max_n = s.true_tension_max_n;
     m.safety_trips = s.safety_trips;

@@ -65,6 +65,7 @@ std::string PipelineMetrics::to_json(int indent) const {
         {"max_commanded_force_n", max_commanded_force_n},
         {"tension_min_n", tension_min_n},
         {"tension_max_n", tension_max_n},
+        {"tension_mean_n", tension_mean_n},
         {"true_tension_min_n", true_tension_min_n},
         {"true_tension_max_n", true_tension_max_n},
         {"safety_trips", safety_trips},

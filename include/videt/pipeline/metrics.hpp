@@ -78,6 +78,7 @@ struct PipelineMetrics {
     double max_force_rate_n_per_s = 0.0;        // largest |Δ applied force| / tick period
     double max_commanded_force_n = 0.0;         // largest |commanded force|
     double tension_min_n = 0.0, tension_max_n = 0.0;    // measured tensions, over every wire and tick
+    double tension_mean_n = 0.0;                        // their mean
     double true_tension_min_n = 0.0, true_tension_max_n = 0.0;  // the simulated cables (0 on a real device)
     std::int64_t safety_trips = 0;              // over-tension cut-outs (HapticController's TensionMonitor)
     double setpoint_min_n = 0.0, setpoint_max_n = 0.0;  // tension set-points

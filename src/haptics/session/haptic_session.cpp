@@ -100,6 +100,7 @@ void HapticSession::record(const Vec3& truth_mm, const Vec3& applied_force_n, Tr
     for (int w = 0; w < n; ++w) {
         m.measured_tension_min_n = std::min(m.measured_tension_min_n, t.measured_tension_n[w]);
         m.measured_tension_max_n = std::max(m.measured_tension_max_n, t.measured_tension_n[w]);
+        sum_tension_ += t.measured_tension_n[w];
         m.setpoint_min_n = std::min(m.setpoint_min_n, t.setpoint_n[w]);
         m.setpoint_max_n = std::max(m.setpoint_max_n, t.setpoint_n[w]);
         m.torque_max_abs_nm = std::max(m.torque_max_abs_nm, std::abs(t.torque_nm[w]));
@@ -160,6 +161,7 @@ SessionStatistics HapticSession::statistics() const {
         m.clipped_share = static_cast<double>(clipped_) / ticks_;
         m.idle_share = static_cast<double>(idle_) / ticks_;
         m.position_error_rms_mm = std::sqrt(sum_sq_position_ / ticks_);
+        m.measured_tension_mean_n = sum_tension_ / (static_cast<double>(ticks_) * config_.wire_count);
     }
     if (contact_ticks_ > 0) {
         m.rms_z_error_mm = std::sqrt(sum_sq_z_ / contact_ticks_);

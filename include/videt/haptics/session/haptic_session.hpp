@@ -67,6 +67,7 @@ struct SessionStatistics {
     double idle_share = 0.0;                // ticks at minimum tension only
     // Tensions: the sensors (measured), the simulated cables (true), the set-points.
     double measured_tension_min_n = 0.0, measured_tension_max_n = 0.0;
+    double measured_tension_mean_n = 0.0;  // over every tick and wire
     double true_tension_min_n = 0.0, true_tension_max_n = 0.0;
     double setpoint_min_n = 0.0, setpoint_max_n = 0.0;
     double torque_max_abs_nm = 0.0;
@@ -128,7 +129,7 @@ private:
     bool measure_distance_ = true;
     // Accumulators.
     long long ticks_ = 0, contact_ticks_ = 0, clipped_ = 0, clipped_contact_ = 0, idle_ = 0, hold_ticks_ = 0;
-    double sum_z_ = 0.0, sum_sq_z_ = 0.0, sum_sq_position_ = 0.0, sum_sq_distance_ = 0.0;
+    double sum_z_ = 0.0, sum_sq_z_ = 0.0, sum_sq_position_ = 0.0, sum_sq_distance_ = 0.0, sum_tension_ = 0.0;
     SessionStatistics extremes_;
     Vec3 last_force_ = Vec3::Zero();
     std::atomic<std::int64_t> ticks_shared_{0};
