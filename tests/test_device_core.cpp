@@ -176,24 +176,15 @@ struct Session {
 
 // The tension loop of the three-wire device (the host's gains and coefficients) in float, with
 // the limits of three_wire().
-TensionLoopParams<float> three_wire_loop() {
-    const TensionLoopParams<double> d = haptics::tension_loop_params(haptics::default_device_config("three-wire"));
-    TensionLoopParams<float> f;
-    f.wires = 3;
-    f.tension_min_n = 0.25f;
-    f.tension_max_n = 20.0f;
-    f.drum_radius_m = 6e-3f;
-    f.torque_limit_nm = 0.15f;
-    f.period_s = static_cast<float>(d.period_s);
-    f.kp = static_cast<float>(d.kp);
-    f.ki_per_s = static_cast<float>(d.ki_per_s);
-    f.kd_s = static_cast<float>(d.kd_s);
-    f.integral_limit_n = static_cast<float>(d.integral_limit_n);
-    f.feedforward = d.feedforward;
-    f.derivative_alpha = static_cast<float>(d.derivative_alpha);
-    f.prefilter_a = static_cast<float>(d.prefilter_a);
-    return f;
+haptics::WireDeviceConfig three_wire_config() {
+    haptics::WireDeviceConfig c = haptics::default_device_config("three-wire");
+    c.tension_min_n = 0.25;
+    c.tension_max_n = 20.0;
+    c.drum_radius_mm = 6.0;
+    c.motor.torque_limit_nm = 0.15;
+    return c;
 }
+TensionLoopParams<float> three_wire_loop() { return convert<float>(haptics::tension_loop_params(three_wire_config())); }
 
 // A device that closes its tension loop says so, takes set-points, and computes from them and
 // its readings the torques the host's TensionController (double) computes from the same.
@@ -201,12 +192,7 @@ TEST(DeviceCore, ItsOwnTensionLoopComputesWhatTheHostsControllerDoes) {
     const TensionLoopParams<float> loop = three_wire_loop();
     Session s(&loop);
     EXPECT_TRUE(s.handshake.closes_tension_loop);
-    haptics::WireDeviceConfig c = haptics::default_device_config("three-wire");
-    c.tension_min_n = 0.25;
-    c.tension_max_n = 20.0;
-    c.drum_radius_mm = 6.0;
-    c.motor.torque_limit_nm = 0.15;
-    haptics::TensionController host(c);
+    haptics::TensionController host(three_wire_config());
     haptics::PerWire setpoint{}, measured{}, torque{}, used{};
     float measured_f[kMaxWires] = {};
     double largest_gap = 0.0;

@@ -28,6 +28,26 @@ struct TensionLoopParams {
     Real derivative_alpha = 1, prefilter_a = 1;
 };
 
+// The same parameters in another precision (the host's double as a firmware's float).
+template <typename To, typename From>
+TensionLoopParams<To> convert(const TensionLoopParams<From>& p) {
+    TensionLoopParams<To> q;
+    q.wires = p.wires;
+    q.tension_min_n = static_cast<To>(p.tension_min_n);
+    q.tension_max_n = static_cast<To>(p.tension_max_n);
+    q.drum_radius_m = static_cast<To>(p.drum_radius_m);
+    q.torque_limit_nm = static_cast<To>(p.torque_limit_nm);
+    q.period_s = static_cast<To>(p.period_s);
+    q.kp = static_cast<To>(p.kp);
+    q.ki_per_s = static_cast<To>(p.ki_per_s);
+    q.kd_s = static_cast<To>(p.kd_s);
+    q.integral_limit_n = static_cast<To>(p.integral_limit_n);
+    q.feedforward = p.feedforward;
+    q.derivative_alpha = static_cast<To>(p.derivative_alpha);
+    q.prefilter_a = static_cast<To>(p.prefilter_a);
+    return q;
+}
+
 // MaxWires: the length of the per-wire arrays (the device core's protocol carries 4 wires, the
 // host's devices up to haptics::kMaxWires).
 template <typename Real, int MaxWires>

@@ -74,26 +74,6 @@ dc::Handshake emulated_handshake(const WireDeviceConfig& c) {
 
 namespace {
 
-// The device's own tension loop: the host's gains and coefficients, in float.
-dc::TensionLoopParams<float> loop_params(const WireDeviceConfig& c) {
-    const dc::TensionLoopParams<double> d = tension_loop_params(c);
-    dc::TensionLoopParams<float> f;
-    f.wires = d.wires;
-    f.tension_min_n = static_cast<float>(d.tension_min_n);
-    f.tension_max_n = static_cast<float>(d.tension_max_n);
-    f.drum_radius_m = static_cast<float>(d.drum_radius_m);
-    f.torque_limit_nm = static_cast<float>(d.torque_limit_nm);
-    f.period_s = static_cast<float>(d.period_s);
-    f.kp = static_cast<float>(d.kp);
-    f.ki_per_s = static_cast<float>(d.ki_per_s);
-    f.kd_s = static_cast<float>(d.kd_s);
-    f.integral_limit_n = static_cast<float>(d.integral_limit_n);
-    f.feedforward = d.feedforward;
-    f.derivative_alpha = static_cast<float>(d.derivative_alpha);
-    f.prefilter_a = static_cast<float>(d.prefilter_a);
-    return f;
-}
-
 // What the handshake says: the truth, or the lie the fault asks for.
 dc::Handshake stated_handshake(const WireDeviceConfig& c, HandshakeFault fault) {
     dc::Handshake h = emulated_handshake(c);
@@ -133,7 +113,7 @@ DeviceEmulator::DeviceEmulator(const DeviceEmulatorOptions& options, const Explo
     : options_(options),
       path_(path),
       handshake_(stated_handshake(options.device, options.faults.handshake)),
-      loop_(loop_params(options.device)),
+      loop_(dc::convert<float>(tension_loop_params(options.device))),
       core_(handshake_, &loop_),
       outgoing_(std::make_unique<Outgoing>()) {
     const std::string& link = options.link_path;
