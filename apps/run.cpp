@@ -57,6 +57,8 @@ void fill_device_link(const haptics::SerialWireDevice& d, pipeline::PipelineMetr
     m.device_crc_errors = s.crc_errors;
     m.device_missed_states = s.missed_states;
     m.device_stale_reads = s.stale_reads;
+    m.device_longest_gap_ms = s.longest_gap_ms;
+    m.device_session_restarts = s.session_restarts;
     m.device_rejected_readings = s.rejected_readings;
     m.device_round_trip_ms_p50 = s.round_trip_ms_p50;
     m.device_round_trip_ms_p99 = s.round_trip_ms_p99;

@@ -59,6 +59,7 @@ public:
         int bad_encoder_every = 0;     // an encoder 100 mm off (no wire runs that fast) in every N-th state
         int estop_after_states = -1;
         bool answer = true;            // false: never answer the hello
+        int deaf_from_state = -1, deaf_states = 0;  // take nothing the host sends for that many states
     };
     explicit Firmware(const dc::Handshake& h) : Firmware(h, Faults()) {}
     Firmware(const dc::Handshake& h, Faults faults) : core_(h), handshake_(h), faults_(faults) {
@@ -80,6 +81,7 @@ public:
     int corrupted() const { return corrupted_.load(); }
     int bad_states() const { return bad_states_.load(); }  // states with a bad tension or encoder
     std::uint32_t commands() const { return commands_.load(); }
+    std::uint32_t sessions() const { return sessions_.load(); }
     float largest_applied_nm() const { return largest_applied_.load(); }
     float last_torque_nm(int w) const { return last_torque_[w].load(); }
 
@@ -95,8 +97,11 @@ private:
             const auto now_us = static_cast<std::uint32_t>(
                 std::chrono::duration_cast<std::chrono::microseconds>(clock::now() - start).count());
             std::uint8_t in[512];
+            const bool deaf = faults_.deaf_from_state >= 0 && states >= faults_.deaf_from_state &&
+                              states < faults_.deaf_from_state + faults_.deaf_states;
             for (ssize_t n; (n = ::read(master_, in, sizeof in)) > 0;)
-                if (faults_.answer) core_.receive(in, static_cast<std::size_t>(n), now_us);
+                if (faults_.answer && !deaf) core_.receive(in, static_cast<std::size_t>(n), now_us);
+            sessions_ = core_.sessions();
             float torque[dc::kMaxWires];
             core_.control(now_us, nullptr, torque);
             for (int w = 0; w < 3; ++w) last_torque_[w] = torque[w];
@@ -137,7 +142,7 @@ private:
     std::string path_;
     std::atomic<bool> stop_{false}, quiet_{false};
     std::atomic<int> corrupted_{0}, bad_states_{0};
-    std::atomic<std::uint32_t> commands_{0};
+    std::atomic<std::uint32_t> commands_{0}, sessions_{0};
     std::atomic<float> largest_applied_{0.0f};
     std::atomic<float> last_torque_[3] = {};
     std::thread thread_;
@@ -274,6 +279,25 @@ TEST(SerialWireDevice, AnEmergencyStopIsLatchedAndStopsTheCommands) {
     EXPECT_TRUE(device.emergency_stopped());
     EXPECT_TRUE(device.statistics().emergency_stop);
     EXPECT_EQ(firmware.last_torque_nm(0), 0.0f);
+}
+
+// The device hears nothing for 40 ms (its watchdog trips at 20 ms and it holds): the driver sees
+// the watchdog's fault and says hello again — every 100 ms until the device hears it (the first
+// may fall in the deaf 20 ms) — and the commands drive the motors once more.
+TEST(SerialWireDevice, AWatchdogTripStartsANewSession) {
+    Firmware::Faults f;
+    f.deaf_from_state = 200;
+    f.deaf_states = 40;
+    Firmware firmware(three_wire_handshake(), f);
+    SerialWireDevice device(options_for(firmware.path()));
+    DeviceReadings r;
+    run_host(device, 700, 0.05, r);
+    const std::int64_t restarts = device.statistics().session_restarts;
+    EXPECT_GE(restarts, 1);
+    EXPECT_LE(restarts, 2);
+    EXPECT_EQ(firmware.sessions(), 2u) << "the first hello, and one heard after the trip";
+    EXPECT_FLOAT_EQ(firmware.last_torque_nm(0), 0.05f) << "commanded again";
+    EXPECT_FALSE(device.lost());
 }
 
 void expect_error(const SerialDeviceOptions& o, const std::string& part) {

@@ -104,6 +104,8 @@ struct PipelineMetrics {
     bool device_link = false;
     std::int64_t device_frames_received = 0, device_crc_errors = 0, device_missed_states = 0, device_rejected_readings = 0;
     std::int64_t device_stale_reads = 0;
+    double device_longest_gap_ms = 0.0;  // the longest time between two states received
+    std::int64_t device_session_restarts = 0;  // new hellos after the device's watchdog tripped
     double device_round_trip_ms_p50 = 0.0, device_round_trip_ms_p99 = 0.0;
 
     std::string to_json(int indent = 2) const;

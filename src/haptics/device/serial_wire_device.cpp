@@ -111,7 +111,22 @@ SerialWireDevice::SerialWireDevice(const SerialDeviceOptions& options) : options
         throw;
     }
     last_state_s_ = now_s();
+    hold();  // at once: the device's watchdog runs from its hello
     io_ = std::thread([this] { io_loop(); });
+}
+
+void SerialWireDevice::hold() {
+    device_core::Command c;
+    c.enable = false;
+    c.wires = static_cast<std::uint8_t>(handshake_.wires);
+    send_command(c);
+}
+
+void SerialWireDevice::say_hello() {
+    std::uint8_t payload[dc::kMaxPayloadBytes], frame[dc::kMaxFrameBytes];
+    const std::size_t n = dc::write_frame(dc::MessageType::hello, sequence_.fetch_add(1), payload,
+                                          dc::encode(dc::Hello{}, payload), frame, sizeof frame);
+    (void)!::write(fd_, frame, n);
 }
 
 SerialWireDevice::~SerialWireDevice() {
@@ -212,9 +227,19 @@ void SerialWireDevice::io_loop() {
         sched_param p{};
         p.sched_priority = 75;
         pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);  // refused without the right: runs as it is
+        // Off the last CPU, which the live pipeline gives its haptic thread (spinning at priority 80).
+        const int cpus = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
+        if (cpus >= 2) {
+            cpu_set_t set;
+            CPU_ZERO(&set);
+            for (int c = 0; c <= cpus - 2; ++c) CPU_SET(c, &set);
+            pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+        }
     }
     std::uint8_t bytes[512];
     std::int64_t bad_messages = 0;
+    bool watchdog_tripped = false;
+    double last_hello_s = 0.0;
     while (!stop_.load()) {
         pollfd p{fd_, POLLIN, 0};
         ::poll(&p, 1, 1);
@@ -231,23 +256,31 @@ void SerialWireDevice::io_loop() {
                     continue;
                 }
                 take_state(s, t);
+                watchdog_tripped = watchdog_tripped || (s.status & dc::kWatchdogTripped) != 0;
+                if (states_.load(std::memory_order_relaxed) > 1 && (t - last_state_s_) * 1e3 > longest_gap_ms_.load())
+                    longest_gap_ms_.store((t - last_state_s_) * 1e3);
                 last_state_s_ = t;
             } else if (f.type == device_core::MessageType::fault) {
                 faults_.fetch_add(1, std::memory_order_relaxed);
                 device_core::Fault fault;
-                if (device_core::decode(f.payload, f.payload_bytes, fault) && fault.code == device_core::FaultCode::emergency_stop)
-                    estop_ = true;
+                if (device_core::decode(f.payload, f.payload_bytes, fault)) {
+                    if (fault.code == device_core::FaultCode::emergency_stop) estop_ = true;
+                    watchdog_tripped = watchdog_tripped || fault.code == device_core::FaultCode::watchdog;
+                }
             }
         }
         frames_.store(parser_.frames(), std::memory_order_relaxed);
         crc_errors_.store(parser_.crc_errors(), std::memory_order_relaxed);
         bad_frames_.store(parser_.bad_lengths() + bad_messages, std::memory_order_relaxed);
-        if (t - last_command_s_.load(std::memory_order_relaxed) > kKeepAliveS) {  // the loop is not writing
-            device_core::Command hold;
-            hold.enable = false;
-            hold.wires = static_cast<std::uint8_t>(handshake_.wires);
-            send_command(hold);
+        if (t - last_command_s_.load(std::memory_order_relaxed) > kKeepAliveS) hold();  // the loop is not writing
+        // The device's watchdog tripped (this side was held up for 20 ms): it holds every wire at
+        // minimum tension and waits for a hello, which starts its session again.
+        if (watchdog_tripped && t - last_hello_s > 0.1) {
+            say_hello();
+            restarts_.fetch_add(1, std::memory_order_relaxed);
+            last_hello_s = t;
         }
+        watchdog_tripped = false;
         if (!lost_.load(std::memory_order_relaxed) && t - last_state_s_ > options_.lost_after_s) {
             silence_ms_.store((t - last_state_s_) * 1e3);
             lost_ = true;
@@ -323,6 +356,7 @@ SerialLinkStatistics SerialWireDevice::statistics() const {
     s.states = states_.load();
     s.missed_states = missed_.load();
     s.stale_reads = stale_.load();
+    s.session_restarts = restarts_.load();
     s.rejected_readings = rejected_.load();
     s.faults = faults_.load();
     s.commands_sent = sent_.load();
@@ -333,6 +367,7 @@ SerialLinkStatistics SerialWireDevice::statistics() const {
     s.lost = lost();
     s.emergency_stop = emergency_stopped();
     s.silence_ms_when_lost = silence_ms_.load();
+    s.longest_gap_ms = longest_gap_ms_.load();
     return s;
 }
 

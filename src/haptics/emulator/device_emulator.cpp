@@ -6,6 +6,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <stdlib.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <termios.h>
 #include <time.h>
@@ -172,19 +173,11 @@ std::uint32_t DeviceEmulator::device_us(double now_s) const {
     return static_cast<std::uint32_t>(static_cast<std::int64_t>(std::llround((now_s - start_s_) * 1e6)));
 }
 
-void DeviceEmulator::start_session() {
-    fold_tensions();
-    session_ = std::make_unique<Session>(options_, path_);
-}
-
-// The simulated cables' tensions of the session so far, into the statistics.
+// The simulated cables' tensions, into the statistics.
 void DeviceEmulator::fold_tensions() {
     if (!session_ || !session_->moving) return;
-    const SimulatedPlant& p = session_->plant;
-    const bool first = !have_tensions_;
-    stats_.true_tension_min_n = first ? p.true_tension_min_n() : std::min(stats_.true_tension_min_n, p.true_tension_min_n());
-    stats_.true_tension_max_n = first ? p.true_tension_max_n() : std::max(stats_.true_tension_max_n, p.true_tension_max_n());
-    have_tensions_ = true;
+    stats_.true_tension_min_n = session_->plant.true_tension_min_n();
+    stats_.true_tension_max_n = session_->plant.true_tension_max_n();
 }
 
 void DeviceEmulator::send(const std::uint8_t* frame, std::size_t n, double now_s) {
@@ -272,37 +265,52 @@ void DeviceEmulator::send_state(double now_s, const std::int32_t* encoder, const
     send(out, n, now_s);
 }
 
-// What the host sent, to the device core; a hello that starts a session starts the finger anew.
+// What the host sent, to the device core; the first hello that starts a session puts the finger at
+// its path's start (a later one — a host starting again — finds it where it is).
 void DeviceEmulator::receive(double now_s) {
     std::uint8_t in[1024];
     const std::uint32_t sessions = core_.sessions();
     for (ssize_t n; (n = ::read(master_, in, sizeof in)) > 0;)
         core_.receive(in, static_cast<std::size_t>(n), device_us(now_s));
-    if (core_.sessions() != sessions) {
-        start_session();
-        if (first_hello_s_ < 0.0) first_hello_s_ = now_s;
+    if (core_.sessions() != sessions && !session_) {
+        session_ = std::make_unique<Session>(options_, path_);
+        first_hello_s_ = now_s;
     }
 }
 
 void DeviceEmulator::run(const std::atomic<bool>& stop, double seconds) {
     if (options_.realtime_priority) {
         sched_param p{};
-        p.sched_priority = 70;
+        p.sched_priority = 85;
         pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);  // refused without the right: runs as it is
+        // Off the last CPU, which `videt run` gives its haptic thread (spinning at priority 80).
+        const int cpus = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
+        if (cpus >= 2) {
+            cpu_set_t set;
+            CPU_ZERO(&set);
+            CPU_SET(cpus - 1, &set);
+            pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+        }
+        ::mlockall(MCL_CURRENT | MCL_FUTURE);  // no page faults in the loop (refused: runs as it is)
     }
     const double period_s = options_.device.control_period_s();
     const double start_s = monotonic_s();
     start_s_ = start_s;
     double next_s = start_s;
+    double work_sum_us = 0.0;
     while (!stop.load(std::memory_order_relaxed)) {
         const double now = monotonic_s();
         if (seconds > 0.0 && now - start_s >= seconds) break;
         if (now >= next_s) {
+            stats_.latest_period_ms = std::max(stats_.latest_period_ms, (now - next_s) * 1e3);
             if (now - next_s > period_s) {
                 ++stats_.late_periods;
                 if (now - next_s > 5.0 * period_s) next_s = now;  // far behind: the periods start again from now
             }
             period(now);
+            const double work_us = (monotonic_s() - now) * 1e6;
+            work_sum_us += work_us;
+            stats_.period_work_us_max = std::max(stats_.period_work_us_max, work_us);
             next_s += period_s;
         }
         flush(monotonic_s());
@@ -312,6 +320,7 @@ void DeviceEmulator::run(const std::atomic<bool>& stop, double seconds) {
         sleep_until_s(wake);
     }
     stats_.seconds = monotonic_s() - start_s;
+    if (stats_.periods > 0) stats_.period_work_us_mean = work_sum_us / static_cast<double>(stats_.periods);
     stats_.sessions = core_.sessions();
     stats_.commands = core_.commands();
     stats_.host_crc_errors = core_.parser().crc_errors();

@@ -9,7 +9,8 @@
 //
 // Until the haptic loop writes its first command (the run is still being set up), and whenever it
 // has written none for 5 ms, the I/O thread sends "hold" commands (disable: minimum tension) so
-// that the device's 20 ms watchdog does not end the session.
+// that the device's 20 ms watchdog does not end the session; if it trips all the same (this side
+// held up that long), the I/O thread says hello again, which starts a new session.
 // Encoders give the free wire length; with the device's stretch_compensation the driver corrects
 // it for the cable's stretch under the measured tension, as the simulated device does.
 // Host-side safety: every frame the device numbered that did not arrive intact (a gap in its
@@ -47,10 +48,12 @@ struct SerialDeviceOptions {
 struct SerialLinkStatistics {
     std::int64_t frames_received = 0, crc_errors = 0, bad_frames = 0;  // valid frames; CRC failures; bad lengths or messages
     std::int64_t states = 0, missed_states = 0, stale_reads = 0, rejected_readings = 0, faults = 0;
+    std::int64_t session_restarts = 0;  // hellos sent again because the device's watchdog had tripped
     std::int64_t commands_sent = 0, commands_not_sent = 0;  // the line would have blocked
     double round_trip_ms_p50 = 0.0, round_trip_ms_p99 = 0.0, round_trip_ms_max = 0.0;
     bool lost = false, emergency_stop = false;
     double silence_ms_when_lost = 0.0;  // from the last state to being declared lost
+    double longest_gap_ms = 0.0;        // the longest time between two states received
 };
 
 // The longest a state may be missing before the device is lost, s.
@@ -89,6 +92,8 @@ private:
     void io_loop();
     void take_state(const device_core::State& s, double now_s);
     void send_command(const device_core::Command& c);
+    void hold();       // a "disable" command: the device holds at minimum tension
+    void say_hello();  // (again): starts the device's session
 
     SerialDeviceOptions options_;
     int fd_ = -1;
@@ -112,9 +117,9 @@ private:
     std::uint16_t last_device_sequence_ = 0;  // the newest frame's from the device (the I/O thread's)
     void count_sequence(std::uint16_t sequence);
     pipeline::FixedHistogram round_trip_ms_{0.01, 20000};
-    mutable std::atomic<std::int64_t> states_{0}, missed_{0}, stale_{0}, rejected_{0}, faults_{0}, sent_{0}, not_sent_{0};
+    mutable std::atomic<std::int64_t> states_{0}, missed_{0}, stale_{0}, restarts_{0}, rejected_{0}, faults_{0}, sent_{0}, not_sent_{0};
     mutable std::atomic<std::int64_t> frames_{0}, crc_errors_{0}, bad_frames_{0};
-    std::atomic<double> rt_p50_{0.0}, rt_p99_{0.0}, rt_max_{0.0}, silence_ms_{0.0};
+    std::atomic<double> rt_p50_{0.0}, rt_p99_{0.0}, rt_max_{0.0}, silence_ms_{0.0}, longest_gap_ms_{0.0};
     std::atomic<bool> lost_{false}, estop_{false}, stop_{false};
     std::thread io_;
 };

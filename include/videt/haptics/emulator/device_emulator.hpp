@@ -11,7 +11,8 @@
 // core's step runs the device's own tension loop on those readings (the host sends tension
 // set-points) and gives the motor torques; the state frame goes back; then one period of physics
 // (in physics sub-steps), the torques held. The finger waits at its path's start until the first
-// command that drives the motors, then follows its path. Faults to inject: corrupt or dropped
+// command that drives the motors, then follows its path; a later session (the host saying hello
+// again) finds it where it is. Faults to inject: corrupt or dropped
 // state frames, latency, silence, an emergency stop, a handshake that lies.
 #include <atomic>
 #include <cstdint>
@@ -53,7 +54,9 @@ struct DeviceEmulatorOptions {
 struct EmulatorStatistics {
     double seconds = 0.0;                   // running
     std::int64_t periods = 0, late_periods = 0;  // control periods run; of them, begun more than a period late
-    std::int64_t sessions = 0;              // hellos that started a session
+    double latest_period_ms = 0.0;          // the most a period began after its time
+    double period_work_us_mean = 0.0, period_work_us_max = 0.0;  // the time one period's work takes
+    std::int64_t sessions = 0;              // hellos that started a session (again after a watchdog trip)
     std::int64_t commands = 0;              // valid commands taken
     std::int64_t host_crc_errors = 0;       // frames from the host whose CRC failed
     std::int64_t rejected_messages = 0;     // valid frames that were not a message the device takes
@@ -101,7 +104,6 @@ private:
     std::uint32_t device_us(double now_s) const;
     void send(const std::uint8_t* frame, std::size_t n, double now_s);
     void flush(double now_s);
-    void start_session();
     void fold_tensions();
 
     DeviceEmulatorOptions options_;
@@ -109,14 +111,13 @@ private:
     device_core::Handshake handshake_;
     device_core::TensionLoopParams<float> loop_;  // the device's own tension loop
     device_core::DeviceCore core_;
-    std::unique_ptr<Session> session_;  // the finger on the simulated device, since the last hello
+    std::unique_ptr<Session> session_;  // the finger on the simulated device, since the first hello
     std::unique_ptr<Outgoing> outgoing_;
     int master_ = -1, slave_ = -1;
     std::string terminal_;
     bool linked_ = false;
     double counts_per_mm_ = 0.0, tension_n_per_count_ = 0.0;
     double first_hello_s_ = -1.0, start_s_ = 0.0;
-    bool have_tensions_ = false;
     std::int64_t state_index_ = 0;
     EmulatorStatistics stats_;
 };
