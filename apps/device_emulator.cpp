@@ -164,7 +164,8 @@ void add_device_emulator_command(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_option("--seconds", o->seconds, "Run this long, s (0: until interrupted)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print what it saw and did as JSON at the end");
-    cmd->add_flag("--no-realtime-priority", o->no_realtime_priority, "Do not ask for SCHED_FIFO");
+    cmd->add_flag("--no-realtime-priority", o->no_realtime_priority,
+                  "Do not ask for SCHED_FIFO 85 on the last CPU nor lock the memory");
     cmd->callback([o, &action] { action = [o] { return emulate(*o); }; });
 }
 

@@ -31,8 +31,10 @@ using nlohmann::json;
 // The emulator in dir/emulator with its link at dir/dev, ready once the link is there.
 class Emulator {
 public:
-    Emulator(const ScratchDir& dir, const std::vector<std::string>& faults)
-        : link_(dir / "dev"), child_(make_dir(dir.path() / "emulator"), arguments(link_, faults)) {
+    // realtime: SCHED_FIFO on the last CPU, as the emulator runs by default — it stands for a
+    // microcontroller, whose periods do not wait for a busy machine.
+    Emulator(const ScratchDir& dir, const std::vector<std::string>& faults, bool realtime = false)
+        : link_(dir / "dev"), child_(make_dir(dir.path() / "emulator"), arguments(link_, faults, realtime)) {
         ready_ = test::wait_until(child_, [&] { return fs::is_symlink(link_); });
     }
     bool ready() const { return ready_; }
@@ -52,8 +54,12 @@ private:
         fs::create_directories(p);
         return p;
     }
-    static std::vector<std::string> arguments(const std::string& link, const std::vector<std::string>& faults) {
+    static std::vector<std::string> arguments(const std::string& link, const std::vector<std::string>& faults,
+                                              bool realtime) {
+        // Else no SCHED_FIFO, pinning or locked memory (as for the runs): CI runs the tests side
+        // by side, some under sanitizers.
         std::vector<std::string> a{"device-emulator", "--link", link, "--json"};
+        if (!realtime) a.push_back("--no-realtime-priority");
         a.insert(a.end(), faults.begin(), faults.end());
         return a;
     }
@@ -68,11 +74,13 @@ struct LiveRun {
     std::string err;
     json metrics;
 };
-LiveRun live_run(const ScratchDir& dir, const std::string& name, const std::vector<std::string>& extra, double seconds) {
+// realtime: SCHED_FIFO for the haptic loop and the line, as `videt run` runs by default.
+LiveRun live_run(const ScratchDir& dir, const std::string& name, const std::vector<std::string>& extra, double seconds,
+                 bool realtime = false) {
     const fs::path here = dir.path() / name;
     fs::create_directories(here);
-    std::vector<std::string> a{"run", "--source", "synthetic:person", "--seconds", std::to_string(seconds), "--json",
-                               "--no-realtime-priority"};
+    std::vector<std::string> a{"run", "--source", "synthetic:person", "--seconds", std::to_string(seconds), "--json"};
+    if (!realtime) a.push_back("--no-realtime-priority");
     a.insert(a.end(), extra.begin(), extra.end());
     test::Child run(here, a);
     LiveRun r;
@@ -100,15 +108,19 @@ std::string one_line(const std::string& err) {
 // 1.2 mm, the mean measured tension within 15 %, the smallest within 0.2 N, the largest within
 // t_max, no safety trip on either. (The scene is live and the two clocks are not in step, so the
 // runs differ as two in-process runs do — the largest tension, a peak at a wall, by 4× between
-// two in-process runs; docs/device-protocol.md has the measured spread.)
+// two in-process runs; docs/device-protocol.md has the measured spread.) All three loops run at
+// real-time priority here, as by default: at normal priority, on a machine busy with other work,
+// the emulator's periods fall behind and the finger with them (measured: contact 0.50 against
+// 0.68), and a host loop held up leaves the device on old set-points, which the in-process
+// device, stepped by the loop itself, never sees (RMS(z − surface) 2.3 against 0.8 mm).
 TEST(DeviceEmulator, ARunThroughItRendersTheSceneAsTheInProcessDeviceDoes) {
     if (VIDET_SANITIZED) GTEST_SKIP() << "a sanitizer slows both real-time loops: compared in the plain build";
     const ScratchDir dir;
-    const LiveRun local = live_run(dir, "in-process", {}, 10.0);
+    const LiveRun local = live_run(dir, "in-process", {}, 10.0, true);
     ASSERT_EQ(local.exit_code, 0) << local.err;
-    Emulator emulator(dir, {});
+    Emulator emulator(dir, {}, true);
     ASSERT_TRUE(emulator.ready());
-    const LiveRun serial = live_run(dir, "host", {"--device", emulator.device(), "--device-timeout-ms", "300"}, 10.0);
+    const LiveRun serial = live_run(dir, "host", {"--device", emulator.device(), "--device-timeout-ms", "300"}, 10.0, true);
     const json e = emulator.stop();
     ASSERT_EQ(serial.exit_code, 0) << serial.err;
     const json& a = local.metrics;

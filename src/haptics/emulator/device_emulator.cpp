@@ -283,7 +283,9 @@ void DeviceEmulator::run(const std::atomic<bool>& stop, double seconds) {
         sched_param p{};
         p.sched_priority = 85;
         pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);  // refused without the right: runs as it is
-        // Off the last CPU, which `videt run` gives its haptic thread (spinning at priority 80).
+        // On the last CPU, which `videt run` gives its haptic thread (at priority 80): a period's
+        // work fits in that thread's spin, and the other CPUs carry the video thread and the
+        // kernel's pseudo-terminal worker (docs/device-protocol.md, Timing).
         const int cpus = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
         if (cpus >= 2) {
             cpu_set_t set;

@@ -12,8 +12,8 @@
 // set-points) and gives the motor torques; the state frame goes back; then one period of physics
 // (in physics sub-steps), the torques held. The finger waits at its path's start until the first
 // command that drives the motors, then follows its path; a later session (the host saying hello
-// again) finds it where it is. Faults to inject: corrupt or dropped
-// state frames, latency, silence, an emergency stop, a handshake that lies.
+// again) finds it where it is. Faults to inject: corrupt or dropped state frames, latency,
+// silence, an emergency stop, a handshake that lies.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -47,7 +47,10 @@ struct DeviceEmulatorOptions {
     double start_z_mm = 30.0;        // the finger's start above the relief's base, mm
     std::uint64_t seed = 1;          // sensor noise
     EmulatorFaults faults;
-    bool realtime_priority = true;   // ask for SCHED_FIFO (priority 70, under the host loop's 80)
+    // Ask for SCHED_FIFO 85 on the last CPU (the one `videt run` gives its haptic thread, at 80:
+    // a period's work fits in that thread's spin; the other CPUs carry the video thread and the
+    // kernel's pseudo-terminal worker) and lock the memory.
+    bool realtime_priority = true;
 };
 
 // What the emulator saw and did.
