@@ -1,6 +1,7 @@
 // `videt run`: the whole system live — a stereo source → VSA → bas-relief model, and the 1 kHz
 // haptic loop rendering the latest model through a wire device (simulated, with the virtual
-// user's finger), in real time or on a simulated clock; live status line, metrics, recording.
+// user's finger, in real time or on a simulated clock; or a real one on a serial line); live
+// status line, metrics, recording.
 #include <unistd.h>
 
 #include <atomic>
@@ -81,6 +82,13 @@ void print_summary(const pipeline::PipelineMetrics& m) {
         m.haptic_realtime_priority ? "yes" : "no", 100.0 * m.contact_share, m.max_force_n, m.max_commanded_force_n,
         m.max_force_rate_n_per_s, m.tension_min_n, m.tension_max_n, m.true_tension_min_n, m.true_tension_max_n,
         m.tension_limit_min_n, m.tension_limit_max_n, static_cast<long long>(m.safety_trips));
+    if (m.device_link)
+        std::printf("  device link: %lld frames, %lld CRC errors, %lld missed, %lld stale reads, round trip p50 %.2f ms "
+                    "(p99 %.2f), longest gap %.1f ms, %lld session restarts\n",
+                    static_cast<long long>(m.device_frames_received), static_cast<long long>(m.device_crc_errors),
+                    static_cast<long long>(m.device_missed_states), static_cast<long long>(m.device_stale_reads),
+                    m.device_round_trip_ms_p50, m.device_round_trip_ms_p99, m.device_longest_gap_ms,
+                    static_cast<long long>(m.device_session_restarts));
     if (m.frames_scored > 0)
         std::printf("  ground truth: bad > 1 px %.2f%% (mean over %lld frames)\n", 100.0 * m.bad_1px_share_mean,
                     static_cast<long long>(m.frames_scored));
