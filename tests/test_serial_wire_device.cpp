@@ -2,8 +2,8 @@
 // pseudo-terminal, against the device core (device_core/) running as a firmware would on the
 // other end: the handshake makes the configuration; commands reach the device and states come
 // back, with the round trip measured; corrupt frames, out-of-range readings, silence and an
-// emergency stop are each counted or reported; bad paths and impossible handshakes are one clear
-// error each.
+// emergency stop are each counted or reported; a watchdog trip starts a new session; bad paths,
+// another protocol version and impossible handshakes are one clear error each.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -334,6 +334,8 @@ TEST(SerialWireDevice, BadPathsAndSilentOrImpossibleDevicesAreOneClearError) {
     impossible([](dc::Handshake& h) { h.counts_per_mm = NAN; }, "impossible handshake (firmware 2.0.0): encoder counts per mm");
     impossible([](dc::Handshake& h) { h.anchors_mm[1][2] = INFINITY; }, "anchor 2 is not finite");
     impossible([](dc::Handshake& h) { h.has_anchors = false; }, "sends only its calibration id 7");
+    impossible([](dc::Handshake& h) { h.protocol = 2; }, "the device speaks protocol version 2, this videt speaks 1");
+    impossible([](dc::Handshake& h) { h.wires = 1; }, "1 wire(s): protocol 1 carries no wire-direction sensor");
 }
 
 // `videt run --device serial:PATH`: the run goes through the driver, its --json has the link's
