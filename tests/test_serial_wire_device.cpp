@@ -371,15 +371,19 @@ TEST(SerialRun, ARunEndsWhenItsDeviceIsLostOrStoppedWithItsRecordingWhole) {
     }
 }
 
-TEST(SerialRun, ADeviceThatIsNotThereIsOneLineAndNothingWritten) {
+TEST(SerialRun, ADeviceThatIsNotThereOrNotATtyIsOneLineAndNothingWritten) {
     const ScratchDir dir;
-    const auto r = test::run_cli("run --source synthetic:person --device serial:" + (dir / "nothing") + " --seconds 2 --record " +
-                                     (dir / "rec"),
-                                 dir.path());
-    EXPECT_EQ(r.exit_code, 1);
-    EXPECT_EQ(r.err_lines(), 1) << r.err;
-    EXPECT_NE(r.err.find("--device serial:" + (dir / "nothing") + ": cannot open"), std::string::npos) << r.err;
-    EXPECT_FALSE(std::filesystem::exists(dir / "rec"));
+    std::ofstream(dir / "plain-file") << "x";
+    for (const auto& [name, problem] : {std::pair<std::string, std::string>{"nothing", "cannot open"},
+                                        std::pair<std::string, std::string>{"plain-file", "not a serial line (a tty)"}}) {
+        const auto r = test::run_cli("run --source synthetic:person --device serial:" + (dir / name) +
+                                         " --seconds 2 --record " + (dir / "rec"),
+                                     dir.path());
+        EXPECT_EQ(r.exit_code, 1);
+        EXPECT_EQ(r.err_lines(), 1) << r.err;
+        EXPECT_NE(r.err.find("--device serial:" + (dir / name) + ": " + problem), std::string::npos) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(dir / "rec"));
+    }
 }
 
 }  // namespace
