@@ -16,6 +16,11 @@ add_executable(videt_cli
   serve.cpp
 )
 set_target_properties(videt_cli PROPERTIES OUTPUT_NAME videt RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# CLI11 2.1 (Debian's) compiles its global validators into every file that includes it: 14.5 s of
+# a 26 s subcommand file here (measured, -O3, a busy machine), 8.6 s of that code, not parsing, so
+# a precompiled header would not save it. Built in batches of 7 files (unity build), the command
+# compiles CLI11 twice instead of once per subcommand.
+set_target_properties(videt_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)
 target_include_directories(videt_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(videt_cli PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}")
 target_link_libraries(videt_cli PRIVATE videt videt_eval_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
