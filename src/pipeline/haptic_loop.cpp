@@ -1,13 +1,13 @@
 // The fixed-rate haptic loop: deadlines, sleep then spin, priority and pinning, statistics.
 #include "videt/pipeline/haptic_loop.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 #include <time.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+
+#include "core/realtime_thread.hpp"
 
 namespace videt::pipeline {
 namespace {
@@ -56,17 +56,8 @@ double HapticLoop::rate_hz() const {
 }
 
 void HapticLoop::enter_realtime(HapticLoopResult& result) const {
-    if (options_.cpu >= 0) {
-        cpu_set_t set;
-        CPU_ZERO(&set);
-        CPU_SET(options_.cpu, &set);
-        if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0) result.cpu = options_.cpu;
-    }
-    if (options_.realtime_priority) {
-        sched_param p{};
-        p.sched_priority = 80;
-        result.realtime_priority = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
-    }
+    if (options_.cpu >= 0 && pin_to_cpus(options_.cpu, options_.cpu)) result.cpu = options_.cpu;
+    if (options_.realtime_priority) result.realtime_priority = request_fifo_priority(80);
 }
 
 double HapticLoop::wait_for(double deadline, double before_s, double& max_gap) {

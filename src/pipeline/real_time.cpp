@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "core/realtime_thread.hpp"
 #include "pipeline/recorder.hpp"
 #include "pipeline/sides.hpp"
 #include "pipeline/trace_ring.hpp"
@@ -95,10 +96,7 @@ public:
         const int cpus = static_cast<int>(std::thread::hardware_concurrency());
         restore_ = pthread_getaffinity_np(pthread_self(), sizeof caller_, &caller_) == 0;
         if (!pin || cpus < 2) return;
-        cpu_set_t set;
-        CPU_ZERO(&set);
-        for (int c = 0; c <= cpus - 2; ++c) CPU_SET(c, &set);
-        pinned_ = pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
+        pinned_ = pin_to_cpus(0, cpus - 2);
         haptic_cpu_ = cpus - 1;
     }
     ~CpuPlacement() {

@@ -3,8 +3,6 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <pthread.h>
-#include <sched.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -13,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/realtime_thread.hpp"
 #include "videt/error.hpp"
 
 namespace videt::haptics {
@@ -224,17 +223,8 @@ void SerialWireDevice::take_state(const device_core::State& s, double t) {
 
 void SerialWireDevice::io_loop() {
     if (options_.realtime_priority) {
-        sched_param p{};
-        p.sched_priority = 75;
-        pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);  // refused without the right: runs as it is
-        // Off the last CPU, which the live pipeline gives its haptic thread (spinning at priority 80).
-        const int cpus = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
-        if (cpus >= 2) {
-            cpu_set_t set;
-            CPU_ZERO(&set);
-            for (int c = 0; c <= cpus - 2; ++c) CPU_SET(c, &set);
-            pthread_setaffinity_np(pthread_self(), sizeof set, &set);
-        }
+        request_fifo_priority(75);
+        place_by_last_cpu(false);  // off the haptic thread's CPU (it spins there at priority 80)
     }
     std::uint8_t bytes[512];
     std::int64_t bad_messages = 0;

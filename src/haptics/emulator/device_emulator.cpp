@@ -3,8 +3,6 @@
 #include "videt/haptics/emulator/device_emulator.hpp"
 
 #include <fcntl.h>
-#include <pthread.h>
-#include <sched.h>
 #include <stdlib.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -18,6 +16,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/realtime_thread.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/control/tension_controller.hpp"
 #include "videt/haptics/session/simulated_plant.hpp"
@@ -173,13 +172,6 @@ std::uint32_t DeviceEmulator::device_us(double now_s) const {
     return static_cast<std::uint32_t>(static_cast<std::int64_t>(std::llround((now_s - start_s_) * 1e6)));
 }
 
-// The simulated cables' tensions, into the statistics.
-void DeviceEmulator::fold_tensions() {
-    if (!session_ || !session_->moving) return;
-    stats_.true_tension_min_n = session_->plant.true_tension_min_n();
-    stats_.true_tension_max_n = session_->plant.true_tension_max_n();
-}
-
 void DeviceEmulator::send(const std::uint8_t* frame, std::size_t n, double now_s) {
     Outgoing& q = *outgoing_;
     if (q.count == Outgoing::kSlots) {
@@ -280,19 +272,11 @@ void DeviceEmulator::receive(double now_s) {
 
 void DeviceEmulator::run(const std::atomic<bool>& stop, double seconds) {
     if (options_.realtime_priority) {
-        sched_param p{};
-        p.sched_priority = 85;
-        pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);  // refused without the right: runs as it is
+        request_fifo_priority(85);
         // On the last CPU, which `videt run` gives its haptic thread (at priority 80): a period's
         // work fits in that thread's spin, and the other CPUs carry the video thread and the
         // kernel's pseudo-terminal worker (docs/device-protocol.md, Timing).
-        const int cpus = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
-        if (cpus >= 2) {
-            cpu_set_t set;
-            CPU_ZERO(&set);
-            CPU_SET(cpus - 1, &set);
-            pthread_setaffinity_np(pthread_self(), sizeof set, &set);
-        }
+        place_by_last_cpu(true);
         ::mlockall(MCL_CURRENT | MCL_FUTURE);  // no page faults in the loop (refused: runs as it is)
     }
     const double period_s = options_.device.control_period_s();
@@ -331,7 +315,10 @@ void DeviceEmulator::run(const std::atomic<bool>& stop, double seconds) {
     stats_.largest_commanded_torque_nm = core_.largest_commanded_torque_nm();
     stats_.largest_applied_torque_nm = core_.largest_applied_torque_nm();
     stats_.largest_commanded_tension_n = core_.largest_commanded_tension_n();
-    fold_tensions();
+    if (session_ && session_->moving) {  // the simulated cables, once they moved
+        stats_.true_tension_min_n = session_->plant.true_tension_min_n();
+        stats_.true_tension_max_n = session_->plant.true_tension_max_n();
+    }
 }
 
 }  // namespace videt::haptics

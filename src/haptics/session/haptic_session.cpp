@@ -16,8 +16,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 SessionStatistics empty_extremes() {
     SessionStatistics s;
-    s.measured_tension_min_n = s.true_tension_min_n = s.setpoint_min_n = kInf;
-    s.measured_tension_max_n = s.true_tension_max_n = s.setpoint_max_n = -kInf;
+    s.measured_tension_min_n = s.setpoint_min_n = kInf;
+    s.measured_tension_max_n = s.setpoint_max_n = -kInf;
     return s;
 }
 
@@ -146,10 +146,9 @@ SessionStatistics HapticSession::statistics() const {
     m.tension_max_limit_n = config_.tension_max_n;
     m.ticks = ticks_;
     m.contact_ticks = contact_ticks_;
-    for (double* v : {&m.measured_tension_min_n, &m.measured_tension_max_n, &m.true_tension_min_n,
-                      &m.true_tension_max_n, &m.setpoint_min_n, &m.setpoint_max_n})
+    for (double* v : {&m.measured_tension_min_n, &m.measured_tension_max_n, &m.setpoint_min_n, &m.setpoint_max_n})
         *v = finite_or_zero(*v);
-    if (simulated_) {
+    if (simulated_) {  // the simulated cables (SimulatedPlant keeps them); 0 on a real device
         m.true_tension_min_n = finite_or_zero(simulated_->true_tension_min_n());
         m.true_tension_max_n = finite_or_zero(simulated_->true_tension_max_n());
     }

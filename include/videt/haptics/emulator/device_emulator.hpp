@@ -107,7 +107,6 @@ private:
     std::uint32_t device_us(double now_s) const;
     void send(const std::uint8_t* frame, std::size_t n, double now_s);
     void flush(double now_s);
-    void fold_tensions();
 
     DeviceEmulatorOptions options_;
     ExplorationPath path_;
