@@ -57,7 +57,8 @@ public:
         int silent_after_states = -1;  // send nothing after this many states
         int bad_tension_every = 0;     // a tension beyond the sensor's range in every N-th state
         int bad_encoder_every = 0;     // an encoder 100 mm off (no wire runs that fast) in every N-th state
-        int estop_after_states = -1;
+        int estop_after_states = -1;   // an emergency stop once this many states were sent
+        bool on_cue = false;           // the silence and the emergency stop wait for cue() too
         bool answer = true;            // false: never answer the hello
         int deaf_from_state = -1, deaf_states = 0;  // take nothing the host sends for that many states
     };
@@ -78,6 +79,10 @@ public:
     const std::string& path() const { return path_; }
     // Sends nothing more (so that what was sent can be counted exactly once it has arrived).
     void quiet() { quiet_ = true; }
+    // Lets the silence or emergency stop of Faults::on_cue begin (once its count is reached).
+    void cue() { cued_ = true; }
+    int states() const { return states_.load(); }
+    std::uint32_t watchdog_trips() const { return watchdog_trips_.load(); }
     int corrupted() const { return corrupted_.load(); }
     int bad_states() const { return bad_states_.load(); }  // states with a bad tension or encoder
     std::uint32_t commands() const { return commands_.load(); }
@@ -91,6 +96,7 @@ private:
         const auto start = clock::now();
         auto next = start;
         int states = 0;
+        bool estop_sent = false;
         while (!stop_) {
             next += std::chrono::microseconds(1000);
             std::this_thread::sleep_until(next);
@@ -105,14 +111,19 @@ private:
             float torque[dc::kMaxWires];
             core_.control(now_us, nullptr, torque);
             for (int w = 0; w < 3; ++w) last_torque_[w] = torque[w];
+            watchdog_trips_ = core_.watchdog_trips();
             commands_ = core_.commands();
             largest_applied_ = core_.largest_applied_torque_nm();
             std::uint8_t out[dc::kMaxFrameBytes];
             for (std::size_t n; (n = core_.next_reply(out, sizeof out)) > 0;) (void)!::write(master_, out, n);
             if (!core_.in_session()) continue;  // states once a hello started a session
-            if (quiet_ || (faults_.silent_after_states >= 0 && states >= faults_.silent_after_states)) continue;
-            if (faults_.estop_after_states >= 0 && states == faults_.estop_after_states) core_.emergency_stop();
-            ++states;
+            const bool due = !faults_.on_cue || cued_;
+            if (quiet_ || (due && faults_.silent_after_states >= 0 && states >= faults_.silent_after_states)) continue;
+            if (due && !estop_sent && faults_.estop_after_states >= 0 && states >= faults_.estop_after_states) {
+                core_.emergency_stop();
+                estop_sent = true;
+            }
+            states_ = ++states;
             std::int32_t encoder[dc::kMaxWires], tension[dc::kMaxWires];
             // (A firmware with an impossible calibration — the handshake tests — reads 0.)
             const bool calibrated = std::isfinite(handshake_.counts_per_mm) && std::isfinite(handshake_.tension_n_per_count) &&
@@ -140,9 +151,9 @@ private:
     Faults faults_;
     int master_ = -1;
     std::string path_;
-    std::atomic<bool> stop_{false}, quiet_{false};
-    std::atomic<int> corrupted_{0}, bad_states_{0};
-    std::atomic<std::uint32_t> commands_{0}, sessions_{0};
+    std::atomic<bool> stop_{false}, quiet_{false}, cued_{false};
+    std::atomic<int> corrupted_{0}, bad_states_{0}, states_{0};
+    std::atomic<std::uint32_t> commands_{0}, sessions_{0}, watchdog_trips_{0};
     std::atomic<float> largest_applied_{0.0f};
     std::atomic<float> last_torque_[3] = {};
     std::thread thread_;
@@ -283,7 +294,9 @@ TEST(SerialWireDevice, AnEmergencyStopIsLatchedAndStopsTheCommands) {
 
 // The device hears nothing for 40 ms (its watchdog trips at 20 ms and it holds): the driver sees
 // the watchdog's fault and says hello again — every 100 ms until the device hears it (the first
-// may fall in the deaf 20 ms) — and the commands drive the motors once more.
+// may fall in the deaf 20 ms) — and the commands drive the motors once more. A host held up for
+// 20 ms on a loaded machine (a sanitizer's build beside other tests) trips the watchdog too: every
+// trip, the injected one and any such, must be followed by a session.
 TEST(SerialWireDevice, AWatchdogTripStartsANewSession) {
     Firmware::Faults f;
     f.deaf_from_state = 200;
@@ -291,12 +304,25 @@ TEST(SerialWireDevice, AWatchdogTripStartsANewSession) {
     Firmware firmware(three_wire_handshake(), f);
     SerialWireDevice device(options_for(firmware.path()));
     DeviceReadings r;
-    run_host(device, 700, 0.05, r);
-    const std::int64_t restarts = device.statistics().session_restarts;
-    EXPECT_GE(restarts, 1);
-    EXPECT_LE(restarts, 2);
-    EXPECT_EQ(firmware.sessions(), 2u) << "the first hello, and one heard after the trip";
-    EXPECT_FLOAT_EQ(firmware.last_torque_nm(0), 0.05f) << "commanded again";
+    // Runs until, past the deaf states, the device is commanded again in a session after its
+    // last trip; what held then is what the test checks (once the host stops, anything may trip).
+    std::uint32_t trips = 0, sessions = 0;
+    std::int64_t restarts = 0;
+    float torque_nm = 0.0f;
+    const int ticks = run_host(device, 5000, 0.05, r, [&](const DeviceReadings&) {
+        trips = firmware.watchdog_trips();
+        sessions = firmware.sessions();
+        restarts = device.statistics().session_restarts;
+        torque_nm = firmware.last_torque_nm(0);
+        return !(firmware.states() > f.deaf_from_state + f.deaf_states && trips >= 1 && sessions == trips + 1 &&
+                 std::abs(torque_nm - 0.05f) < 1e-6f);
+    });
+    EXPECT_LT(ticks, 5000) << "never commanded again: " << trips << " trip(s), " << sessions << " session(s)";
+    EXPECT_GE(trips, 1u) << "40 ms deaf trip the 20 ms watchdog";
+    EXPECT_EQ(sessions, trips + 1) << "the first hello, and one heard after each trip";
+    EXPECT_GE(restarts, trips) << "a hello for each trip";
+    EXPECT_LE(restarts, trips + 1) << "at most one more: a hello sent while the device was deaf";
+    EXPECT_FLOAT_EQ(torque_nm, 0.05f) << "commanded again";
     EXPECT_FALSE(device.lost());
 }
 
@@ -347,12 +373,15 @@ TEST(SerialRun, ARunEndsWhenItsDeviceIsLostOrStoppedWithItsRecordingWhole) {
         const ScratchDir dir;
         Firmware::Faults f;
         (estop ? f.estop_after_states : f.silent_after_states) = 1500;
+        f.on_cue = true;  // and once the recording has its first frame (seconds, in a sanitizer's build)
         Firmware firmware(three_wire_handshake(), f);
         // 300 ms: the firmware here is a thread beside a whole run on a small machine, which may
         // wait longer than the 10 ms default for a CPU (the 10 ms itself: the driver's own test).
         test::Child run(dir.path(), {"run", "--source", "synthetic:person", "--device", "serial:" + firmware.path(),
-                                     "--seconds", "20", "--json", "--record", dir / "rec", "--no-realtime-priority",
+                                     "--seconds", "60", "--json", "--record", dir / "rec", "--no-realtime-priority",
                                      "--device-timeout-ms", "300"});
+        EXPECT_TRUE(test::wait_until(run, [&] { return test::whole_rows(dir / "rec/frames.csv") > 0; })) << run.err();
+        firmware.cue();
         EXPECT_EQ(run.wait(), 1) << run.err();
         const std::string err = run.err();
         EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
@@ -360,7 +389,7 @@ TEST(SerialRun, ARunEndsWhenItsDeviceIsLostOrStoppedWithItsRecordingWhole) {
         EXPECT_NE(err.find(estop ? "emergency stop" : "lost (no state for 300 ms)"), std::string::npos) << err;
         const nlohmann::json m = nlohmann::json::parse(run.out());
         EXPECT_EQ(m["end_reason"], estop ? "emergency_stop" : "device_lost");
-        EXPECT_LT(m["seconds"].get<double>(), 10.0) << "it did not run its 20 s";
+        EXPECT_LT(m["seconds"].get<double>(), 60.0) << "it did not run its 60 s";
         EXPECT_GT(m["device_frames_received"].get<long long>(), 1000);
         EXPECT_EQ(m["device_crc_errors"], 0);
         EXPECT_GT(m["device_round_trip_ms_p50"].get<double>(), 0.0);
