@@ -51,6 +51,7 @@ nlohmann::json to_json(const haptics::EmulatorStatistics& s) {
             {"states_sent", s.states_sent},
             {"states_corrupted", s.states_corrupted},
             {"states_dropped", s.states_dropped},
+            {"states_faulty_at_end", s.states_faulty_at_end},
             {"frames_not_written", s.frames_not_written},
             {"emergency_stop", s.emergency_stop},
             {"went_silent", s.went_silent},

@@ -167,7 +167,9 @@ TEST(DeviceEmulator, InjectedFaultsAreCountedAsInjectedAndSilenceLosesTheDevice)
     EXPECT_GT(corrupted, 200);
     EXPECT_GT(dropped, 150);
     EXPECT_EQ(m["device_crc_errors"].get<long long>(), corrupted);
-    EXPECT_EQ(m["device_missed_states"].get<long long>(), corrupted + dropped);
+    // Missed states are gaps in the frame numbers: the faulty states after the last whole one
+    // (when the silence began right after a fault) leave none.
+    EXPECT_EQ(m["device_missed_states"].get<long long>(), corrupted + dropped - e["states_faulty_at_end"].get<long long>());
     EXPECT_GT(m["device_frames_received"].get<long long>(), 2500) << "the run went on through the faults";
     EXPECT_GT(test::whole_rows(dir / "rec/trace.csv"), 2000);
     EXPECT_TRUE(fs::exists(dir / "rec/metrics.json"));

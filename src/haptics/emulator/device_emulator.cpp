@@ -248,11 +248,15 @@ void DeviceEmulator::send_state(double now_s, const std::int32_t* encoder, const
     ++state_index_;
     if (f.drop_every > 0 && state_index_ % f.drop_every == 0) {
         ++stats_.states_dropped;
+        ++stats_.states_faulty_at_end;
         return;
     }
     if (f.corrupt_every > 0 && state_index_ % f.corrupt_every == 0) {
         out[dc::kHeaderBytes + 2] ^= 0x08;  // inside the payload: the CRC fails, the framing holds
         ++stats_.states_corrupted;
+        ++stats_.states_faulty_at_end;
+    } else {
+        stats_.states_faulty_at_end = 0;
     }
     send(out, n, now_s);
 }

@@ -66,6 +66,8 @@ struct EmulatorStatistics {
     std::int64_t watchdog_trips = 0;
     std::int64_t states_sent = 0;           // state frames made (including those dropped or corrupted)
     std::int64_t states_corrupted = 0, states_dropped = 0;
+    // Of those, the ones after the last whole state: no later frame shows the host their gap.
+    std::int64_t states_faulty_at_end = 0;
     std::int64_t frames_not_written = 0;    // the line would not take them
     bool emergency_stop = false, went_silent = false;
     // The largest |torque| a command asked for, the largest applied to a motor, and the limit, N·m.
