@@ -89,6 +89,9 @@ add_subdirectory(apps)
 # `cmake --install`: headers, the core library, the `videt` command and the CMake package videt::.
 include(VidetInstall)
 if(VIDET_BUILD_TESTS)
+  # The two CPU slots the tests that run real-time loops share (tests/CMakeLists.txt, videt_test);
+  # CMake writes the file's name into CTestTestfile.cmake, where a plain `ctest` finds it.
+  set(CTEST_RESOURCE_SPEC_FILE ${PROJECT_SOURCE_DIR}/tests/cpu_slots.json)
   enable_testing()
   add_subdirectory(tests)
 endif()

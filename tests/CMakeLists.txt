@@ -8,9 +8,12 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
 endif()
 
 # One test program per unit; each is registered with CTest test by test.
-# videt_test(name [ENVIRONMENT VAR=VALUE ...]): one test program, its tests registered one by one.
+# videt_test(name [ENVIRONMENT VAR=VALUE ...] [CPU_SLOTS 1|2]): one test program, its tests
+# registered one by one. CPU_SLOTS: how many of the two slots of cpu_slots.json each of its tests
+# holds — 1 for a program that runs a real-time loop (SCHED_FIFO, spinning on a core), 2 for one
+# that needs both cores free of such loops; the others hold none and run beside anything.
 function(videt_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "ENVIRONMENT")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "CPU_SLOTS" "ENVIRONMENT")
   # Under the sanitizers: the OpenCV adapter opens files through FFmpeg and cameras through V4L2
   # by name, so that OpenCV never probes gphoto2 cameras (whose libraries, libgphoto2 and libusb,
   # leak at exit); lsan.supp names those libraries in case another OpenCV build still does.
@@ -26,12 +29,19 @@ function(videt_test name)
                              VIDET_REQUIRE_TEST_TOOLS=$<BOOL:${VIDET_REQUIRE_TEST_TOOLS}>
                              VIDET_SANITIZED=$<BOOL:${videt_sanitized}>)
   # Each test is labelled with its program's name (ctest -L test_run_cli runs that program's tests).
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ENVIRONMENT "${arg_ENVIRONMENT}")
+  set(properties TIMEOUT 600 LABELS ${name})
+  if(arg_ENVIRONMENT)
+    list(APPEND properties ENVIRONMENT "${arg_ENVIRONMENT}")
+  endif()
+  if(arg_CPU_SLOTS)
+    list(APPEND properties RESOURCE_GROUPS cpus:${arg_CPU_SLOTS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 videt_test(test_image_io)
 videt_test(test_output_set)
-videt_test(test_output_safety)  # every command's outputs: never an input, never a device, all or none; signals
+videt_test(test_output_safety CPU_SLOTS 1)  # every command's outputs: never an input, never a device, all or none; signals
 videt_test(test_disparity_io)
 target_link_libraries(test_image_io PRIVATE PNG::PNG)  # an independent reader of what we write
 videt_test(test_thread_pool)
@@ -97,7 +107,7 @@ videt_test(test_tension_loop_check)
 videt_test(test_virtual_user)
 videt_test(test_explore_cli)
 add_dependencies(test_explore_cli videt_cli)
-videt_test(test_trace_pinned)
+videt_test(test_trace_pinned CPU_SLOTS 1)
 # Inputs cannot crash or exhaust: crafted bad files and options for every loader, each run under a
 # 2 GB address-space limit (issue 12, part 2).
 videt_test(test_bad_inputs)
@@ -112,9 +122,9 @@ videt_test(test_haptic_session)
 # Real-time pipeline: sources, synthetic scene, latest-value publication.
 videt_test(test_synthetic_scene)
 videt_test(test_pipeline_sources)
-videt_test(test_pipeline_dynamic)
+videt_test(test_pipeline_dynamic CPU_SLOTS 1)
 videt_test(test_haptic_loop)
-videt_test(test_run_cli)
+videt_test(test_run_cli CPU_SLOTS 1)
 if(VIDET_HAVE_OPENCV)
   videt_test(test_opencv_sources)
   target_link_libraries(test_opencv_sources PRIVATE videt_opencv ${OpenCV_LIBS})
@@ -146,8 +156,10 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
 # arm-none-eabi-g++ (scripts/setup.sh installs gcc-arm-none-eabi; without it the test fails under
 # VIDET_REQUIRE_TEST_TOOLS, else skips).
 videt_test(test_device_core)
-videt_test(test_serial_wire_device)  # the host driver over a real pseudo-terminal
-videt_test(test_device_emulator)     # `videt device-emulator` and `videt run --device serial:` together
+videt_test(test_serial_wire_device CPU_SLOTS 1)  # the host driver over a real pseudo-terminal
+# `videt device-emulator` and `videt run --device serial:` together: two real-time programs that
+# need both cores, never beside a test holding a slot (another real-time loop, the browser).
+videt_test(test_device_emulator CPU_SLOTS 2)
 find_program(VIDET_ARM_GXX arm-none-eabi-g++)
 add_test(NAME DeviceCore.BuildsFreestandingForCortexM7
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/build_device_core_freestanding.sh
@@ -161,7 +173,7 @@ endif()
 if(VIDET_HAVE_VIEWER)
   videt_test(test_viewer_messages)
   target_link_libraries(test_viewer_messages PRIVATE videt_viewer ZLIB::ZLIB)
-  videt_test(test_viewer_server)
+  videt_test(test_viewer_server CPU_SLOTS 1)
   target_link_libraries(test_viewer_server PRIVATE videt_viewer)
   target_compile_definitions(test_viewer_server PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer")
   add_subdirectory(browser)

@@ -32,4 +32,6 @@ set(browser_scratch ${CMAKE_CURRENT_BINARY_DIR}/viewer_scratch)
 add_test(NAME Browser.Viewer
          COMMAND ${VIDET_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.mjs
                  --videt $<TARGET_FILE:videt_cli> --data ${PROJECT_SOURCE_DIR}/data --scratch ${browser_scratch})
-set_tests_properties(Browser.Viewer PROPERTIES LABELS browser TIMEOUT 300)
+# One CPU slot (tests/CMakeLists.txt): a starting Chromium holds a small machine's CPU long enough
+# to lose an emulated device.
+set_tests_properties(Browser.Viewer PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_GROUPS cpus:1)
