@@ -156,9 +156,11 @@ TEST(RunCli, JsonCarriesTheNamedMetrics) {
 }
 
 TEST(RunCli, RealTimeRunAndDemoWriteTheirOutputs) {
-    // A short real-time run: numbers are reported, not asserted (this machine is shared).
+    // A short real-time run: numbers are reported, not asserted (this machine is shared). Under a
+    // sanitizer the first frame alone may take 1.5 s beside the other tests (measured under
+    // ThreadSanitizer: "no relief was built"), so the run is longer there.
     const fs::path d = fresh_dir("demo");
-    const Result r = run("demo --seconds 1.5 --out " + d.string());
+    const Result r = run(std::string("demo --seconds ") + (VIDET_SANITIZED ? "6" : "1.5") + " --out " + d.string());
     ASSERT_EQ(r.code, 0) << r.err;
     for (const char* f : {"left.png", "disparity.png", "relief.wrl", "relief.png", "trace.csv", "trace.svg", "metrics.json"})
         EXPECT_TRUE(fs::exists(d / f)) << f;
