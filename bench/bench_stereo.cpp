@@ -6,7 +6,10 @@
 // frame against resolution.
 //
 //   bench_stereo [--repeat N] [--threads-all N] [--json FILE] [--plot FILE.svg] [--quick] [--levels]
+//                [--simd scalar|sse2|avx2|avx512|best]
 // --levels: instead, VSA at 640x480/64 on one thread with each SIMD level the CPU has.
+// --simd: the VSA's kernels at that level (default: the best the CPU has).
+// Every table and JSON names the CPU: its name, vendor, family and model (CPUID), and the level.
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -24,6 +27,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <cpuid.h>
 
 #include <nlohmann/json.hpp>
 
@@ -60,6 +65,35 @@ std::string cpu_name() {
     return "unknown CPU";
 }
 
+// The CPU as CPUID leaf 0 and 1 give it: vendor ("GenuineIntel", "AuthenticAMD"), and family and
+// model as the kernel's /proc/cpuinfo and the vendors' manuals number them (the extended family
+// added where the base family is 15, the extended model prefixed where it is 6 or 15).
+struct CpuId {
+    std::string vendor = "unknown";
+    int family = 0, model = 0, stepping = 0;
+};
+CpuId cpu_id() {
+    CpuId id;
+    unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+    if (!__get_cpuid(0, &eax, &ebx, &ecx, &edx)) return id;
+    char vendor[13] = {};
+    std::memcpy(vendor, &ebx, 4);
+    std::memcpy(vendor + 4, &edx, 4);
+    std::memcpy(vendor + 8, &ecx, 4);
+    id.vendor = vendor;
+    if (!__get_cpuid(1, &eax, &ebx, &ecx, &edx)) return id;
+    const int base_family = (eax >> 8) & 0xF, base_model = (eax >> 4) & 0xF;
+    id.family = base_family == 0xF ? base_family + static_cast<int>((eax >> 20) & 0xFF) : base_family;
+    id.model = base_family == 0x6 || base_family == 0xF ? static_cast<int>(((eax >> 16) & 0xF) << 4) + base_model : base_model;
+    id.stepping = static_cast<int>(eax & 0xF);
+    return id;
+}
+// "AMD EPYC (AuthenticAMD, family 26, model 2)": what every table's first line says.
+std::string cpu_line() {
+    const CpuId id = cpu_id();
+    return cpu_name() + " (" + id.vendor + ", family " + std::to_string(id.family) + ", model " + std::to_string(id.model) + ")";
+}
+
 void write_plot(const std::string& path, const std::vector<Measurement>& all, const std::vector<Config>& configs,
                 const std::vector<int>& thread_counts) {
     // Log-log axes: x = pixels per frame, y = ms per frame.
@@ -77,7 +111,7 @@ void write_plot(const std::string& path, const std::vector<Measurement>& all, co
     std::string svg = "<svg xmlns='http://www.w3.org/2000/svg' width='" + std::to_string(int(W)) + "' height='" +
                       std::to_string(int(H)) + "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
     svg += "<text x='" + std::to_string(int(left)) + "' y='22' font-size='15'>Time per frame against resolution (" +
-           cpu_name() + ")</text>\n";
+           cpu_line() + ")</text>\n";
     for (double e = ly0; e <= ly1; e += 1) {
         for (double m : {1.0, 2.0, 5.0}) {
             const double v = m * std::pow(10.0, e);
@@ -149,7 +183,7 @@ int time_simd_levels(int repeat) {
             l.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
             l.match_ms.push_back(result.stage_ms[static_cast<int>(videt::stereo::Stage::match)]);
         }
-    std::printf("CPU: %s; VSA at 640x480/64, 1 thread\n%-8s %10s %10s %10s\n", cpu_name().c_str(), "level", "ms/frame",
+    std::printf("CPU: %s; VSA at 640x480/64, 1 thread\n%-8s %10s %10s %10s\n", cpu_line().c_str(), "level", "ms/frame",
                 "match ms", "vs scalar");
     const double scalar = median(levels.front().ms);
     for (const auto& l : levels)
@@ -165,6 +199,7 @@ int main(int argc, char** argv) {
     int threads_all = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     std::string json_path, plot_path;
     bool quick = false, levels = false;
+    videt::SimdLevel simd = videt::SimdLevel::best;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&]() -> std::string {
@@ -180,6 +215,17 @@ int main(int argc, char** argv) {
         else if (a == "--plot") plot_path = value();
         else if (a == "--quick") quick = true;
         else if (a == "--levels") levels = true;
+        else if (a == "--simd") {
+            const std::string name = value();
+            if (!videt::parse_simd(name.c_str(), simd)) {
+                std::fprintf(stderr, "bench_stereo: error: --simd %s: not one of scalar, sse2, avx2, avx512, best\n", name.c_str());
+                return 2;
+            }
+            if (!videt::simd_supported(simd)) {
+                std::fprintf(stderr, "bench_stereo: error: --simd %s: this CPU does not have it\n", name.c_str());
+                return 2;
+            }
+        }
         else {
             std::fprintf(stderr, "bench_stereo: error: unknown option %s\n", a.c_str());
             return 2;
@@ -195,8 +241,8 @@ int main(int argc, char** argv) {
     std::vector<int> thread_counts{1};
     if (threads_all > 1) thread_counts.push_back(threads_all);
 
-    std::printf("CPU: %s; VSA kernels: %s; OpenCV %s\n", cpu_name().c_str(),
-                videt::simd_name(videt::resolve_simd(videt::SimdLevel::best)), CV_VERSION);
+    std::printf("CPU: %s; VSA kernels: %s; OpenCV %s\n", cpu_line().c_str(), videt::simd_name(videt::resolve_simd(simd)),
+                CV_VERSION);
     std::printf("%-16s %-14s %3s %10s %9s %8s %12s %9s\n", "method", "size/disp", "thr", "ms/frame", "ms (min)", "fps",
                 "Mpd/s", "vs BM9x9");
     std::vector<Measurement> all;
@@ -214,6 +260,7 @@ int main(int argc, char** argv) {
             videt::ThreadPool pool(threads);
             videt::stereo::StereoParams p;
             p.max_disparity = c.disparities - 1;
+            p.simd = simd;
             videt::stereo::StereoMatcher matcher(p, c.width, c.height, pool);
             videt::stereo::StereoResult result;
             std::map<std::string, std::vector<double>> stages;
@@ -272,8 +319,13 @@ int main(int argc, char** argv) {
     }
     if (!json_path.empty()) {
         nlohmann::json j;
+        const CpuId id = cpu_id();
         j["cpu"] = cpu_name();
-        j["simd"] = videt::simd_name(videt::resolve_simd(videt::SimdLevel::best));
+        j["cpu_vendor"] = id.vendor;
+        j["cpu_family"] = id.family;
+        j["cpu_model"] = id.model;
+        j["cpu_stepping"] = id.stepping;
+        j["simd"] = videt::simd_name(videt::resolve_simd(simd));
         j["opencv"] = CV_VERSION;
         for (const auto& m : all) {
             nlohmann::json r{{"method", m.method},  {"width", m.config.width}, {"height", m.config.height},
