@@ -62,7 +62,9 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
             std::vector<std::uint16_t> left_cost;
             std::vector<std::uint16_t> cost_before, cost_after;
         };
-        auto winners = [&](const kernels::Kernels& k) {
+        // sub: the sub-pixel neighbours asked for; right: the right winners (each kernel has a
+        // version for each of the four).
+        auto winners = [&](const kernels::Kernels& k, bool sub, bool right) {
             Out o{std::vector<std::int16_t>(w, 99), std::vector<std::int16_t>(w, 99), std::vector<std::uint16_t>(w, 99),
                   std::vector<std::uint16_t>(w, 99), std::vector<std::uint16_t>(w, 99)};
             kernels::WinnerJob j;
@@ -73,19 +75,23 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
             j.disparity_count = count;
             j.out.left_d = o.left_d.data();
             j.out.left_cost = o.left_cost.data();
-            j.out.cost_before = o.cost_before.data();
-            j.out.cost_after = o.cost_after.data();
-            j.out.right_d = o.right_d.data();
+            j.out.cost_before = sub ? o.cost_before.data() : nullptr;
+            j.out.cost_after = sub ? o.cost_after.data() : nullptr;
+            j.out.right_d = right ? o.right_d.data() : nullptr;
             j.records = records.data();
             k.winners(j);
             return o;
         };
-        const Out a = winners(kernels::scalar_kernels()), b = winners(kernels::kernels_for(GetParam()));
-        EXPECT_EQ(a.left_d, b.left_d) << w << " " << count;
-        EXPECT_EQ(a.left_cost, b.left_cost);
-        EXPECT_EQ(a.cost_before, b.cost_before);
-        EXPECT_EQ(a.cost_after, b.cost_after);
-        EXPECT_EQ(a.right_d, b.right_d) << w << " " << count;
+        for (const auto& [sub, right] : {std::pair{true, true}, {true, false}, {false, true}, {false, false}}) {
+            const Out a = winners(kernels::scalar_kernels(), sub, right), b = winners(kernels::kernels_for(GetParam()), sub, right);
+            const std::string what = std::to_string(w) + " px, " + std::to_string(count) + " disparities, sub " +
+                                     std::to_string(sub) + ", right " + std::to_string(right);
+            EXPECT_EQ(a.left_d, b.left_d) << what;
+            EXPECT_EQ(a.left_cost, b.left_cost) << what;
+            EXPECT_EQ(a.cost_before, b.cost_before) << what;
+            EXPECT_EQ(a.cost_after, b.cost_after) << what;
+            EXPECT_EQ(a.right_d, b.right_d) << what;
+        }
     }
 }
 
@@ -116,6 +122,16 @@ TEST_P(SimdEquivalence, MatcherOnRandomPairsOfOddSizes) {
             p.left_right_tolerance_px = tolerance;
             expect_same(run(l, r, p, SimdLevel::scalar), run(l, r, p, GetParam(), 2),
                         std::to_string(w) + "x" + std::to_string(h) + " tolerance " + std::to_string(tolerance));
+        }
+        // Without the sub-pixel fit, without the left-right check, without both: the kernels'
+        // versions that leave those outputs out.
+        for (const auto& [subpixel, left_right] : {std::pair{false, true}, {true, false}, {false, false}}) {
+            StereoParams q = p;
+            q.subpixel = subpixel;
+            q.left_right_check = left_right;
+            expect_same(run(l, r, q, SimdLevel::scalar), run(l, r, q, GetParam(), 2),
+                        std::to_string(w) + "x" + std::to_string(h) + " subpixel " + std::to_string(subpixel) +
+                            ", left-right check " + std::to_string(left_right));
         }
     }
 }

@@ -7,6 +7,16 @@
 #include "videt/simd.hpp"
 #include "videt/stereo/sad.hpp"
 
+// For scripts/mca.sh, which compiles the kernels to assembly with VIDET_MCA_ANALYSIS defined (the
+// build never defines it): each match kernel of one vector count stays a function of its own, so
+// that the script finds it by name (its loops are the same code inlined or not). The script finds
+// the loops by the source line of the `for` that carries the comment `mca: match loop`.
+#ifdef VIDET_MCA_ANALYSIS
+#define VIDET_MCA_NOINLINE [[gnu::noinline]]
+#else
+#define VIDET_MCA_NOINLINE
+#endif
+
 namespace videt::stereo::kernels {
 
 // One row step of the incremental SAD. For every padded column u in [0, width + 2 radius) and

@@ -87,7 +87,7 @@ void spread_records(const std::uint32_t* __restrict records, int width, int min_
 // leaving row only (the first row of a band goes to the generic kernel). Same results, bit for
 // bit.
 template <int C, bool Padded, bool Sub, bool Right>
-void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
+VIDET_MCA_NOINLINE void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
     static_assert(C == 1 || C == 2);
     const int span = 2 * s.radius;
     const std::size_t stride = static_cast<std::size_t>(s.stride);
@@ -225,7 +225,7 @@ void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
         if (x > 0) advance(x);
         winners.template operator()<false>(x);
     }
-    for (; x < width; ++x) {
+    for (; x < width; ++x) {  // mca: match loop
         if (x > 0) advance(x);
         winners.template operator()<true>(x);
     }

@@ -56,34 +56,39 @@ template <class Ops, int Chunks>
 // One SAD row step (kernels.hpp) that stores the cost row, for `Chunks` vectors per column
 // (0: any number).
 template <class Ops, int Chunks>
-void sad_step_n(const SadStep& s) {
+VIDET_MCA_NOINLINE void sad_step_n(const SadStep& s) {
     using V = typename Ops::V16;
     constexpr int L = Ops::lanes;
     const int chunks = Chunks > 0 ? Chunks : s.stride / L;
     const int columns = s.width + 2 * s.radius;
     const int span = 2 * s.radius;  // cost(x) sums columns x .. x + span
     const std::size_t stride = static_cast<std::size_t>(s.stride);
-    std::uint16_t* col = s.column;
-    const std::uint8_t* r_in = s.right_in + s.right_offset;
-    const std::uint8_t* r_out = s.right_out ? s.right_out + s.right_offset : nullptr;
-    for (int u = 0; u < columns; ++u, col += stride, --r_in, r_out = r_out ? r_out - 1 : nullptr) {
-        update_column<Ops, 0>(s.left_in[u], r_out ? s.left_out[u] : 0, chunks, col, r_in, r_out, nullptr);
-        if (!s.cost || u < span) continue;
-        const int x = u - span;
-        std::uint16_t* cur = s.cost + x * stride;
-        if (x == 0) {
-            for (int c = 0; c < chunks; ++c) {
-                V acc = Ops::load(s.column + c * L);
-                for (int i = 1; i <= span; ++i) acc = Ops::add(acc, Ops::load(s.column + i * stride + c * L));
-                Ops::store(cur + c * L, acc);
-            }
-        } else {
-            const std::uint16_t* prev = cur - stride;
-            const std::uint16_t* leaving = col - (span + 1) * stride;
-            for (int c = 0; c < chunks; ++c)
-                Ops::store(cur + c * L, Ops::sub(Ops::add(Ops::load(prev + c * L), Ops::load(col + c * L)),
-                                                 Ops::load(leaving + c * L)));
-        }
+    const std::uint8_t* const r_in0 = s.right_in + s.right_offset;
+    const std::uint8_t* const r_out0 = s.right_out ? s.right_out + s.right_offset : nullptr;
+    auto update = [&](int u) {
+        update_column<Ops, 0>(s.left_in[u], r_out0 ? s.left_out[u] : 0, chunks, s.column + u * stride, r_in0 - u,
+                              r_out0 ? r_out0 - u : nullptr, nullptr);
+    };
+    if (!s.cost || columns <= span) {
+        for (int u = 0; u < columns; ++u) update(u);
+        return;
+    }
+    // Pixel 0's window whole; each later pixel's by the running sum.
+    for (int u = 0; u <= span; ++u) update(u);
+    for (int c = 0; c < chunks; ++c) {
+        V acc = Ops::load(s.column + c * L);
+        for (int i = 1; i <= span; ++i) acc = Ops::add(acc, Ops::load(s.column + i * stride + c * L));
+        Ops::store(s.cost + c * L, acc);
+    }
+    for (int u = span + 1; u < columns; ++u) {  // mca: match loop
+        update(u);
+        const std::uint16_t* col = s.column + u * stride;
+        std::uint16_t* cur = s.cost + (u - span) * stride;
+        const std::uint16_t* prev = cur - stride;
+        const std::uint16_t* leaving = col - (span + 1) * stride;
+        for (int c = 0; c < chunks; ++c)
+            Ops::store(cur + c * L, Ops::sub(Ops::add(Ops::load(prev + c * L), Ops::load(col + c * L)),
+                                             Ops::load(leaving + c * L)));
     }
 }
 
@@ -99,12 +104,14 @@ void sad_step_simd(const SadStep& s) {
 
 // Winner selection, pixel by pixel in x order, on `Chunks` vectors of costs per pixel, all state in
 // registers. source(x, raw) supplies pixel x's raw costs (from a stored cost row, or straight from
-// the running SAD sum). Left winner: the smallest lane of minimum cost over lanes [0, last],
-// last = min(count - 1, x - min_d), with its quarter-pixel offset. Right winners: the rolling
+// the running SAD sum). Sub / Right: the job has the sub-pixel neighbours' rows / the right
+// winners' row (a version for each, so that the loop over a row tests neither). Left winner: the
+// smallest lane of minimum cost over lanes [0, last], last = min(count - 1, x - min_d), with its
+// quarter-pixel offset. Right winners: the rolling
 // state keeps, in lane k, the best cost so far of right pixel xr = x - min_d - k and its lane;
 // each new pixel shifts it up one lane and takes the pixel's costs; right pixel xr is final once
 // lane count - 1 has held it.
-template <class Ops, int Chunks, class Source>
+template <class Ops, int Chunks, bool Sub, bool Right, class Source>
 void winners_row(const WinnerJob& job, Source&& source) {
     using V = typename Ops::V16;
     constexpr int L = Ops::lanes;
@@ -128,7 +135,9 @@ void winners_row(const WinnerJob& job, Source&& source) {
     auto emit_right = [&](int xr, std::uint16_t k) {
         right_d[xr] = static_cast<std::int16_t>(k == 0xFFFF ? -1 : min_d + k);
     };
-    for (int x = 0; x < width; ++x) {
+    // One loop over the row (measured: a second, branch-free loop for the pixels whose lanes all
+    // have a right pixel made AVX2's match 10-20% slower on Zen 5 — it needs more registers).
+    for (int x = 0; x < width; ++x) {  // mca: match loop
         V raw[Chunks], v[Chunks];
         source(x, raw);
         for (int c = 0; c < Chunks; ++c) v[c] = Ops::or_mask(raw[c], padding[c]);
@@ -164,14 +173,14 @@ void winners_row(const WinnerJob& job, Source&& source) {
             left_d[x] = static_cast<std::int16_t>(min_d + k);
             left_cost[x] = mn;
         }
-        if (cost_before) {  // the neighbours' costs; the fit itself runs vectorised over the row later
+        if constexpr (Sub) {  // the neighbours' costs; the fit itself runs vectorised over the row later
             for (int c = 0; c < Chunks; ++c) Ops::store(lanes + c * L, raw[c]);
             const bool inside = k > 0 && k < last;
             const int at = std::clamp(k, 1, Chunks * L - 2);
             cost_before[x] = inside ? lanes[at - 1] : videt::stereo::kNoNeighbourCost;
             cost_after[x] = inside ? lanes[at + 1] : videt::stereo::kNoNeighbourCost;
         }
-        if (!right_d) continue;
+        if constexpr (!Right) continue;
         V carry_best = ones, carry_k = ones;
         for (int c = 0; c < Chunks; ++c) {
             const V shifted = Ops::shift_up(best[c], carry_best);
@@ -187,7 +196,7 @@ void winners_row(const WinnerJob& job, Source&& source) {
             emit_right(xr, lanes[(count - 1) % L]);
         }
     }
-    if (!right_d) return;
+    if constexpr (!Right) return;
     // The right pixels still in flight, then those with no candidate at all.
     for (int c = 0; c < Chunks; ++c) Ops::store(lanes + c * L, best_k[c]);
     for (int k = 0; k < count - 1; ++k) {
@@ -197,14 +206,28 @@ void winners_row(const WinnerJob& job, Source&& source) {
     for (int xr = std::max(0, width - min_d); xr < width; ++xr) right_d[xr] = -1;
 }
 
-template <class Ops, int Chunks>
-void winners_simd_n(const WinnerJob& j) {
+// f.template operator()<Sub, Right>() for the outputs the job asks for (winners_row).
+template <class F>
+void with_outputs(const WinnerJob& j, F&& f) {
+    const bool sub = j.out.cost_before != nullptr, right = j.out.right_d != nullptr;
+    if (sub && right) f.template operator()<true, true>();
+    else if (sub) f.template operator()<true, false>();
+    else if (right) f.template operator()<false, true>();
+    else f.template operator()<false, false>();
+}
+
+template <class Ops, int Chunks, bool Sub, bool Right>
+VIDET_MCA_NOINLINE void winners_simd_n(const WinnerJob& j) {
     constexpr int L = Ops::lanes;
     const std::uint16_t* cost = j.cost;
     const std::size_t stride = static_cast<std::size_t>(j.stride);
-    winners_row<Ops, Chunks>(j, [&](int x, typename Ops::V16* raw) {
+    winners_row<Ops, Chunks, Sub, Right>(j, [&](int x, typename Ops::V16* raw) {
         for (int c = 0; c < Chunks; ++c) raw[c] = Ops::load(cost + x * stride + c * L);
     });
+}
+template <class Ops, int Chunks>
+void winners_simd_for(const WinnerJob& j) {
+    with_outputs(j, [&]<bool Sub, bool Right>() { winners_simd_n<Ops, Chunks, Sub, Right>(j); });
 }
 
 // Rolling state for up to 8 vectors in registers (spilled to the stack beyond what the
@@ -212,12 +235,12 @@ void winners_simd_n(const WinnerJob& j) {
 template <class Ops>
 void winners_simd(const WinnerJob& j) {
     switch (j.stride / Ops::lanes) {
-        case 1: return winners_simd_n<Ops, 1>(j);
-        case 2: return winners_simd_n<Ops, 2>(j);
-        case 3: return winners_simd_n<Ops, 3>(j);
-        case 4: return winners_simd_n<Ops, 4>(j);
-        case 6: return winners_simd_n<Ops, 6>(j);
-        case 8: return winners_simd_n<Ops, 8>(j);
+        case 1: return winners_simd_for<Ops, 1>(j);
+        case 2: return winners_simd_for<Ops, 2>(j);
+        case 3: return winners_simd_for<Ops, 3>(j);
+        case 4: return winners_simd_for<Ops, 4>(j);
+        case 6: return winners_simd_for<Ops, 6>(j);
+        case 8: return winners_simd_for<Ops, 8>(j);
         default: return videt::stereo::kernels::scalar_kernels().winners(j);
     }
 }
@@ -225,8 +248,8 @@ void winners_simd(const WinnerJob& j) {
 // The SAD row step and the winner selection in one pass: each pixel's costs stay in registers
 // from the running sum to the winner, and the cost row is never stored. (Tried and slower on
 // the development machine: 256-bit running sums feeding 512-bit winners.)
-template <class Ops, int Chunks>
-void sad_step_winners_n(const SadStep& s, const WinnerJob& j) {
+template <class Ops, int Chunks, bool Sub, bool Right>
+VIDET_MCA_NOINLINE void sad_step_winners_n(const SadStep& s, const WinnerJob& j) {
     using V = typename Ops::V16;
     constexpr int L = Ops::lanes;
     const int span = 2 * s.radius;
@@ -241,30 +264,34 @@ void sad_step_winners_n(const SadStep& s, const WinnerJob& j) {
         update_column<Ops, Chunks>(left_in[u], r_out0 ? left_out[u] : 0, Chunks, column + u * stride, r_in0 - u,
                                    r_out0 ? r_out0 - u : nullptr, fresh);
     };
-    for (int u = 0; u < span; ++u) update(u);
-    winners_row<Ops, Chunks>(j, [&](int x, V* raw) {
-        update(x + span);
-        if (x == 0) {
-            for (int c = 0; c < Chunks; ++c) {
-                V acc = Ops::load(column + c * L);
-                for (int i = 1; i <= span; ++i) acc = Ops::add(acc, Ops::load(column + i * stride + c * L));
-                cost[c] = acc;
-            }
-        } else {
+    // Pixel 0's window whole; each later pixel's by the running sum.
+    for (int u = 0; u <= span; ++u) update(u);
+    for (int c = 0; c < Chunks; ++c) {
+        V acc = Ops::load(column + c * L);
+        for (int i = 1; i <= span; ++i) acc = Ops::add(acc, Ops::load(column + i * stride + c * L));
+        cost[c] = acc;
+    }
+    winners_row<Ops, Chunks, Sub, Right>(j, [&](int x, V* raw) {
+        if (x > 0) {
+            update(x + span);
             const std::uint16_t* leaving = column + (x - 1) * stride;
             for (int c = 0; c < Chunks; ++c) cost[c] = Ops::sub(Ops::add(cost[c], fresh[c]), Ops::load(leaving + c * L));
         }
         for (int c = 0; c < Chunks; ++c) raw[c] = cost[c];
     });
 }
+template <class Ops, int Chunks>
+void sad_step_winners_for(const SadStep& s, const WinnerJob& j) {
+    with_outputs(j, [&]<bool Sub, bool Right>() { sad_step_winners_n<Ops, Chunks, Sub, Right>(s, j); });
+}
 
 template <class Ops>
 bool sad_step_winners_simd(const SadStep& s, const WinnerJob& j) {
     switch (s.stride / Ops::lanes) {
-        case 1: return sad_step_winners_n<Ops, 1>(s, j), true;
-        case 2: return sad_step_winners_n<Ops, 2>(s, j), true;
-        case 3: return sad_step_winners_n<Ops, 3>(s, j), true;
-        case 4: return sad_step_winners_n<Ops, 4>(s, j), true;
+        case 1: return sad_step_winners_for<Ops, 1>(s, j), true;
+        case 2: return sad_step_winners_for<Ops, 2>(s, j), true;
+        case 3: return sad_step_winners_for<Ops, 3>(s, j), true;
+        case 4: return sad_step_winners_for<Ops, 4>(s, j), true;
         default: return false;  // the caller stores the cost row and runs winners()
     }
 }
