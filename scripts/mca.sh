@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# Predicted cost of the VSA's match kernel on CPUs this machine may not be: llvm-mca (Debian
+# llvm-15) over the per-pixel loop of the kernel each SIMD level runs at 64 disparities, compiled
+# by the build's own compiler with the build's own flags.
+# Usage: bash scripts/mca.sh [BUILD_DIR] [--json FILE]   (BUILD_DIR: default build/, configured)
+#
+# How: each kernels_<level>.cpp is compiled to assembly as the build compiles it, with line tables
+# (-g1, which changes no code) and VIDET_MCA_ANALYSIS (each kernel of one vector count a function of
+# its own, kernels.hpp). In the functions a level runs for 64 disparities, the loops the match runs
+# once per pixel (or once per column of the running sums) — the `for`s tagged `mca: match loop` —
+# are cut out of the control-flow graph (scripts/mca_loops.py) and llvm-mca simulates each on each
+# modelled core (-iterations 200). The table gives cycles per pixel-disparity: the cycles of one
+# iteration over the 64 disparities, summed over a level's loops. Not modelled: the row starts, the
+# memory system, and which way branches go — a loop with branches inside (the generic SSE2 / AVX2
+# kernels' left-border pixels) is simulated with every side of them, an upper bound; the AVX-512
+# loop has none. AVX-512 is modelled on the cores that have it; llvm-15 has no Zen 4 or Zen 5
+# model, so the AMD column is Zen 3 (no AVX-512). Needs llvm-15 and python3 (installed here when
+# run as root).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=build
+json=
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --json) json=${2:?--json needs a file}; shift 2 ;;
+    -*) echo "usage: bash scripts/mca.sh [BUILD_DIR] [--json FILE]" >&2; exit 2 ;;
+    *) build=$1; shift ;;
+  esac
+done
+mca=/usr/lib/llvm-15/bin/llvm-mca
+if [ ! -x "$mca" ] || ! command -v python3 >/dev/null; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "scripts/mca.sh: installing llvm-15 and python3 (Debian) ..." >&2
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -q llvm-15 python3 >/dev/null
+  else
+    echo "scripts/mca.sh: needs $mca and python3: install Debian's llvm-15 and python3 (apt-get install llvm-15 python3)" >&2
+    exit 1
+  fi
+fi
+[ -f "$build/build.ninja" ] || { echo "scripts/mca.sh: $build/build.ninja not found: configure $build first (scripts/setup.sh)" >&2; exit 1; }
+
+work=$(mktemp -d)
+trap '[ -n "${VIDET_MCA_KEEP:-}" ] || rm -rf "$work"' EXIT
+
+# level;file;the demangled functions (regular expressions, ;-separated) that run its match at 64
+# disparities: SSE2 runs the running sums and the winners as two loops, AVX2 and AVX-512 as one.
+levels=(
+  "sse2;kernels_sse2.cpp;sad_step_n<.*OpsSse2, 0>;winners_(simd_n|row)<.*OpsSse2, 8, true, true[,>]"
+  "avx2;kernels_avx2.cpp;sad_step_winners_n<.*OpsAvx2, 4, true, true>"
+  "avx512;kernels_avx512.cpp;fused_sad_winners<2, false, true, true>"
+)
+cpus=(sapphirerapids icelake-server alderlake skylake znver3)
+has_avx512() { case "$1" in sapphirerapids|icelake-server) return 0 ;; *) return 1 ;; esac; }
+
+# Compiles kernels/$1 to assembly $2: the build's own command (ninja's) with its object and
+# dependency outputs replaced, line tables on (-g1 changes no code) and VIDET_MCA_ANALYSIS.
+assembly() {
+  local file=$1 out=$2 command
+  command=$(ninja -C "$build" -t commands "src/CMakeFiles/videt.dir/stereo/kernels/$file.o" | tail -1)
+  command=$(sed -E 's/ -MD//; s/ -MT [^ ]+//; s/ -MF [^ ]+//; s/ -o [^ ]+//; s/ -c / /' <<<"$command")
+  (cd "$build" && eval "$command -DVIDET_MCA_ANALYSIS -g1 -S -o '$out'")
+}
+
+# Writes to $3 the match loops of the functions of assembly $1 whose demangled name matches $2,
+# each one llvm-mca region (scripts/mca_loops.py: the natural loops of the control-flow graph
+# that hold a line of a `for` tagged `mca: match loop`).
+match_loops() {
+  local tagged
+  tagged=$(grep -n "mca: match loop" src/stereo/kernels/*.cpp src/stereo/kernels/*.inc | awk -F: '{n = split($1, p, "/"); print p[n] ":" $2}')
+  # shellcheck disable=SC2086
+  python3 scripts/mca_loops.py "$1" "$2" $tagged > "$3"
+}
+
+# Cycles per iteration of each region of $1 on core $2: Total Cycles / Iterations, one line each.
+region_cycles() {
+  "$mca" -mtriple=x86_64-unknown-linux-gnu -mcpu="$2" -iterations=200 -all-stats=false -resource-pressure=false \
+    -instruction-info=false "$1" 2>/dev/null |
+    awk '/^Iterations:/ {it = $2} /^Total Cycles:/ {printf "%.3f\n", $3 / it}'
+}
+
+printf '%s\n' "CPU cores modelled by llvm-mca $("$mca" --version | sed -n 's/.*LLVM version \([0-9.]*\).*/\1/p'): cycles per pixel-disparity of the match loop (64 disparities)"
+printf '%-8s' level
+for c in "${cpus[@]}"; do printf ' %15s' "$c"; done
+printf '\n'
+rows=()
+for entry in "${levels[@]}"; do
+  IFS=';' read -r level file patterns <<<"$entry"
+  assembly "$file" "$work/$level.s"
+  IFS=';' read -r -a pats <<<"$patterns"
+  i=0
+  for p in "${pats[@]}"; do
+    match_loops "$work/$level.s" "$p" "$work/$level.$i.s" ||
+      { echo "scripts/mca.sh: no marked loop in the $level function matching '$p' ($file)" >&2; exit 1; }
+    i=$((i + 1))
+  done
+  printf '%-8s' "$level"
+  row="\"$level\": {"
+  for c in "${cpus[@]}"; do
+    if [ "$level" = avx512 ] && ! has_avx512 "$c"; then
+      printf ' %15s' "-"
+      row+="\"$c\": null, "
+      continue
+    fi
+    total=0
+    for ((k = 0; k < i; k++)); do
+      # A function may hold a loop more than once (versions the compiler made): the costliest.
+      cyc=$(region_cycles "$work/$level.$k.s" "$c" | sort -g | tail -1)
+      [ -n "$cyc" ] || { echo "scripts/mca.sh: llvm-mca gave nothing for $level on $c" >&2; exit 1; }
+      total=$(awk -v a="$total" -v b="$cyc" 'BEGIN {print a + b}')
+    done
+    per=$(awk -v a="$total" 'BEGIN {print a / 64}')
+    printf ' %15.3f' "$per"
+    row+="\"$c\": $(printf '%.4f' "$per"), "
+  done
+  printf '\n'
+  rows+=("${row%, }}")
+done
+if [ -n "$json" ]; then
+  { printf '{"llvm_mca": "%s", "unit": "cycles per pixel-disparity, 64 disparities", ' "$("$mca" --version | sed -n 's/.*LLVM version \([0-9.]*\).*/\1/p')"
+    printf '"levels": {%s}}\n' "$(IFS=,; echo "${rows[*]}")"; } > "$json"
+fi
