@@ -8,7 +8,7 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
 endif()
 
 # One test program per unit; each is registered with CTest test by test.
-# videt_test(name [ENVIRONMENT VAR=VALUE ...] [CPU_SLOTS 1|2]): one test program, its tests
+# videt_test(name [ENVIRONMENT VAR=VALUE] [CPU_SLOTS 1|2]): one test program, its tests
 # registered one by one. CPU_SLOTS: how many of the two slots of cpu_slots.json each of its tests
 # holds — 1 for a program that runs a real-time loop (SCHED_FIFO, spinning on a core), 2 for one
 # that needs both cores free of such loops; the others hold none and run beside anything.
@@ -29,14 +29,16 @@ function(videt_test name)
                              VIDET_REQUIRE_TEST_TOOLS=$<BOOL:${VIDET_REQUIRE_TEST_TOOLS}>
                              VIDET_SANITIZED=$<BOOL:${videt_sanitized}>)
   # Each test is labelled with its program's name (ctest -L test_run_cli runs that program's tests).
-  set(properties TIMEOUT 600 LABELS ${name})
-  if(arg_ENVIRONMENT)
-    list(APPEND properties ENVIRONMENT "${arg_ENVIRONMENT}")
-  endif()
+  set(slots)
   if(arg_CPU_SLOTS)
-    list(APPEND properties RESOURCE_GROUPS cpus:${arg_CPU_SLOTS})
+    set(slots RESOURCE_GROUPS cpus:${arg_CPU_SLOTS})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  if(arg_ENVIRONMENT)  # (an empty ENVIRONMENT would take the next word as its value)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${slots}
+                         ENVIRONMENT "${arg_ENVIRONMENT}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${slots})
+  endif()
 endfunction()
 
 videt_test(test_image_io)
