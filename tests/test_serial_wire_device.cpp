@@ -15,6 +15,7 @@
 #include <cmath>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -56,11 +57,15 @@ public:
         int corrupt_every = 0;         // flip a bit in every N-th state frame
         int silent_after_states = -1;  // send nothing after this many states
         int bad_tension_every = 0;     // a tension beyond the sensor's range in every N-th state
-        int bad_encoder_every = 0;     // an encoder 100 mm off (no wire runs that fast) in every N-th state
+        int bad_encoder_every = 0;     // an encoder 10 m off in every N-th state (no wire runs that fast)
         int estop_after_states = -1;   // an emergency stop once this many states were sent
         bool on_cue = false;           // the silence and the emergency stop wait for cue() too
         bool answer = true;            // false: never answer the hello
         int deaf_from_state = -1, deaf_states = 0;  // take nothing the host sends for that many states
+        // Hold that many states back from this one on, then send them at once (a line that
+        // stalled); and from jump_at_state on, wire 2 is 200 mm longer.
+        int burst_from_state = -1, burst_states = 0;
+        int jump_at_state = -1;
     };
     explicit Firmware(const dc::Handshake& h) : Firmware(h, Faults()) {}
     Firmware(const dc::Handshake& h, Faults faults) : core_(h), handshake_(h), faults_(faults) {
@@ -77,13 +82,19 @@ public:
         ::close(master_);
     }
     const std::string& path() const { return path_; }
-    // Sends nothing more (so that what was sent can be counted exactly once it has arrived).
-    void quiet() { quiet_ = true; }
+    // Sends nothing more (so that what was sent can be counted exactly once it has arrived):
+    // returns once the firmware's thread has seen it, so that no state is on its way out.
+    void quiet() {
+        quiet_ = true;
+        for (int i = 0; i < 5000 && !quiet_seen_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
     // Lets the silence or emergency stop of Faults::on_cue begin (once its count is reached).
     void cue() { cued_ = true; }
     int states() const { return states_.load(); }
     std::uint32_t watchdog_trips() const { return watchdog_trips_.load(); }
     int corrupted() const { return corrupted_.load(); }
+    // Of those, the ones after the last whole state: no later frame number shows their gap.
+    int corrupted_at_end() const { return corrupted_at_end_.load(); }
     int bad_states() const { return bad_states_.load(); }  // states with a bad tension or encoder
     std::uint32_t commands() const { return commands_.load(); }
     std::uint32_t sessions() const { return sessions_.load(); }
@@ -118,7 +129,11 @@ private:
             for (std::size_t n; (n = core_.next_reply(out, sizeof out)) > 0;) (void)!::write(master_, out, n);
             if (!core_.in_session()) continue;  // states once a hello started a session
             const bool due = !faults_.on_cue || cued_;
-            if (quiet_ || (due && faults_.silent_after_states >= 0 && states >= faults_.silent_after_states)) continue;
+            if (quiet_) {
+                quiet_seen_ = true;
+                continue;
+            }
+            if (due && faults_.silent_after_states >= 0 && states >= faults_.silent_after_states) continue;
             if (due && !estop_sent && faults_.estop_after_states >= 0 && states >= faults_.estop_after_states) {
                 core_.emergency_stop();
                 estop_sent = true;
@@ -135,12 +150,27 @@ private:
             const bool bad_tension = faults_.bad_tension_every > 0 && states % faults_.bad_tension_every == 0;
             const bool bad_encoder = faults_.bad_encoder_every > 0 && states % faults_.bad_encoder_every == 0;
             if (bad_tension) tension[1] = static_cast<std::int32_t>(50.0 / handshake_.tension_n_per_count);  // beyond the 30 N range
-            if (bad_encoder) encoder[2] += static_cast<std::int32_t>(100.0 * handshake_.counts_per_mm);
+            // 10 m: more than a wire runs in 1 s at 5 m/s, so refused however late this firmware's
+            // thread ran (its clock is the machine's, which a loaded test machine holds up).
+            if (bad_encoder) encoder[2] += static_cast<std::int32_t>(10000.0 * handshake_.counts_per_mm);
             if (bad_tension || bad_encoder) ++bad_states_;
+            if (faults_.jump_at_state >= 0 && states >= faults_.jump_at_state)
+                encoder[2] += static_cast<std::int32_t>(200.0 * handshake_.counts_per_mm);
             const std::size_t n = core_.state_frame(now_us, encoder, tension, 0, out, sizeof out);
             if (faults_.corrupt_every > 0 && states % faults_.corrupt_every == 0) {
                 out[10] ^= 0x08;
                 ++corrupted_;
+                ++corrupted_at_end_;
+            } else {
+                corrupted_at_end_ = 0;
+            }
+            const int burst_end = faults_.burst_from_state + faults_.burst_states;
+            if (faults_.burst_from_state >= 0 && states > faults_.burst_from_state && states <= burst_end) {
+                held_.insert(held_.end(), out, out + n);
+                if (states < burst_end) continue;
+                (void)!::write(master_, held_.data(), held_.size());
+                held_.clear();
+                continue;
             }
             (void)!::write(master_, out, n);
         }
@@ -151,11 +181,12 @@ private:
     Faults faults_;
     int master_ = -1;
     std::string path_;
-    std::atomic<bool> stop_{false}, quiet_{false}, cued_{false};
-    std::atomic<int> corrupted_{0}, bad_states_{0}, states_{0};
+    std::atomic<bool> stop_{false}, quiet_{false}, quiet_seen_{false}, cued_{false};
+    std::atomic<int> corrupted_{0}, corrupted_at_end_{0}, bad_states_{0}, states_{0};
     std::atomic<std::uint32_t> commands_{0}, sessions_{0}, watchdog_trips_{0};
     std::atomic<float> largest_applied_{0.0f};
     std::atomic<float> last_torque_[3] = {};
+    std::vector<std::uint8_t> held_;  // the firmware thread's
     std::thread thread_;
 };
 
@@ -167,6 +198,16 @@ SerialDeviceOptions options_for(const std::string& path, double lost_after_s = 0
     o.handshake_timeout_s = 1.0;
     o.lost_after_s = lost_after_s;
     return o;
+}
+
+// After Firmware::quiet(): waits (at most 5 s) until the driver has taken every state the
+// firmware sent, whole or with a bad CRC.
+void wait_for_every_state(const SerialWireDevice& device, const Firmware& firmware) {
+    for (int i = 0; i < 5000; ++i) {
+        const SerialLinkStatistics s = device.statistics();
+        if (s.states + s.crc_errors >= firmware.states()) return;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
 }
 
 // The host's side of a period: read, then write a command; at most `ticks` of them at 1 kHz,
@@ -232,15 +273,16 @@ TEST(SerialWireDevice, CorruptFramesAreDroppedAndCountedExactly) {
     EXPECT_FALSE(device.lost()) << "the run goes on with good states";
     EXPECT_NEAR(r.length_mm[1], 301.0 * (1.0 + r.tension_n[1] / device.config().cable.axial_stiffness_n), 1e-9);
     firmware.quiet();
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // what was sent has arrived
+    wait_for_every_state(device, firmware);
     const int injected = firmware.corrupted();
     EXPECT_GT(injected, 40);
     EXPECT_EQ(device.statistics().crc_errors, injected) << "every corrupted frame, no other";
-    EXPECT_EQ(device.statistics().missed_states, injected) << "each a state that never arrived intact";
+    EXPECT_EQ(device.statistics().missed_states, injected - firmware.corrupted_at_end())
+        << "each a state that never arrived intact (and was followed by one that did)";
 }
 
-// A tension beyond the sensor's range (every 7th state) and an encoder jump of 100 mm in a period
-// (every 5th): each such state refused and counted once, the previous reading kept.
+// A tension beyond the sensor's range (every 7th state) and an encoder jump of 10 m (every 5th):
+// each such state refused and counted once, the previous reading kept.
 TEST(SerialWireDevice, ReadingsOutOfTheSensorsRangeAreRefusedAndCounted) {
     Firmware::Faults f;
     f.bad_tension_every = 7;
@@ -255,11 +297,31 @@ TEST(SerialWireDevice, ReadingsOutOfTheSensorsRangeAreRefusedAndCounted) {
         return true;
     });
     firmware.quiet();
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    wait_for_every_state(device, firmware);
     EXPECT_GT(firmware.bad_states(), 100);
     EXPECT_EQ(device.statistics().rejected_readings, firmware.bad_states());
     EXPECT_LE(largest_tension, 1.5 + 1e-9) << "no refused tension reached the controller";
     EXPECT_LT(largest_length, 303.0) << "no refused encoder reading reached the controller";
+}
+
+// The line stalls for 100 ms, then delivers the 100 states held back at once, the first of them
+// with wire 2 200 mm longer. By the host's clock 100 ms passed (500 mm at 5 m/s); by the device's,
+// the states are 1 ms apart: the jump is refused until the device's clock allows it (40 ms at
+// 5 m/s), and then the reading follows the wire. (Judged by the host's clock: none refused.)
+TEST(SerialWireDevice, AnEncoderJumpIsJudgedByTheDevicesClockNotByWhenItArrived) {
+    Firmware::Faults f;
+    f.burst_from_state = 200;
+    f.burst_states = 100;
+    f.jump_at_state = 201;
+    Firmware firmware(three_wire_handshake(), f);
+    SerialWireDevice device(options_for(firmware.path()));
+    DeviceReadings r;
+    run_host(device, 600, 0.02, r);
+    // (How many are refused depends on how evenly this firmware's thread ran: about 39 at 1 kHz.)
+    EXPECT_GE(device.statistics().rejected_readings, 1) << "the jump was taken at once";
+    EXPECT_NEAR(r.length_mm[2], 502.0 * (1.0 + r.tension_n[2] / device.config().cable.axial_stiffness_n), 1e-6)
+        << "the reading follows the wire once the device's clock allows the step";
+    EXPECT_FALSE(device.lost());
 }
 
 TEST(SerialWireDevice, SilenceMakesTheDeviceLostAfterTenMilliseconds) {

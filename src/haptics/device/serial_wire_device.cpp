@@ -180,12 +180,16 @@ void SerialWireDevice::take_state(const device_core::State& s, double t) {
     out.readings = previous_;
     out.readings.time_s = t;
     bool rejected = s.wires != handshake_.wires;
+    // The time since the last accepted reading by the device's clock, which a host held up (its
+    // states arriving late, then in a burst) cannot stretch; unsigned, so a wrap is a short step.
+    const double since_previous_s =
+        std::max(static_cast<std::uint32_t>(s.device_time_us - previous_device_us_) * 1e-6, config_.control_period_s());
     for (int w = 0; w < handshake_.wires && !rejected; ++w) {
         const double tension = s.tension_counts[w] * static_cast<double>(handshake_.tension_n_per_count);
         const double free_length = s.encoder_counts[w] / static_cast<double>(handshake_.counts_per_mm);
         const double length = config_.stretch_compensation ? free_length * (1.0 + tension / config_.cable.axial_stiffness_n)
                                                            : free_length;
-        const double max_step = kMaxWireSpeedMmS * (have_previous_ ? std::max(t - last_state_s_, config_.control_period_s()) : 1e9);
+        const double max_step = kMaxWireSpeedMmS * (have_previous_ ? since_previous_s : 1e9);
         if (std::fabs(tension) > handshake_.tension_sensor_max_n ||
             (have_previous_ && std::fabs(length - previous_.length_mm[w]) > max_step))
             rejected = true;
@@ -198,6 +202,7 @@ void SerialWireDevice::take_state(const device_core::State& s, double t) {
         out.readings.time_s = t;
     } else {
         previous_ = out.readings;
+        previous_device_us_ = s.device_time_us;
         have_previous_ = true;
     }
     out.status = s.status;

@@ -58,7 +58,8 @@ struct SerialLinkStatistics {
 
 // The longest a state may be missing before the device is lost, s.
 inline constexpr double kDeviceLostAfterS = 0.010;
-// The fastest a wire can run in or out, mm/s: an encoder reading that moved more in a period is refused.
+// The fastest a wire can run in or out, mm/s: an encoder reading that moved more since the last
+// accepted one (by the device's clock, at least one period) is refused.
 inline constexpr double kMaxWireSpeedMmS = 5000.0;
 
 class SerialWireDevice final : public WireDevice {
@@ -106,6 +107,7 @@ private:
     // The I/O thread's view of the newest reading, for the range checks.
     DeviceReadings previous_;
     bool have_previous_ = false;
+    std::uint32_t previous_device_us_ = 0;  // the device's clock at previous_
     double last_state_s_ = 0.0;
     // Round trip: when each command was sent, by its sequence number (mod kSentSlots).
     static constexpr int kSentSlots = 1024;
