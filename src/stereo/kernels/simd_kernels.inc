@@ -136,7 +136,7 @@ void winners_row(const WinnerJob& job, Source&& source) {
         right_d[xr] = static_cast<std::int16_t>(k == 0xFFFF ? -1 : min_d + k);
     };
     // One loop over the row (measured: a second, branch-free loop for the pixels whose lanes all
-    // have a right pixel made AVX2's match 10-20% slower on Zen 5 — it needs more registers).
+    // have a right pixel made AVX2's match 10-20% slower on Zen 5; the cause was not found).
     for (int x = 0; x < width; ++x) {  // mca: match loop
         V raw[Chunks], v[Chunks];
         source(x, raw);
