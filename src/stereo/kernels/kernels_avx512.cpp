@@ -247,11 +247,7 @@ VIDET_MCA_NOINLINE void fused_sad_winners(const SadStep& s, const WinnerJob& j) 
 
 template <int C, bool Padded>
 void fused_sad_winners_for(const SadStep& s, const WinnerJob& j) {
-    const bool sub = j.out.cost_before != nullptr, right = j.out.right_d != nullptr;
-    if (sub && right) return fused_sad_winners<C, Padded, true, true>(s, j);
-    if (sub) return fused_sad_winners<C, Padded, true, false>(s, j);
-    if (right) return fused_sad_winners<C, Padded, false, true>(s, j);
-    return fused_sad_winners<C, Padded, false, false>(s, j);
+    with_outputs(j, [&]<bool Sub, bool Right>() { fused_sad_winners<C, Padded, Sub, Right>(s, j); });
 }
 
 bool sad_step_winners_avx512(const SadStep& s, const WinnerJob& j) {

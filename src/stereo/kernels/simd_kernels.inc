@@ -206,7 +206,8 @@ void winners_row(const WinnerJob& job, Source&& source) {
     for (int xr = std::max(0, width - min_d); xr < width; ++xr) right_d[xr] = -1;
 }
 
-// f.template operator()<Sub, Right>() for the outputs the job asks for (winners_row).
+// f.template operator()<Sub, Right>() for the outputs the job asks for: Sub, the sub-pixel
+// neighbours' costs; Right, the right winners (every level's winner kernels have a version each).
 template <class F>
 void with_outputs(const WinnerJob& j, F&& f) {
     const bool sub = j.out.cost_before != nullptr, right = j.out.right_d != nullptr;
