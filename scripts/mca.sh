@@ -78,7 +78,8 @@ region_cycles() {
     awk '/^Iterations:/ {it = $2} /^Total Cycles:/ {printf "%.3f\n", $3 / it}'
 }
 
-printf '%s\n' "CPU cores modelled by llvm-mca $("$mca" --version | sed -n 's/.*LLVM version \([0-9.]*\).*/\1/p'): cycles per pixel-disparity of the match loop (64 disparities)"
+mca_version=$("$mca" --version | sed -n 's/.*LLVM version \([0-9.]*\).*/\1/p')
+printf '%s\n' "CPU cores modelled by llvm-mca $mca_version: cycles per pixel-disparity of the match loop (64 disparities)"
 printf '%-8s' level
 for c in "${cpus[@]}"; do printf ' %15s' "$c"; done
 printf '\n'
@@ -116,6 +117,6 @@ for entry in "${levels[@]}"; do
   rows+=("${row%, }}")
 done
 if [ -n "$json" ]; then
-  { printf '{"llvm_mca": "%s", "unit": "cycles per pixel-disparity, 64 disparities", ' "$("$mca" --version | sed -n 's/.*LLVM version \([0-9.]*\).*/\1/p')"
+  { printf '{"llvm_mca": "%s", "unit": "cycles per pixel-disparity, 64 disparities", ' "$mca_version"
     printf '"levels": {%s}}\n' "$(IFS=,; echo "${rows[*]}")"; } > "$json"
 fi
