@@ -14,6 +14,7 @@ add_executable(videt_cli
   explore.cpp
   stop_signals.cpp
   serve.cpp
+  rectify.cpp
 )
 set_target_properties(videt_cli PROPERTIES OUTPUT_NAME videt RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # CLI11 2.1 (Debian's) compiles its global validators into every file that includes it: 14.5 s of
@@ -28,6 +29,7 @@ target_link_libraries(videt_cli PRIVATE videt videt_eval_report CLI11::CLI11 nlo
 
 # The OpenCV adapter (video files and cameras as stereo sources) when OpenCV is there.
 if(VIDET_HAVE_OPENCV)
+  target_sources(videt_cli PRIVATE calibrate.cpp)
   target_link_libraries(videt_cli PRIVATE videt_opencv)
   target_compile_definitions(videt_cli PRIVATE VIDET_HAVE_OPENCV=1)
 endif()

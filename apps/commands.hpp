@@ -19,6 +19,8 @@ void add_explore_command(CLI::App& app, Action& action);  // apps/explore.cpp
 void add_run_command(CLI::App& app, Action& action);      // apps/run.cpp
 void add_view_command(CLI::App& app, Action& action);     // apps/view.cpp (with the live viewer)
 void add_device_emulator_command(CLI::App& app, Action& action);  // apps/device_emulator.cpp
+void add_rectify_command(CLI::App& app, Action& action);    // apps/rectify.cpp
+void add_calibrate_command(CLI::App& app, Action& action);  // apps/calibrate.cpp (with the OpenCV adapter)
 
 // The flag that sets a library parameter named by videt::ParameterError (`StereoParams::window`
 // → `--window`); the name itself when no flag sets it (apps/parameter_flags.cpp).

@@ -17,6 +17,10 @@ int main(int argc, char** argv) {
     videt::cli::add_explore_command(app, action);
     videt::cli::add_run_command(app, action);
     videt::cli::add_device_emulator_command(app, action);
+    videt::cli::add_rectify_command(app, action);
+#ifdef VIDET_HAVE_OPENCV
+    videt::cli::add_calibrate_command(app, action);
+#endif
 #ifdef VIDET_HAVE_VIEWER
     videt::cli::add_view_command(app, action);
 #endif

@@ -20,6 +20,7 @@
 #include "videt/haptics/device/serial_wire_device.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
 #include "videt/pipeline/pipeline.hpp"
+#include "videt/pipeline/rectified_source.hpp"
 #include "videt/pipeline/source.hpp"
 #ifdef VIDET_HAVE_OPENCV
 #include "videt/opencv/video_sources.hpp"
@@ -30,6 +31,7 @@ namespace {
 
 struct RunOptions {
     std::string source;
+    std::string calibration;  // CALIB.json: every source's frames rectified
     std::string device = "three-wire";
     std::string device_config;  // with serial:PATH
     double device_timeout_ms = 10.0;  // with serial:PATH: silence after which the device is lost
@@ -108,6 +110,7 @@ void declare_files(const RunOptions& o, OutputSet& files) {
         files.input(argument, "--source");
     }
     if (!o.device_config.empty()) files.input(o.device_config, "--device-config");
+    if (!o.calibration.empty()) files.input(o.calibration, "--calibration");
     if (o.device != "one-wire" && o.device != "three-wire" && o.device != "four-wire" &&
         haptics::serial_device_path(o.device).empty())
         files.input(o.device, "--device");
@@ -160,7 +163,9 @@ int run(const RunOptions& o) {
     if (!(o.spin_us >= 0.0 && o.spin_us <= 1000.0)) throw Error("--spin-us: must be in [0, 1000]");
     po.haptic_spin_s = o.spin_us * 1e-6;
     po.status = !o.simulated && ::isatty(2) ? stderr : nullptr;
-    const auto source = pipeline::open_source(o.source, so);
+    std::unique_ptr<pipeline::StereoSource> source = pipeline::open_source(o.source, so);
+    if (!o.calibration.empty())
+        source = pipeline::rectified_source(std::move(source), calibration::read_calibration(o.calibration), o.calibration);
     ServedViewer viewer(o.serve, "run");
     viewer.attach(po);
 
@@ -206,6 +211,8 @@ void add_run_command(CLI::App& app, Action& action) {
                     "synthetic:person | pairs:LEFT,RIGHT (printf patterns or folders) | sbs:FILE | interlaced:FILE | "
                     "camera:N[,M]")
         ->required();
+    cmd->add_option("--calibration", o->calibration,
+                    "CALIB.json (videt calibrate): the source's frames are undistorted and rectified before the VSA");
     cmd->add_option("--device", o->device,
                     "one-wire, three-wire, four-wire or a JSON device file (simulated), or serial:PATH (a real device, "
                     "docs/device-protocol.md)")

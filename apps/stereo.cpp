@@ -12,6 +12,8 @@
 #include "commands.hpp"
 #include "image/output_set.hpp"
 #include "stereo_options.hpp"
+#include "videt/calibration/calibration.hpp"
+#include "videt/calibration/rectify.hpp"
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
 #include "videt/stereo/matcher.hpp"
@@ -24,6 +26,7 @@ namespace {
 
 struct StereoOptions {
     std::string left, right, output, semi_dense, preview, preview_color, reasons, relief;
+    std::string calibration, depth;  // a raw pair rectified first; its metric depth (mm)
     stereo::StereoParams params;
     int threads = 0;
     int repeat = 1;
@@ -41,6 +44,8 @@ void declare_files(const StereoOptions& o, OutputSet& files) {
     files.input(o.left, "LEFT");
     files.input(o.right, "RIGHT");
     files.output(o.output, "-o");
+    if (!o.calibration.empty()) files.input(o.calibration, "--calibration");
+    if (!o.depth.empty()) files.output(o.depth, "--depth");
     const std::pair<const std::string&, const char*> optional[] = {
         {o.semi_dense, "--semi-dense"}, {o.preview, "--preview"}, {o.preview_color, "--preview-color"}, {o.reasons, "--reasons"}};
     for (const auto& [path, option] : optional)
@@ -49,10 +54,16 @@ void declare_files(const StereoOptions& o, OutputSet& files) {
         for (const std::string& file : relief::relief_files(o.relief, true)) files.output(file, "--relief");
 }
 
-void write_outputs(const StereoOptions& o, const stereo::StereoResult& result, const ImageU8& left_image, OutputSet& files) {
+void write_outputs(const StereoOptions& o, const stereo::StereoResult& result, const ImageU8& left_image,
+                   const calibration::StereoCalibration* calib, OutputSet& files) {
     const auto lo = static_cast<float>(o.params.min_disparity);
     const auto hi = static_cast<float>(o.params.max_disparity);
     write_pfm(files.stage(o.output), result.disparity);
+    if (!o.depth.empty()) {
+        ImageF32 depth_mm;
+        calibration::depth_from_disparity(result.disparity, *calib, depth_mm);
+        write_pfm(files.stage(o.depth), depth_mm);
+    }
     if (!o.semi_dense.empty()) write_pfm(files.stage(o.semi_dense), result.semi_dense);
     if (!o.preview.empty()) write_png(files.stage(o.preview), stereo::disparity_preview(result.disparity, lo, hi));
     if (!o.preview_color.empty())
@@ -68,6 +79,7 @@ void write_outputs(const StereoOptions& o, const stereo::StereoResult& result, c
 int run_stereo(const StereoOptions& o) {
     if (o.repeat < 1) throw Error("--repeat: must be at least 1");
     if (o.threads < 0) throw Error("--threads: must be >= 0 (0 = all cores)");
+    if (!o.depth.empty() && o.calibration.empty()) throw Error("--depth: needs --calibration (the focal length and baseline)");
     OutputSet files;
     declare_files(o, files);
     // Sizes from the headers first: a mismatch or a view too large fails before anything is decoded.
@@ -77,9 +89,18 @@ int run_stereo(const StereoOptions& o) {
         throw Error("--relief: a " + std::to_string(info.width) + "x" + std::to_string(info.height) +
                     " map is more than a relief's " + std::to_string(relief::kMaxReliefGridPoints) +
                     " grid points (make it with videt relief --step)");
-    const ImageU8 left_image = read_image8(o.left);  // kept in colour as the relief's texture
-    const ImageU8 left = to_gray(left_image);
-    const ImageU8 right = read_gray8(o.right);
+    ImageU8 left_image = read_image8(o.left);  // kept in colour as the relief's texture
+    ImageU8 left = to_gray(left_image);
+    ImageU8 right = read_gray8(o.right);
+    std::unique_ptr<calibration::StereoCalibration> calib;
+    if (!o.calibration.empty()) {  // a raw pair: gray, then undistorted and rectified, as `videt run` does
+        calib = std::make_unique<calibration::StereoCalibration>(calibration::read_calibration(o.calibration));
+        calibration::check_image_size(*calib, info.width, info.height, o.calibration);
+        const calibration::StereoRectifier rectifier(*calib, o.calibration);
+        const ImageU8 raw_left = std::move(left), raw_right = std::move(right), raw_texture = std::move(left_image);
+        rectifier.rectify(raw_left, raw_right, left, right);
+        rectifier.left_table().apply(raw_texture, left_image, o.calibration);
+    }
     if (!left.same_size(right)) throw Error(o.right + ": size differs from the left image " + o.left);
     ThreadPool pool(o.threads);
     stereo::StereoMatcher matcher(o.params, left.width(), left.height(), pool);
@@ -96,7 +117,7 @@ int run_stereo(const StereoOptions& o) {
     }
     progress.finish();
 
-    write_outputs(o, result, left_image, files);
+    write_outputs(o, result, left_image, calib.get(), files);
 
     const double median_ms = median_of(total_ms);
     if (o.json) {
@@ -116,6 +137,7 @@ int run_stereo(const StereoOptions& o) {
         j["stage_ms"] = stages;
         j["density_semi_dense"] = density(result.semi_dense);
         j["density"] = density(result.disparity);
+        if (calib) j["focal_baseline_px_mm"] = calib->focal_baseline_px_mm();
         std::cout << j.dump(2) << "\n";
     } else {
         std::printf("%dx%d, disparities %d..%d, %d thread(s): %.2f ms median over %d run(s); density %.1f%% semi-dense, %.1f%% final\n",
@@ -129,7 +151,7 @@ int run_stereo(const StereoOptions& o) {
 
 void add_stereo_command(CLI::App& app, Action& action) {
     auto o = std::make_shared<StereoOptions>();
-    CLI::App* cmd = app.add_subcommand("stereo", "Dense disparity from a rectified pair (Videt Stereo Algorithm)");
+    CLI::App* cmd = app.add_subcommand("stereo", "Dense disparity from a rectified pair, or a raw one with --calibration (Videt Stereo Algorithm)");
     cmd->add_option("LEFT", o->left, "Left image (gray or RGB PNG/PGM/PPM)")->required();
     cmd->add_option("RIGHT", o->right, "Right image, same size")->required();
     cmd->add_option("-o,--output", o->output, "Final dense disparity, PFM (px, +inf = invalid)")->required();
@@ -138,6 +160,9 @@ void add_stereo_command(CLI::App& app, Action& action) {
     cmd->add_option("--preview-color", o->preview_color, "Colour-mapped disparity picture, PNG");
     cmd->add_option("--reasons", o->reasons, "Semi-dense map with rejected pixels coloured by reason, PNG");
     cmd->add_option("--relief", o->relief, "Bas-relief model of the final map: .wrl, .glb, .ply, .obj or .stl");
+    cmd->add_option("--calibration", o->calibration,
+                    "CALIB.json (videt calibrate): LEFT and RIGHT are raw views, rectified before matching");
+    cmd->add_option("--depth", o->depth, "With --calibration: depth Z = f*B/d, PFM (mm, +inf = unknown)");
     add_stereo_params(*cmd, o->params);
     cmd->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "Match the loaded pair N times (timing)")->capture_default_str();

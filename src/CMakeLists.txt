@@ -6,6 +6,8 @@ add_library(videt STATIC
   image/atomic_file.cpp
   image/output_set.cpp
   image/image_io.cpp
+  calibration/calibration.cpp
+  calibration/rectify.cpp
   stereo/params.cpp
   stereo/preprocess.cpp
   stereo/sad.cpp
@@ -66,6 +68,7 @@ add_library(videt STATIC
   pipeline/source.cpp
   pipeline/source_pairs.cpp
   pipeline/source_still.cpp
+  pipeline/source_rectified.cpp
   pipeline/synthetic_scene.cpp
   pipeline/metrics.cpp
   pipeline/recorder.cpp
@@ -92,7 +95,7 @@ target_compile_features(videt PUBLIC cxx_std_20)
 # The OpenCV adapter: video files and cameras as stereo sources (only with OpenCV; the core
 # library above never links it).
 if(VIDET_HAVE_OPENCV)
-  add_library(videt_opencv STATIC opencv/video_sources.cpp)
+  add_library(videt_opencv STATIC opencv/video_sources.cpp opencv/stereo_calibration.cpp)
   target_link_libraries(videt_opencv PUBLIC videt PRIVATE ${OpenCV_LIBS})
   target_include_directories(videt_opencv SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

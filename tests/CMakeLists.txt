@@ -131,6 +131,15 @@ if(VIDET_HAVE_OPENCV)
   videt_test(test_opencv_sources)
   target_link_libraries(test_opencv_sources PRIVATE videt_opencv ${OpenCV_LIBS})
   target_include_directories(test_opencv_sources SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  # Calibration and rectification (docs/cameras.md): the core's maps against OpenCV's, `videt
+  # calibrate` on OpenCV's sample and on exact synthetic views, bad input.
+  videt_test(test_rectify)
+  target_link_libraries(test_rectify PRIVATE videt_opencv ${OpenCV_LIBS})
+  target_include_directories(test_rectify SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  videt_test(test_calibrate_cli)
+  target_link_libraries(test_calibrate_cli PRIVATE ${OpenCV_LIBS})
+  target_include_directories(test_calibrate_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  videt_test(test_calibration_synthetic)
 endif()
 
 # The installed package as a project outside this tree uses it (README "Use videt from your own

@@ -1,0 +1,142 @@
+#include "videt/calibration/rectify.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+
+#include "videt/error.hpp"
+
+namespace videt::calibration {
+namespace {
+
+// (x, y) → distorted (x', y') by the rational model with tangential terms (calibration.hpp).
+inline void distort(const std::array<double, 8>& k, double x, double y, double& xd, double& yd) {
+    const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
+    const double radial = (1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6) / (1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6);
+    xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x);
+    yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y;
+}
+
+std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+}  // namespace
+
+RectifyMap undistort_rectify_map(const CameraModel& camera, const Mat3& rectify, const Mat34& projection, int width,
+                                 int height) {
+    using Eigen::Matrix3d;
+    const Matrix3d r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rectify.data());
+    Matrix3d p;
+    p << projection[0], projection[1], projection[2], projection[4], projection[5], projection[6], projection[8],
+        projection[9], projection[10];
+    // A rectified pixel's ray in the camera frame: R^T · P⁻¹ · (u, v, 1).
+    const Matrix3d back = r.transpose() * p.inverse();
+    const Mat3& k = camera.camera_matrix;
+    RectifyMap map;
+    map.width = width;
+    map.height = height;
+    map.source_x.resize(static_cast<std::size_t>(width) * height);
+    map.source_y.resize(map.source_x.size());
+    for (int v = 0; v < height; ++v) {
+        for (int u = 0; u < width; ++u) {
+            const Eigen::Vector3d ray = back * Eigen::Vector3d(u, v, 1.0);
+            const std::size_t i = static_cast<std::size_t>(v) * width + u;
+            if (!(ray.z() > 0.0)) {  // behind the camera: no source pixel
+                map.source_x[i] = map.source_y[i] = -1.0f;
+                continue;
+            }
+            double xd, yd;
+            distort(camera.distortion, ray.x() / ray.z(), ray.y() / ray.z(), xd, yd);
+            map.source_x[i] = static_cast<float>(k[0] * xd + k[1] * yd + k[2]);
+            map.source_y[i] = static_cast<float>(k[4] * yd + k[5]);
+        }
+    }
+    return map;
+}
+
+RemapTable::RemapTable(const RectifyMap& map, int source_width, int source_height)
+    : width_(map.width), height_(map.height), source_width_(source_width), source_height_(source_height) {
+    if (source_width < 2 || source_height < 2) throw Error("RemapTable: a source of at least 2x2 px");
+    taps_.resize(static_cast<std::size_t>(width_) * height_);
+    const double max_x = source_width - 1, max_y = source_height - 1;
+    for (std::size_t i = 0; i < taps_.size(); ++i) {
+        const double x = map.source_x[i], y = map.source_y[i];
+        Tap& t = taps_[i];
+        if (!(x >= 0.0 && y >= 0.0 && x <= max_x && y <= max_y)) {
+            t = {-1, 0, 0};
+            continue;
+        }
+        // The weights in 1/256 px, rounded; the top-left neighbour kept inside so that the
+        // right and lower ones exist (a sample on the last column or row takes weight 256).
+        const long fx = std::lround(x * 256.0), fy = std::lround(y * 256.0);
+        long x0 = fx >> 8, y0 = fy >> 8;
+        if (x0 > source_width - 2) x0 = source_width - 2;
+        if (y0 > source_height - 2) y0 = source_height - 2;
+        t.offset = static_cast<std::int32_t>(y0 * source_width + x0);
+        t.wx = static_cast<std::uint16_t>(fx - x0 * 256);
+        t.wy = static_cast<std::uint16_t>(fy - y0 * 256);
+    }
+}
+
+double RemapTable::valid_share() const {
+    std::size_t valid = 0;
+    for (const Tap& t : taps_) valid += t.offset >= 0;
+    return taps_.empty() ? 0.0 : double(valid) / double(taps_.size());
+}
+
+void RemapTable::apply(const ImageU8& source, ImageU8& out, const std::string& what) const {
+    if (source.width() != source_width_ || source.height() != source_height_)
+        throw Error(what + ": a calibration for " + size_text(source_width_, source_height_) + " images, not " +
+                    size_text(source.width(), source.height()));
+    const int channels = source.channels();
+    out.resize(width_, height_, channels);
+    const std::uint8_t* src = source.data();
+    std::uint8_t* dst = out.data();
+    const std::size_t n = taps_.size();
+    if (channels == 1) {
+        // The live path (gray): 4 loads and 3 blends in 16 + 32-bit integers per pixel.
+        const std::size_t below = static_cast<std::size_t>(source_width_);
+        for (std::size_t i = 0; i < n; ++i) {
+            const Tap t = taps_[i];
+            if (t.offset < 0) {
+                dst[i] = 0;
+                continue;
+            }
+            const std::uint8_t* p = src + t.offset;
+            const std::uint32_t ax = 256u - t.wx, ay = 256u - t.wy;
+            const std::uint32_t top = p[0] * ax + p[1] * t.wx;
+            const std::uint32_t bottom = p[below] * ax + p[below + 1] * t.wx;
+            dst[i] = static_cast<std::uint8_t>((top * ay + bottom * t.wy + 32768u) >> 16);
+        }
+        return;
+    }
+    const std::size_t c = static_cast<std::size_t>(channels), below = static_cast<std::size_t>(source_width_) * c;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Tap t = taps_[i];
+        std::uint8_t* q = dst + i * c;
+        if (t.offset < 0) {
+            for (std::size_t k = 0; k < c; ++k) q[k] = 0;
+            continue;
+        }
+        const std::uint8_t* p = src + static_cast<std::size_t>(t.offset) * c;
+        const std::uint32_t ax = 256u - t.wx, ay = 256u - t.wy;
+        for (std::size_t k = 0; k < c; ++k) {
+            const std::uint32_t top = p[k] * ax + p[k + c] * t.wx;
+            const std::uint32_t bottom = p[below + k] * ax + p[below + k + c] * t.wx;
+            q[k] = static_cast<std::uint8_t>((top * ay + bottom * t.wy + 32768u) >> 16);
+        }
+    }
+}
+
+StereoRectifier::StereoRectifier(const StereoCalibration& c, std::string what) : what_(std::move(what)) {
+    c.validate(what_);
+    const int w = c.image_width, h = c.image_height;
+    left_ = RemapTable(undistort_rectify_map(c.left, c.rectify_left, c.projection_left, w, h), w, h);
+    right_ = RemapTable(undistort_rectify_map(c.right, c.rectify_right, c.projection_right, w, h), w, h);
+}
+
+void StereoRectifier::rectify(const ImageU8& left, const ImageU8& right, ImageU8& left_out, ImageU8& right_out) const {
+    left_.apply(left, left_out, what_);
+    right_.apply(right, right_out, what_);
+}
+
+}  // namespace videt::calibration

@@ -1,0 +1,246 @@
+// `videt calibrate`, `videt rectify`, and `--calibration` on `videt stereo` and `videt run`, end to
+// end: OpenCV's stereo sample (data/calibration/opencv-stereo-sample), and one clear line for
+// bad input with nothing written.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cli_runner.hpp"
+#include "scratch_dir.hpp"
+#include "videt/image_io.hpp"
+
+using namespace videt;
+using namespace videt::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSample = data_path("calibration/opencv-stereo-sample");
+const int kPairs[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14};
+
+std::string sample(const char* side, int k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%s%02d.jpg", side, k);
+    return kSample + "/" + name;
+}
+
+std::string calibrate_args(const std::string& left, const std::string& right, const fs::path& out) {
+    return "calibrate --board 9x6 --square-mm 25 --left '" + left + "' --right '" + right + "' -o " + out.string();
+}
+
+// The sample's pair k as PNG (the core reads PNG and PNM; the sample is JPEG).
+void write_png_pair(int k, const std::string& left, const std::string& right) {
+    cv::imwrite(left, cv::imread(sample("left", k), cv::IMREAD_GRAYSCALE));
+    cv::imwrite(right, cv::imread(sample("right", k), cv::IMREAD_GRAYSCALE));
+}
+
+// The sample's calibration, made once per test into dir/calib.json.
+std::string sample_calibration(const fs::path& dir) {
+    const CliResult r = run_cli(calibrate_args(kSample + "/left*.jpg", kSample + "/right*.jpg", dir / "calib.json"), dir);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return (dir / "calib.json").string();
+}
+
+std::vector<cv::Point2f> corners_in(const std::string& png) {
+    const cv::Mat gray = cv::imread(png, cv::IMREAD_GRAYSCALE);
+    std::vector<cv::Point2f> c;
+    if (!cv::findChessboardCorners(gray, cv::Size(9, 6), c, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+        return {};
+    cv::cornerSubPix(gray, c, cv::Size(11, 11), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01));
+    return c;
+}
+
+// A failing command: non-zero exit, one stderr line holding every needle, none of `outputs` written.
+void expect_refused(const CliResult& r, const std::vector<std::string>& needles, const std::vector<fs::path>& outputs) {
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "stderr: " << r.err << " expected: " << n;
+    for (const fs::path& p : outputs) EXPECT_FALSE(fs::exists(p)) << p;
+}
+
+// dir/PREFIXk.png (built with snprintf: g++ 12 warns falsely, -Wrestrict, on "l" + std::string).
+std::string numbered(const fs::path& dir, const char* prefix, int k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%s%d.png", prefix, k);
+    return (dir / name).string();
+}
+
+void write_text(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+}  // namespace
+
+TEST(CalibrateCli, OpenCvsSampleFindsEveryPairWithItsRmsAndRectifiedRowsAgreeWithinAQuarterPixel) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const CliResult r = run_cli(calibrate_args(kSample + "/left*.jpg", kSample + "/right*.jpg", dir / "calib.json") +
+                                    " --coverage " + (dir / "coverage.png").string() + " --json",
+                                dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["views_used"], 13);
+    EXPECT_EQ(j["rejected"].size(), 0u);
+    // OpenCV's stereo_calib flags give 0.634 px on this sample (its README, OpenCV 4.6).
+    EXPECT_LE(j["rms_px"].get<double>(), 0.6345);
+    EXPECT_LE(j["rectified_row_offset_px"].get<double>(), 0.25);
+    EXPECT_GT(j["focal_px"].get<double>(), 300.0);
+    EXPECT_NEAR(j["baseline_mm"].get<double>(), 3.34 * 25, 0.05 * 25);  // 3.34 squares
+    EXPECT_EQ(read_image8((dir / "coverage.png").string()).width(), 2 * 640);
+    const nlohmann::json file = nlohmann::json::parse(read_text(dir / "calib.json"));
+    for (const char* key : {"image_width", "left", "right", "R", "T", "rectification", "focal_px", "baseline_mm", "rms_px",
+                            "views", "rejected"})
+        EXPECT_TRUE(file.contains(key)) << key;
+    EXPECT_EQ(file["views"].size(), 13u);
+    // The warning the sample earns: no corner near the left border.
+    EXPECT_NE(r.err.find("warning: the boards covered"), std::string::npos) << r.err;
+
+    // Rectified by the core's maps (videt rectify), the corners found again lie on the same rows.
+    double sum = 0;
+    int n = 0;
+    for (const int k : kPairs) {
+        write_png_pair(k, dir / "l.png", dir / "r.png");
+        const CliResult rr = run_cli("rectify " + (dir / "l.png").string() + " " + (dir / "r.png").string() +
+                                         " --calibration " + (dir / "calib.json").string() + " --out-left " +
+                                         (dir / "rl.png").string() + " --out-right " + (dir / "rr.png").string(),
+                                     dir);
+        ASSERT_EQ(rr.exit_code, 0) << rr.err;
+        const auto cl = corners_in(dir / "rl.png"), cr = corners_in(dir / "rr.png");
+        if (cl.empty() || cr.empty()) continue;
+        for (std::size_t i = 0; i < cl.size(); ++i, ++n) sum += std::abs(cl[i].y - cr[i].y);
+    }
+    ASSERT_GT(n, 54 * 10);
+    std::printf("rectified by videt rectify: mean |y_left - y_right| %.3f px over %d corners\n", sum / n, n);
+    EXPECT_LE(sum / n, 0.25);
+}
+
+TEST(CalibrateCli, TooFewViewsWithABoardNamesTheImagesThatHadNone) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    for (int k = 0; k < 4; ++k) write_png_pair(kPairs[k], numbered(dir, "l", k), numbered(dir, "r", k));
+    write_png(dir / "l4.png", ImageU8(640, 480, 1, 128));  // no board in either view
+    write_png(dir / "r4.png", ImageU8(640, 480, 1, 128));
+    write_png_pair(kPairs[5], dir / "l5.png", dir / "r5.png");
+    write_png(dir / "r5.png", ImageU8(640, 480, 1, 90));   // none in the right view
+    const CliResult r = run_cli(calibrate_args((dir / "l*.png").string(), (dir / "r*.png").string(), dir / "c.json") +
+                                    " --coverage " + (dir / "cov.png").string(),
+                                dir);
+    expect_refused(r, {"too few views with a 9x6 board: 4 of 6 pairs (at least 6 needed)", "l4.png and " , "r4.png", "r5.png"},
+                   {dir / "c.json", dir / "cov.png"});
+    EXPECT_EQ(r.err.find("l5.png"), std::string::npos) << r.err;  // its left view had the board
+}
+
+TEST(CalibrateCli, LeftAndRightCountsOrSizesThatDifferAreRefused) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const fs::path out = dir / "c.json";
+    CliResult r = run_cli(calibrate_args(kSample + "/left0*.jpg", kSample + "/right1*.jpg", out), dir);
+    expect_refused(r, {"--left: 9 images, --right: 4"}, {out});
+    for (int k = 0; k < 3; ++k) write_png_pair(kPairs[k], numbered(dir, "l", k), numbered(dir, "r", k));
+    write_png(dir / "r1.png", ImageU8(320, 240, 1, 128));
+    r = run_cli(calibrate_args((dir / "l*.png").string(), (dir / "r*.png").string(), out), dir);
+    expect_refused(r, {"r1.png: 320x240, not the 640x480 of", "l0.png"}, {out});
+    r = run_cli(calibrate_args((dir / "nothing*.png").string(), (dir / "r*.png").string(), out), dir);
+    expect_refused(r, {"--left", "nothing*.png': no file matches"}, {out});
+    r = run_cli("calibrate --board 9x9 --square-mm 25 --left '" + kSample + "/left*.jpg' --right '" + kSample +
+                    "/right*.jpg' -o " + out.string(),
+                dir);
+    expect_refused(r, {"--board"}, {out});
+}
+
+TEST(CalibrateCli, ABadCalibrationFileIsNamedByStereoRectifyAndRun) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const std::string calib = sample_calibration(dir);
+    write_png_pair(1, dir / "l.png", dir / "r.png");
+    const std::string tsukuba = data_path("stereo/tsukuba/left.png") + " " + data_path("stereo/tsukuba/right.png");
+    write_text(dir / "broken.json", "{\"format\": \"videt-stereo-calibration\", \"image_width\": 640,");
+    std::string nonfinite = read_text(calib);
+    nonfinite.replace(nonfinite.find("\"baseline_mm\""), 0, "\"x\": 0, ");
+    nonfinite.replace(nonfinite.find("\"T\": [") + 6, 0, "1e999, ");
+    write_text(dir / "nonfinite.json", nonfinite);
+    const fs::path d = dir / "d.pfm", z = dir / "z.pfm", a = dir / "a.png", b = dir / "b.png";
+    const std::string pair = (dir / "l.png").string() + " " + (dir / "r.png").string();
+    const struct {
+        std::string inputs, calibration, needle;
+    } cases[] = {
+        {pair, (dir / "broken.json").string(), "broken.json: "},
+        {pair, (dir / "nonfinite.json").string(), "nonfinite.json: T[0]: number overflow"},
+        {pair, (dir / "missing.json").string(), "missing.json"},
+        {tsukuba, calib, "calib.json: a calibration for 640x480 images, not 384x288"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.needle);
+        expect_refused(run_cli("stereo " + c.inputs + " --calibration " + c.calibration + " -o " + d.string() + " --depth " + z.string(), dir),
+                       {c.needle}, {d, z});
+        expect_refused(run_cli("rectify " + c.inputs + " --calibration " + c.calibration + " --out-left " + a.string() +
+                                   " --out-right " + b.string(), dir),
+                       {c.needle}, {a, b});
+    }
+    fs::copy_file(data_path("stereo/tsukuba/left.png"), dir / "tl_0.png");
+    fs::copy_file(data_path("stereo/tsukuba/right.png"), dir / "tr_0.png");
+    expect_refused(run_cli("run --simulated --seconds 1 --source pairs:" + (dir / "tl_%d.png").string() + "," +
+                               (dir / "tr_%d.png").string() + " --calibration " + calib + " --record " + (dir / "rec").string(),
+                           dir),
+                   {"calib.json: a calibration for 640x480 images, not 384x288"}, {dir / "rec"});
+    expect_refused(run_cli("stereo " + pair + " -o " + d.string() + " --depth " + z.string(), dir), {"--depth: needs --calibration"}, {d, z});
+}
+
+TEST(CalibrateCli, StereoWithACalibrationMatchesTheRectifiedPairAndWritesMetricDepth) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const std::string calib = sample_calibration(dir);
+    write_png_pair(3, dir / "l.png", dir / "r.png");
+    const std::string pair = (dir / "l.png").string() + " " + (dir / "r.png").string();
+    CliResult r = run_cli("stereo " + pair + " --calibration " + calib + " -o " + (dir / "d.pfm").string() + " --depth " +
+                              (dir / "z.pfm").string() + " --json",
+                          dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const double fb = nlohmann::json::parse(r.out)["focal_baseline_px_mm"].get<double>();
+    r = run_cli("rectify " + pair + " --calibration " + calib + " --out-left " + (dir / "rl.png").string() + " --out-right " +
+                    (dir / "rr.png").string(),
+                dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = run_cli("stereo " + (dir / "rl.png").string() + " " + (dir / "rr.png").string() + " -o " + (dir / "ref.pfm").string(), dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const ImageF32 disparity = read_pfm((dir / "d.pfm").string()), depth = read_pfm((dir / "z.pfm").string());
+    EXPECT_EQ(disparity, read_pfm((dir / "ref.pfm").string()));  // rectified first, then the same VSA
+    std::size_t finite = 0;
+    for (std::size_t i = 0; i < depth.size(); ++i) {
+        const float dd = disparity.data()[i];
+        if (!(dd > 0.0f)) continue;
+        ++finite;
+        ASSERT_NEAR(depth.data()[i], fb / dd, 1e-4 * fb / dd) << i;
+    }
+    EXPECT_GT(finite, depth.size() / 2);
+}
+
+TEST(CalibrateCli, RunRectifiesAPairsSourceLikeStereo) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const std::string calib = sample_calibration(dir);
+    write_png_pair(3, dir / "l_0.png", dir / "r_0.png");
+    write_png_pair(5, dir / "l_1.png", dir / "r_1.png");
+    const fs::path rec = dir / "rec";
+    CliResult r = run_cli("run --simulated --seconds 5 --json --source pairs:" + (dir / "l_%d.png").string() + "," +
+                              (dir / "r_%d.png").string() + " --calibration " + calib + " --record " + rec.string(),
+                          dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 2);
+    for (int k = 0; k < 2; ++k) {
+        const std::string n = std::to_string(k);
+        r = run_cli("stereo " + (dir / ("l_" + n + ".png")).string() + " " + (dir / ("r_" + n + ".png")).string() +
+                        " --calibration " + calib + " -o " + (dir / "d.pfm").string(),
+                    dir);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_EQ(read_pfm((rec / "disparity" / ("frame_00000" + n + ".pfm")).string()), read_pfm((dir / "d.pfm").string()))
+            << "frame " << k;
+    }
+}
