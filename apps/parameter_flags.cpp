@@ -33,6 +33,8 @@ constexpr std::pair<std::string_view, std::string_view> kFlags[] = {
     {"HeightMapOptions::kind", "--map"},
     {"HeightMapOptions::compression", "--compression"},
     {"HeightMapOptions::focal_baseline_px_mm", "--focal-baseline"},
+    {"HeightMapOptions::depth_scale", "--depth-scale"},
+    {"HeightMapOptions::depth_range_mm", "--depth-range-mm"},
     {"HeightMapOptions::disparity_range", "--disparity-range"},
     {"RenderOptions::size", "--render-size"},
     {"RenderOptions::view", "--view"},

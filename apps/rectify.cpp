@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "image/output_set.hpp"
 #include "videt/calibration/calibration.hpp"
@@ -19,10 +21,12 @@ namespace {
 
 struct RectifyOptions {
     std::string left, right, calibration, out_left, out_right;
+    int repeat = 1;
     bool json = false;
 };
 
 int run_rectify(const RectifyOptions& o) {
+    if (o.repeat < 1) throw Error("--repeat: must be at least 1");
     OutputSet files;
     files.input(o.left, "LEFT");
     files.input(o.right, "RIGHT");
@@ -37,22 +41,28 @@ int run_rectify(const RectifyOptions& o) {
     const double maps_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const ImageU8 left = read_image8(o.left), right = read_image8(o.right);
     ImageU8 left_out, right_out;
-    const auto t1 = std::chrono::steady_clock::now();
-    rectifier.rectify(left, right, left_out, right_out);
-    const double remap_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+    rectifier.rectify(left, right, left_out, right_out);  // sizes the outputs: the timed runs allocate nothing
+    std::vector<double> runs_ms;
+    for (int i = 0; i < o.repeat; ++i) {
+        const auto t1 = std::chrono::steady_clock::now();
+        rectifier.rectify(left, right, left_out, right_out);
+        runs_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
+    }
+    const double remap_ms = median_of(runs_ms);
     write_png(files.stage(o.out_left), left_out);
     write_png(files.stage(o.out_right), right_out);
     files.commit();
     if (o.json) {
         const nlohmann::json j = {{"width", c.image_width},      {"height", c.image_height},
-                                  {"maps_ms", maps_ms},          {"remap_ms", remap_ms},
+                                  {"maps_ms", maps_ms},          {"remap_ms_median", remap_ms},
+                                  {"repeat", o.repeat},
                                   {"valid_left", rectifier.left_table().valid_share()},
                                   {"valid_right", rectifier.right_table().valid_share()}};
         std::printf("%s\n", j.dump(2).c_str());
     } else {
-        std::printf("videt rectify: %dx%d, maps %.1f ms, remap of the pair %.2f ms; %.1f%% / %.1f%% of the rectified "
+        std::printf("videt rectify: %dx%d, maps %.1f ms, remap of the pair %.3f ms (median of %d); %.1f%% / %.1f%% of the rectified "
                     "views seen by the left / right camera\n",
-                    c.image_width, c.image_height, maps_ms, remap_ms, 100 * rectifier.left_table().valid_share(),
+                    c.image_width, c.image_height, maps_ms, remap_ms, o.repeat, 100 * rectifier.left_table().valid_share(),
                     100 * rectifier.right_table().valid_share());
     }
     return 0;
@@ -68,6 +78,7 @@ void add_rectify_command(CLI::App& app, Action& action) {
     cmd->add_option("--calibration", o->calibration, "CALIB.json written by videt calibrate")->required();
     cmd->add_option("--out-left", o->out_left, "Rectified left view, PNG")->required();
     cmd->add_option("--out-right", o->out_right, "Rectified right view, PNG")->required();
+    cmd->add_option("--repeat", o->repeat, "Remap the pair N times (timing, one thread)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print sizes and timings as JSON");
     cmd->callback([o, &action] { action = [o] { return run_rectify(*o); }; });
 }

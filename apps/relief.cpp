@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "image/output_set.hpp"
+#include "videt/calibration/calibration.hpp"
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
 #include "videt/relief/export.hpp"
@@ -33,6 +34,8 @@ struct ReliefOptions {
     std::string invalid = "fill";
     std::vector<double> disparity_range;
     double disparity_scale = 0.0;
+    double depth_scale = 0.0;     // N of 1:N
+    std::string calibration;      // f·B from CALIB.json
     relief::ReliefParams params;
     relief::ExportOptions export_options;
     bool json = false;
@@ -55,6 +58,7 @@ nlohmann::json bbox_json(const relief::Bounds& b) {
 void declare_files(const ReliefOptions& o, OutputSet& files) {
     files.input(o.disparity_path, "DISPARITY");
     if (!o.texture_path.empty()) files.input(o.texture_path, "--texture");
+    if (!o.calibration.empty()) files.input(o.calibration, "--calibration");
     if (!o.output_path.empty())  // a bad extension fails here
         for (const std::string& file : relief::relief_files(o.output_path, !o.texture_path.empty()))
             files.output(file, "-o");
@@ -75,6 +79,14 @@ int run_relief(ReliefOptions& o) {
         params.mapping.fixed_range = true;
         params.mapping.disparity_min_px = o.disparity_range[0];
         params.mapping.disparity_max_px = o.disparity_range[1];
+    }
+    if (!o.calibration.empty()) {
+        if (params.mapping.focal_baseline_px_mm > 0.0) throw Error("--focal-baseline: not with --calibration (which gives f*B)");
+        params.mapping.focal_baseline_px_mm = calibration::read_calibration(o.calibration).focal_baseline_px_mm();
+    }
+    if (o.depth_scale != 0.0) {
+        if (!(o.depth_scale >= 1.0) || !std::isfinite(o.depth_scale)) throw Error("--depth-scale: N of 1:N, at least 1");
+        params.mapping.depth_scale = 1.0 / o.depth_scale;
     }
     params.validate();
     if (!(o.export_options.base_mm > 0.0) || !std::isfinite(o.export_options.base_mm))
@@ -168,7 +180,13 @@ void add_relief_command(CLI::App& app, Action& action) {
     cmd->add_option("--compression", options->params.mapping.compression, "k of the compressed map ln(1+k t)/ln(1+k)")
         ->capture_default_str();
     cmd->add_option("--focal-baseline", options->params.mapping.focal_baseline_px_mm,
-                    "f (px) x B (mm), to report the depth range in mm");
+                    "f (px) x B (mm) of the pair (videt calibrate prints it): the depth range in mm, and with "
+                    "--depth-scale the heights");
+    cmd->add_option("--calibration", options->calibration, "CALIB.json (videt calibrate): f x B from it");
+    cmd->add_option("--depth-scale", options->depth_scale,
+                    "With --map depth and f x B: a metric relief at 1:N of the scene's depth (heights ignore --height-mm)");
+    cmd->add_option("--depth-range-mm", options->params.mapping.depth_range_mm,
+                    "With --depth-scale: the scene depth behind the nearest point kept (farther is flat), mm");
     cmd->add_option("--disparity-range", options->disparity_range, "Fixed disparity range MIN MAX in px (default: the data's)")
         ->expected(2);
     cmd->add_option("--invalid", options->invalid, "Invalid samples: fill (from the background side) or drop (their cells)")

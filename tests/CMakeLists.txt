@@ -127,6 +127,7 @@ videt_test(test_pipeline_sources)
 videt_test(test_pipeline_dynamic CPU_SLOTS 1)
 videt_test(test_haptic_loop)
 videt_test(test_run_cli CPU_SLOTS 1)
+videt_test(test_relief_scale)  # a metric relief from f·B at a stated scale
 if(VIDET_HAVE_OPENCV)
   videt_test(test_opencv_sources)
   target_link_libraries(test_opencv_sources PRIVATE videt_opencv ${OpenCV_LIBS})

@@ -102,7 +102,9 @@ TEST(Rectify, EveryMapPointEqualsOpenCvsInitUndistortRectifyMap) {
 
 TEST(Rectify, FixedPointRemapEqualsOpenCvsBilinearRemapWithinOneGrayLevel) {
     const StereoCalibration c = opencv_rectified_pair();
-    const RectifyMap map = undistort_rectify_map(c.left, c.rectify_left, c.projection_left, kW, kH);
+    Mat34 wide = c.projection_left;  // a shorter focal length: the raw view's borders show, black around
+    wide[0] *= 0.7, wide[5] *= 0.7;
+    const RectifyMap map = undistort_rectify_map(c.left, c.rectify_left, wide, kW, kH);
     const RemapTable table(map, kW, kH);
     const ImageU8 src = texture(kW, kH, 1);
     ImageU8 ours;
@@ -133,9 +135,9 @@ TEST(Rectify, FixedPointRemapEqualsOpenCvsBilinearRemapWithinOneGrayLevel) {
             ++compared;
         }
     EXPECT_LE(worst, 1);
-    EXPECT_GT(compared, kW * kH * 9 / 10);
+    EXPECT_GT(compared, kW * kH / 2);
+    EXPECT_GT(outside, kW * kH / 20);
     EXPECT_NEAR(table.valid_share(), double(compared) / (kW * kH), 1e-9);
-    (void)outside;
 }
 
 TEST(Rectify, ColourViewsAreRemappedChannelByChannelAsGrayOnes) {

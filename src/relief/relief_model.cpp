@@ -110,6 +110,14 @@ HeightCurve height_curve_for(const SampledRange& sampled, const ReliefParams& pa
     }
     if (params.mapping.kind == HeightMapKind::depth && !(range_min > 0.0))
         range_min = sampled.min_positive < kInvalid ? sampled.min_positive : 0.0;
+    const HeightMapOptions& m = params.mapping;
+    if (m.depth_scale > 0.0 && range_max > 0.0 && range_min > 0.0) {
+        // Metric: the depth curve over [z_near, z_far] with H = scale · (z_far − z_near), so that
+        // h = scale · (z_far − z) mm exactly.
+        const double fb = m.focal_baseline_px_mm, z_near = fb / range_max;
+        const double z_far = m.depth_range_mm > 0.0 ? std::min(z_near + m.depth_range_mm, fb / range_min) : fb / range_min;
+        return HeightCurve(HeightMapKind::depth, fb / z_far, range_max, m.depth_scale * (z_far - z_near), m.compression);
+    }
     return HeightCurve(params.mapping.kind, range_min, range_max, params.height_mm, params.mapping.compression);
 }
 
@@ -183,6 +191,13 @@ void ReliefParams::validate() const {
     if (!(mapping.focal_baseline_px_mm >= 0.0) || !std::isfinite(mapping.focal_baseline_px_mm))
         throw ParameterError("HeightMapOptions::focal_baseline_px_mm", "must be positive px·mm, or 0 when unknown (got " +
                                                                         number(mapping.focal_baseline_px_mm) + ")");
+    if (!(mapping.depth_scale >= 0.0) || !std::isfinite(mapping.depth_scale))
+        throw ParameterError("HeightMapOptions::depth_scale", "must be a positive scale, or 0 (got " + number(mapping.depth_scale) + ")");
+    if (!(mapping.depth_range_mm >= 0.0) || !std::isfinite(mapping.depth_range_mm))
+        throw ParameterError("HeightMapOptions::depth_range_mm", "must be a positive depth in mm, or 0 (got " +
+                                                                   number(mapping.depth_range_mm) + ")");
+    if (mapping.depth_scale > 0.0 && (mapping.kind != HeightMapKind::depth || !(mapping.focal_baseline_px_mm > 0.0)))
+        throw ParameterError("HeightMapOptions::depth_scale", "needs the depth mapping and f·B (focal_baseline_px_mm)");
     if (mapping.fixed_range &&
         !(mapping.disparity_min_px >= 0.0 && mapping.disparity_max_px > mapping.disparity_min_px &&
           std::isfinite(mapping.disparity_max_px)))

@@ -45,11 +45,12 @@ public:
 
 private:
     struct Tap {
-        std::int32_t offset;  // source pixel index of the top-left neighbour; −1: outside
+        std::int32_t offset;  // source pixel index of the top-left neighbour
         std::uint16_t wx, wy;  // weights of the right and lower neighbours, 0..256
     };
     int width_ = 0, height_ = 0, source_width_ = 0, source_height_ = 0;
     std::vector<Tap> taps_;
+    std::vector<std::int32_t> outside_;  // the output pixels whose sample is outside the source
 };
 
 // Both views of a calibrated pair, rectified: built once from a calibration (both maps), then

@@ -14,9 +14,10 @@ enum class HeightMapKind {
     linear,
     // Linear in depth z = f·B / d, nearer = higher:
     //   h = H · (z_far − z) / (z_far − z_near) = H · (1/d_min − 1/d) / (1/d_min − 1/d_max).
-    // f·B cancels out of the normalised heights; it only turns the range into millimetres of
-    // depth for reports. Needs d > 0: when d_min ≤ 0 the smallest positive disparity of the data
-    // is used as d_min, and disparities ≤ it map to height 0.
+    // f·B cancels out of these normalised heights. With f·B and a depth scale
+    // (HeightMapOptions::depth_scale) the relief is the scene's depth at that scale instead:
+    // h = s · (z_far − z) mm, H = s · (z_far − z_near). Needs d > 0: when d_min ≤ 0 the smallest
+    // positive disparity of the data is used as d_min, and disparities ≤ it map to height 0.
     depth,
     // Compressed: h = H · ln(1 + k·t) / ln(1 + k), t = (d − d_min) / (d_max − d_min), k > 0.
     // Concave: a small near object keeps the top of the range (still the highest thing, with a
@@ -33,7 +34,12 @@ HeightMapKind parse_height_map_kind(const std::string& text, const std::string& 
 struct HeightMapOptions {
     HeightMapKind kind = HeightMapKind::linear;
     double compression = 4.0;            // k of the compressed curve, > 0
-    double focal_baseline_px_mm = 0.0;   // f (px) · B (mm), > 0 when known; only for reports
+    double focal_baseline_px_mm = 0.0;   // f (px) · B (mm), > 0 when known (videt calibrate's f·B)
+    // Metric relief (kind depth, f·B known): model mm per scene mm, 1/20 for 1:20; 0 = the
+    // heights fill ReliefParams::height_mm. With it, depth_range_mm > 0 keeps that much scene
+    // depth behind the nearest point (farther is height 0); 0 = the whole range of the data.
+    double depth_scale = 0.0;
+    double depth_range_mm = 0.0;
     bool fixed_range = false;            // true: use [disparity_min_px, disparity_max_px] below
     double disparity_min_px = 0.0;
     double disparity_max_px = 0.0;
