@@ -22,12 +22,11 @@ TEST_P(Sad, EveryCostEqualsTheBruteForceWindowSum) {
         const ImageU8 r = test::random_image(c.w, c.h, 2u + c.h);
         SadRowCost sad;
         sad.configure(c.w, c.h, c.min_d, c.max_d, c.window, GetParam());
-        ASSERT_EQ(sad.stride() % 32, 0);
         for (int y = 0; y < c.h; ++y) {
             if (y == 0) sad.start(l, r, 0); else sad.next();
             for (int x = 0; x < c.w; ++x)
                 for (int d = c.min_d; d <= c.max_d; ++d)
-                    ASSERT_EQ(sad.cost(x)[d - c.min_d], test::brute_sad(l, r, c.window / 2, x, y, d))
+                    ASSERT_EQ(sad.cost(x, d - c.min_d), test::brute_sad(l, r, c.window / 2, x, y, d))
                         << c.w << "x" << c.h << " window " << c.window << " at " << x << "," << y << " d " << d;
         }
     }
@@ -42,7 +41,7 @@ TEST_P(Sad, StartInTheMiddleEqualsRunningDown) {
     for (int y = 1; y <= 20; ++y) a.next();
     b.start(l, r, 20);
     for (int x = 0; x < 30; ++x)
-        for (int k = 0; k < 16; ++k) ASSERT_EQ(a.cost(x)[k], b.cost(x)[k]);
+        for (int k = 0; k < 16; ++k) ASSERT_EQ(a.cost(x, k), b.cost(x, k));
 }
 
 TEST_P(Sad, LargestWindowOfSaturatedContrastFitsSixteenBits) {
@@ -56,7 +55,7 @@ TEST_P(Sad, LargestWindowOfSaturatedContrastFitsSixteenBits) {
     SadRowCost sad;
     sad.configure(40, 20, 0, 0, 15, GetParam());
     sad.start(l, r, 10);
-    EXPECT_EQ(sad.cost(20)[0], 255 * 225);
+    EXPECT_EQ(sad.cost(20, 0), 255 * 225);
 }
 
 INSTANTIATE_TEST_SUITE_P(EverySimdLevel, Sad,

@@ -17,6 +17,7 @@
 #include "videt/stereo/matcher.hpp"
 #include "videt/stereo/preprocess.hpp"
 #include "videt/stereo/sad.hpp"
+#include "videt/stereo/validate.hpp"
 
 using namespace videt;
 using namespace videt::stereo;
@@ -47,30 +48,35 @@ void expect_same(const StereoResult& a, const StereoResult& b, const std::string
 }
 }  // namespace
 
-TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
+TEST_P(SimdEquivalence, WinnerKernelMatchesTheReferenceOnRandomCostsWithTies) {
     std::mt19937 rng(21);
     for (const auto& [width, first_d, disparities] :
-         {std::tuple{37, 0, 5}, {61, 3, 32}, {100, 0, 64}, {45, 7, 33}, {20, 0, 20}, {300, 2, 97}}) {
+         {std::tuple{37, 0, 5}, {61, 3, 32}, {100, 0, 64}, {45, 7, 33}, {20, 0, 20}, {300, 2, 97}, {29, 0, 29},
+          {140, 60, 70}}) {
         const int w = width, min_d = first_d, count = disparities;  // a lambda may not capture a structured binding (clang 14)
-        const int stride = SadRowCost::padded_disparities(count);
+        const std::size_t plane_stride = kernels::plane_stride_for(w);
         std::uniform_int_distribution<int> cost(0, 40);  // small range: many ties
-        std::vector<std::uint16_t> costs(static_cast<std::size_t>(w) * stride);
-        for (auto& c : costs) c = static_cast<std::uint16_t>(cost(rng));
-        std::vector<std::uint32_t> records(2 * static_cast<std::size_t>(w));
+        // The same costs as planes (biased, kernels.hpp) and as rows of the validate.hpp reference.
+        std::vector<std::uint16_t> planes(kernels::plane_values(w, count), 0x8000), rows(static_cast<std::size_t>(w) * count);
+        for (int x = 0; x < w; ++x)
+            for (int k = 0; k < count; ++k) {
+                const auto c = static_cast<std::uint16_t>(cost(rng) + (k == count - 1 ? 30000 : 0) * (x % 3 == 0));
+                planes[k * plane_stride + x] = static_cast<std::uint16_t>(c ^ 0x8000);
+                rows[static_cast<std::size_t>(x) * count + k] = c;
+            }
         struct Out {
             std::vector<std::int16_t> left_d, right_d;
             std::vector<std::uint16_t> left_cost;
             std::vector<std::uint16_t> cost_before, cost_after;
         };
-        // sub: the sub-pixel neighbours asked for; right: the right winners (each kernel has a
-        // version for each of the four).
+        // sub: the sub-pixel neighbours asked for; right: the right winners.
         auto winners = [&](const kernels::Kernels& k, bool sub, bool right) {
             Out o{std::vector<std::int16_t>(w, 99), std::vector<std::int16_t>(w, 99), std::vector<std::uint16_t>(w, 99),
                   std::vector<std::uint16_t>(w, 99), std::vector<std::uint16_t>(w, 99)};
-            kernels::WinnerJob j;
-            j.cost = costs.data();
+            kernels::PlaneWinners j;
+            j.planes = planes.data();
+            j.plane_stride = plane_stride;
             j.width = w;
-            j.stride = stride;
             j.min_disparity = min_d;
             j.disparity_count = count;
             j.out.left_d = o.left_d.data();
@@ -78,14 +84,24 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesScalarOnRandomCostsWithTies) {
             j.out.cost_before = sub ? o.cost_before.data() : nullptr;
             j.out.cost_after = sub ? o.cost_after.data() : nullptr;
             j.out.right_d = right ? o.right_d.data() : nullptr;
-            j.records = records.data();
-            k.winners(j);
+            k.plane_winners(j);
             return o;
         };
+        // The reference winners (validate.hpp) on the rows.
+        const CostRow row{rows.data(), w, count, min_d, count};
+        std::vector<std::int16_t> left_d(w), right_d(w);
+        std::vector<std::uint16_t> left_cost(w);
+        select_left_winners(row, left_d.data(), left_cost.data());
+        select_right_winners(row, right_d.data());
         for (const auto& [sub, right] : {std::pair{true, true}, {true, false}, {false, true}, {false, false}}) {
             const Out a = winners(kernels::scalar_kernels(), sub, right), b = winners(kernels::kernels_for(GetParam()), sub, right);
-            const std::string what = std::to_string(w) + " px, " + std::to_string(count) + " disparities, sub " +
-                                     std::to_string(sub) + ", right " + std::to_string(right);
+            const std::string what = std::to_string(w) + " px, " + std::to_string(count) + " disparities from " +
+                                     std::to_string(min_d) + ", sub " + std::to_string(sub) + ", right " + std::to_string(right);
+            EXPECT_EQ(a.left_d, left_d) << what;
+            EXPECT_EQ(a.left_cost, left_cost) << what;
+            if (right) {
+                EXPECT_EQ(a.right_d, right_d) << what;
+            }
             EXPECT_EQ(a.left_d, b.left_d) << what;
             EXPECT_EQ(a.left_cost, b.left_cost) << what;
             EXPECT_EQ(a.cost_before, b.cost_before) << what;

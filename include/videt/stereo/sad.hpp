@@ -1,10 +1,10 @@
 #pragma once
 // VSA stage 2, matching cost: SAD between normalised windows along the scanline, for every
-// pixel x and disparity d in [min_d, max_d], by incremental box filtering — running column
-// sums of absolute differences updated by one row in, one row out, then a running sum along x.
-// The cost of a (2r+1)^2 window costs O(1) per (x, d) whatever r. Borders are replicated, so
-// cost(x, y, d) = sum_{i,j in [-r, r]} |L(cx(x+i), cy(y+j)) - R(cx(x+i-d), cy(y+j))| with
-// cx, cy clamping to the image. Costs are exact 16-bit sums (window <= 15 keeps them < 2^16).
+// pixel x and disparity d in [min_d, max_d], by incremental box filtering — each row's window
+// costs are the previous row's plus the window sums along x of the entering row's |L - R| minus
+// the leaving row's. The cost of a (2r+1)^2 window costs O(1) per (x, d) whatever r. Borders are
+// replicated, so cost(x, y, d) = sum_{i,j in [-r, r]} |L(cx(x+i), cy(y+j)) - R(cx(x+i-d), cy(y+j))|
+// with cx, cy clamping to the image. Costs are exact 16-bit sums (window <= 15 keeps them < 2^16).
 #include <cstdint>
 #include <vector>
 
@@ -25,44 +25,47 @@ struct WinnerRow {
     std::int16_t* right_d = nullptr;
 };
 
+// The matching costs of one row at a time, as disparity planes (one row of costs per disparity,
+// pixels consecutive), updated row by row.
 class SadRowCost {
 public:
-    // Disparity lanes per pixel in the cost row: (max_d - min_d + 1) rounded up to 32, so that
-    // every SIMD width divides it. Lanes past the range hold 0xFFFF.
-    static int padded_disparities(int disparity_count);
-
     // level: the SIMD kernels to use (all give identical costs); must be supported by the CPU.
     void configure(int width, int height, int min_disparity, int max_disparity, int window,
                    SimdLevel level = SimdLevel::best);
-    // Start at row y of the normalised pair (O(width * disparities * window)).
-    // With `winners`, the row's winners are written there too — in the same pass where the SIMD
-    // level allows, and the cost row (cost()) is then not kept.
+    // Start at row y of the normalised pair (O(width * disparities * window)); with `winners`,
+    // the row's winners are written there too.
     void start(const ImageU8& left, const ImageU8& right, int y, const WinnerRow* winners = nullptr);
     void next(const WinnerRow* winners = nullptr);  // advance to row y + 1 (O(width * disparities))
     int y() const { return y_; }
 
-    // Costs of pixel x of the current row: padded_disparities() values, lane k = disparity
-    // min_d + k for k < disparity_count(); the lanes past it hold unspecified values.
-    const std::uint16_t* cost(int x) const { return cost_.data() + static_cast<std::size_t>(x) * stride_; }
-    int stride() const { return stride_; }
+    // Cost of pixel x of the current row at disparity min_d + k, k < disparity_count().
+    std::uint16_t cost(int x, int k) const {
+        return static_cast<std::uint16_t>(planes_.data[static_cast<std::size_t>(k) * plane_stride_ + static_cast<std::size_t>(x)] ^ 0x8000);
+    }
     int disparity_count() const { return count_; }
     int min_disparity() const { return min_d_; }
 
 private:
-    void load_row(int image_row, std::uint8_t* left_row, std::uint8_t* right_row) const;
-    void step(int row_in, int row_out, bool with_cost, const WinnerRow* winners);
+    void load_row(int image_row, std::int16_t* left_row, std::int16_t* right_row) const;
+    void step(int row_in, int row_out, const WinnerRow* winners);
 
     const ImageU8* left_ = nullptr;
     const ImageU8* right_ = nullptr;
-    int width_ = 0, height_ = 0, min_d_ = 0, max_d_ = 0, count_ = 0, stride_ = 0, radius_ = 0, y_ = 0;
-    int right_offset_ = 0;
+    int width_ = 0, height_ = 0, min_d_ = 0, max_d_ = 0, count_ = 0, radius_ = 0, y_ = 0;
+    std::size_t plane_stride_ = 0;
     const void* kernels_ = nullptr;
-    // Padded rows entering and leaving the window: left[u] = L(u - r); right is stored
-    // reversed so that consecutive disparities read consecutive bytes.
-    std::vector<std::uint8_t> left_in_, right_in_, left_out_, right_out_;
-    std::vector<std::uint16_t> column_;  // (width + 2r) x stride: column sums of |L - R|
-    std::vector<std::uint16_t> cost_;    // width x stride: window costs of the current row
-    std::vector<std::uint32_t> records_; // 2 x width: scratch of the winner kernels
+    // Padded 16-bit rows entering and leaving the window (kernels.hpp, PlaneStep).
+    // Each buffer starts on a 64-byte boundary (a cache line): every plane (its stride a multiple
+    // of 64 values) and the left rows are read and written in whole vectors that split no line.
+    template <class T>
+    struct Aligned {
+        std::vector<T> storage;
+        T* data = nullptr;
+        void assign(std::size_t n, T value);
+    };
+    Aligned<std::int16_t> left_in_, right_in_, left_out_, right_out_;
+    Aligned<std::uint16_t> planes_;  // disparity planes of the current row, biased (kernels.hpp)
+    Aligned<std::int16_t> runs_, carry_;  // scratch of the plane step
 };
 
 }  // namespace videt::stereo

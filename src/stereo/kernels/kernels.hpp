@@ -2,6 +2,7 @@
 // The inner loops of the VSA stages, built once per SIMD level (kernels_<level>.cpp, each
 // compiled for its instruction set) and chosen at run time. Every level gives bit-identical
 // results; the scalar level is the reference the others are tested against.
+#include <cstddef>
 #include <cstdint>
 
 #include "videt/simd.hpp"
@@ -19,34 +20,55 @@
 
 namespace videt::stereo::kernels {
 
-// One row step of the incremental SAD. For every padded column u in [0, width + 2 radius) and
-// disparity lane k in [0, stride):
-//   column[u][k] += |left_in[u] - right_in[right_offset - u + k]|
-//                 - |left_out[u] - right_out[right_offset - u + k]|   (when left_out is set)
-// then, when cost is set, cost[x][k] = sum of column[u][k] for u in [x, x + 2 radius].
-// right_* rows are stored reversed so that lanes read consecutive bytes. 16-bit wrap-around
-// arithmetic; lanes past the disparity range carry values that callers ignore.
-struct SadStep {
-    const std::uint8_t* left_in = nullptr;
-    const std::uint8_t* right_in = nullptr;
-    const std::uint8_t* left_out = nullptr;
-    const std::uint8_t* right_out = nullptr;
-    std::uint16_t* column = nullptr;
-    std::uint16_t* cost = nullptr;
-    int width = 0, radius = 0, stride = 0, right_offset = 0;
-};
+// The cost volume of one image row is kept as disparity planes: plane k (disparity min_d + k)
+// holds the window costs of every pixel x of the row at planes[k * plane_stride + x], biased by
+// 0x8000 (cost ^ 0x8000, so that signed 16-bit min and compare order costs as unsigned on every
+// level). Pixels run across the vector lanes; no level needs a horizontal reduction or a shuffle.
 
-// Winner selection on one cost row (cost[x * stride + k], k = d - min_d) into `out`: left
-// winners as select_left_winners; when cost_before/cost_after are set, the winner's neighbours' costs at
-// d - 1 and d + 1 for the sub-pixel fit (kNoNeighbourCost where d is at either end of its
-// range); right winners as select_right_winners when right_d is set.
-// records: 2 * width 32-bit values of scratch, which a level's fused kernel may use (the AVX-512
-// one writes each pixel's results there as one record and spreads them out after the row).
-struct WinnerJob {
-    const std::uint16_t* cost = nullptr;
-    int width = 0, stride = 0, min_disparity = 0, disparity_count = 0;
+// One row step of the incremental SAD on every plane. Padded 16-bit rows: left_*[u] = L(u - r)
+// and right_*[v] = R(v - r - min_d - (count - 1)), both clamped to the image, for the rows
+// entering (in) and leaving (out, none at a band's start) the window. For every plane k and x:
+//   planes[k][x] += sum_{u = x}^{x + 2r} (|left_in[u] - right_in[u + count - 1 - k]|
+//                                         - |left_out[u] - right_out[u + count - 1 - k]|)
+// in 16-bit wrap-around arithmetic (the sums are exact: costs < 2^16). Lanes past the width
+// carry values that callers ignore. runs: scratch, kPlaneRunRows rows of run_stride values.
+struct PlaneStep {
+    const std::int16_t* left_in = nullptr;
+    const std::int16_t* right_in = nullptr;
+    const std::int16_t* left_out = nullptr;
+    const std::int16_t* right_out = nullptr;
+    std::uint16_t* planes = nullptr;
+    std::size_t plane_stride = 0;
+    int width = 0, radius = 0, disparity_count = 0;
+    std::int16_t* runs = nullptr;
+    std::size_t run_stride = 0;
+    std::int16_t* carry = nullptr;  // scratch of plane_carry_values(count): a level's state between chunks
+};
+inline std::size_t plane_carry_values(int count) { return static_cast<std::size_t>(count) * 6 * 32; }
+// Rows and values a row of PlaneStep::runs: the padded row and room for a vector's overrun (a
+// level may work on chunks of the row, with rings of rows).
+inline constexpr int kPlaneRunRows = 24;
+inline std::size_t plane_run_stride(int width, int radius) { return static_cast<std::size_t>(width + 2 * radius + 160); }
+// Values of the padded rows of PlaneStep: left, right.
+inline std::size_t plane_left_row_size(int width, int radius) { return static_cast<std::size_t>(width + 2 * radius + 192); }
+inline std::size_t plane_right_row_size(int width, int radius, int count) {
+    return plane_left_row_size(width, radius) + static_cast<std::size_t>(count);
+}
+// Plane stride and the values the planes take, with the room the kernels may read past them.
+inline std::size_t plane_stride_for(int width) { return static_cast<std::size_t>((width + 63) / 64 * 64 + 64); }
+inline std::size_t plane_values(int width, int count) {
+    return static_cast<std::size_t>(count) * plane_stride_for(width) + static_cast<std::size_t>(count) + 256;
+}
+
+// Winner selection on the planes of one row into `out`: left winners as select_left_winners
+// (validate.hpp); when cost_before/cost_after are set, the winner's neighbours' costs at d - 1
+// and d + 1 for the sub-pixel fit (kNoNeighbourCost where d is at either end of its range at x);
+// right winners as select_right_winners when right_d is set.
+struct PlaneWinners {
+    const std::uint16_t* planes = nullptr;
+    std::size_t plane_stride = 0;
+    int width = 0, min_disparity = 0, disparity_count = 0;
     WinnerRow out;  // where the winners go (sad.hpp)
-    std::uint32_t* records = nullptr;
 };
 
 // One row step of the box sums (preprocess.hpp). Column sums are stored with `radius` entries
@@ -145,11 +167,9 @@ struct OwnChecksRow {
 
 struct Kernels {
     SimdLevel level;
-    void (*sad_step)(const SadStep&);
-    void (*winners)(const WinnerJob&);
-    // The SAD step and the winners of the row it completes in one pass, the cost row not
-    // stored; returns false (and does nothing) where the level has no such kernel for the stride.
-    bool (*sad_step_winners)(const SadStep&, const WinnerJob&);
+    // The row step of the planes, then (when winners is set) the winners of the row it completes.
+    void (*match_row)(const PlaneStep&, const PlaneWinners* winners);
+    void (*plane_winners)(const PlaneWinners&);  // the winners alone, of planes already stepped
     void (*box_row_step)(const BoxRowStep&);
     void (*preprocess_row)(const PreprocessRow&);
     void (*median3_row)(const Median3Row&);

@@ -1,300 +1,370 @@
-// SAD and winner-selection kernels written once over a small set of vector operations (`Ops`),
-// instantiated by kernels_sse2.cpp, kernels_avx2.cpp and kernels_avx512.cpp. Disparities run
-// across the 16-bit lanes (L lanes per vector); all arithmetic is integer, so each level gives
-// exactly the scalar reference's results.
+// The disparity-plane SAD step and winner selection (kernels.hpp) written once over a small set
+// of vector operations (`Ops`), instantiated by kernels_sse2.cpp, kernels_avx2.cpp and
+// kernels_avx512.cpp. Pixels run across the 16-bit lanes (L lanes per vector) and disparities
+// across the planes, so that every operation is a plain lane-wise add, subtract, absolute value,
+// min, max or compare: no shuffles, no horizontal reductions. All arithmetic is integer, so each
+// level gives exactly the scalar reference's results.
+//
+// Ops: V (a vector of L int16 lanes), load / store (unaligned), set1, add, sub, absdiff (|a - b|
+// of values 0..255), min / max (signed), improve (the winner update below), mask_table_*.
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <cstring>
 
 #include "videt/stereo/subpixel.hpp"
 
 namespace {
 
-using videt::stereo::kernels::SadStep;
-using videt::stereo::kernels::WinnerJob;
+using videt::stereo::kernels::PlaneStep;
+using videt::stereo::kernels::PlaneWinners;
 
-// Adds the entering row's |L - R| to padded column u's sums and takes the leaving row's out;
-// returns nothing, the column is updated in memory (it is read again 2r + 1 columns later).
-// (Vector stores may alias anything, so the caller passes plain values, not the job.)
-template <class Ops, int Chunks>
-[[gnu::always_inline]] inline void update_column(std::uint8_t left_in, std::uint8_t left_out, int chunks,
-                                                 std::uint16_t* col, const std::uint8_t* r_in,
-                                                 const std::uint8_t* r_out, typename Ops::V16* out) {
-    using V = typename Ops::V16;
-    constexpr int L = Ops::lanes;
-    const auto l_in = Ops::broadcast_pair8(left_in);
-    const auto l_out = Ops::broadcast_pair8(left_out);
-    int c = 0;
-    // Two chunks per byte vector (|L - R| of 2L lanes at once) where the level gains by it.
-    for (; Ops::pair_absdiff && c + 2 <= chunks; c += 2) {
-        V in_lo, in_hi;
-        Ops::absdiff_widen_pair(l_in, r_in + c * L, in_lo, in_hi);
-        V a = Ops::add(Ops::load(col + c * L), in_lo);
-        V b = Ops::add(Ops::load(col + (c + 1) * L), in_hi);
-        if (r_out) {
-            V out_lo, out_hi;
-            Ops::absdiff_widen_pair(l_out, r_out + c * L, out_lo, out_hi);
-            a = Ops::sub(a, out_lo);
-            b = Ops::sub(b, out_hi);
-        }
-        Ops::store(col + c * L, a);
-        Ops::store(col + (c + 1) * L, b);
-        if (Chunks) {
-            out[c] = a;
-            out[c + 1] = b;
+// The largest cost a lane can hold, biased: lanes that must not win are raised to it (real
+// costs are below 0xFFFF, so it never wins a strict comparison).
+constexpr std::int16_t kBiasedNone = 0x7FFF;
+constexpr std::int16_t kBiasedZero = -0x8000;
+
+// Lane masks as values to take the max with: lanes marked get kBiasedNone, the others
+// kBiasedZero (the max leaves them unchanged). load(first_marked + L - n) marks lanes < n;
+// load(last_marked + L - n) marks lanes >= n.
+template <int L>
+struct LaneMarks {
+    std::int16_t first_marked[2 * L];
+    std::int16_t last_marked[2 * L];
+    constexpr LaneMarks() : first_marked(), last_marked() {
+        for (int i = 0; i < 2 * L; ++i) {
+            first_marked[i] = i < L ? kBiasedNone : kBiasedZero;
+            last_marked[i] = i < L ? kBiasedZero : kBiasedNone;
         }
     }
-    for (; c < chunks; ++c) {  // one chunk at a time (or an odd last chunk)
-        const auto l1 = Ops::broadcast8(left_in);
-        V v = Ops::add(Ops::load(col + c * L), Ops::absdiff_widen(l1, r_in + c * L));
-        if (r_out) v = Ops::sub(v, Ops::absdiff_widen(Ops::broadcast8(left_out), r_out + c * L));
-        Ops::store(col + c * L, v);
-        if (Chunks) out[c] = v;
+};
+template <int L>
+inline constexpr LaneMarks<L> kLaneMarks{};
+
+// The row step of every plane over the pixels [x0, x0 + n) of a chunk (n a multiple of L but at
+// the row's end) for window 2R + 1, with (Out) or without a leaving row. For each plane: its
+// column differences into run 1, sums of 2 and 4 columns into runs 2 and 4 (those the window
+// needs; the top run, 2, 4 or 8 columns, is summed in the last stage from the run of half its
+// size), then each pixel's window sum from the runs added to the plane. A run is read at
+// offsets of 1, 2, 4 ... values, across the vectors it was stored as: a load that spans two
+// stores still in flight cannot be forwarded and waits for them, so the stages are pipelined
+// across planes, `kLag` planes apart, each reading runs stored well before (rings of 8).
+constexpr int kLag = 2;
+constexpr int kRing = 8;
+template <class Ops, int R, bool Out>
+VIDET_MCA_NOINLINE void plane_step_chunk(const PlaneStep& s, int x0, int n) {
+    using V = typename Ops::V;
+    constexpr int L = Ops::lanes;
+    constexpr int window = 2 * R + 1;
+    constexpr int top = static_cast<int>(std::bit_floor(static_cast<unsigned>(window)));  // 2, 4 or 8
+    constexpr int stages = top == 2 ? 1 : (top == 4 ? 2 : 3);  // run 1, run 2, run 4 before the sum
+    const int count = s.disparity_count;
+    const int columns = n + 2 * R;
+    const std::int16_t* const left_in = s.left_in + x0;
+    const std::int16_t* const left_out = Out ? s.left_out + x0 : nullptr;
+    // run(m, k): the ring entry of plane k's run of sums of m columns (m = 1, 2, 4).
+    auto run = [&](int m, int k) {
+        return s.runs + (static_cast<std::size_t>(m == 1 ? 0 : (m == 2 ? 1 : 2)) * kRing + (k & (kRing - 1))) * s.run_stride;
+    };
+    for (int t = 0; t < count + stages * kLag; ++t) {
+        if (const int k = t; k < count) {
+            const std::int16_t* const right_in = s.right_in + x0 + (count - 1 - k);
+            const std::int16_t* const right_out = Out ? s.right_out + x0 + (count - 1 - k) : nullptr;
+            std::int16_t* const run1 = run(1, k);
+            for (int u = 0; u < columns; u += L) {  // mca: match loop
+                V d = Ops::absdiff(Ops::load(left_in + u), Ops::load(right_in + u));
+                if constexpr (Out) d = Ops::sub(d, Ops::absdiff(Ops::load(left_out + u), Ops::load(right_out + u)));
+                Ops::store(run1 + u, d);
+            }
+        }
+        if constexpr (stages >= 2)
+            if (const int k = t - kLag; k >= 0 && k < count) {
+                const std::int16_t* const run1 = run(1, k);
+                std::int16_t* const run2 = run(2, k);
+                for (int u = 0; u < columns - 1; u += L)  // mca: match loop
+                    Ops::store(run2 + u, Ops::add(Ops::load(run1 + u), Ops::load(run1 + u + 1)));
+            }
+        if constexpr (stages >= 3)
+            if (const int k = t - 2 * kLag; k >= 0 && k < count) {
+                const std::int16_t* const run2 = run(2, k);
+                std::int16_t* const run4 = run(4, k);
+                for (int u = 0; u < columns - 3; u += L)  // mca: match loop
+                    Ops::store(run4 + u, Ops::add(Ops::load(run2 + u), Ops::load(run2 + u + 2)));
+            }
+        if (const int k = t - stages * kLag; k >= 0) {
+            std::int16_t* const plane = reinterpret_cast<std::int16_t*>(s.planes + static_cast<std::size_t>(k) * s.plane_stride) + x0;
+            const std::int16_t* const half = run(top / 2, k);
+            const std::int16_t* const run1 = run(1, k);
+            const std::int16_t* const run2 = run(2, k);
+            const std::int16_t* const run4 = run(4, k);
+            for (int x = 0; x < n; x += L) {  // mca: match loop
+                V acc = Ops::add(Ops::load(plane + x), Ops::add(Ops::load(half + x), Ops::load(half + x + top / 2)));
+                int offset = top;
+                if constexpr (top / 2 >= 4 && (window & 4)) acc = Ops::add(acc, Ops::load(run4 + x + offset)), offset += 4;
+                if constexpr (top / 2 >= 2 && (window & 2)) acc = Ops::add(acc, Ops::load(run2 + x + offset)), offset += 2;
+                if constexpr (window & 1) acc = Ops::add(acc, Ops::load(run1 + x + offset));
+                Ops::store(plane + x, acc);
+            }
+        }
     }
 }
 
-// One SAD row step (kernels.hpp) that stores the cost row, for `Chunks` vectors per column
-// (0: any number).
-template <class Ops, int Chunks>
-VIDET_MCA_NOINLINE void sad_step_n(const SadStep& s) {
-    using V = typename Ops::V16;
+// The same row step with the window sums in registers: where the level shifts lanes across two
+// vectors cheaply (Ops::shift<m>(a, b): lanes m.. of a, then the first m of b), the runs of 2, 4
+// and 8 columns are summed from each vector and the next, pipelined along the row (column
+// differences three vectors ahead), and nothing but the plane is stored. A row is stepped in
+// chunks (to keep their planes in the L1 cache for the winners): each plane's pipeline is saved
+// at a chunk's end in PlaneStep::carry (6 vectors a plane) and taken up again at the next.
+template <class Ops, int R, bool Out>
+VIDET_MCA_NOINLINE void plane_step_shifts(const PlaneStep& s, int x0, int n) {
+    using V = typename Ops::V;
     constexpr int L = Ops::lanes;
-    const int chunks = Chunks > 0 ? Chunks : s.stride / L;
-    const int columns = s.width + 2 * s.radius;
-    const int span = 2 * s.radius;  // cost(x) sums columns x .. x + span
-    const std::size_t stride = static_cast<std::size_t>(s.stride);
-    const std::uint8_t* const r_in0 = s.right_in + s.right_offset;
-    const std::uint8_t* const r_out0 = s.right_out ? s.right_out + s.right_offset : nullptr;
-    auto update = [&](int u) {
-        update_column<Ops, 0>(s.left_in[u], r_out0 ? s.left_out[u] : 0, chunks, s.column + u * stride, r_in0 - u,
-                              r_out0 ? r_out0 - u : nullptr, nullptr);
-    };
-    if (!s.cost || columns <= span) {
-        for (int u = 0; u < columns; ++u) update(u);
+    constexpr int window = 2 * R + 1;
+    constexpr int top = static_cast<int>(std::bit_floor(static_cast<unsigned>(window)));  // 2, 4 or 8
+    static_assert(window - 1 < L, "a window sum reaches at most one vector ahead");
+    const int count = s.disparity_count;
+    const std::int16_t* const left_in = s.left_in + x0;
+    const std::int16_t* const left_out = Out ? s.left_out + x0 : nullptr;
+    for (int k = 0; k < count; ++k) {
+        const std::int16_t* const right_in = s.right_in + x0 + (count - 1 - k);
+        const std::int16_t* const right_out = Out ? s.right_out + x0 + (count - 1 - k) : nullptr;
+        std::int16_t* const plane = reinterpret_cast<std::int16_t*>(s.planes + static_cast<std::size_t>(k) * s.plane_stride) + x0;
+        auto delta = [&](int u) {  // the column differences of columns u .. u + L - 1
+            V d = Ops::absdiff(Ops::load(left_in + u), Ops::load(right_in + u));
+            if constexpr (Out) d = Ops::sub(d, Ops::absdiff(Ops::load(left_out + u), Ops::load(right_out + u)));
+            return d;
+        };
+        // Differences of vectors v .. v + 3, sums of 2 columns of v .. v + 2, of 4 of v, v + 1.
+        V d0, d1, d2, s2_0, s2_1, s4_0;
+        std::int16_t* const carry = s.carry + static_cast<std::size_t>(k) * 6 * L;
+        if (x0 == 0) {
+            d0 = delta(0), d1 = delta(L), d2 = delta(2 * L);
+            s2_0 = Ops::add(d0, Ops::template shift<1>(d0, d1)), s2_1 = Ops::add(d1, Ops::template shift<1>(d1, d2));
+            s4_0 = Ops::add(s2_0, Ops::template shift<2>(s2_0, s2_1));
+        } else {
+            d0 = Ops::load(carry), d1 = Ops::load(carry + L), d2 = Ops::load(carry + 2 * L);
+            s2_0 = Ops::load(carry + 3 * L), s2_1 = Ops::load(carry + 4 * L), s4_0 = Ops::load(carry + 5 * L);
+        }
+#pragma GCC unroll 6
+        for (int x = 0; x < n; x += L) {  // mca: match loop
+            const V d3 = delta(x + 3 * L);
+            const V s2_2 = Ops::add(d2, Ops::template shift<1>(d2, d3));
+            const V s4_1 = Ops::add(s2_1, Ops::template shift<2>(s2_1, s2_2));
+            V sum;
+            if constexpr (top == 8) sum = Ops::add(s4_0, Ops::template shift<4>(s4_0, s4_1));
+            else if constexpr (top == 4) sum = s4_0;
+            else sum = s2_0;
+            // The rest of the window: runs of 4, 2, 1 columns after the top run.
+            constexpr int after4 = top;
+            constexpr int after2 = after4 + (top > 4 && (window & 4) ? 4 : 0);
+            constexpr int after1 = after2 + (top > 2 && (window & 2) ? 2 : 0);
+            if constexpr (top > 4 && (window & 4)) sum = Ops::add(sum, Ops::template shift<after4>(s4_0, s4_1));
+            if constexpr (top > 2 && (window & 2)) sum = Ops::add(sum, Ops::template shift<after2>(s2_0, s2_1));
+            if constexpr (window & 1) sum = Ops::add(sum, Ops::template shift<after1>(d0, d1));
+            Ops::store(plane + x, Ops::add(Ops::load(plane + x), sum));
+            d0 = d1, d1 = d2, d2 = d3;
+            s2_0 = s2_1, s2_1 = s2_2;
+            s4_0 = s4_1;
+        }
+        if (x0 + n < s.width) {
+            Ops::store(carry, d0), Ops::store(carry + L, d1), Ops::store(carry + 2 * L, d2);
+            Ops::store(carry + 3 * L, s2_0), Ops::store(carry + 4 * L, s2_1), Ops::store(carry + 5 * L, s4_0);
+        }
+    }
+}
+
+template <class Ops, int R>
+void plane_step_for(const PlaneStep& s, int x0, int n) {
+    if constexpr (Ops::register_shifts) {
+        if (s.left_out) plane_step_shifts<Ops, R, true>(s, x0, n); else plane_step_shifts<Ops, R, false>(s, x0, n);
+    } else {
+        if (s.left_out) plane_step_chunk<Ops, R, true>(s, x0, n); else plane_step_chunk<Ops, R, false>(s, x0, n);
+    }
+}
+
+template <class Ops>
+void plane_step_range(const PlaneStep& s, int x0, int n) {
+    switch (s.radius) {
+        case 1: return plane_step_for<Ops, 1>(s, x0, n);
+        case 2: return plane_step_for<Ops, 2>(s, x0, n);
+        case 3: return plane_step_for<Ops, 3>(s, x0, n);
+        case 4: return plane_step_for<Ops, 4>(s, x0, n);
+        case 5: return plane_step_for<Ops, 5>(s, x0, n);
+        case 6: return plane_step_for<Ops, 6>(s, x0, n);
+        default: return plane_step_for<Ops, 7>(s, x0, n);
+    }
+}
+
+// Stores the first n (<= L) lanes of v at out.
+template <class Ops>
+inline void store_first(std::int16_t* out, typename Ops::V v, int n) {
+    constexpr int L = Ops::lanes;
+    if (n >= L) return Ops::store(out, v);
+    alignas(64) std::int16_t lanes[L];
+    Ops::store(lanes, v);
+    std::memcpy(out, lanes, static_cast<std::size_t>(n) * sizeof(std::int16_t));
+}
+
+// The winners' d from their planes + 1 (0: none): min_d + k, or -1.
+template <class Ops>
+inline typename Ops::V disparity_of(typename Ops::V k1, typename Ops::V min_d_less_1) {
+    const typename Ops::V d = Ops::add(k1, min_d_less_1);
+    return Ops::or_(d, Ops::eq(k1, Ops::set1(0)));  // -1 where there is none
+}
+
+// Left winners of B vectors of pixels from x0, and their costs: each pixel's smallest plane of
+// strictly smallest cost, the planes taken in order (Ops::improve keeps a lane's plane unless the
+// new cost is smaller). Border: lanes of x < min_d + k are raised for plane k. Sub: the winner's
+// neighbours' costs too, kept as the planes go (the cost before a plane that wins, and the cost
+// of the plane after it), kNoNeighbourCost where the winner is at an end of its range at x.
+template <class Ops, int B, bool Border, bool Sub>
+[[gnu::always_inline]] inline void left_block(const PlaneWinners& j, int x0) {
+    using V = typename Ops::V;
+    using M = typename Ops::M;
+    constexpr int L = Ops::lanes;
+    const int count = j.disparity_count, min_d = j.min_disparity;
+    V best[B], best_k1[B], before[B], after[B], previous[B];
+    M won_previous[B];
+    for (int b = 0; b < B; ++b) {
+        best[b] = before[b] = after[b] = previous[b] = Ops::set1(kBiasedNone);
+        best_k1[b] = Ops::set1(0);
+        won_previous[b] = Ops::none();
+    }
+    const std::int16_t* plane = reinterpret_cast<const std::int16_t*>(j.planes) + x0;
+    V k1 = Ops::set1(1);
+    const V one = Ops::set1(1);
+    for (int k = 0; k < count; ++k, plane += j.plane_stride) {  // mca: match loop
+        for (int b = 0; b < B; ++b) {
+            V c = Ops::load(plane + b * L);
+            if constexpr (Border) {
+                const int marked = std::clamp(min_d + k - (x0 + b * L), 0, L);
+                c = Ops::max(c, Ops::load(kLaneMarks<L>.first_marked + L - marked));
+            }
+            const M won = Ops::improve(c, k1, best[b], best_k1[b]);
+            if constexpr (Sub) {
+                before[b] = Ops::select(won, previous[b], before[b]);
+                after[b] = Ops::select(won_previous[b], c, after[b]);
+                previous[b] = c;
+                won_previous[b] = won;
+            }
+        }
+        k1 = Ops::add(k1, one);
+    }
+    const V min_d_less_1 = Ops::set1(static_cast<std::int16_t>(min_d - 1));
+    const V bias = Ops::set1(kBiasedZero);
+    for (int b = 0; b < B; ++b) {
+        const int x = x0 + b * L, n = std::min(L, j.width - x);
+        if (n <= 0) break;
+        store_first<Ops>(j.out.left_d + x, disparity_of<Ops>(best_k1[b], min_d_less_1), n);
+        store_first<Ops>(reinterpret_cast<std::int16_t*>(j.out.left_cost) + x, Ops::xor_(best[b], bias), n);
+        if constexpr (Sub) {
+            // Inside: 0 < k < last, last = min(count - 1, x - min_d); k1 = k + 1.
+            V last1 = Ops::set1(static_cast<std::int16_t>(count));
+            if constexpr (Border)  // x - min_d + 1 per lane (x < min_d + count + B L here: 16 bits)
+                last1 = Ops::min(last1, Ops::add(Ops::iota(), Ops::set1(static_cast<std::int16_t>(x - min_d + 1))));
+            const M inside = Ops::both(Ops::gt(best_k1[b], one), Ops::gt(last1, best_k1[b]));
+            const V none = Ops::set1(static_cast<std::int16_t>(videt::stereo::kNoNeighbourCost));
+            store_first<Ops>(reinterpret_cast<std::int16_t*>(j.out.cost_before) + x,
+                             Ops::select(inside, Ops::xor_(before[b], bias), none), n);
+            store_first<Ops>(reinterpret_cast<std::int16_t*>(j.out.cost_after) + x,
+                             Ops::select(inside, Ops::xor_(after[b], bias), none), n);
+        }
+    }
+}
+
+template <class Ops, int B, bool Border>
+[[gnu::always_inline]] inline void left_block_for(const PlaneWinners& j, int x0) {
+    if (j.out.cost_before) left_block<Ops, B, Border, true>(j, x0); else left_block<Ops, B, Border, false>(j, x0);
+}
+
+// Right winners of B vectors of right pixels from xr0: right pixel xr's smallest plane k of
+// smallest cost at left pixel xr + min_d + k, over the planes whose pixel is inside the row.
+template <class Ops, int B, bool Border>
+[[gnu::always_inline]] inline void right_block(const PlaneWinners& j, int xr0) {
+    using V = typename Ops::V;
+    constexpr int L = Ops::lanes;
+    const int count = j.disparity_count, min_d = j.min_disparity, width = j.width;
+    V best[B], best_k1[B];
+    for (int b = 0; b < B; ++b) best[b] = Ops::set1(kBiasedNone), best_k1[b] = Ops::set1(0);
+    const std::int16_t* plane = reinterpret_cast<const std::int16_t*>(j.planes) + xr0 + min_d;
+    V k1 = Ops::set1(1);
+    const V one = Ops::set1(1);
+    for (int k = 0; k < count; ++k, plane += j.plane_stride + 1) {  // mca: match loop
+        for (int b = 0; b < B; ++b) {
+            V c = Ops::load(plane + b * L);
+            if constexpr (Border) {
+                const int inside = std::clamp(width - (xr0 + b * L + min_d + k), 0, L);
+                c = Ops::max(c, Ops::load(kLaneMarks<L>.last_marked + L - inside));
+            }
+            Ops::improve(c, k1, best[b], best_k1[b]);
+        }
+        k1 = Ops::add(k1, one);
+    }
+    const V min_d_less_1 = Ops::set1(static_cast<std::int16_t>(min_d - 1));
+    for (int b = 0; b < B; ++b) {
+        const int xr = xr0 + b * L, n = std::min(L, width - xr);
+        if (n <= 0) break;
+        store_first<Ops>(j.out.right_d + xr, disparity_of<Ops>(best_k1[b], min_d_less_1), n);
+    }
+}
+
+template <class Ops>
+void plane_winners_simd(const PlaneWinners& j) {
+    constexpr int L = Ops::lanes, B = Ops::winner_block;
+    const int width = j.width, min_d = j.min_disparity, count = j.disparity_count;
+    const int clear_from = min_d + count - 1, right_end = width - min_d;
+    for (int x0 = 0; x0 < width; x0 += B * L)
+        if (x0 < clear_from) left_block_for<Ops, B, true>(j, x0); else left_block_for<Ops, B, false>(j, x0);
+    if (!j.out.right_d) return;
+    int xr0 = 0;
+    for (; xr0 < right_end && xr0 + B * L - 1 + min_d + count - 1 < width; xr0 += B * L) right_block<Ops, B, false>(j, xr0);
+    for (; xr0 < right_end; xr0 += B * L) right_block<Ops, B, true>(j, xr0);
+    for (int xr = std::max(0, right_end); xr < width; ++xr) j.out.right_d[xr] = -1;
+}
+
+// Pixels of one chunk: the planes of that many pixels take about kChunkBytes, so that the chunk's
+// planes stay in the L1 cache from their step to their winners (read from the L2 cache, the
+// winners of whole rows took as long as the step); a multiple of the winner block.
+constexpr int kChunkBytes = 32768;
+template <class Ops>
+int chunk_pixels(int count) {
+    constexpr int block = Ops::winner_block * Ops::lanes;
+    if (!Ops::register_shifts) return 1 << 30;  // the runs' pipeline takes whole rows (plane_step_chunk)
+    return std::max(1, kChunkBytes / (2 * count) / block) * block;
+}
+
+// The row step and, when `winners` is set, the row's winners (kernels.hpp), chunk by chunk: each
+// chunk's planes stepped, then its left winners, then the right winners whose planes are all done.
+template <class Ops>
+void match_row_simd(const PlaneStep& s, const PlaneWinners* winners) {
+    constexpr int L = Ops::lanes, B = Ops::winner_block;
+    const int width = s.width, count = s.disparity_count;
+    const int chunk = chunk_pixels<Ops>(count);
+    if (!winners) {
+        for (int x0 = 0; x0 < width; x0 += chunk) plane_step_range<Ops>(s, x0, std::min(chunk, width - x0));
         return;
     }
-    // Pixel 0's window whole; each later pixel's by the running sum.
-    for (int u = 0; u <= span; ++u) update(u);
-    for (int c = 0; c < chunks; ++c) {
-        V acc = Ops::load(s.column + c * L);
-        for (int i = 1; i <= span; ++i) acc = Ops::add(acc, Ops::load(s.column + i * stride + c * L));
-        Ops::store(s.cost + c * L, acc);
+    const PlaneWinners& j = *winners;
+    const int min_d = j.min_disparity;
+    // Left blocks with a pixel x < min_d + count - 1 see the border. Right pixels from
+    // width - min_d have no left pixel; right blocks whose last pixel's last plane is past the
+    // row see the border.
+    const int clear_from = min_d + count - 1;
+    const int right_end = width - min_d;
+    const bool right = j.out.right_d != nullptr;
+    int xr0 = 0;
+    for (int x0 = 0; x0 < width; x0 += chunk) {
+        const int n = std::min(chunk, width - x0);
+        plane_step_range<Ops>(s, x0, n);
+        for (int x = x0; x < x0 + n; x += B * L)
+            if (x < clear_from) left_block_for<Ops, B, true>(j, x); else left_block_for<Ops, B, false>(j, x);
+        if (right)  // the right blocks whose planes are all stepped, within the row
+            for (; xr0 < right_end && xr0 + B * L - 1 + min_d + count - 1 < x0 + n; xr0 += B * L)
+                right_block<Ops, B, false>(j, xr0);
     }
-    for (int u = span + 1; u < columns; ++u) {  // mca: match loop
-        update(u);
-        const std::uint16_t* col = s.column + u * stride;
-        std::uint16_t* cur = s.cost + (u - span) * stride;
-        const std::uint16_t* prev = cur - stride;
-        const std::uint16_t* leaving = col - (span + 1) * stride;
-        for (int c = 0; c < chunks; ++c)
-            Ops::store(cur + c * L, Ops::sub(Ops::add(Ops::load(prev + c * L), Ops::load(col + c * L)),
-                                             Ops::load(leaving + c * L)));
-    }
-}
-
-template <class Ops>
-void sad_step_simd(const SadStep& s) {
-    switch (s.stride / Ops::lanes) {
-        case 1: return sad_step_n<Ops, 1>(s);
-        case 2: return sad_step_n<Ops, 2>(s);
-        case 4: return sad_step_n<Ops, 4>(s);
-        default: return sad_step_n<Ops, 0>(s);
-    }
-}
-
-// Winner selection, pixel by pixel in x order, on `Chunks` vectors of costs per pixel, all state in
-// registers. source(x, raw) supplies pixel x's raw costs (from a stored cost row, or straight from
-// the running SAD sum). Sub / Right: the job has the sub-pixel neighbours' rows / the right
-// winners' row (a version for each, so that the loop over a row tests neither). Left winner: the
-// smallest lane of minimum cost over lanes [0, last], last = min(count - 1, x - min_d), with its
-// quarter-pixel offset. Right winners: the rolling
-// state keeps, in lane k, the best cost so far of right pixel xr = x - min_d - k and its lane;
-// each new pixel shifts it up one lane and takes the pixel's costs; right pixel xr is final once
-// lane count - 1 has held it.
-template <class Ops, int Chunks, bool Sub, bool Right, class Source>
-void winners_row(const WinnerJob& job, Source&& source) {
-    using V = typename Ops::V16;
-    constexpr int L = Ops::lanes;
-    // Job fields in locals: stores through the output pointers may not alias them.
-    const int width = job.width, min_d = job.min_disparity, count = job.disparity_count;
-    std::int16_t* const left_d = job.out.left_d;
-    std::uint16_t* const left_cost = job.out.left_cost;
-    std::uint16_t* const cost_before = job.out.cost_before;
-    std::uint16_t* const cost_after = job.out.cost_after;
-    std::int16_t* const right_d = job.out.right_d;
-    const V ones = Ops::set1(0xFFFF);
-    const V last_lane = Ops::set1(static_cast<std::uint16_t>(count - 1));
-    V best[Chunks], best_k[Chunks], idx[Chunks];
-    typename Ops::M padding[Chunks];
-    for (int c = 0; c < Chunks; ++c) {
-        best[c] = best_k[c] = ones;
-        idx[c] = Ops::iota(c * L);
-        padding[c] = Ops::gt_i16(idx[c], last_lane);  // lanes past the disparity range
-    }
-    alignas(64) std::uint16_t lanes[Chunks * L];
-    auto emit_right = [&](int xr, std::uint16_t k) {
-        right_d[xr] = static_cast<std::int16_t>(k == 0xFFFF ? -1 : min_d + k);
-    };
-    // One loop over the row (measured: a second, branch-free loop for the pixels whose lanes all
-    // have a right pixel made AVX2's match 10-20% slower on Zen 5; the cause was not found).
-    for (int x = 0; x < width; ++x) {  // mca: match loop
-        V raw[Chunks], v[Chunks];
-        source(x, raw);
-        for (int c = 0; c < Chunks; ++c) v[c] = Ops::or_mask(raw[c], padding[c]);
-        const int last = std::min(count - 1, x - min_d);
-        int k = -1;
-        if (last == count - 1) {  // the usual case: every lane in range
-            V m = v[0];
-            for (int c = 1; c < Chunks; ++c) m = Ops::min(m, v[c]);
-            const std::uint16_t mn = Ops::hmin(m);
-            const V target = Ops::set1(mn);
-            k = 1 << 30;
-            for (int c = Chunks - 1; c >= 0; --c) {  // branch-free: the lowest chunk holding the minimum
-                const int lane = Ops::first_equal(v[c], target);
-                k = lane >= 0 ? c * L + lane : k;
-            }
-            left_d[x] = static_cast<std::int16_t>(min_d + k);
-            left_cost[x] = mn;
-        } else if (last < 0) {
-            left_d[x] = -1;
-            left_cost[x] = 0xFFFF;
-        } else {  // near the left border: lanes past `last` have no right pixel
-            const V limit = Ops::set1(static_cast<std::uint16_t>(last));
-            V w[Chunks];
-            V m = ones;
-            for (int c = 0; c < Chunks; ++c) m = Ops::min(m, w[c] = Ops::or_mask(v[c], Ops::gt_i16(idx[c], limit)));
-            const std::uint16_t mn = Ops::hmin(m);
-            const V target = Ops::set1(mn);
-            k = 1 << 30;
-            for (int c = Chunks - 1; c >= 0; --c) {
-                const int lane = Ops::first_equal(w[c], target);
-                k = lane >= 0 ? c * L + lane : k;
-            }
-            left_d[x] = static_cast<std::int16_t>(min_d + k);
-            left_cost[x] = mn;
-        }
-        if constexpr (Sub) {  // the neighbours' costs; the fit itself runs vectorised over the row later
-            for (int c = 0; c < Chunks; ++c) Ops::store(lanes + c * L, raw[c]);
-            const bool inside = k > 0 && k < last;
-            const int at = std::clamp(k, 1, Chunks * L - 2);
-            cost_before[x] = inside ? lanes[at - 1] : videt::stereo::kNoNeighbourCost;
-            cost_after[x] = inside ? lanes[at + 1] : videt::stereo::kNoNeighbourCost;
-        }
-        if constexpr (!Right) continue;
-        V carry_best = ones, carry_k = ones;
-        for (int c = 0; c < Chunks; ++c) {
-            const V shifted = Ops::shift_up(best[c], carry_best);
-            const V shifted_k = Ops::shift_up(best_k[c], carry_k);
-            carry_best = best[c];
-            carry_k = best_k[c];
-            best[c] = Ops::min(v[c], shifted);
-            best_k[c] = Ops::select_where_changed(best[c], shifted, idx[c], shifted_k);
-        }
-        const int xr = x - min_d - (count - 1);
-        if (xr >= 0) {
-            Ops::store(lanes, best_k[(count - 1) / L]);
-            emit_right(xr, lanes[(count - 1) % L]);
-        }
-    }
-    if constexpr (!Right) return;
-    // The right pixels still in flight, then those with no candidate at all.
-    for (int c = 0; c < Chunks; ++c) Ops::store(lanes + c * L, best_k[c]);
-    for (int k = 0; k < count - 1; ++k) {
-        const int xr = width - 1 - min_d - k;
-        if (xr >= 0) emit_right(xr, lanes[k]);
-    }
-    for (int xr = std::max(0, width - min_d); xr < width; ++xr) right_d[xr] = -1;
-}
-
-// f.template operator()<Sub, Right>() for the outputs the job asks for: Sub, the sub-pixel
-// neighbours' costs; Right, the right winners (every level's winner kernels have a version each).
-template <class F>
-void with_outputs(const WinnerJob& j, F&& f) {
-    const bool sub = j.out.cost_before != nullptr, right = j.out.right_d != nullptr;
-    if (sub && right) f.template operator()<true, true>();
-    else if (sub) f.template operator()<true, false>();
-    else if (right) f.template operator()<false, true>();
-    else f.template operator()<false, false>();
-}
-
-template <class Ops, int Chunks, bool Sub, bool Right>
-VIDET_MCA_NOINLINE void winners_simd_n(const WinnerJob& j) {
-    constexpr int L = Ops::lanes;
-    const std::uint16_t* cost = j.cost;
-    const std::size_t stride = static_cast<std::size_t>(j.stride);
-    winners_row<Ops, Chunks, Sub, Right>(j, [&](int x, typename Ops::V16* raw) {
-        for (int c = 0; c < Chunks; ++c) raw[c] = Ops::load(cost + x * stride + c * L);
-    });
-}
-template <class Ops, int Chunks>
-void winners_simd_for(const WinnerJob& j) {
-    with_outputs(j, [&]<bool Sub, bool Right>() { winners_simd_n<Ops, Chunks, Sub, Right>(j); });
-}
-
-// Rolling state for up to 8 vectors in registers (spilled to the stack beyond what the
-// level has); larger disparity ranges use the scalar reference.
-template <class Ops>
-void winners_simd(const WinnerJob& j) {
-    switch (j.stride / Ops::lanes) {
-        case 1: return winners_simd_for<Ops, 1>(j);
-        case 2: return winners_simd_for<Ops, 2>(j);
-        case 3: return winners_simd_for<Ops, 3>(j);
-        case 4: return winners_simd_for<Ops, 4>(j);
-        case 6: return winners_simd_for<Ops, 6>(j);
-        case 8: return winners_simd_for<Ops, 8>(j);
-        default: return videt::stereo::kernels::scalar_kernels().winners(j);
-    }
-}
-
-// The SAD row step and the winner selection in one pass: each pixel's costs stay in registers
-// from the running sum to the winner, and the cost row is never stored. (Tried and slower on
-// the development machine: 256-bit running sums feeding 512-bit winners.)
-template <class Ops, int Chunks, bool Sub, bool Right>
-VIDET_MCA_NOINLINE void sad_step_winners_n(const SadStep& s, const WinnerJob& j) {
-    using V = typename Ops::V16;
-    constexpr int L = Ops::lanes;
-    const int span = 2 * s.radius;
-    const std::size_t stride = static_cast<std::size_t>(s.stride);
-    std::uint16_t* const column = s.column;
-    const std::uint8_t* const r_in0 = s.right_in + s.right_offset;
-    const std::uint8_t* const r_out0 = s.right_out ? s.right_out + s.right_offset : nullptr;
-    const std::uint8_t* const left_in = s.left_in;
-    const std::uint8_t* const left_out = s.left_out;
-    V fresh[Chunks], cost[Chunks];
-    auto update = [&](int u) {  // column u to this row; its new sums in `fresh`
-        update_column<Ops, Chunks>(left_in[u], r_out0 ? left_out[u] : 0, Chunks, column + u * stride, r_in0 - u,
-                                   r_out0 ? r_out0 - u : nullptr, fresh);
-    };
-    // Pixel 0's window whole; each later pixel's by the running sum.
-    for (int u = 0; u <= span; ++u) update(u);
-    for (int c = 0; c < Chunks; ++c) {
-        V acc = Ops::load(column + c * L);
-        for (int i = 1; i <= span; ++i) acc = Ops::add(acc, Ops::load(column + i * stride + c * L));
-        cost[c] = acc;
-    }
-    winners_row<Ops, Chunks, Sub, Right>(j, [&](int x, V* raw) {
-        if (x > 0) {
-            update(x + span);
-            const std::uint16_t* leaving = column + (x - 1) * stride;
-            for (int c = 0; c < Chunks; ++c) cost[c] = Ops::sub(Ops::add(cost[c], fresh[c]), Ops::load(leaving + c * L));
-        }
-        for (int c = 0; c < Chunks; ++c) raw[c] = cost[c];
-    });
-}
-template <class Ops, int Chunks>
-void sad_step_winners_for(const SadStep& s, const WinnerJob& j) {
-    with_outputs(j, [&]<bool Sub, bool Right>() { sad_step_winners_n<Ops, Chunks, Sub, Right>(s, j); });
-}
-
-template <class Ops>
-bool sad_step_winners_simd(const SadStep& s, const WinnerJob& j) {
-    switch (s.stride / Ops::lanes) {
-        case 1: return sad_step_winners_for<Ops, 1>(s, j), true;
-        case 2: return sad_step_winners_for<Ops, 2>(s, j), true;
-        case 3: return sad_step_winners_for<Ops, 3>(s, j), true;
-        case 4: return sad_step_winners_for<Ops, 4>(s, j), true;
-        default: return false;  // the caller stores the cost row and runs winners()
-    }
+    if (!right) return;
+    for (; xr0 < right_end; xr0 += B * L) right_block<Ops, B, true>(j, xr0);
+    for (int xr = std::max(0, right_end); xr < width; ++xr) j.out.right_d[xr] = -1;
 }
 
 }  // namespace
