@@ -42,12 +42,15 @@ fi
 work=$(mktemp -d)
 trap '[ -n "${VIDET_MCA_KEEP:-}" ] || rm -rf "$work"' EXIT
 
-# level;file;the demangled functions (regular expressions, ;-separated) that run its match at 64
-# disparities: SSE2 runs the running sums and the winners as two loops, AVX2 and AVX-512 as one.
+# level;file;then for each kernel the match runs at 64 disparities: the demangled function (a
+# regular expression) = the pixel-disparities one iteration of its loops does. Each level steps the
+# disparity planes (SSE2 in four loops over stored runs, AVX2 and AVX-512 in one with the window
+# sums in registers) and takes the left winners (with the sub-pixel neighbours) and the right
+# winners, blocks of 4 vectors of pixels a plane (kernels/simd_kernels.inc).
 levels=(
-  "sse2;kernels_sse2.cpp;sad_step_n<.*OpsSse2, 0>;winners_(simd_n|row)<.*OpsSse2, 8, true, true[,>]"
-  "avx2;kernels_avx2.cpp;sad_step_winners_n<.*OpsAvx2, 4, true, true>"
-  "avx512;kernels_avx512.cpp;fused_sad_winners<2, false, true, true>"
+  "sse2;kernels_sse2.cpp;plane_step_chunk<.*OpsSse2, 4, true>=8;left_block<.*OpsSse2, 4, false>=32;winner_neighbours=64;right_block<.*OpsSse2, 4, false>=32"
+  "avx2;kernels_avx2.cpp;plane_step_shifts<.*OpsAvx2, 4, true>=16;left_block<.*OpsAvx2, 4, false>=64;winner_neighbours=64;right_block<.*OpsAvx2, 4, false>=64"
+  "avx512;kernels_avx512.cpp;fused_sad_winners<2, false, true, true>=64"
 )
 cpus=(sapphirerapids icelake-server alderlake skylake znver3)
 has_avx512() { case "$1" in sapphirerapids|icelake-server) return 0 ;; *) return 1 ;; esac; }
@@ -71,11 +74,12 @@ match_loops() {
   python3 scripts/mca_loops.py "$1" "$2" $tagged > "$3"
 }
 
-# Cycles per iteration of each region of $1 on core $2: Total Cycles / Iterations, one line each.
+# Each region of $1 on core $2: its loop (the tagged line) and its cycles per iteration (Total
+# Cycles / Iterations), one line each.
 region_cycles() {
   "$mca" -mtriple=x86_64-unknown-linux-gnu -mcpu="$2" -iterations=200 -all-stats=false -resource-pressure=false \
     -instruction-info=false "$1" 2>/dev/null |
-    awk '/^Iterations:/ {it = $2} /^Total Cycles:/ {printf "%.3f\n", $3 / it}'
+    awk '/Code Region - / {name = $NF} /^Iterations:/ {it = $2} /^Total Cycles:/ {printf "%s %.3f\n", name, $3 / it}'
 }
 
 mca_version=$("$mca" --version | sed -n 's/.*LLVM version \([0-9.]*\).*/\1/p')
@@ -87,11 +91,11 @@ rows=()
 for entry in "${levels[@]}"; do
   IFS=';' read -r level file patterns <<<"$entry"
   assembly "$file" "$work/$level.s"
-  IFS=';' read -r -a pats <<<"$patterns"
+  IFS=';' read -r -a kernels <<<"$patterns"
   i=0
-  for p in "${pats[@]}"; do
-    match_loops "$work/$level.s" "$p" "$work/$level.$i.s" ||
-      { echo "scripts/mca.sh: no marked loop in the $level function matching '$p' ($file)" >&2; exit 1; }
+  for entry_k in "${kernels[@]}"; do
+    match_loops "$work/$level.s" "${entry_k%=*}" "$work/$level.$i.s" ||
+      { echo "scripts/mca.sh: no marked loop in the $level function matching '${entry_k%=*}' ($file)" >&2; exit 1; }
     i=$((i + 1))
   done
   printf '%-8s' "$level"
@@ -102,14 +106,15 @@ for entry in "${levels[@]}"; do
       row+="\"$c\": null, "
       continue
     fi
-    total=0
+    per=0
     for ((k = 0; k < i; k++)); do
-      # A function may hold a loop more than once (versions the compiler made): the costliest.
-      cyc=$(region_cycles "$work/$level.$k.s" "$c" | sort -g | tail -1)
-      [ -n "$cyc" ] || { echo "scripts/mca.sh: llvm-mca gave nothing for $level on $c" >&2; exit 1; }
-      total=$(awk -v a="$total" -v b="$cyc" 'BEGIN {print a + b}')
+      kernel=${kernels[$k]}
+      # Each loop of the kernel runs once per iteration's pixel-disparities; a loop the compiler
+      # made more than one version of counts at its costliest.
+      cyc=$(region_cycles "$work/$level.$k.s" "$c" | awk '{if (!($1 in m) || $2 > m[$1]) m[$1] = $2} END {for (l in m) s += m[l]; print s}')
+      [ -n "$cyc" ] && [ "$cyc" != 0 ] || { echo "scripts/mca.sh: llvm-mca gave nothing for $level on $c" >&2; exit 1; }
+      per=$(awk -v a="$per" -v b="$cyc" -v pd="${kernel##*=}" 'BEGIN {print a + b / pd}')
     done
-    per=$(awk -v a="$total" 'BEGIN {print a / 64}')
     printf ' %15.3f' "$per"
     row+="\"$c\": $(printf '%.4f' "$per"), "
   done

@@ -153,7 +153,8 @@ def main():
         loops = list(bodies.values())
         innermost = [l for l in loops if not any(o < l for o in loops)]
         for loop in innermost:
-            print("# LLVM-MCA-BEGIN")
+            tag = sorted({w for b in loop for _, w in blocks[b] if w in tagged})[0]
+            print("# LLVM-MCA-BEGIN " + tag)
             for b in sorted(loop):
                 for text, _ in blocks[b]:
                     print("\t" + text)

@@ -17,11 +17,15 @@ protected:
 TEST_P(Sad, EveryCostEqualsTheBruteForceWindowSum) {
     struct Case { int w, h, min_d, max_d, window; };
     for (const Case c : {Case{41, 17, 0, 12, 3}, Case{23, 29, 0, 22, 9}, Case{50, 12, 5, 40, 5}, Case{19, 7, 3, 3, 15},
-                         Case{70, 9, 0, 63, 7}}) {
+                         Case{70, 9, 0, 63, 7}, Case{300, 6, 2, 161, 9}}) {
         const ImageU8 l = test::random_image(c.w, c.h, 1u + c.w);
         const ImageU8 r = test::random_image(c.w, c.h, 2u + c.h);
         SadRowCost sad;
         sad.configure(c.w, c.h, c.min_d, c.max_d, c.window, GetParam());
+        // The AVX-512 level keeps up to 128 disparities in lanes, more in planes: both are checked.
+        if (GetParam() == SimdLevel::avx512) {
+            EXPECT_EQ(sad.lane_layout(), c.max_d - c.min_d + 1 <= 128);
+        }
         for (int y = 0; y < c.h; ++y) {
             if (y == 0) sad.start(l, r, 0); else sad.next();
             for (int x = 0; x < c.w; ++x)

@@ -46,13 +46,39 @@ void expect_same(const StereoResult& a, const StereoResult& b, const std::string
     EXPECT_TRUE(a.semi_dense == b.semi_dense) << what << ": semi-dense map differs";
     EXPECT_TRUE(a.rejection == b.rejection) << what << ": rejection reasons differ";
 }
+
+// The outputs of a winner kernel, every entry first set to 99 (a value no kernel writes), and
+// where the job asks for them: sub, the sub-pixel neighbours; right, the right winners.
+struct WinnerOutputs {
+    explicit WinnerOutputs(int w)
+        : left_d(w, 99), right_d(w, 99), left_cost(w, 99), cost_before(w, 99), cost_after(w, 99) {}
+    std::vector<std::int16_t> left_d, right_d;
+    std::vector<std::uint16_t> left_cost, cost_before, cost_after;
+    WinnerRow row(bool sub, bool right) {
+        WinnerRow r;
+        r.left_d = left_d.data();
+        r.left_cost = left_cost.data();
+        r.cost_before = sub ? cost_before.data() : nullptr;
+        r.cost_after = sub ? cost_after.data() : nullptr;
+        r.right_d = right ? right_d.data() : nullptr;
+        return r;
+    }
+};
+
+void expect_same_winners(const WinnerOutputs& a, const WinnerOutputs& b, const std::string& what) {
+    EXPECT_EQ(a.left_d, b.left_d) << what;
+    EXPECT_EQ(a.left_cost, b.left_cost) << what;
+    EXPECT_EQ(a.cost_before, b.cost_before) << what;
+    EXPECT_EQ(a.cost_after, b.cost_after) << what;
+    EXPECT_EQ(a.right_d, b.right_d) << what;
+}
 }  // namespace
 
 TEST_P(SimdEquivalence, WinnerKernelMatchesTheReferenceOnRandomCostsWithTies) {
     std::mt19937 rng(21);
     for (const auto& [width, first_d, disparities] :
          {std::tuple{37, 0, 5}, {61, 3, 32}, {100, 0, 64}, {45, 7, 33}, {20, 0, 20}, {300, 2, 97}, {29, 0, 29},
-          {140, 60, 70}}) {
+          {140, 60, 70}, {400, 5, 150}}) {
         const int w = width, min_d = first_d, count = disparities;  // a lambda may not capture a structured binding (clang 14)
         const std::size_t plane_stride = kernels::plane_stride_for(w);
         std::uniform_int_distribution<int> cost(0, 40);  // small range: many ties
@@ -64,26 +90,15 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesTheReferenceOnRandomCostsWithTies) {
                 planes[k * plane_stride + x] = static_cast<std::uint16_t>(c ^ 0x8000);
                 rows[static_cast<std::size_t>(x) * count + k] = c;
             }
-        struct Out {
-            std::vector<std::int16_t> left_d, right_d;
-            std::vector<std::uint16_t> left_cost;
-            std::vector<std::uint16_t> cost_before, cost_after;
-        };
-        // sub: the sub-pixel neighbours asked for; right: the right winners.
         auto winners = [&](const kernels::Kernels& k, bool sub, bool right) {
-            Out o{std::vector<std::int16_t>(w, 99), std::vector<std::int16_t>(w, 99), std::vector<std::uint16_t>(w, 99),
-                  std::vector<std::uint16_t>(w, 99), std::vector<std::uint16_t>(w, 99)};
+            WinnerOutputs o(w);
             kernels::PlaneWinners j;
             j.planes = planes.data();
             j.plane_stride = plane_stride;
             j.width = w;
             j.min_disparity = min_d;
             j.disparity_count = count;
-            j.out.left_d = o.left_d.data();
-            j.out.left_cost = o.left_cost.data();
-            j.out.cost_before = sub ? o.cost_before.data() : nullptr;
-            j.out.cost_after = sub ? o.cost_after.data() : nullptr;
-            j.out.right_d = right ? o.right_d.data() : nullptr;
+            j.out = o.row(sub, right);
             k.plane_winners(j);
             return o;
         };
@@ -94,7 +109,8 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesTheReferenceOnRandomCostsWithTies) {
         select_left_winners(row, left_d.data(), left_cost.data());
         select_right_winners(row, right_d.data());
         for (const auto& [sub, right] : {std::pair{true, true}, {true, false}, {false, true}, {false, false}}) {
-            const Out a = winners(kernels::scalar_kernels(), sub, right), b = winners(kernels::kernels_for(GetParam()), sub, right);
+            const WinnerOutputs a = winners(kernels::scalar_kernels(), sub, right),
+                                b = winners(kernels::kernels_for(GetParam()), sub, right);
             const std::string what = std::to_string(w) + " px, " + std::to_string(count) + " disparities from " +
                                      std::to_string(min_d) + ", sub " + std::to_string(sub) + ", right " + std::to_string(right);
             EXPECT_EQ(a.left_d, left_d) << what;
@@ -102,11 +118,42 @@ TEST_P(SimdEquivalence, WinnerKernelMatchesTheReferenceOnRandomCostsWithTies) {
             if (right) {
                 EXPECT_EQ(a.right_d, right_d) << what;
             }
-            EXPECT_EQ(a.left_d, b.left_d) << what;
-            EXPECT_EQ(a.left_cost, b.left_cost) << what;
-            EXPECT_EQ(a.cost_before, b.cost_before) << what;
-            EXPECT_EQ(a.cost_after, b.cost_after) << what;
-            EXPECT_EQ(a.right_d, b.right_d) << what;
+            expect_same_winners(a, b, what);
+        }
+    }
+}
+
+// The disparity-lane layout's winners (the AVX-512 level's up to 128 disparities) against the
+// scalar reference on a stored cost row.
+TEST_P(SimdEquivalence, LaneWinnerKernelMatchesScalarOnRandomCostsWithTies) {
+    const kernels::Kernels& level = kernels::kernels_for(GetParam());
+    if (level.lane_layout_max_count == 0) GTEST_SKIP() << simd_name(GetParam()) << " has no disparity-lane layout";
+    std::mt19937 rng(21);
+    for (const auto& [width, first_d, disparities] :
+         {std::tuple{37, 0, 5}, {61, 3, 32}, {100, 0, 64}, {45, 7, 33}, {20, 0, 20}, {300, 2, 97}, {200, 0, 128}}) {
+        const int w = width, min_d = first_d, count = disparities;  // a lambda may not capture a structured binding (clang 14)
+        const int stride = (count + 31) / 32 * 32;
+        std::uniform_int_distribution<int> cost(0, 40);  // small range: many ties
+        std::vector<std::uint16_t> costs(static_cast<std::size_t>(w) * stride);
+        for (auto& c : costs) c = static_cast<std::uint16_t>(cost(rng));
+        std::vector<std::uint32_t> records(2 * static_cast<std::size_t>(w));
+        auto winners = [&](const kernels::Kernels& k, bool sub, bool right) {
+            WinnerOutputs o(w);
+            kernels::WinnerJob j;
+            j.cost = costs.data();
+            j.width = w;
+            j.stride = stride;
+            j.min_disparity = min_d;
+            j.disparity_count = count;
+            j.out = o.row(sub, right);
+            j.records = records.data();
+            k.winners(j);
+            return o;
+        };
+        for (const auto& [sub, right] : {std::pair{true, true}, {true, false}, {false, true}, {false, false}}) {
+            expect_same_winners(winners(kernels::scalar_kernels(), sub, right), winners(level, sub, right),
+                                std::to_string(w) + " px, " + std::to_string(count) + " disparities, sub " +
+                                    std::to_string(sub) + ", right " + std::to_string(right));
         }
     }
 }
@@ -124,11 +171,11 @@ TEST_P(SimdEquivalence, PreprocessingMatchesScalar) {
 }
 
 TEST_P(SimdEquivalence, MatcherOnRandomPairsOfOddSizes) {
-    // Ranges of 32 and 64 disparities exactly (no padding lanes), padded ones, and one whose right
-    // winners are still in flight when the row ends.
+    // Ranges of 32 and 64 disparities exactly (no padding lanes), padded ones, one whose right
+    // winners are still in flight when the row ends, and one past the disparity-lane layout's 128.
     for (auto [w, h, min_d, max_d, window] :
          {std::tuple{97, 31, 8, 40, 9}, {33, 17, 6, 31, 3}, {211, 45, 20, 100, 15}, {64, 9, 12, 63, 7},
-          {70, 12, 0, 63, 9}, {50, 11, 0, 31, 5}, {48, 10, 0, 47, 9}, {81, 13, 17, 48, 11}}) {
+          {70, 12, 0, 63, 9}, {50, 11, 0, 31, 5}, {48, 10, 0, 47, 9}, {81, 13, 17, 48, 11}, {340, 12, 3, 170, 9}}) {
         const ImageU8 l = test::random_image(w, h, 100u + w), r = test::random_image(w, h, 200u + w);
         StereoParams p;
         p.max_disparity = max_d;

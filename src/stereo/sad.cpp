@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 #include "kernels/kernels.hpp"
 
@@ -27,6 +28,20 @@ void SadRowCost::configure(int width, int height, int min_disparity, int max_dis
     count_ = max_disparity - min_disparity + 1;
     radius_ = window / 2;
     kernels_ = &kernels::kernels_for(level);
+    lane_layout_ = count_ <= kernels::kernels_for(level).lane_layout_max_count;
+    if (lane_layout_) {
+        // Reversed right row: right[j] = R(clamp(width - 1 + r - min_d - j)); lane k of padded
+        // column u (image column u - r, disparity min_d + k) then reads right[right_offset - u + k].
+        lanes_.stride = (count_ + 31) / 32 * 32;
+        lanes_.right_offset = width + 2 * radius_ - 1;
+        const std::size_t columns = static_cast<std::size_t>(width + 2 * radius_);
+        for (auto* row : {&lanes_.left_in, &lanes_.left_out}) row->assign(columns, 0);
+        for (auto* row : {&lanes_.right_in, &lanes_.right_out}) row->assign(columns + lanes_.stride, 0);
+        lanes_.column.assign(columns * lanes_.stride, 0);
+        lanes_.cost.assign(static_cast<std::size_t>(width) * lanes_.stride, 0xFFFF);
+        lanes_.records.assign(2 * static_cast<std::size_t>(width), 0);
+        return;
+    }
     plane_stride_ = kernels::plane_stride_for(width);
     for (auto* row : {&left_in_, &left_out_}) row->assign(kernels::plane_left_row_size(width, radius_), 0);
     for (auto* row : {&right_in_, &right_out_}) row->assign(kernels::plane_right_row_size(width, radius_, count_), 0);
@@ -51,6 +66,67 @@ void SadRowCost::load_row(int image_row, std::int16_t* left_row, std::int16_t* r
     const int body = std::min(w, n - lead);
     for (int x = 0; x < body; ++x) right_row[lead + x] = r[x];
     std::fill(right_row + lead + body, right_row + n, r[w - 1]);
+}
+
+void SadRowCost::load_lane_row(int image_row, std::uint8_t* left_row, std::uint8_t* right_row) const {
+    const std::uint8_t* l = left_->row(image_row);
+    const std::uint8_t* r = right_->row(image_row);
+    const int w = width_, pad = radius_;
+    // left_row[u] = L(clamp(u - r))
+    std::memset(left_row, l[0], static_cast<std::size_t>(pad));
+    std::memcpy(left_row + pad, l, static_cast<std::size_t>(w));
+    std::memset(left_row + pad + w, l[w - 1], static_cast<std::size_t>(pad));
+    // right_row[j] = R(clamp(offset - j)): the row reversed, between its replicated ends.
+    const int n = w + 2 * pad + lanes_.stride;
+    const int offset = w - 1 + pad - min_d_;
+    const int lead = std::clamp(offset - (w - 1), 0, n);
+    const int body_end = std::clamp(offset + 1, 0, n);
+    int j = 0;
+    for (; j < lead; ++j) right_row[j] = r[w - 1];
+    // Eight bytes at a time: right_row[j..j+7] = r[offset-j-7..offset-j] byte-reversed (a byte at
+    // a time this loop was 6% of the whole matcher's time).
+    for (; j + 8 <= body_end; j += 8) {
+        std::uint64_t v;
+        std::memcpy(&v, r + (offset - j - 7), 8);
+        v = __builtin_bswap64(v);
+        std::memcpy(right_row + j, &v, 8);
+    }
+    for (; j < body_end; ++j) right_row[j] = r[offset - j];
+    for (; j < n; ++j) right_row[j] = r[0];
+}
+
+void SadRowCost::lane_step(int row_in, int row_out, bool with_cost, const WinnerRow* winners) {
+    load_lane_row(row_in, lanes_.left_in.data(), lanes_.right_in.data());
+    const kernels::Kernels& k = kernels_of(kernels_);
+    kernels::SadStep s;
+    s.left_in = lanes_.left_in.data();
+    s.right_in = lanes_.right_in.data();
+    if (row_out >= 0) {
+        load_lane_row(row_out, lanes_.left_out.data(), lanes_.right_out.data());
+        s.left_out = lanes_.left_out.data();
+        s.right_out = lanes_.right_out.data();
+    }
+    s.column = lanes_.column.data();
+    s.cost = with_cost ? lanes_.cost.data() : nullptr;
+    s.width = width_;
+    s.radius = radius_;
+    s.stride = lanes_.stride;
+    s.right_offset = lanes_.right_offset;
+    if (!winners) {
+        k.sad_step(s);
+        return;
+    }
+    kernels::WinnerJob j;
+    j.cost = lanes_.cost.data();
+    j.width = width_;
+    j.stride = lanes_.stride;
+    j.min_disparity = min_d_;
+    j.disparity_count = count_;
+    j.out = *winners;
+    j.records = lanes_.records.data();
+    if (k.sad_step_winners(s, j)) return;
+    k.sad_step(s);
+    k.winners(j);
 }
 
 void SadRowCost::step(int row_in, int row_out, const WinnerRow* winners) {
@@ -87,13 +163,20 @@ void SadRowCost::start(const ImageU8& left, const ImageU8& right, int y, const W
     left_ = &left;
     right_ = &right;
     y_ = y;
+    if (lane_layout_) {
+        std::fill(lanes_.column.begin(), lanes_.column.end(), 0);
+        for (int j = -radius_; j <= radius_; ++j)
+            lane_step(clamp_index(y + j, height_), -1, j == radius_, j == radius_ ? winners : nullptr);
+        return;
+    }
     std::fill(planes_.storage.begin(), planes_.storage.end(), 0x8000);
     for (int j = -radius_; j <= radius_; ++j)
         step(clamp_index(y + j, height_), -1, j == radius_ ? winners : nullptr);
 }
 
 void SadRowCost::next(const WinnerRow* winners) {
-    step(clamp_index(y_ + radius_ + 1, height_), clamp_index(y_ - radius_, height_), winners);
+    if (lane_layout_) lane_step(clamp_index(y_ + radius_ + 1, height_), clamp_index(y_ - radius_, height_), true, winners);
+    else step(clamp_index(y_ + radius_ + 1, height_), clamp_index(y_ - radius_, height_), winners);
     ++y_;
 }
 

@@ -25,34 +25,41 @@ struct WinnerRow {
     std::int16_t* right_d = nullptr;
 };
 
-// The matching costs of one row at a time, as disparity planes (one row of costs per disparity,
-// pixels consecutive), updated row by row.
+// The matching costs of one row at a time, updated row by row, in the layout the SIMD level's
+// kernels take for the range (kernels/kernels.hpp): disparity planes (one row of costs per
+// disparity, pixels consecutive) or disparity lanes (each pixel's costs consecutive).
 class SadRowCost {
 public:
     // level: the SIMD kernels to use (all give identical costs); must be supported by the CPU.
     void configure(int width, int height, int min_disparity, int max_disparity, int window,
                    SimdLevel level = SimdLevel::best);
     // Start at row y of the normalised pair (O(width * disparities * window)); with `winners`,
-    // the row's winners are written there too.
+    // the row's winners are written there too (and in the disparity-lane layout the costs, cost(),
+    // are then not kept: the kernel takes the winners from its registers).
     void start(const ImageU8& left, const ImageU8& right, int y, const WinnerRow* winners = nullptr);
     void next(const WinnerRow* winners = nullptr);  // advance to row y + 1 (O(width * disparities))
     int y() const { return y_; }
 
     // Cost of pixel x of the current row at disparity min_d + k, k < disparity_count().
     std::uint16_t cost(int x, int k) const {
+        if (lane_layout_) return lanes_.cost[static_cast<std::size_t>(x) * lanes_.stride + static_cast<std::size_t>(k)];
         return static_cast<std::uint16_t>(planes_.data[static_cast<std::size_t>(k) * plane_stride_ + static_cast<std::size_t>(x)] ^ 0x8000);
     }
+    bool lane_layout() const { return lane_layout_; }
     int disparity_count() const { return count_; }
     int min_disparity() const { return min_d_; }
 
 private:
     void load_row(int image_row, std::int16_t* left_row, std::int16_t* right_row) const;
     void step(int row_in, int row_out, const WinnerRow* winners);
+    void load_lane_row(int image_row, std::uint8_t* left_row, std::uint8_t* right_row) const;
+    void lane_step(int row_in, int row_out, bool with_cost, const WinnerRow* winners);
 
     const ImageU8* left_ = nullptr;
     const ImageU8* right_ = nullptr;
     int width_ = 0, height_ = 0, min_d_ = 0, max_d_ = 0, count_ = 0, radius_ = 0, y_ = 0;
     std::size_t plane_stride_ = 0;
+    bool lane_layout_ = false;
     const void* kernels_ = nullptr;
     // Padded 16-bit rows entering and leaving the window (kernels.hpp, PlaneStep).
     // Each buffer starts on a 64-byte boundary (a cache line): every plane (its stride a multiple
@@ -66,6 +73,16 @@ private:
     Aligned<std::int16_t> left_in_, right_in_, left_out_, right_out_;
     Aligned<std::uint16_t> planes_;  // disparity planes of the current row, biased (kernels.hpp)
     Aligned<std::int16_t> runs_, carry_;  // scratch of the plane step
+    // The disparity-lane layout: padded 8-bit rows entering and leaving the window (left[u] =
+    // L(u - r); right reversed, so that consecutive disparities read consecutive bytes), the
+    // column sums of |L - R| ((width + 2r) x stride), the window costs of the current row
+    // (width x stride) and the winner kernels' scratch (2 x width).
+    struct LaneBuffers {
+        int stride = 0, right_offset = 0;
+        std::vector<std::uint8_t> left_in, right_in, left_out, right_out;
+        std::vector<std::uint16_t> column, cost;
+        std::vector<std::uint32_t> records;
+    } lanes_;
 };
 
 }  // namespace videt::stereo

@@ -9,13 +9,15 @@
 #include "videt/stereo/sad.hpp"
 
 // For scripts/mca.sh, which compiles the kernels to assembly with VIDET_MCA_ANALYSIS defined (the
-// build never defines it): each match kernel of one vector count stays a function of its own, so
-// that the script finds it by name (its loops are the same code inlined or not). The script finds
-// the loops by the source line of the `for` that carries the comment `mca: match loop`.
+// build never defines it): each match kernel of one template version stays a function of its own,
+// so that the script finds it by name (its loops are the same code inlined or not). The script
+// finds the loops by the source line of the `for` that carries the comment `mca: match loop`.
 #ifdef VIDET_MCA_ANALYSIS
 #define VIDET_MCA_NOINLINE [[gnu::noinline]]
+#define VIDET_MCA_INLINE [[gnu::noinline]]
 #else
 #define VIDET_MCA_NOINLINE
+#define VIDET_MCA_INLINE [[gnu::always_inline]] inline
 #endif
 
 namespace videt::stereo::kernels {
@@ -69,6 +71,41 @@ struct PlaneWinners {
     std::size_t plane_stride = 0;
     int width = 0, min_disparity = 0, disparity_count = 0;
     WinnerRow out;  // where the winners go (sad.hpp)
+};
+
+// The other layout, disparity lanes (the AVX-512 level's, up to kLaneLayoutMaxCount disparities:
+// there all of a pixel's costs fit in the registers, and on the cores measured and modelled this
+// layout's fused kernel was faster than the planes, docs/performance.md): the costs of pixel x are a row of `stride`
+// lanes, lane k for disparity min_d + k.
+//
+// One row step of the incremental SAD in that layout. For every padded column u in [0, width + 2 radius) and
+// disparity lane k in [0, stride):
+//   column[u][k] += |left_in[u] - right_in[right_offset - u + k]|
+//                 - |left_out[u] - right_out[right_offset - u + k]|   (when left_out is set)
+// then, when cost is set, cost[x][k] = sum of column[u][k] for u in [x, x + 2 radius].
+// right_* rows are stored reversed so that lanes read consecutive bytes. 16-bit wrap-around
+// arithmetic; lanes past the disparity range carry values that callers ignore.
+struct SadStep {
+    const std::uint8_t* left_in = nullptr;
+    const std::uint8_t* right_in = nullptr;
+    const std::uint8_t* left_out = nullptr;
+    const std::uint8_t* right_out = nullptr;
+    std::uint16_t* column = nullptr;
+    std::uint16_t* cost = nullptr;
+    int width = 0, radius = 0, stride = 0, right_offset = 0;
+};
+
+// Winner selection on one cost row (cost[x * stride + k], k = d - min_d) into `out`: left
+// winners as select_left_winners; when cost_before/cost_after are set, the winner's neighbours' costs at
+// d - 1 and d + 1 for the sub-pixel fit (kNoNeighbourCost where d is at either end of its
+// range); right winners as select_right_winners when right_d is set.
+// records: 2 * width 32-bit values of scratch, which a level's fused kernel may use (the AVX-512
+// one writes each pixel's results there as one record and spreads them out after the row).
+struct WinnerJob {
+    const std::uint16_t* cost = nullptr;
+    int width = 0, stride = 0, min_disparity = 0, disparity_count = 0;
+    WinnerRow out;  // where the winners go (sad.hpp)
+    std::uint32_t* records = nullptr;
 };
 
 // One row step of the box sums (preprocess.hpp). Column sums are stored with `radius` entries
@@ -165,11 +202,21 @@ struct OwnChecksRow {
     std::int32_t* accepted_xr = nullptr;
 };
 
+inline constexpr int kLaneLayoutMaxCount = 128;
+
 struct Kernels {
     SimdLevel level;
     // The row step of the planes, then (when winners is set) the winners of the row it completes.
     void (*match_row)(const PlaneStep&, const PlaneWinners* winners);
     void (*plane_winners)(const PlaneWinners&);  // the winners alone, of planes already stepped
+    // Ranges of up to this many disparities take the disparity-lane layout (0: none):
+    int lane_layout_max_count;
+    // The disparity-lane kernels (null where lane_layout_max_count is 0; the scalar level has the
+    // winners, as the reference): the SAD step, the winners of a stored cost row, and both in one
+    // pass (false, and nothing done, where the level has no such kernel for the stride).
+    void (*sad_step)(const SadStep&);
+    void (*winners)(const WinnerJob&);
+    bool (*sad_step_winners)(const SadStep&, const WinnerJob&);
     void (*box_row_step)(const BoxRowStep&);
     void (*preprocess_row)(const PreprocessRow&);
     void (*median3_row)(const Median3Row&);

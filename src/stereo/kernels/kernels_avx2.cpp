@@ -7,7 +7,7 @@
 #endif
 #include "median_network.inc"
 #include "row_kernels.inc"
-#include "simd_kernels.inc"
+#include "plane_kernels.inc"
 
 namespace videt::stereo::kernels {
 namespace {
@@ -37,20 +37,11 @@ struct OpsAvx2 {
     static V eq(V a, V b) { return _mm256_cmpeq_epi16(a, b); }
     static V or_(V a, V b) { return _mm256_or_si256(a, b); }
     static V xor_(V a, V b) { return _mm256_xor_si256(a, b); }
-    // Masks are vectors of all-ones lanes.
-    using M = V;
-    static M none() { return _mm256_setzero_si256(); }
-    static M gt(V a, V b) { return _mm256_cmpgt_epi16(a, b); }
-    static M both(M a, M b) { return _mm256_and_si256(a, b); }
-    static V select(M m, V a, V b) { return _mm256_blendv_epi8(b, a, m); }
-    static V iota() { return _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15); }
-    // Where c < best: best = c and best_k1 = k1 (k1 grows plane by plane, so the max keeps it);
-    // returns where.
-    static M improve(V c, V k1, V& best, V& best_k1) {
+    // Where c < best: best = c and best_k1 = k1 (k1 grows plane by plane, so the max keeps it).
+    static void improve(V c, V k1, V& best, V& best_k1) {
         const V smaller = _mm256_cmpgt_epi16(best, c);
         best = _mm256_min_epi16(best, c);
         best_k1 = _mm256_max_epi16(best_k1, _mm256_and_si256(smaller, k1));
-        return smaller;
     }
 };
 
@@ -69,7 +60,7 @@ struct MedianOpsAvx2 {
 }  // namespace
 
 const Kernels& avx2_kernels() {
-    static const Kernels k{SimdLevel::avx2, match_row_simd<OpsAvx2>, plane_winners_simd<OpsAvx2>, box_row_step_impl, preprocess_row_impl,
+    static const Kernels k{SimdLevel::avx2, match_row_simd<OpsAvx2>, plane_winners_simd<OpsAvx2>, 0, nullptr, nullptr, nullptr, box_row_step_impl, preprocess_row_impl,
                            median3_row_impl,
                            median_taps_impl<MedianOpsAvx2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl};
     return k;

@@ -64,6 +64,22 @@ void plane_winners_scalar(const PlaneWinners& j) {
     }
 }
 
+// The winners of a cost row in the disparity-lane layout (kernels.hpp), the reference of the levels
+// that have that layout.
+void winners_scalar(const WinnerJob& j) {
+    const CostRow row{j.cost, j.width, j.stride, j.min_disparity, j.disparity_count};
+    select_left_winners(row, j.out.left_d, j.out.left_cost);
+    if (j.out.cost_before)
+        for (int x = 0; x < j.width; ++x) {
+            const int d = j.out.left_d[x];
+            const bool inside = d > j.min_disparity && d < row.max_disparity_at(x);
+            const std::uint16_t* c = row.at(x) + (d - j.min_disparity);
+            j.out.cost_before[x] = inside ? c[-1] : kNoNeighbourCost;
+            j.out.cost_after[x] = inside ? c[1] : kNoNeighbourCost;
+        }
+    if (j.out.right_d) select_right_winners(row, j.out.right_d);
+}
+
 void match_row_scalar(const PlaneStep& s, const PlaneWinners* winners) {
     plane_step_scalar(s);
     if (winners) plane_winners_scalar(*winners);
@@ -72,7 +88,7 @@ void match_row_scalar(const PlaneStep& s, const PlaneWinners* winners) {
 }  // namespace
 
 const Kernels& scalar_kernels() {
-    static const Kernels k{SimdLevel::scalar, match_row_scalar, plane_winners_scalar,
+    static const Kernels k{SimdLevel::scalar, match_row_scalar, plane_winners_scalar, 0, nullptr, winners_scalar, nullptr,
                            box_row_step_impl, preprocess_row_impl, median3_row_impl, median_taps_impl<ScalarMedianOps>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl};
     return k;
 }

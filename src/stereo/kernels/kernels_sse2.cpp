@@ -4,7 +4,7 @@
 #include "kernels.hpp"
 #include "median_network.inc"
 #include "row_kernels.inc"
-#include "simd_kernels.inc"
+#include "plane_kernels.inc"
 
 namespace videt::stereo::kernels {
 namespace {
@@ -27,20 +27,11 @@ struct OpsSse2 {
     static V eq(V a, V b) { return _mm_cmpeq_epi16(a, b); }
     static V or_(V a, V b) { return _mm_or_si128(a, b); }
     static V xor_(V a, V b) { return _mm_xor_si128(a, b); }
-    // Masks are vectors of all-ones lanes.
-    using M = V;
-    static M none() { return _mm_setzero_si128(); }
-    static M gt(V a, V b) { return _mm_cmpgt_epi16(a, b); }
-    static M both(M a, M b) { return _mm_and_si128(a, b); }
-    static V select(M m, V a, V b) { return _mm_or_si128(_mm_and_si128(m, a), _mm_andnot_si128(m, b)); }
-    static V iota() { return _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7); }
-    // Where c < best: best = c and best_k1 = k1 (k1 grows plane by plane, so the max keeps it);
-    // returns where.
-    static M improve(V c, V k1, V& best, V& best_k1) {
+    // Where c < best: best = c and best_k1 = k1 (k1 grows plane by plane, so the max keeps it).
+    static void improve(V c, V k1, V& best, V& best_k1) {
         const V smaller = _mm_cmpgt_epi16(best, c);
         best = _mm_min_epi16(best, c);
         best_k1 = _mm_max_epi16(best_k1, _mm_and_si128(smaller, k1));
-        return smaller;
     }
 };
 
@@ -59,7 +50,7 @@ struct MedianOpsSse2 {
 }  // namespace
 
 const Kernels& sse2_kernels() {
-    static const Kernels k{SimdLevel::sse2, match_row_simd<OpsSse2>, plane_winners_simd<OpsSse2>, box_row_step_impl, preprocess_row_impl,
+    static const Kernels k{SimdLevel::sse2, match_row_simd<OpsSse2>, plane_winners_simd<OpsSse2>, 0, nullptr, nullptr, nullptr, box_row_step_impl, preprocess_row_impl,
                            median3_row_impl,
                            median_taps_impl<MedianOpsSse2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl};
     return k;

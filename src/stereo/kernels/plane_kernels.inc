@@ -145,7 +145,6 @@ VIDET_MCA_NOINLINE void plane_step_shifts(const PlaneStep& s, int x0, int n) {
             d0 = Ops::load(carry), d1 = Ops::load(carry + L), d2 = Ops::load(carry + 2 * L);
             s2_0 = Ops::load(carry + 3 * L), s2_1 = Ops::load(carry + 4 * L), s4_0 = Ops::load(carry + 5 * L);
         }
-#pragma GCC unroll 6
         for (int x = 0; x < n; x += L) {  // mca: match loop
             const V d3 = delta(x + 3 * L);
             const V s2_2 = Ops::add(d2, Ops::template shift<1>(d2, d3));
@@ -214,22 +213,14 @@ inline typename Ops::V disparity_of(typename Ops::V k1, typename Ops::V min_d_le
 
 // Left winners of B vectors of pixels from x0, and their costs: each pixel's smallest plane of
 // strictly smallest cost, the planes taken in order (Ops::improve keeps a lane's plane unless the
-// new cost is smaller). Border: lanes of x < min_d + k are raised for plane k. Sub: the winner's
-// neighbours' costs too, kept as the planes go (the cost before a plane that wins, and the cost
-// of the plane after it), kNoNeighbourCost where the winner is at an end of its range at x.
-template <class Ops, int B, bool Border, bool Sub>
-[[gnu::always_inline]] inline void left_block(const PlaneWinners& j, int x0) {
+// new cost is smaller). Border: lanes of x < min_d + k are raised for plane k.
+template <class Ops, int B, bool Border>
+VIDET_MCA_INLINE void left_block(const PlaneWinners& j, int x0) {
     using V = typename Ops::V;
-    using M = typename Ops::M;
     constexpr int L = Ops::lanes;
     const int count = j.disparity_count, min_d = j.min_disparity;
-    V best[B], best_k1[B], before[B], after[B], previous[B];
-    M won_previous[B];
-    for (int b = 0; b < B; ++b) {
-        best[b] = before[b] = after[b] = previous[b] = Ops::set1(kBiasedNone);
-        best_k1[b] = Ops::set1(0);
-        won_previous[b] = Ops::none();
-    }
+    V best[B], best_k1[B];
+    for (int b = 0; b < B; ++b) best[b] = Ops::set1(kBiasedNone), best_k1[b] = Ops::set1(0);
     const std::int16_t* plane = reinterpret_cast<const std::int16_t*>(j.planes) + x0;
     V k1 = Ops::set1(1);
     const V one = Ops::set1(1);
@@ -240,13 +231,7 @@ template <class Ops, int B, bool Border, bool Sub>
                 const int marked = std::clamp(min_d + k - (x0 + b * L), 0, L);
                 c = Ops::max(c, Ops::load(kLaneMarks<L>.first_marked + L - marked));
             }
-            const M won = Ops::improve(c, k1, best[b], best_k1[b]);
-            if constexpr (Sub) {
-                before[b] = Ops::select(won, previous[b], before[b]);
-                after[b] = Ops::select(won_previous[b], c, after[b]);
-                previous[b] = c;
-                won_previous[b] = won;
-            }
+            Ops::improve(c, k1, best[b], best_k1[b]);
         }
         k1 = Ops::add(k1, one);
     }
@@ -257,30 +242,29 @@ template <class Ops, int B, bool Border, bool Sub>
         if (n <= 0) break;
         store_first<Ops>(j.out.left_d + x, disparity_of<Ops>(best_k1[b], min_d_less_1), n);
         store_first<Ops>(reinterpret_cast<std::int16_t*>(j.out.left_cost) + x, Ops::xor_(best[b], bias), n);
-        if constexpr (Sub) {
-            // Inside: 0 < k < last, last = min(count - 1, x - min_d); k1 = k + 1.
-            V last1 = Ops::set1(static_cast<std::int16_t>(count));
-            if constexpr (Border)  // x - min_d + 1 per lane (x < min_d + count + B L here: 16 bits)
-                last1 = Ops::min(last1, Ops::add(Ops::iota(), Ops::set1(static_cast<std::int16_t>(x - min_d + 1))));
-            const M inside = Ops::both(Ops::gt(best_k1[b], one), Ops::gt(last1, best_k1[b]));
-            const V none = Ops::set1(static_cast<std::int16_t>(videt::stereo::kNoNeighbourCost));
-            store_first<Ops>(reinterpret_cast<std::int16_t*>(j.out.cost_before) + x,
-                             Ops::select(inside, Ops::xor_(before[b], bias), none), n);
-            store_first<Ops>(reinterpret_cast<std::int16_t*>(j.out.cost_after) + x,
-                             Ops::select(inside, Ops::xor_(after[b], bias), none), n);
-        }
     }
 }
 
-template <class Ops, int B, bool Border>
-[[gnu::always_inline]] inline void left_block_for(const PlaneWinners& j, int x0) {
-    if (j.out.cost_before) left_block<Ops, B, Border, true>(j, x0); else left_block<Ops, B, Border, false>(j, x0);
+// The sub-pixel neighbours of the left winners of pixels [x0, x1), read from their planes (the
+// planes a pixel's winner search has just read, still in the L1 cache): two loads a pixel, where
+// keeping them during the search took two selects a pixel and plane.
+VIDET_MCA_INLINE void winner_neighbours(const PlaneWinners& j, int x0, int x1) {
+    const int min_d = j.min_disparity, count = j.disparity_count;
+    const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(j.plane_stride);
+    for (int x = x0; x < x1; ++x) {  // mca: match loop
+        const int d = j.out.left_d[x], k = d - min_d;
+        const int last = std::min(count - 1, x - min_d);
+        const bool inside = d >= 0 && k > 0 && k < last;
+        const std::uint16_t* at = j.planes + (inside ? k : 1) * stride + x;
+        j.out.cost_before[x] = inside ? static_cast<std::uint16_t>(at[-stride] ^ 0x8000) : videt::stereo::kNoNeighbourCost;
+        j.out.cost_after[x] = inside ? static_cast<std::uint16_t>(at[stride] ^ 0x8000) : videt::stereo::kNoNeighbourCost;
+    }
 }
 
 // Right winners of B vectors of right pixels from xr0: right pixel xr's smallest plane k of
 // smallest cost at left pixel xr + min_d + k, over the planes whose pixel is inside the row.
 template <class Ops, int B, bool Border>
-[[gnu::always_inline]] inline void right_block(const PlaneWinners& j, int xr0) {
+VIDET_MCA_INLINE void right_block(const PlaneWinners& j, int xr0) {
     using V = typename Ops::V;
     constexpr int L = Ops::lanes;
     const int count = j.disparity_count, min_d = j.min_disparity, width = j.width;
@@ -314,7 +298,8 @@ void plane_winners_simd(const PlaneWinners& j) {
     const int width = j.width, min_d = j.min_disparity, count = j.disparity_count;
     const int clear_from = min_d + count - 1, right_end = width - min_d;
     for (int x0 = 0; x0 < width; x0 += B * L)
-        if (x0 < clear_from) left_block_for<Ops, B, true>(j, x0); else left_block_for<Ops, B, false>(j, x0);
+        if (x0 < clear_from) left_block<Ops, B, true>(j, x0); else left_block<Ops, B, false>(j, x0);
+    if (j.out.cost_before) winner_neighbours(j, 0, width);
     if (!j.out.right_d) return;
     int xr0 = 0;
     for (; xr0 < right_end && xr0 + B * L - 1 + min_d + count - 1 < width; xr0 += B * L) right_block<Ops, B, false>(j, xr0);
@@ -357,7 +342,8 @@ void match_row_simd(const PlaneStep& s, const PlaneWinners* winners) {
         const int n = std::min(chunk, width - x0);
         plane_step_range<Ops>(s, x0, n);
         for (int x = x0; x < x0 + n; x += B * L)
-            if (x < clear_from) left_block_for<Ops, B, true>(j, x); else left_block_for<Ops, B, false>(j, x);
+            if (x < clear_from) left_block<Ops, B, true>(j, x); else left_block<Ops, B, false>(j, x);
+        if (j.out.cost_before) winner_neighbours(j, x0, x0 + n);
         if (right)  // the right blocks whose planes are all stepped, within the row
             for (; xr0 < right_end && xr0 + B * L - 1 + min_d + count - 1 < x0 + n; xr0 += B * L)
                 right_block<Ops, B, false>(j, xr0);
