@@ -244,3 +244,21 @@ TEST(CalibrateCli, RunRectifiesAPairsSourceLikeStereo) {
             << "frame " << k;
     }
 }
+
+TEST(CalibrateCli, OutputsNeverLandOnTheirInputs) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const std::string calib = sample_calibration(dir);
+    write_png_pair(1, dir / "l.png", dir / "r.png");
+    const std::string before = read_text(dir / "l.png"), calib_before = read_text(calib);
+    const std::string pair = (dir / "l.png").string() + " " + (dir / "r.png").string();
+    expect_refused(run_cli("rectify " + pair + " --calibration " + calib + " --out-left " + (dir / "./l.png").string() +
+                               " --out-right " + (dir / "b.png").string(), dir),
+                   {"--out-left", "l.png"}, {dir / "b.png"});
+    expect_refused(run_cli("stereo " + pair + " --calibration " + calib + " -o " + (dir / "d.pfm").string() + " --depth " + calib, dir),
+                   {"--depth", "calib.json"}, {dir / "d.pfm"});
+    expect_refused(run_cli(calibrate_args((dir / "l*.png").string(), (dir / "r*.png").string(), dir / "l.png"), dir),
+                   {"-o", "l.png"}, {});
+    EXPECT_EQ(read_text(dir / "l.png"), before);
+    EXPECT_EQ(read_text(calib), calib_before);
+}
