@@ -56,8 +56,9 @@ void print_report(const opencv::CalibrationRun& run, std::size_t pairs) {
     const calibration::StereoCalibration& c = run.calibration;
     std::printf("videt calibrate: %zu of %zu pairs used (%dx%d board, %g mm squares), %dx%d px\n", c.views.size(), pairs,
                 c.board.columns, c.board.rows, c.board.square_mm, c.image_width, c.image_height);
-    std::printf("  RMS reprojection error %.3f px; rectified corners differ by %.3f px in y (mean)\n", c.rms_px,
-                c.rectified_row_offset_px);
+    std::printf("  RMS reprojection error %.3f px (each camera alone: left %.3f, right %.3f); rectified corners differ "
+                "by %.3f px in y (mean)\n",
+                c.rms_px, run.quality.rms_left_alone_px, run.quality.rms_right_alone_px, c.rectified_row_offset_px);
     std::printf("  rectified focal length %.1f px, baseline %.2f mm (f*B %.0f px*mm)\n", c.focal_px(), c.baseline_mm(),
                 c.focal_baseline_px_mm());
     std::vector<calibration::ViewError> worst = c.views;
@@ -80,6 +81,8 @@ nlohmann::json summary_json(const opencv::CalibrationRun& run, const CalibrateOp
     for (const auto& r : c.rejected) rejected.push_back({{"left", r.left}, {"right", r.right}, {"reason", r.reason}});
     return {{"output", o.output},
             {"rms_px", c.rms_px},
+            {"rms_left_alone_px", run.quality.rms_left_alone_px},
+            {"rms_right_alone_px", run.quality.rms_right_alone_px},
             {"views_used", c.views.size()},
             {"views_rejected", c.rejected.size()},
             {"focal_px", c.focal_px()},

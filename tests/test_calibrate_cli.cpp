@@ -91,6 +91,10 @@ TEST(CalibrateCli, OpenCvsSampleFindsEveryPairWithItsRmsAndRectifiedRowsAgreeWit
     // OpenCV's stereo_calib flags give 0.634 px on this sample (its README, OpenCV 4.6).
     EXPECT_LE(j["rms_px"].get<double>(), 0.6345);
     EXPECT_LE(j["rectified_row_offset_px"].get<double>(), 0.25);
+    // Each camera alone fits its own corners at least as well as the pair fits both (0.44, 0.78 px).
+    EXPECT_GT(j["rms_left_alone_px"].get<double>(), 0.2);
+    EXPECT_LT(j["rms_left_alone_px"].get<double>(), j["rms_right_alone_px"].get<double>());
+    EXPECT_LT(j["rms_right_alone_px"].get<double>(), 1.0);
     EXPECT_GT(j["focal_px"].get<double>(), 300.0);
     EXPECT_NEAR(j["baseline_mm"].get<double>(), 3.34 * 25, 0.05 * 25);  // 3.34 squares
     EXPECT_EQ(read_image8((dir / "coverage.png").string()).width(), 2 * 640);

@@ -100,13 +100,29 @@ double rectified_row_offset(const FoundViews& f, const cv::Mat& k1, const cv::Ma
     return n ? sum / double(n) : 0.0;
 }
 
+using ObjectPoints = std::vector<std::vector<cv::Point3f>>;
+
+// The board's corners in its own frame (mm), once a view.
+ObjectPoints board_points(const calibration::Board& b, std::size_t views) {
+    std::vector<cv::Point3f> board;
+    for (int i = 0; i < b.rows; ++i)
+        for (int j = 0; j < b.columns; ++j)
+            board.emplace_back(static_cast<float>(j * b.square_mm), static_cast<float>(i * b.square_mm), 0.0f);
+    return ObjectPoints(views, board);
+}
+
+// RMS of one camera calibrated alone with the pair's model (its own focal length).
+double rms_alone(const ObjectPoints& object, const std::vector<Corners>& views, const cv::Size& size) {
+    cv::Mat k = cv::initCameraMatrix2D(object, views, size, 0), d;
+    std::vector<cv::Mat> rvecs, tvecs;
+    const int flags = cv::CALIB_FIX_ASPECT_RATIO | cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_USE_INTRINSIC_GUESS |
+                      cv::CALIB_RATIONAL_MODEL | cv::CALIB_FIX_K3 | cv::CALIB_FIX_K4 | cv::CALIB_FIX_K5;
+    return cv::calibrateCamera(object, views, size, k, d, rvecs, tvecs, flags);
+}
+
 // stereoCalibrate with the stereo_calib sample's flags, then stereoRectify; fills `c`.
 void calibrate_pair(const FoundViews& f, const CalibrationOptions& o, StereoCalibration& c) {
-    std::vector<cv::Point3f> board;
-    for (int i = 0; i < o.board.rows; ++i)
-        for (int j = 0; j < o.board.columns; ++j)
-            board.emplace_back(static_cast<float>(j * o.board.square_mm), static_cast<float>(i * o.board.square_mm), 0.0f);
-    const std::vector<std::vector<cv::Point3f>> object(f.left.size(), board);
+    const ObjectPoints object = board_points(o.board, f.left.size());
     cv::Mat k1 = cv::initCameraMatrix2D(object, f.left, f.size, 0);
     cv::Mat k2 = cv::initCameraMatrix2D(object, f.right, f.size, 0);
     cv::Mat d1, d2, r, t, e, fm, per_view;
@@ -226,6 +242,9 @@ CalibrationRun calibrate_stereo(const std::vector<std::string>& left_files, cons
     calibrate_pair(found, options, c);
     c.validate("calibration");
     run.quality = judge(found, c);
+    const ObjectPoints object = board_points(options.board, found.left.size());
+    run.quality.rms_left_alone_px = rms_alone(object, found.left, found.size);
+    run.quality.rms_right_alone_px = rms_alone(object, found.right, found.size);
     run.coverage = coverage_picture(found, options.board.columns);
     return run;
 }

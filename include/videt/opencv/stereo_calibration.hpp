@@ -28,6 +28,9 @@ struct CalibrationQuality {
     double coverage_left = 0.0, coverage_right = 0.0;  // share of a 8 x 6 grid of cells with a corner
     std::vector<std::string> sides_missed;             // image borders no corner came near (left image)
     std::vector<std::string> warnings;                 // one line each: few views, centre only, large error
+    // Each camera calibrated alone (calibrateCamera, the same model, its own focal length): a
+    // camera much worse than the other is the one to look at (focus, a dirty lens, motion).
+    double rms_left_alone_px = 0.0, rms_right_alone_px = 0.0;
 };
 
 struct CalibrationRun {
