@@ -198,6 +198,8 @@ TEST(Rectify, TheCalibrationFileRoundTripsAndItsErrorsNameTheFileAndKey) {
     expect_refused(dir, with([](J& j) { j["format"] = "something-else"; }), "format: not a videt stereo calibration");
     expect_refused(dir, with([](J& j) { j.erase("image_width"); }), "image_width: missing");
     expect_refused(dir, with([](J& j) { j["image_width"] = 0; }), "image_width: must be in [2, 16384]");
+    expect_refused(dir, with([](J& j) { j["image_width"] = 16384, j["image_height"] = 16384; }),
+                   "image_width: 16384x16384 px is more than the stereo matcher takes");
     std::string overflow = with([](J& j) { j["left"]["distortion"][0] = 12345.5; });
     overflow.replace(overflow.find("12345.5"), 7, "1e999");
     expect_refused(dir, overflow, "left.distortion[0]: number overflow");

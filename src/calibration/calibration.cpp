@@ -7,6 +7,7 @@
 #include "core/json_file.hpp"
 #include "image/atomic_file.hpp"
 #include "videt/error.hpp"
+#include "videt/stereo/params.hpp"
 
 namespace videt::calibration {
 namespace {
@@ -98,6 +99,10 @@ void StereoCalibration::validate(const std::string& what) const {
     auto fail = [&](const std::string& key, const std::string& problem) { throw Error(what + ": " + key + ": " + problem); };
     if (image_width < 2 || image_height < 2 || image_width > kMaxCalibrationSide || image_height > kMaxCalibrationSide)
         fail("image_width", "an image size of " + std::to_string(image_width) + "x" + std::to_string(image_height) + " px");
+    if (std::int64_t{image_width} * image_height > stereo::kMaxStereoPixels)  // the maps it would need: 16 bytes a pixel
+        fail("image_width", std::to_string(image_width) + "x" + std::to_string(image_height) +
+                                " px is more than the stereo matcher takes (" + std::to_string(stereo::kMaxStereoPixels) +
+                                " pixels a view)");
     const std::pair<const char*, const CameraModel*> cams[] = {{"left", &left}, {"right", &right}};
     for (const auto& [name, cam] : cams) {
         if (!all_finite(cam->camera_matrix.data(), 9) || !all_finite(cam->distortion.data(), 8))
