@@ -37,6 +37,39 @@ struct OpsAvx2 {
     static V eq(V a, V b) { return _mm256_cmpeq_epi16(a, b); }
     static V or_(V a, V b) { return _mm256_or_si256(a, b); }
     static V xor_(V a, V b) { return _mm256_xor_si256(a, b); }
+    // The sub-pixel neighbours of the left winners of pixels [x0, x1) (plane_kernels.inc), 8 at
+    // a time: each neighbour by a gather of 32-bit words at 2-byte steps (hence the planes' slack
+    // past their end), only where the winner has both.
+    static constexpr bool gathers_neighbours = true;
+    VIDET_MCA_NOINLINE static void neighbours(const PlaneWinners& j, int x0, int x1) {
+        const __m256i min_d = _mm256_set1_epi32(j.min_disparity);
+        const __m256i last_k = _mm256_set1_epi32(j.disparity_count - 1);
+        const __m256i stride = _mm256_set1_epi32(static_cast<int>(j.plane_stride));
+        const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        const __m256i none = _mm256_set1_epi32(0x7FFF);  // kNoNeighbourCost, biased
+        const __m256i low16 = _mm256_set1_epi32(0xFFFF);
+        const __m128i bias = _mm_set1_epi16(kBiasedZero);
+        const int* const words = reinterpret_cast<const int*>(j.planes);
+        int x = x0;
+        for (; x + 8 <= x1; x += 8) {  // mca: match loop
+            const __m256i d = _mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(j.out.left_d + x)));
+            const __m256i xs = _mm256_add_epi32(_mm256_set1_epi32(x), lane);
+            const __m256i k = _mm256_sub_epi32(d, min_d);  // < 0 where there is no winner
+            const __m256i last = _mm256_min_epi32(last_k, _mm256_sub_epi32(xs, min_d));
+            const __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(k, _mm256_setzero_si256()), _mm256_cmpgt_epi32(last, k));
+            const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(k, stride), xs);
+            const __m256i before = _mm256_mask_i32gather_epi32(none, words, _mm256_sub_epi32(at, stride), inside, 2);
+            const __m256i after = _mm256_mask_i32gather_epi32(none, words, _mm256_add_epi32(at, stride), inside, 2);
+            // Low 16 bits of each word, packed in order, unbiased.
+            auto pack = [&](__m256i v) {
+                const __m256i p = _mm256_permute4x64_epi64(_mm256_packus_epi32(_mm256_and_si256(v, low16), _mm256_setzero_si256()), 0x08);
+                return _mm_xor_si128(_mm256_castsi256_si128(p), bias);
+            };
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(j.out.cost_before + x), pack(before));
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(j.out.cost_after + x), pack(after));
+        }
+        winner_neighbours(j, x, x1);
+    }
     // Where c < best: best = c and best_k1 = k1 (k1 grows plane by plane, so the max keeps it).
     static void improve(V c, V k1, V& best, V& best_k1) {
         const V smaller = _mm256_cmpgt_epi16(best, c);

@@ -11,6 +11,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "videt/stereo/subpixel.hpp"
 
@@ -261,6 +262,18 @@ VIDET_MCA_INLINE void winner_neighbours(const PlaneWinners& j, int x0, int x1) {
     }
 }
 
+template <class Ops, class = void>
+struct GathersNeighbours : std::false_type {};
+template <class Ops>
+struct GathersNeighbours<Ops, std::void_t<decltype(Ops::gathers_neighbours)>> : std::bool_constant<Ops::gathers_neighbours> {};
+
+// winner_neighbours, or the level's vector version of it where it has one.
+template <class Ops>
+void neighbours_of(const PlaneWinners& j, int x0, int x1) {
+    if constexpr (GathersNeighbours<Ops>::value) Ops::neighbours(j, x0, x1);
+    else winner_neighbours(j, x0, x1);
+}
+
 // Right winners of B vectors of right pixels from xr0: right pixel xr's smallest plane k of
 // smallest cost at left pixel xr + min_d + k, over the planes whose pixel is inside the row.
 template <class Ops, int B, bool Border>
@@ -299,7 +312,7 @@ void plane_winners_simd(const PlaneWinners& j) {
     const int clear_from = min_d + count - 1, right_end = width - min_d;
     for (int x0 = 0; x0 < width; x0 += B * L)
         if (x0 < clear_from) left_block<Ops, B, true>(j, x0); else left_block<Ops, B, false>(j, x0);
-    if (j.out.cost_before) winner_neighbours(j, 0, width);
+    if (j.out.cost_before) neighbours_of<Ops>(j, 0, width);
     if (!j.out.right_d) return;
     int xr0 = 0;
     for (; xr0 < right_end && xr0 + B * L - 1 + min_d + count - 1 < width; xr0 += B * L) right_block<Ops, B, false>(j, xr0);
@@ -343,7 +356,7 @@ void match_row_simd(const PlaneStep& s, const PlaneWinners* winners) {
         plane_step_range<Ops>(s, x0, n);
         for (int x = x0; x < x0 + n; x += B * L)
             if (x < clear_from) left_block<Ops, B, true>(j, x); else left_block<Ops, B, false>(j, x);
-        if (j.out.cost_before) winner_neighbours(j, x0, x0 + n);
+        if (j.out.cost_before) neighbours_of<Ops>(j, x0, x0 + n);
         if (right)  // the right blocks whose planes are all stepped, within the row
             for (; xr0 < right_end && xr0 + B * L - 1 + min_d + count - 1 < x0 + n; xr0 += B * L)
                 right_block<Ops, B, false>(j, xr0);
