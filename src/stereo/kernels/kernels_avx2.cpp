@@ -78,6 +78,66 @@ struct OpsAvx2 {
     }
 };
 
+// Indices of the set bits of each 8-bit mask, in order (the rest 0): the lanes a permute packs to
+// the front.
+struct CompressTable {
+    std::uint8_t lanes[256][8];
+    constexpr CompressTable() : lanes() {
+        for (int m = 0; m < 256; ++m) {
+            int n = 0;
+            for (int i = 0; i < 8; ++i)
+                if (m >> i & 1) lanes[m][n++] = static_cast<std::uint8_t>(i);
+        }
+    }
+};
+constexpr CompressTable kCompress{};
+
+// own_checks_row (kernels.hpp) 8 pixels at a time, without branches: the right view's winner by
+// a gather (32-bit words at 2-byte steps, hence one readable entry past the row), the reasons in
+// validate.hpp's order by blends, the accepted pixels packed to the front by a permute and
+// stored whole (the lists have 16 entries of room).
+int own_checks_row_avx2(const OwnChecksRow& j) {
+    using videt::stereo::Rejection;
+    using videt::stereo::to_byte;
+    const int width = j.width;
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i zero = _mm256_setzero_si256();
+    const __m256i tolerance = _mm256_set1_epi32(j.tolerance);
+    const __m256i border_reason = _mm256_set1_epi32(to_byte(Rejection::border));
+    const __m256i texture_reason = _mm256_set1_epi32(to_byte(Rejection::texture));
+    const __m256i left_right_reason = _mm256_set1_epi32(to_byte(Rejection::left_right));
+    const int* const right_words = reinterpret_cast<const int*>(j.right_d);
+    int n = 0, x = 0;
+    for (; x + 8 <= width; x += 8) {
+        const __m256i d = _mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(j.disparity + x)));
+        const __m256i xs = _mm256_add_epi32(_mm256_set1_epi32(x), lane);
+        const __m256i border = _mm256_cmpgt_epi32(zero, d);
+        __m256i textureless = zero, inconsistent = zero;
+        if (j.texture_ok)
+            textureless = _mm256_cmpeq_epi32(
+                _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(j.texture_ok + x))), zero);
+        if (j.right_d) {
+            const __m256i xr = _mm256_sub_epi32(xs, _mm256_andnot_si256(border, d));  // x - d, or x
+            const __m256i words = _mm256_i32gather_epi32(right_words, xr, 2);
+            const __m256i dr = _mm256_srai_epi32(_mm256_slli_epi32(words, 16), 16);
+            inconsistent = _mm256_or_si256(_mm256_cmpgt_epi32(zero, dr),
+                                           _mm256_cmpgt_epi32(_mm256_abs_epi32(_mm256_sub_epi32(dr, d)), tolerance));
+        }
+        __m256i r = _mm256_and_si256(inconsistent, left_right_reason);
+        r = _mm256_blendv_epi8(r, texture_reason, textureless);
+        r = _mm256_blendv_epi8(r, border_reason, border);
+        const __m128i r16 = _mm_packs_epi32(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(j.reason + x), _mm_packus_epi16(r16, r16));
+        const int accepted = ~_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(border, _mm256_or_si256(textureless, inconsistent)))) & 0xFF;
+        const __m256i pick = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kCompress.lanes[accepted])));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.accepted + n), _mm256_permutevar8x32_epi32(xs, pick));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.accepted_xr + n),
+                            _mm256_permutevar8x32_epi32(_mm256_sub_epi32(xs, d), pick));
+        n += __builtin_popcount(static_cast<unsigned>(accepted));
+    }
+    return own_checks_from(j, x, n);  // the last pixels as the reference does them
+}
+
 // Signed 16-bit min/max for the median network.
 struct MedianOpsAvx2 {
     using V = __m256i;
@@ -95,7 +155,7 @@ struct MedianOpsAvx2 {
 const Kernels& avx2_kernels() {
     static const Kernels k{SimdLevel::avx2, match_row_simd<OpsAvx2>, plane_winners_simd<OpsAvx2>, 0, nullptr, nullptr, nullptr, box_row_step_impl, preprocess_row_impl,
                            median3_row_impl,
-                           median_taps_impl<MedianOpsAvx2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl};
+                           median_taps_impl<MedianOpsAvx2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_avx2};
     return k;
 }
 
