@@ -71,6 +71,7 @@ void print_summary(const pipeline::PipelineMetrics& m) {
     std::printf(
         "videt run: %s, %s clock, %.1f s (%s)\n"
         "  stereo: %lld frames, %.1f fps, %lld dropped, VSA %.1f ms mean (p95 %.1f), relief %.1f ms mean\n"
+        "  per frame besides: the source %.2f ms mean (p95 %.2f), after the relief %.2f ms mean\n"
         "  latency capture -> relief in the haptic loop: p50 %.1f ms, p95 %.1f ms, max %.1f ms\n"
         "  haptic loop: %.1f Hz, period deviation p99 %.3f ms (max %.3f), %lld overruns > 1 ms (%lld the machine's, "
         "%lld its own), SCHED_FIFO %s\n"
@@ -78,6 +79,7 @@ void print_summary(const pipeline::PipelineMetrics& m) {
         "  tensions measured %.2f..%.2f N, true %.2f..%.2f N (limits %.2f..%.2f), %lld safety trips\n",
         m.source.c_str(), m.clock.c_str(), m.seconds, m.end_reason.c_str(), static_cast<long long>(m.frames),
         m.stereo_fps, static_cast<long long>(m.dropped_frames), m.stereo_ms_mean, m.stereo_ms_p95, m.relief_ms_mean,
+        m.source_ms_mean, m.source_ms_p95, m.after_relief_ms_mean,
         m.latency_ms_p50, m.latency_ms_p95, m.latency_ms_max, m.haptic_rate_hz, m.haptic_period_p99_dev_ms,
         m.haptic_period_max_dev_ms, static_cast<long long>(m.haptic_overruns_over_1ms),
         static_cast<long long>(m.haptic_overruns_host), static_cast<long long>(m.haptic_overruns_own),

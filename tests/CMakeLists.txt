@@ -123,6 +123,7 @@ videt_test(test_haptic_session)
 
 # Real-time pipeline: sources, synthetic scene, latest-value publication.
 videt_test(test_synthetic_scene)
+videt_test(test_gray_level)
 videt_test(test_pipeline_sources)
 videt_test(test_pipeline_dynamic CPU_SLOTS 1)
 videt_test(test_haptic_loop)

@@ -20,6 +20,12 @@ double FixedHistogram::quantile(double q) const {
     return max_;
 }
 
+void SourceCost::fill(PipelineMetrics& m) const {
+    m.source_ms_mean = ms.mean();
+    m.source_ms_p95 = ms.quantile(0.95);
+    m.source_ms_max = ms.max();
+}
+
 std::string PipelineMetrics::to_json(int indent) const {
     nlohmann::json j = {
         {"source", source},
@@ -40,6 +46,11 @@ std::string PipelineMetrics::to_json(int indent) const {
         {"stereo_ms_max", stereo_ms_max},
         {"relief_ms_mean", relief_ms_mean},
         {"relief_ms_max", relief_ms_max},
+        {"source_ms_mean", source_ms_mean},
+        {"source_ms_p95", source_ms_p95},
+        {"source_ms_max", source_ms_max},
+        {"after_relief_ms_mean", after_relief_ms_mean},
+        {"after_relief_ms_max", after_relief_ms_max},
         {"latency_samples", latency_samples},
         {"latency_ms_p50", latency_ms_p50},
         {"latency_ms_p95", latency_ms_p95},

@@ -93,6 +93,7 @@ PipelineResult run_simulated(StereoSource& source, const PipelineOptions& o, Pip
     HapticSide haptic(o, reliefs, path, total_ticks);
     VideoSide video(o, source.width(), source.height(), reliefs, recorder, 0.0);
     FrameSlot frame;
+    SourceCost source_cost;  // measured on the machine's clock, whatever the run's
     const double frame_period = 1.0 / source.frame_rate_hz();
     double next_frame_s = 0.0;
     m.end_reason = "time";
@@ -103,10 +104,12 @@ PipelineResult run_simulated(StereoSource& source, const PipelineOptions& o, Pip
             // Frame k is captured at k / rate; its relief is in place for the first tick at or after.
             const double t = static_cast<double>(k) * period;
             while (next_frame_s <= t + 1e-9) {
+                const double asked_s = clock_now_s();
                 if (!source.next(frame.frame)) {
                     m.end_reason = "source_ended";
                     break;
                 }
+                source_cost.ms.add((clock_now_s() - asked_s) * 1e3);
                 frame.capture_s = next_frame_s;
                 ++m.frames_captured;
                 video.process(frame);
@@ -123,6 +126,7 @@ PipelineResult run_simulated(StereoSource& source, const PipelineOptions& o, Pip
         m.error = e.what();
     }
     m.seconds = static_cast<double>(k) * period;
+    source_cost.fill(m);
     m.haptic_rate_hz = o.device.control_rate_hz;
     fill_metrics(m, haptic, video);
     m.trace_rows = m.haptic_ticks;

@@ -24,6 +24,7 @@ struct Shared {
     std::atomic<std::uint64_t> frame_sequence{0};
     std::atomic<bool> stop_video{false}, stop_haptic{false}, capture_done{false}, video_done{false};
     std::atomic<std::int64_t> captured{0}, dropped{0}, ring_dropped{0};
+    SourceCost source_cost;  // the capture thread's; read once it has ended
     std::mutex error_mutex;
     std::string error;
 
@@ -55,8 +56,10 @@ void capture_loop(StereoSource& source, Shared& s) {
                 if (clock.now_s() < due) clock.sleep_until_s(due);
             }
             FrameSlot& slot = s.frames.write_slot();
+            const double asked_s = clock.now_s();
             if (!source.next(slot.frame)) break;
             slot.capture_s = clock.now_s();
+            s.source_cost.ms.add((slot.capture_s - asked_s) * 1e3);
             if (k == 0) start = slot.capture_s;
             if (s.frames.publish()) s.dropped.fetch_add(1);
             s.captured.fetch_add(1);
@@ -258,6 +261,7 @@ PipelineResult run_real_time(StereoSource& source, const PipelineOptions& o, Pip
     m.seconds = end - origin;
     m.frames_captured = s.captured.load();
     m.dropped_frames = s.dropped.load();
+    s.source_cost.fill(m);
     fill_loop_metrics(m, loop_result);
     m.trace_rows = monitor.trace_rows();
     m.trace_rows_dropped = s.ring_dropped.load();

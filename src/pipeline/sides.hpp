@@ -65,6 +65,7 @@ private:
     std::int64_t frames_ = 0, reliefs_unused_ = 0, scored_ = 0;
     std::vector<double> stereo_ms_;
     double relief_ms_sum_ = 0.0, relief_ms_max_ = 0.0, bad_sum_ = 0.0;
+    double after_relief_ms_sum_ = 0.0, after_relief_ms_max_ = 0.0;
     double first_capture_s_ = 0.0, last_capture_s_ = 0.0;
     std::atomic<std::int64_t> frames_shared_{0};  // frames_, for other threads
 };

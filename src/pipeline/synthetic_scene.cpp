@@ -6,6 +6,7 @@
 #include <random>
 #include <utility>
 
+#include "core/gray_level.hpp"
 #include "core/hash.hpp"
 #include "videt/error.hpp"
 
@@ -131,17 +132,27 @@ const float* SceneRenderer::tile(std::uint32_t seed) {
 
 namespace {
 
-// Bilinear sample of a periodic tile at (u, v), px.
-inline float sample(const float* tile, double u, double v) {
-    const double fu = std::floor(u), fv = std::floor(v);
-    const int iu = static_cast<int>(fu) & (kTile - 1), iv = static_cast<int>(fv) & (kTile - 1);
-    const int iu1 = (iu + 1) & (kTile - 1), iv1 = (iv + 1) & (kTile - 1);
-    const float tu = static_cast<float>(u - fu), tv = static_cast<float>(v - fv);
+// Bilinear samples of a periodic tile along a row: out[x] = the sample at (x + shift - origin, v),
+// px, for x in [x0, x1]. The row's tile rows and vertical weight are taken once; each pixel's
+// arithmetic is the single sample's (the same values, bit for bit).
+inline void sample_row(const float* tile, double shift, double origin, double v, int x0, int x1, float* out) {
+    const double fv = std::floor(v);
+    const int iv = static_cast<int>(fv) & (kTile - 1), iv1 = (iv + 1) & (kTile - 1);
+    const float tv = static_cast<float>(v - fv);
     const float* r0 = tile + static_cast<std::size_t>(iv) * kTile;
     const float* r1 = tile + static_cast<std::size_t>(iv1) * kTile;
-    const float top = r0[iu] + (r0[iu1] - r0[iu]) * tu;
-    const float bottom = r1[iu] + (r1[iu1] - r1[iu]) * tu;
-    return top + (bottom - top) * tv;
+    for (int x = x0; x <= x1; ++x) {
+        const double u = x + shift - origin;
+        // floor(u) by truncation (|u| is far below 2^62 here), one step down for negatives.
+        auto whole = static_cast<std::int64_t>(u);
+        whole -= static_cast<double>(whole) > u;
+        const double fu = static_cast<double>(whole);
+        const int iu = static_cast<int>(whole) & (kTile - 1), iu1 = (iu + 1) & (kTile - 1);
+        const float tu = static_cast<float>(u - fu);
+        const float top = r0[iu] + (r0[iu1] - r0[iu]) * tu;
+        const float bottom = r1[iu] + (r1[iu1] - r1[iu]) * tu;
+        out[x] = top + (bottom - top) * tv;
+    }
 }
 
 }  // namespace
@@ -183,7 +194,7 @@ void SceneRenderer::render(const SyntheticScene& scene, std::int64_t frame_index
             // Background.
             std::vector<float>& value = row_;
             const double shift_bg = view ? d_bg : 0.0;
-            for (int x = 0; x < w; ++x) value[x] = sample(bg_tile, x + shift_bg, y);
+            sample_row(bg_tile, shift_bg, 0.0, y, 0, w - 1, value.data());
             if (view == 0)
                 for (int x = 0; x < w; ++x) gt[x] = static_cast<float>(d_bg);
             for (int k : order_) {
@@ -199,7 +210,7 @@ void SceneRenderer::render(const SyntheticScene& scene, std::int64_t frame_index
                 if (x1 < x0) continue;
                 const float* tex = tile(s.texture_seed);
                 const double v = y - s.center_y_px;
-                for (int x = x0; x <= x1; ++x) value[x] = sample(tex, x + shift - s.center_x_px, v);
+                sample_row(tex, shift, s.center_x_px, v, x0, x1, value.data());
                 if (view == 0)
                     for (int x = x0; x <= x1; ++x) gt[x] = static_cast<float>(s.disparity_px);
             }
@@ -208,7 +219,7 @@ void SceneRenderer::render(const SyntheticScene& scene, std::int64_t frame_index
             for (int x = 0; x < w; ++x) {
                 float g = value[x];
                 if (noise_gain > 0) g += noise_gain * noise_[mix(row_seed + static_cast<std::uint32_t>(x)) & (kNoiseTable - 1)];
-                px[x] = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
+                px[x] = detail::gray_level(g);
             }
         }
     }

@@ -93,6 +93,9 @@ void VideoSide::process(const FrameSlot& f) {
         if (record_every_ > 0 && f.frame.index % record_every_ == 0) recorder_->disparity(f.frame.index, result_.disparity);
         recorder_->frame_row(f.frame.index, f.frame.source_time_s, f.capture_s - origin_s_, stereo_ms, relief_ms, bad);
     }
+    const double after_ms = (clock_now_s() - t2) * 1e3;
+    after_relief_ms_sum_ += after_ms;
+    after_relief_ms_max_ = std::max(after_relief_ms_max_, after_ms);
 }
 
 void VideoSide::fill(PipelineMetrics& m) const {
@@ -113,6 +116,8 @@ void VideoSide::fill(PipelineMetrics& m) const {
     }
     m.relief_ms_mean = frames_ ? relief_ms_sum_ / frames_ : 0.0;
     m.relief_ms_max = relief_ms_max_;
+    m.after_relief_ms_mean = frames_ ? after_relief_ms_sum_ / frames_ : 0.0;
+    m.after_relief_ms_max = after_relief_ms_max_;
     m.frames_scored = scored_;
     m.bad_1px_share_mean = scored_ ? bad_sum_ / scored_ : 0.0;
 }

@@ -36,6 +36,15 @@ private:
     double max_ = 0.0;
 };
 
+struct PipelineMetrics;
+
+// The time a source takes to give its next frame, in 0.05 ms bins up to 200 ms (the capture loop's,
+// never allocating once made).
+struct SourceCost {
+    FixedHistogram ms{0.05, 4000};
+    void fill(PipelineMetrics& m) const;  // source_ms_*
+};
+
 struct PipelineMetrics {
     std::string source;
     std::string clock;        // "real_time" or "simulated"
@@ -52,6 +61,11 @@ struct PipelineMetrics {
     double stereo_fps = 0.0;            // sustained: (frames − 1) / time from the first frame's capture to the last's
     double stereo_ms_mean = 0.0, stereo_ms_p95 = 0.0, stereo_ms_max = 0.0;  // VSA per frame
     double relief_ms_mean = 0.0, relief_ms_max = 0.0;                        // relief rebuild per frame
+    // The rest of the live path, per frame: the source's next frame (rendering, reading or
+    // decoding, rectifying, and the copy into the frame slot; on the capture thread) and the video
+    // thread's work after the relief (publishing it, the viewer's copy, scoring, recording).
+    double source_ms_mean = 0.0, source_ms_p95 = 0.0, source_ms_max = 0.0;
+    double after_relief_ms_mean = 0.0, after_relief_ms_max = 0.0;
     // Capture → the haptic tick that first renders that frame's relief.
     std::int64_t latency_samples = 0;
     double latency_ms_p50 = 0.0, latency_ms_p95 = 0.0, latency_ms_max = 0.0;
