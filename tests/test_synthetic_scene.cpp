@@ -118,3 +118,29 @@ TEST(SyntheticSource, FramesCarryTimeAndGroundTruth) {
     EXPECT_EQ(frame.ground_truth_px.width(), 160);
     EXPECT_EQ(frame.ground_truth_px.height(), 120);
 }
+
+// The renderer keeps the rows no changed shape touches from the last frame: every frame must
+// still equal a fresh renderer's, with shapes moving up, down and sideways, changing size and
+// disparity, leaving the view and coming back.
+TEST(SceneRenderer, KeptRowsEqualAFreshRendering) {
+    SyntheticScene scene = person_scene(160, 120, 15).still;
+    scene.shapes.push_back({SyntheticShape::Kind::ellipse, 80, 20, 12, 9, 12, 91});
+    scene.shapes.push_back({SyntheticShape::Kind::rectangle, 30, 90, 10, 6, 10, 92});
+    SceneRenderer kept;
+    SyntheticFrame a, b;
+    for (int k = 0; k < 40; ++k) {
+        SyntheticShape& moving = scene.shapes[scene.shapes.size() - 2];
+        moving.center_y_px = 20 + 3.0 * k;  // down the view
+        moving.center_x_px = 80 + 7.0 * std::sin(0.4 * k);
+        moving.disparity_px = 12 + (k % 3);
+        SyntheticShape& other = scene.shapes.back();
+        other.center_y_px = k < 20 ? 90 - 4.0 * k : 140 - 2.0 * k;  // up, out of the view's top, back
+        other.half_height_px = 6 + (k % 5);
+        kept.render(scene, k, a);
+        SceneRenderer fresh;
+        fresh.render(scene, k, b);
+        ASSERT_TRUE(a.left == b.left) << "frame " << k;
+        ASSERT_TRUE(a.right == b.right) << "frame " << k;
+        ASSERT_TRUE(a.disparity == b.disparity) << "frame " << k;
+    }
+}

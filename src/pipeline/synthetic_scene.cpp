@@ -157,6 +157,68 @@ inline void sample_row(const float* tile, double shift, double origin, double v,
 
 }  // namespace
 
+namespace {
+bool same_shape(const SyntheticShape& a, const SyntheticShape& b) {
+    return a.kind == b.kind && a.center_x_px == b.center_x_px && a.center_y_px == b.center_y_px &&
+           a.half_width_px == b.half_width_px && a.half_height_px == b.half_height_px &&
+           a.disparity_px == b.disparity_px && a.texture_seed == b.texture_seed;
+}
+}  // namespace
+
+void SceneRenderer::mark_changed_rows(const SyntheticScene& scene) {
+    const int h = scene.height;
+    const bool same_frame = cache_valid_ && cached_.width == scene.width && cached_.height == h &&
+                            cached_.background_disparity_top_px == scene.background_disparity_top_px &&
+                            cached_.background_disparity_bottom_px == scene.background_disparity_bottom_px &&
+                            cached_.background_seed == scene.background_seed &&
+                            cached_.shapes.size() == scene.shapes.size();
+    row_changed_.assign(static_cast<std::size_t>(h), same_frame ? 0 : 1);
+    if (!same_frame) return;
+    // The rows a shape may touch (one more on each side than its test below lets through).
+    auto mark = [&](const SyntheticShape& s) {
+        const double top = std::floor(s.center_y_px - s.half_height_px) - 1, bottom = std::ceil(s.center_y_px + s.half_height_px) + 1;
+        if (!(bottom >= 0 && top < h)) return;
+        for (int y = static_cast<int>(std::max(0.0, top)); y <= static_cast<int>(std::min<double>(h - 1, bottom)); ++y)
+            row_changed_[static_cast<std::size_t>(y)] = 1;
+    };
+    for (std::size_t i = 0; i < scene.shapes.size(); ++i)
+        if (!same_shape(scene.shapes[i], cached_.shapes[i])) {
+            mark(cached_.shapes[i]);
+            mark(scene.shapes[i]);
+        }
+}
+
+void SceneRenderer::draw_row(const SyntheticScene& scene, int y) {
+    const int w = scene.width, h = scene.height;
+    const float* bg_tile = tile(scene.background_seed);
+    const double t = h > 1 ? double(y) / (h - 1) : 0.0;
+    const double d_bg = scene.background_disparity_top_px * (1 - t) + scene.background_disparity_bottom_px * t;
+    float* gt = truth_.row(y);
+    for (int x = 0; x < w; ++x) gt[x] = static_cast<float>(d_bg);
+    for (int view = 0; view < 2; ++view) {
+        // The row's gray values, drawn back to front.
+        float* value = gray_[view].row(y);
+        const double shift_bg = view ? d_bg : 0.0;
+        sample_row(bg_tile, shift_bg, 0.0, y, 0, w - 1, value);
+        for (int k : order_) {
+            const SyntheticShape& s = scene.shapes[k];
+            if (!(s.disparity_px > d_bg)) continue;  // behind the wall: never seen
+            const double dy = (y - s.center_y_px) / s.half_height_px;
+            if (std::fabs(dy) > 1.0) continue;
+            const double half = s.kind == SyntheticShape::Kind::ellipse ? s.half_width_px * std::sqrt(1.0 - dy * dy)
+                                                                        : s.half_width_px;
+            const double shift = view ? s.disparity_px : 0.0;
+            const int x0 = std::max(0, static_cast<int>(std::ceil(s.center_x_px - half - shift)));
+            const int x1 = std::min(w - 1, static_cast<int>(std::floor(s.center_x_px + half - shift)));
+            if (x1 < x0) continue;
+            const double v = y - s.center_y_px;
+            sample_row(tile(s.texture_seed), shift, s.center_x_px, v, x0, x1, value);
+            if (view == 0)
+                for (int x = x0; x <= x1; ++x) gt[x] = static_cast<float>(s.disparity_px);
+        }
+    }
+}
+
 void SceneRenderer::render(const SyntheticScene& scene, std::int64_t frame_index, SyntheticFrame& out) {
     const int w = scene.width, h = scene.height;
     out.left.resize(w, h);
@@ -168,7 +230,6 @@ void SceneRenderer::render(const SyntheticScene& scene, std::int64_t frame_index
         noise_.resize(kNoiseTable);
         for (float& n : noise_) n = normal(rng);
     }
-    row_.resize(static_cast<std::size_t>(w));
     const std::size_t n_shapes = scene.shapes.size();
     order_.resize(n_shapes);
     for (std::size_t i = 0; i < n_shapes; ++i) order_[i] = static_cast<int>(i);
@@ -178,42 +239,30 @@ void SceneRenderer::render(const SyntheticScene& scene, std::int64_t frame_index
         const double da = scene.shapes[a].disparity_px, db = scene.shapes[b].disparity_px;
         return da != db ? da < db : a > b;
     });
-    const float* bg_tile = tile(scene.background_seed);
     // Tiles for every shape first (the vector may grow), then pointers.
+    tile(scene.background_seed);
     for (const SyntheticShape& s : scene.shapes) tile(s.texture_seed);
+    // The noise-free rows are drawn again only where a shape moved (or everything changed): a
+    // row no changed shape touches draws the same values, so the last frame's are kept.
+    mark_changed_rows(scene);
+    for (auto* image : {&gray_[0], &gray_[1], &truth_}) image->resize(w, h);
+    for (int y = 0; y < h; ++y)
+        if (row_changed_[static_cast<std::size_t>(y)]) draw_row(scene, y);
+    cached_.width = w;
+    cached_.height = h;
+    cached_.background_disparity_top_px = scene.background_disparity_top_px;
+    cached_.background_disparity_bottom_px = scene.background_disparity_bottom_px;
+    cached_.background_seed = scene.background_seed;
+    cached_.shapes.assign(scene.shapes.begin(), scene.shapes.end());
+    cache_valid_ = true;
+    // Every frame's own sensor noise, then quantisation.
     const float noise_gain = static_cast<float>(scene.noise_gray_levels);
     const std::uint32_t frame_seed = mix(scene.noise_seed * 0x9E3779B9u ^ static_cast<std::uint32_t>(frame_index));
-    for (int view = 0; view < 2; ++view) {
-        ImageU8& image = view ? out.right : out.left;
-        for (int y = 0; y < h; ++y) {
-            const double t = h > 1 ? double(y) / (h - 1) : 0.0;
-            const double d_bg = scene.background_disparity_top_px * (1 - t) + scene.background_disparity_bottom_px * t;
-            // The row's gray values, drawn back to front, then noise and quantisation.
-            float* gt = out.disparity.row(y);
-            std::uint8_t* px = image.row(y);
-            // Background.
-            std::vector<float>& value = row_;
-            const double shift_bg = view ? d_bg : 0.0;
-            sample_row(bg_tile, shift_bg, 0.0, y, 0, w - 1, value.data());
-            if (view == 0)
-                for (int x = 0; x < w; ++x) gt[x] = static_cast<float>(d_bg);
-            for (int k : order_) {
-                const SyntheticShape& s = scene.shapes[k];
-                if (!(s.disparity_px > d_bg)) continue;  // behind the wall: never seen
-                const double dy = (y - s.center_y_px) / s.half_height_px;
-                if (std::fabs(dy) > 1.0) continue;
-                const double half = s.kind == SyntheticShape::Kind::ellipse ? s.half_width_px * std::sqrt(1.0 - dy * dy)
-                                                                            : s.half_width_px;
-                const double shift = view ? s.disparity_px : 0.0;
-                const int x0 = std::max(0, static_cast<int>(std::ceil(s.center_x_px - half - shift)));
-                const int x1 = std::min(w - 1, static_cast<int>(std::floor(s.center_x_px + half - shift)));
-                if (x1 < x0) continue;
-                const float* tex = tile(s.texture_seed);
-                const double v = y - s.center_y_px;
-                sample_row(tex, shift, s.center_x_px, v, x0, x1, value.data());
-                if (view == 0)
-                    for (int x = x0; x <= x1; ++x) gt[x] = static_cast<float>(s.disparity_px);
-            }
+    for (int y = 0; y < h; ++y) {
+        std::copy(truth_.row(y), truth_.row(y) + w, out.disparity.row(y));
+        for (int view = 0; view < 2; ++view) {
+            const float* value = gray_[view].row(y);
+            std::uint8_t* px = (view ? out.right : out.left).row(y);
             const std::uint32_t row_seed = frame_seed ^ (static_cast<std::uint32_t>(y) * 0x85EBCA6Bu) ^
                                            (static_cast<std::uint32_t>(view) * 0xC2B2AE35u);
             for (int x = 0; x < w; ++x) {

@@ -62,10 +62,17 @@ private:
         std::vector<float> values;  // kTile × kTile gray levels
     };
     const float* tile(std::uint32_t seed);
+    void mark_changed_rows(const SyntheticScene& scene);  // row_changed_: rows to draw again
+    void draw_row(const SyntheticScene& scene, int y);    // gray_ and truth_ of row y
     std::vector<Tile> tiles_;
     std::vector<float> noise_;          // a table of N(0, 1) samples, indexed by pixel and frame
     std::vector<int> order_;            // shapes sorted farthest first
-    std::vector<float> row_;            // gray values of the row being drawn
+    // The last frame's noise-free gray values of each view and its ground truth, kept for the
+    // rows no moving shape touches, and the scene they were drawn from.
+    ImageF32 gray_[2], truth_;
+    SyntheticScene cached_;
+    bool cache_valid_ = false;
+    std::vector<std::uint8_t> row_changed_;
 };
 
 // StereoSource of a DynamicScene, frame k at time k / rate. Frames carry the ground truth.
