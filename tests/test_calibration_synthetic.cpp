@@ -185,7 +185,9 @@ TEST(CalibrationSynthetic, CalibrateRecoversTheFocalLengthAndBaselineWithinHalfA
     EXPECT_NEAR(j["focal_px"].get<double>(), c.focal_px(), 1e-9);
 }
 
-TEST(CalibrationSynthetic, VsaOnTheRectifiedRawPairIsWithinOnePointOfThePairRenderedRectified) {
+// One calibration, one raw pair and one rendered-rectified truth for both checks (each costs
+// 30-60 s under the sanitizers).
+TEST(CalibrationSynthetic, TheRawPairRectifiedMatchesLikeThePairRenderedRectifiedAndGivesTheWallsDepthWithinOnePercent) {
     const ScratchDir scratch;
     const fs::path& dir = scratch.path();
     ASSERT_FALSE(calibrate(dir).is_null());
@@ -195,8 +197,9 @@ TEST(CalibrationSynthetic, VsaOnTheRectifiedRawPairIsWithinOnePointOfThePairRend
     write_png(scratch / "rect_left.png", truth.left);
     write_png(scratch / "rect_right.png", truth.right);
 
+    // VSA after rectification: within 1 point of bad > 1 px of the pair rendered rectified.
     CliResult r = run_cli("stereo " + scratch / "raw_left.png" + " " + scratch / "raw_right.png" + " --calibration " +
-                              scratch / "calib.json" + " -o " + scratch / "raw.pfm",
+                              scratch / "calib.json" + " -o " + scratch / "raw.pfm" + " --depth " + scratch / "z.pfm",
                           dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     r = run_cli("stereo " + scratch / "rect_left.png" + " " + scratch / "rect_right.png" + " -o " + scratch / "rect.pfm", dir);
@@ -210,23 +213,12 @@ TEST(CalibrationSynthetic, VsaOnTheRectifiedRawPairIsWithinOnePointOfThePairRend
     r = run_cli("stereo " + scratch / "raw_left.png" + " " + scratch / "raw_right.png" + " -o " + scratch / "unrect.pfm", dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_GT(bad_1px_percent(read_pfm(scratch / "unrect.pfm"), truth.disparity), bad_rect + 10.0);
-}
 
-TEST(CalibrationSynthetic, MetricDepthOfAWallAtAKnownDistanceIsWithinOnePercent) {
-    const ScratchDir scratch;
-    const fs::path& dir = scratch.path();
-    ASSERT_FALSE(calibrate(dir).is_null());
-    const calibration::StereoCalibration c = calibration::read_calibration(scratch / "calib.json");
-    write_raw_scene(dir);
-    const CliResult r = run_cli("stereo " + scratch / "raw_left.png" + " " + scratch / "raw_right.png" + " --calibration " +
-                                    scratch / "calib.json" + " -o " + scratch / "d.pfm" + " --depth " + scratch / "z.pfm",
-                                dir);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // Metric depth (Z = f B / d) of the back wall, beyond the columns the left view alone sees.
     const ImageF32 depth = read_pfm(scratch / "z.pfm");
-    const RectifiedTruth truth = render_rectified(c);
     std::vector<float> wall;
     for (int y = 0; y < kHeight; ++y)
-        for (int x = 80; x < kWidth; ++x)  // beyond the columns the left view alone sees
+        for (int x = 80; x < kWidth; ++x)
             if (truth.wall(x, y) == 1.0f && std::isfinite(depth(x, y))) wall.push_back(depth(x, y));
     ASSERT_GT(wall.size(), 30000u);
     std::nth_element(wall.begin(), wall.begin() + wall.size() / 2, wall.end());
