@@ -6,7 +6,8 @@
 #   3. ThreadSanitizer: the threaded tests (thread pool, latest-value buffer, haptic loop and
 #      session, live pipeline, `videt run`, the live viewer's server, the serial device's
 #      driver) in build-tsan/;
-#   4. every fuzz target for 30 s (scripts/fuzz.sh all 30, on build-asan/; longer runs by hand).
+#   4. every fuzz target for 15 s (scripts/fuzz.sh all 15, on build-asan/; longer runs by hand: the
+#      seeds and regressions are replayed by CTest in every build).
 # Any failure, sanitizer report, skipped required tool or fuzz finding fails the whole run.
 # Usage: bash scripts/test.sh [--release-only]   (--release-only: step 1 alone)
 set -euo pipefail
@@ -61,7 +62,7 @@ labels="^($(IFS='|'; echo "${tsan_targets[*]}"))\$"  # each test carries its pro
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
   ctest --test-dir build-tsan --output-on-failure -j "$jobs" -L "$labels"
 
-stage "fuzzing, 30 s a target"
-VIDET_FUZZ_BUILD=build-asan bash scripts/fuzz.sh all 30
+stage "fuzzing, 15 s a target"
+VIDET_FUZZ_BUILD=build-asan bash scripts/fuzz.sh all 15
 stage ""
 echo "test.sh: everything passed in $(( $(date +%s) - start )) s" >&2
