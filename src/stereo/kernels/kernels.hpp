@@ -22,10 +22,12 @@
 
 namespace videt::stereo::kernels {
 
-// The cost volume of one image row is kept as disparity planes: plane k (disparity min_d + k)
-// holds the window costs of every pixel x of the row at planes[k * plane_stride + x], biased by
-// 0x8000 (cost ^ 0x8000, so that signed 16-bit min and compare order costs as unsigned on every
-// level). Pixels run across the vector lanes; no level needs a horizontal reduction or a shuffle.
+// The cost volume of one image row, in the first of two layouts (the other, disparity lanes, is
+// further below; SadRowCost takes the one the level's lane_layout_max_count says): disparity
+// planes. Plane k (disparity min_d + k) holds the window costs of every pixel x of the row at
+// planes[k * plane_stride + x], biased by 0x8000 (cost ^ 0x8000, so that signed 16-bit min and
+// compare order costs as unsigned on every level). Pixels run across the vector lanes, so the
+// winners need no horizontal reduction (docs/performance.md, "Two layouts of the cost volume").
 
 // One row step of the incremental SAD on every plane. Padded 16-bit rows: left_*[u] = L(u - r)
 // and right_*[v] = R(v - r - min_d - (count - 1)), both clamped to the image, for the rows
