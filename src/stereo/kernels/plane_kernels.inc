@@ -305,19 +305,42 @@ VIDET_MCA_INLINE void right_block(const PlaneWinners& j, int xr0) {
     }
 }
 
+// The winners of a row (kernels.hpp) as its planes are stepped: chunk(x0, n) takes the left
+// winners of pixels [x0, x0 + n) and the right winners whose planes are all done, finish() the
+// right winners left. Left blocks with a pixel x < min_d + count - 1 see the border; right pixels
+// from width - min_d have no left pixel, and right blocks whose last pixel's last plane is past
+// the row see the border.
+template <class Ops>
+class RowWinners {
+public:
+    explicit RowWinners(const PlaneWinners& j) : j_(j) {}
+    void chunk(int x0, int n) {
+        const int min_d = j_.min_disparity, count = j_.disparity_count;
+        for (int x = x0; x < x0 + n; x += kBlock)
+            if (x < min_d + count - 1) left_block<Ops, B, true>(j_, x); else left_block<Ops, B, false>(j_, x);
+        if (j_.out.cost_before) neighbours_of<Ops>(j_, x0, x0 + n);
+        if (j_.out.right_d)
+            for (; xr0_ < right_end() && xr0_ + kBlock - 1 + min_d + count - 1 < x0 + n; xr0_ += kBlock)
+                right_block<Ops, B, false>(j_, xr0_);
+    }
+    void finish() {
+        if (!j_.out.right_d) return;
+        for (; xr0_ < right_end(); xr0_ += kBlock) right_block<Ops, B, true>(j_, xr0_);
+        for (int xr = std::max(0, right_end()); xr < j_.width; ++xr) j_.out.right_d[xr] = -1;
+    }
+
+private:
+    static constexpr int B = Ops::winner_block, kBlock = B * Ops::lanes;
+    int right_end() const { return j_.width - j_.min_disparity; }
+    const PlaneWinners& j_;
+    int xr0_ = 0;  // the first right block not taken yet
+};
+
 template <class Ops>
 void plane_winners_simd(const PlaneWinners& j) {
-    constexpr int L = Ops::lanes, B = Ops::winner_block;
-    const int width = j.width, min_d = j.min_disparity, count = j.disparity_count;
-    const int clear_from = min_d + count - 1, right_end = width - min_d;
-    for (int x0 = 0; x0 < width; x0 += B * L)
-        if (x0 < clear_from) left_block<Ops, B, true>(j, x0); else left_block<Ops, B, false>(j, x0);
-    if (j.out.cost_before) neighbours_of<Ops>(j, 0, width);
-    if (!j.out.right_d) return;
-    int xr0 = 0;
-    for (; xr0 < right_end && xr0 + B * L - 1 + min_d + count - 1 < width; xr0 += B * L) right_block<Ops, B, false>(j, xr0);
-    for (; xr0 < right_end; xr0 += B * L) right_block<Ops, B, true>(j, xr0);
-    for (int xr = std::max(0, right_end); xr < width; ++xr) j.out.right_d[xr] = -1;
+    RowWinners<Ops> winners(j);
+    winners.chunk(0, j.width);
+    winners.finish();
 }
 
 // Pixels of one chunk: the planes of that many pixels take about kChunkBytes, so that the chunk's
@@ -335,35 +358,19 @@ int chunk_pixels(int count) {
 // chunk's planes stepped, then its left winners, then the right winners whose planes are all done.
 template <class Ops>
 void match_row_simd(const PlaneStep& s, const PlaneWinners* winners) {
-    constexpr int L = Ops::lanes, B = Ops::winner_block;
     const int width = s.width, count = s.disparity_count;
     const int chunk = chunk_pixels<Ops>(count);
     if (!winners) {
         for (int x0 = 0; x0 < width; x0 += chunk) plane_step_range<Ops>(s, x0, std::min(chunk, width - x0));
         return;
     }
-    const PlaneWinners& j = *winners;
-    const int min_d = j.min_disparity;
-    // Left blocks with a pixel x < min_d + count - 1 see the border. Right pixels from
-    // width - min_d have no left pixel; right blocks whose last pixel's last plane is past the
-    // row see the border.
-    const int clear_from = min_d + count - 1;
-    const int right_end = width - min_d;
-    const bool right = j.out.right_d != nullptr;
-    int xr0 = 0;
+    RowWinners<Ops> row(*winners);
     for (int x0 = 0; x0 < width; x0 += chunk) {
         const int n = std::min(chunk, width - x0);
         plane_step_range<Ops>(s, x0, n);
-        for (int x = x0; x < x0 + n; x += B * L)
-            if (x < clear_from) left_block<Ops, B, true>(j, x); else left_block<Ops, B, false>(j, x);
-        if (j.out.cost_before) neighbours_of<Ops>(j, x0, x0 + n);
-        if (right)  // the right blocks whose planes are all stepped, within the row
-            for (; xr0 < right_end && xr0 + B * L - 1 + min_d + count - 1 < x0 + n; xr0 += B * L)
-                right_block<Ops, B, false>(j, xr0);
+        row.chunk(x0, n);
     }
-    if (!right) return;
-    for (; xr0 < right_end; xr0 += B * L) right_block<Ops, B, true>(j, xr0);
-    for (int xr = std::max(0, right_end); xr < width; ++xr) j.out.right_d[xr] = -1;
+    row.finish();
 }
 
 }  // namespace
