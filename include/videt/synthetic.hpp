@@ -16,6 +16,7 @@ struct SyntheticShape {
     double half_width_px = 10, half_height_px = 10;
     double disparity_px = 20;  // larger = nearer; the nearest shape covers the others
     std::uint32_t texture_seed = 1;
+    bool operator==(const SyntheticShape&) const = default;
 };
 
 struct SyntheticScene {

@@ -157,14 +157,6 @@ inline void sample_row(const float* tile, double shift, double origin, double v,
 
 }  // namespace
 
-namespace {
-bool same_shape(const SyntheticShape& a, const SyntheticShape& b) {
-    return a.kind == b.kind && a.center_x_px == b.center_x_px && a.center_y_px == b.center_y_px &&
-           a.half_width_px == b.half_width_px && a.half_height_px == b.half_height_px &&
-           a.disparity_px == b.disparity_px && a.texture_seed == b.texture_seed;
-}
-}  // namespace
-
 void SceneRenderer::mark_changed_rows(const SyntheticScene& scene) {
     const int h = scene.height;
     const bool same_frame = cache_valid_ && cached_.width == scene.width && cached_.height == h &&
@@ -182,7 +174,7 @@ void SceneRenderer::mark_changed_rows(const SyntheticScene& scene) {
             row_changed_[static_cast<std::size_t>(y)] = 1;
     };
     for (std::size_t i = 0; i < scene.shapes.size(); ++i)
-        if (!same_shape(scene.shapes[i], cached_.shapes[i])) {
+        if (scene.shapes[i] != cached_.shapes[i]) {
             mark(cached_.shapes[i]);
             mark(scene.shapes[i]);
         }
@@ -248,12 +240,7 @@ void SceneRenderer::render(const SyntheticScene& scene, std::int64_t frame_index
     for (auto* image : {&gray_[0], &gray_[1], &truth_}) image->resize(w, h);
     for (int y = 0; y < h; ++y)
         if (row_changed_[static_cast<std::size_t>(y)]) draw_row(scene, y);
-    cached_.width = w;
-    cached_.height = h;
-    cached_.background_disparity_top_px = scene.background_disparity_top_px;
-    cached_.background_disparity_bottom_px = scene.background_disparity_bottom_px;
-    cached_.background_seed = scene.background_seed;
-    cached_.shapes.assign(scene.shapes.begin(), scene.shapes.end());
+    cached_ = scene;  // the shapes' storage is reused from the second frame on
     cache_valid_ = true;
     // Every frame's own sensor noise, then quantisation.
     const float noise_gain = static_cast<float>(scene.noise_gray_levels);
