@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <type_traits>
 
 #include "videt/error.hpp"
 
@@ -90,36 +91,27 @@ void RemapTable::apply(const ImageU8& source, ImageU8& out, const std::string& w
     out.resize(width_, height_, channels);
     const std::uint8_t* src = source.data();
     std::uint8_t* dst = out.data();
-    const std::size_t n = taps_.size();
-    if (channels == 1) {
-        // The live path (gray): 4 loads and 3 blends in 32-bit integers a pixel, no branch (the
-        // pixels outside the raw view are blacked out after). 0.51 ms a 640x480 view here, 10%
-        // less than with a test for them in the loop; a + (b − a)·w blends were 4% slower.
-        const std::size_t below = static_cast<std::size_t>(source_width_);
-        for (std::size_t i = 0; i < n; ++i) {
+    // 4 loads and 3 blends in 32-bit integers a value, no branch (the pixels outside the raw view
+    // are blacked out after): 0.51 ms a 640x480 gray view here, 10% less than with a test for
+    // them in the loop; a + (b − a)·w blends were 4% slower. `channels_of` is a constant for the
+    // gray live path, so that its loop is compiled for one channel.
+    auto remap = [&](auto channels_of) {
+        const std::size_t c = channels_of, below = static_cast<std::size_t>(source_width_) * c;
+        for (std::size_t i = 0; i < taps_.size(); ++i) {
             const Tap t = taps_[i];
-            const std::uint8_t* p = src + t.offset;
+            const std::uint8_t* p = src + static_cast<std::size_t>(t.offset) * c;
             const std::uint32_t ax = 256u - t.wx, ay = 256u - t.wy;
-            const std::uint32_t top = p[0] * ax + p[1] * t.wx;
-            const std::uint32_t bottom = p[below] * ax + p[below + 1] * t.wx;
-            dst[i] = static_cast<std::uint8_t>((top * ay + bottom * t.wy + 32768u) >> 16);
+            for (std::size_t k = 0; k < c; ++k) {
+                const std::uint32_t top = p[k] * ax + p[k + c] * t.wx;
+                const std::uint32_t bottom = p[below + k] * ax + p[below + k + c] * t.wx;
+                dst[i * c + k] = static_cast<std::uint8_t>((top * ay + bottom * t.wy + 32768u) >> 16);
+            }
         }
-        for (const std::int32_t i : outside_) dst[i] = 0;
-        return;
-    }
-    const std::size_t c = static_cast<std::size_t>(channels), below = static_cast<std::size_t>(source_width_) * c;
-    for (std::size_t i = 0; i < n; ++i) {
-        const Tap t = taps_[i];
-        const std::uint8_t* p = src + static_cast<std::size_t>(t.offset) * c;
-        const std::uint32_t ax = 256u - t.wx, ay = 256u - t.wy;
-        for (std::size_t k = 0; k < c; ++k) {
-            const std::uint32_t top = p[k] * ax + p[k + c] * t.wx;
-            const std::uint32_t bottom = p[below + k] * ax + p[below + k + c] * t.wx;
-            dst[i * c + k] = static_cast<std::uint8_t>((top * ay + bottom * t.wy + 32768u) >> 16);
-        }
-    }
-    for (const std::int32_t i : outside_)
-        for (std::size_t k = 0; k < c; ++k) dst[static_cast<std::size_t>(i) * c + k] = 0;
+        for (const std::int32_t i : outside_)
+            for (std::size_t k = 0; k < c; ++k) dst[static_cast<std::size_t>(i) * c + k] = 0;
+    };
+    if (channels == 1) remap(std::integral_constant<std::size_t, 1>{});
+    else remap(static_cast<std::size_t>(channels));
 }
 
 StereoRectifier::StereoRectifier(const StereoCalibration& c, std::string what) : what_(std::move(what)) {
