@@ -49,7 +49,7 @@ trap '[ -n "${VIDET_MCA_KEEP:-}" ] || rm -rf "$work"' EXIT
 # winners, blocks of 4 vectors of pixels a plane (kernels/simd_kernels.inc).
 levels=(
   "sse2;kernels_sse2.cpp;plane_step_chunk<.*OpsSse2, 4, true>=8;left_block<.*OpsSse2, 4, false>=32;winner_neighbours=64;right_block<.*OpsSse2, 4, false>=32"
-  "avx2;kernels_avx2.cpp;plane_step_shifts<.*OpsAvx2, 4, true>=16;left_block<.*OpsAvx2, 4, false>=64;OpsAvx2::neighbours=512;right_block<.*OpsAvx2, 4, false>=64"
+  "avx2;kernels_avx2.cpp;plane_step_groups<.*OpsAvx2, 4, true>=32;left_block<.*OpsAvx2, 4, false>=64;OpsAvx2::neighbours=512;right_block<.*OpsAvx2, 4, false>=64"
   "avx512;kernels_avx512.cpp;fused_sad_winners<2, false, true, true>=64"
 )
 cpus=(sapphirerapids icelake-server alderlake skylake znver3)

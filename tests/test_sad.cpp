@@ -17,7 +17,9 @@ protected:
 TEST_P(Sad, EveryCostEqualsTheBruteForceWindowSum) {
     struct Case { int w, h, min_d, max_d, window; };
     for (const Case c : {Case{41, 17, 0, 12, 3}, Case{23, 29, 0, 22, 9}, Case{50, 12, 5, 40, 5}, Case{19, 7, 3, 3, 15},
-                         Case{70, 9, 0, 63, 7}, Case{300, 6, 2, 161, 9}}) {
+                         Case{70, 9, 0, 63, 7}, Case{300, 6, 2, 161, 9},
+                         // an odd count in chunks of the row, a width no multiple of 8
+                         Case{333, 5, 1, 171, 9}}) {
         const ImageU8 l = test::random_image(c.w, c.h, 1u + c.w);
         const ImageU8 r = test::random_image(c.w, c.h, 2u + c.h);
         SadRowCost sad;

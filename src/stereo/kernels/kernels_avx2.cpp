@@ -26,6 +26,28 @@ struct OpsAvx2 {
         else if constexpr (m < 8) return _mm256_alignr_epi8(middle, a, 2 * m);
         else return _mm256_alignr_epi8(b, middle, 2 * (m - 8));
     }
+    // Planes k and k + 1 in a vector's two halves for the row step of the 9-column window
+    // (plane_step_groups): shift_in<m>, lanes m .. 7 of each half of a then the first m of b's,
+    // is one in-lane align, where shift<m> takes a cross-lane permute as well.
+#ifndef VIDET_AVX2_PLANE_GROUP
+#define VIDET_AVX2_PLANE_GROUP 2
+#endif
+    static constexpr int plane_group = VIDET_AVX2_PLANE_GROUP, part_lanes = 8;
+    template <int m>
+    static V shift_in(V a, V b) {
+        static_assert(m > 0 && m < 8);
+        return _mm256_alignr_epi8(b, a, 2 * m);
+    }
+    static V load_same(const std::int16_t* p) { return _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))); }
+    template <class T>
+    static V load_parts(T* const (&p)[2], int u) {
+        return _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p[0] + u))),
+                                       _mm_loadu_si128(reinterpret_cast<const __m128i*>(p[1] + u)), 1);
+    }
+    static void store_parts(std::int16_t* const (&p)[2], int u, V v) {
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(p[0] + u), _mm256_castsi256_si128(v));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(p[1] + u), _mm256_extracti128_si256(v, 1));
+    }
     static V load(const std::int16_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
     static void store(std::int16_t* p, V v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v); }
     static V set1(std::int16_t v) { return _mm256_set1_epi16(v); }
@@ -70,11 +92,11 @@ struct OpsAvx2 {
         }
         winner_neighbours(j, x, x1);
     }
-    // Where c < best: best = c and best_k1 = k1 (k1 grows plane by plane, so the max keeps it).
+    // Where c < best: best = c and best_k1 = k1.
     static void improve(V c, V k1, V& best, V& best_k1) {
         const V smaller = _mm256_cmpgt_epi16(best, c);
-        best = _mm256_min_epi16(best, c);
-        best_k1 = _mm256_max_epi16(best_k1, _mm256_and_si256(smaller, k1));
+        best = _mm256_min_epi16(c, best);
+        best_k1 = _mm256_blendv_epi8(best_k1, k1, smaller);  // k1 where c is strictly smaller
     }
 };
 

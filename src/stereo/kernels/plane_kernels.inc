@@ -173,9 +173,89 @@ VIDET_MCA_NOINLINE void plane_step_shifts(const PlaneStep& s, int x0, int n) {
     }
 }
 
+// Whether the level steps its planes G to a vector (plane_step_groups below) for radius R.
+template <class Ops, int R, class = void>
+struct StepsPlaneGroups : std::false_type {};
+template <class Ops, int R>
+struct StepsPlaneGroups<Ops, R, std::void_t<decltype(Ops::plane_group)>>
+    : std::bool_constant<(Ops::plane_group > 1 && 2 * R == Ops::part_lanes)> {};
+
+// The same row step with G = Ops::plane_group planes in each vector, one 128-bit part of
+// P = Ops::part_lanes pixels each (AVX2: planes k and k + 1 in a vector's halves), for the window
+// of P + 1 columns (AVX2: 9, the default). The window sums shift lanes within each part, one
+// in-lane align (Ops::shift_in<m>), where shifting across a whole vector takes a cross-lane
+// permute as well, and on the Intel cores both go to the one shuffle port. The left rows are the
+// same for every plane of a vector (a broadcast load), each plane's right row is read into its
+// part (an insert from memory: a load and a plain ALU operation), and each part is stored to its
+// plane. A last vector with fewer planes repeats the last plane in its other parts (the same
+// values computed and stored twice).
+//
+// The sums trail: the runs of 2, 4 and 8 columns ending at each column of vector v are summed from
+// vector v and the one before it, and the window of the P + 1 columns ending at column v·P + i is
+// pixel (v - 1)·P + i's: each iteration finishes the vector before it and carries three vectors
+// (the last differences and runs), where sums reaching ahead took three vectors of lookahead and
+// six carried. Two iterations are written out, so the carried vectors swap names instead of being
+// copied.
+template <class Ops, int R, bool Out>
+VIDET_MCA_NOINLINE void plane_step_groups(const PlaneStep& s, int x0, int n) {
+    using V = typename Ops::V;
+    constexpr int G = Ops::plane_group, P = Ops::part_lanes;
+    static_assert(2 * R == P && P == 8, "the window is P + 1 columns: runs of 2, 4, 8 and one more");
+    const int count = s.disparity_count;
+    const std::int16_t* const left_in = s.left_in + x0;
+    const std::int16_t* const left_out = Out ? s.left_out + x0 : nullptr;
+    for (int k = 0; k < count; k += G) {
+        const std::int16_t* right_in[G];
+        const std::int16_t* right_out[G];
+        std::int16_t* plane[G];
+        for (int g = 0; g < G; ++g) {
+            const int kg = std::min(k + g, count - 1);
+            right_in[g] = s.right_in + x0 + (count - 1 - kg);
+            right_out[g] = Out ? s.right_out + x0 + (count - 1 - kg) : nullptr;
+            plane[g] = reinterpret_cast<std::int16_t*>(s.planes + static_cast<std::size_t>(kg) * s.plane_stride) + x0;
+        }
+        auto delta = [&](int u) {  // the column differences of columns u .. u + P - 1 of each plane
+            V d = Ops::absdiff(Ops::load_same(left_in + u), Ops::load_parts(right_in, u));
+            if constexpr (Out) d = Ops::sub(d, Ops::absdiff(Ops::load_same(left_out + u), Ops::load_parts(right_out, u)));
+            return d;
+        };
+        // The vector of columns u: its differences and runs of 2 and 4 from the previous vector's
+        // (d, s2, s4), which it replaces, and the pixels of u - P stepped.
+        auto step = [&](int u, const V& d, const V& s2, const V& s4, V& d_new, V& s2_new, V& s4_new) {
+            d_new = delta(u);
+            s2_new = Ops::add(d_new, Ops::template shift_in<P - 1>(d, d_new));
+            s4_new = Ops::add(s2_new, Ops::template shift_in<P - 2>(s2, s2_new));
+            const V s8 = Ops::add(s4_new, Ops::template shift_in<P - 4>(s4, s4_new));
+            const V window = Ops::add(s8, d);  // + the column P before the last
+            Ops::store_parts(plane, u - P, Ops::add(Ops::load_parts(plane, u - P), window));
+        };
+        // The runs ending in the chunk's first vector, from it alone: the columns before it
+        // reach only lanes that no pixel of the chunk reads (a 2-run's lane 0, a 4-run's 0 and
+        // 1), so a chunk starts on its own, exactly, and nothing is carried between chunks.
+        const V zero = Ops::set1(0);
+        V d = delta(0);
+        V s2 = Ops::add(d, Ops::template shift_in<P - 1>(zero, d));
+        V s4 = Ops::add(s2, Ops::template shift_in<P - 2>(zero, s2));
+        // Steps at u = P .. last finish pixels 0 .. last - 1.
+        const int last = (n + P - 1) / P * P;
+        int u = P;
+        for (; u + P <= last; u += 2 * P) {  // mca: match loop
+            V d1, s2_1, s4_1;
+            step(u, d, s2, s4, d1, s2_1, s4_1);
+            step(u + P, d1, s2_1, s4_1, d, s2, s4);
+        }
+        if (u <= last) {
+            V d1, s2_1, s4_1;
+            step(u, d, s2, s4, d1, s2_1, s4_1);
+        }
+    }
+}
+
 template <class Ops, int R>
 void plane_step_for(const PlaneStep& s, int x0, int n) {
-    if constexpr (Ops::register_shifts) {
+    if constexpr (StepsPlaneGroups<Ops, R>::value) {
+        if (s.left_out) plane_step_groups<Ops, R, true>(s, x0, n); else plane_step_groups<Ops, R, false>(s, x0, n);
+    } else if constexpr (Ops::register_shifts) {
         if (s.left_out) plane_step_shifts<Ops, R, true>(s, x0, n); else plane_step_shifts<Ops, R, false>(s, x0, n);
     } else {
         if (s.left_out) plane_step_chunk<Ops, R, true>(s, x0, n); else plane_step_chunk<Ops, R, false>(s, x0, n);
