@@ -68,14 +68,15 @@ void SadRowCost::load_row(int image_row, std::int16_t* left_row, std::int16_t* r
     std::fill(right_row + lead + body, right_row + n, r[w - 1]);
 }
 
-void SadRowCost::load_lane_row(int image_row, std::uint8_t* left_row, std::uint8_t* right_row) const {
+void SadRowCost::load_lane_row(int image_row, std::uint32_t* left_row, std::uint16_t* right_row) const {
     const std::uint8_t* l = left_->row(image_row);
     const std::uint8_t* r = right_->row(image_row);
     const int w = width_, pad = radius_;
-    // left_row[u] = L(clamp(u - r))
-    std::memset(left_row, l[0], static_cast<std::size_t>(pad));
-    std::memcpy(left_row + pad, l, static_cast<std::size_t>(w));
-    std::memset(left_row + pad + w, l[w - 1], static_cast<std::size_t>(pad));
+    // left_row[u] = L(clamp(u - r)) twice: in the low and the high 16 bits
+    auto twice = [](std::uint8_t v) { return static_cast<std::uint32_t>(v) * 0x10001u; };
+    std::fill(left_row, left_row + pad, twice(l[0]));
+    for (int x = 0; x < w; ++x) left_row[pad + x] = twice(l[x]);
+    std::fill(left_row + pad + w, left_row + w + 2 * pad, twice(l[w - 1]));
     // right_row[j] = R(clamp(offset - j)): the row reversed, between its replicated ends.
     const int n = w + 2 * pad + lanes_.stride;
     const int offset = w - 1 + pad - min_d_;
@@ -83,13 +84,13 @@ void SadRowCost::load_lane_row(int image_row, std::uint8_t* left_row, std::uint8
     const int body_end = std::clamp(offset + 1, 0, n);
     int j = 0;
     for (; j < lead; ++j) right_row[j] = r[w - 1];
-    // Eight bytes at a time: right_row[j..j+7] = r[offset-j-7..offset-j] byte-reversed (a byte at
-    // a time this loop was 6% of the whole matcher's time).
+    // Eight values at a time: right_row[j..j+7] = r[offset-j-7..offset-j] reversed, by one 8-byte
+    // load and a byte swap (a byte at a time this loop was 6% of the whole matcher's time).
     for (; j + 8 <= body_end; j += 8) {
         std::uint64_t v;
         std::memcpy(&v, r + (offset - j - 7), 8);
         v = __builtin_bswap64(v);
-        std::memcpy(right_row + j, &v, 8);
+        for (int i = 0; i < 8; ++i) right_row[j + i] = static_cast<std::uint16_t>(v >> (8 * i) & 0xFF);
     }
     for (; j < body_end; ++j) right_row[j] = r[offset - j];
     for (; j < n; ++j) right_row[j] = r[0];

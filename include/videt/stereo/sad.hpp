@@ -52,7 +52,7 @@ public:
 private:
     void load_row(int image_row, std::int16_t* left_row, std::int16_t* right_row) const;
     void step(int row_in, int row_out, const WinnerRow* winners);
-    void load_lane_row(int image_row, std::uint8_t* left_row, std::uint8_t* right_row) const;
+    void load_lane_row(int image_row, std::uint32_t* left_row, std::uint16_t* right_row) const;
     void lane_step(int row_in, int row_out, bool with_cost, const WinnerRow* winners);
 
     const ImageU8* left_ = nullptr;
@@ -73,13 +73,15 @@ private:
     Aligned<std::int16_t> left_in_, right_in_, left_out_, right_out_;
     Aligned<std::uint16_t> planes_;  // disparity planes of the current row, biased (kernels.hpp)
     Aligned<std::int16_t> runs_, carry_;  // scratch of the plane step
-    // The disparity-lane layout: padded 8-bit rows entering and leaving the window (left[u] =
-    // L(u - r); right reversed, so that consecutive disparities read consecutive bytes), the
+    // The disparity-lane layout: padded rows entering and leaving the window (left[u] = L(u - r)
+    // twice in 32 bits; right reversed, so that consecutive disparities read consecutive 16-bit
+    // values: kernels.hpp, SadStep), the
     // column sums of |L - R| ((width + 2r) x stride), the window costs of the current row
     // (width x stride) and the winner kernels' scratch (2 x width).
     struct LaneBuffers {
         int stride = 0, right_offset = 0;
-        std::vector<std::uint8_t> left_in, right_in, left_out, right_out;
+        std::vector<std::uint32_t> left_in, left_out;
+        std::vector<std::uint16_t> right_in, right_out;
         std::vector<std::uint16_t> column, cost;
         std::vector<std::uint32_t> records;
     } lanes_;

@@ -85,13 +85,16 @@ struct PlaneWinners {
 //   column[u][k] += |left_in[u] - right_in[right_offset - u + k]|
 //                 - |left_out[u] - right_out[right_offset - u + k]|   (when left_out is set)
 // then, when cost is set, cost[x][k] = sum of column[u][k] for u in [x, x + 2 radius].
-// right_* rows are stored reversed so that lanes read consecutive bytes. 16-bit wrap-around
-// arithmetic; lanes past the disparity range carry values that callers ignore.
+// The rows hold gray levels 0..255: right_* in 16-bit values, stored reversed so that lanes read
+// consecutive values, left_* in 32-bit words of the value twice (v | v << 16), which a vector
+// takes by one broadcast load (a 16-bit broadcast from memory or a register costs a shuffle as
+// well). 16-bit wrap-around arithmetic; lanes past the disparity range carry values that callers
+// ignore.
 struct SadStep {
-    const std::uint8_t* left_in = nullptr;
-    const std::uint8_t* right_in = nullptr;
-    const std::uint8_t* left_out = nullptr;
-    const std::uint8_t* right_out = nullptr;
+    const std::uint32_t* left_in = nullptr;
+    const std::uint16_t* right_in = nullptr;
+    const std::uint32_t* left_out = nullptr;
+    const std::uint16_t* right_out = nullptr;
     std::uint16_t* column = nullptr;
     std::uint16_t* cost = nullptr;
     int width = 0, radius = 0, stride = 0, right_offset = 0;

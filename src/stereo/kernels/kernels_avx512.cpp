@@ -59,19 +59,9 @@ struct LaneOpsAvx512 {
     using V16 = __m512i;
     using M = __mmask32;
     static constexpr int lanes = 32;
-    static constexpr bool pair_absdiff = false;  // measured: the pairs' extra extracts make it slower here
-    static __m256i broadcast8(std::uint8_t v) { return _mm256_set1_epi8(static_cast<char>(v)); }
-    static V16 absdiff_widen(__m256i l, const std::uint8_t* r) {
-        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r));
-        return _mm512_cvtepu8_epi16(_mm256_sub_epi8(_mm256_max_epu8(l, v), _mm256_min_epu8(l, v)));
-    }
-    static __m512i broadcast_pair8(std::uint8_t v) { return _mm512_set1_epi8(static_cast<char>(v)); }
-    static void absdiff_widen_pair(__m512i l, const std::uint8_t* r, V16& lo, V16& hi) {
-        const __m512i v = _mm512_loadu_si512(r);
-        const __m512i d = _mm512_sub_epi8(_mm512_max_epu8(l, v), _mm512_min_epu8(l, v));
-        lo = _mm512_cvtepu8_epi16(_mm512_castsi512_si256(d));
-        hi = _mm512_cvtepu8_epi16(_mm512_extracti64x4_epi64(d, 1));
-    }
+    // A left value in every lane: one 32-bit broadcast load of the value twice.
+    static V16 broadcast_pair(const std::uint32_t* p) { return _mm512_set1_epi32(static_cast<int>(*p)); }
+    static V16 absdiff(V16 a, V16 b) { return _mm512_abs_epi16(_mm512_sub_epi16(a, b)); }  // values 0..255
     static V16 load(const std::uint16_t* p) { return _mm512_loadu_si512(p); }
     static void store(std::uint16_t* p, V16 v) { _mm512_storeu_si512(p, v); }
     static V16 set1(std::uint16_t v) { return _mm512_set1_epi16(static_cast<short>(v)); }
@@ -135,10 +125,10 @@ VIDET_MCA_NOINLINE void fused_sad_winners(const SadStep& s, const WinnerJob& j) 
     const int span = 2 * s.radius;
     const std::size_t stride = static_cast<std::size_t>(s.stride);
     std::uint16_t* const column = s.column;
-    const std::uint8_t* const r_in0 = s.right_in + s.right_offset;
-    const std::uint8_t* const r_out0 = s.right_out + s.right_offset;
-    const std::uint8_t* const left_in = s.left_in;
-    const std::uint8_t* const left_out = s.left_out;
+    const std::uint16_t* const r_in0 = s.right_in + s.right_offset;
+    const std::uint16_t* const r_out0 = s.right_out + s.right_offset;
+    const std::uint32_t* const left_in = s.left_in;
+    const std::uint32_t* const left_out = s.left_out;
     const int width = j.width, min_d = j.min_disparity, count = j.disparity_count;
     // Per pixel x, two 32-bit records: [2x] = lane of the left winner | its cost << 16,
     // [2x + 1] = the costs before | after it << 16; spread into the output rows after the row
@@ -166,20 +156,20 @@ VIDET_MCA_NOINLINE void fused_sad_winners(const SadStep& s, const WinnerJob& j) 
     const int emit_lane = count - 1 - 32 * (C - 1);
     const __mmask32 emit_mask = _cvtu32_mask32(1u << emit_lane);
 
-    // Column u to this row; returns its new sums.
+    // Column u to this row; returns its new sums. |L - R| in 16 bits from the 16-bit right rows
+    // and the left value broadcast by a load (kernels.hpp, SadStep): two operations a vector,
+    // where bytes took three and a widening shuffle.
     auto update = [&](int u, __m512i* fresh) {
         std::uint16_t* col = column + u * stride;
-        const std::uint8_t* r_in = r_in0 - u;
-        const std::uint8_t* r_out = r_out0 - u;
-        const __m256i l_in = _mm256_set1_epi8(static_cast<char>(left_in[u]));
-        const __m256i l_out = _mm256_set1_epi8(static_cast<char>(left_out[u]));
+        const std::uint16_t* r_in = r_in0 - u;
+        const std::uint16_t* r_out = r_out0 - u;
+        const __m512i l_in = LaneOpsAvx512::broadcast_pair(left_in + u);
+        const __m512i l_out = LaneOpsAvx512::broadcast_pair(left_out + u);
         for (int c = 0; c < C; ++c) {
-            const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r_in + 32 * c));
-            const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r_out + 32 * c));
-            const __m256i ad_in = _mm256_sub_epi8(_mm256_max_epu8(l_in, a), _mm256_min_epu8(l_in, a));
-            const __m256i ad_out = _mm256_sub_epi8(_mm256_max_epu8(l_out, b), _mm256_min_epu8(l_out, b));
+            const __m512i ad_in = LaneOpsAvx512::absdiff(l_in, _mm512_loadu_si512(r_in + 32 * c));
+            const __m512i ad_out = LaneOpsAvx512::absdiff(l_out, _mm512_loadu_si512(r_out + 32 * c));
             __m512i v = _mm512_loadu_si512(col + 32 * c);
-            v = _mm512_sub_epi16(_mm512_add_epi16(v, _mm512_cvtepu8_epi16(ad_in)), _mm512_cvtepu8_epi16(ad_out));
+            v = _mm512_sub_epi16(_mm512_add_epi16(v, ad_in), ad_out);
             _mm512_storeu_si512(col + 32 * c, v);
             fresh[c] = v;
         }

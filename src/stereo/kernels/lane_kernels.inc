@@ -1,7 +1,7 @@
-// SAD and winner-selection kernels written once over a small set of vector operations (`Ops`),
-// instantiated by kernels_sse2.cpp, kernels_avx2.cpp and kernels_avx512.cpp. Disparities run
-// across the 16-bit lanes (L lanes per vector); all arithmetic is integer, so each level gives
-// exactly the scalar reference's results.
+// SAD and winner-selection kernels of the disparity-lane layout written over a small set of
+// vector operations (`Ops`), instantiated by kernels_avx512.cpp (the level that keeps this
+// layout). Disparities run across the 16-bit lanes (L lanes per vector); all arithmetic is
+// integer, so the results are exactly the scalar reference's.
 #include <algorithm>
 #include <bit>
 #include <cstdint>
@@ -16,38 +16,18 @@ using videt::stereo::kernels::WinnerJob;
 // Adds the entering row's |L - R| to padded column u's sums and takes the leaving row's out;
 // returns nothing, the column is updated in memory (it is read again 2r + 1 columns later).
 // (Vector stores may alias anything, so the caller passes plain values, not the job.)
+// left_in / left_out: the left pixel's value twice in 32 bits (kernels.hpp, SadStep).
 template <class Ops, int Chunks>
-[[gnu::always_inline]] inline void update_column(std::uint8_t left_in, std::uint8_t left_out, int chunks,
-                                                 std::uint16_t* col, const std::uint8_t* r_in,
-                                                 const std::uint8_t* r_out, typename Ops::V16* out) {
+[[gnu::always_inline]] inline void update_column(const std::uint32_t* left_in, const std::uint32_t* left_out, int chunks,
+                                                 std::uint16_t* col, const std::uint16_t* r_in,
+                                                 const std::uint16_t* r_out, typename Ops::V16* out) {
     using V = typename Ops::V16;
     constexpr int L = Ops::lanes;
-    const auto l_in = Ops::broadcast_pair8(left_in);
-    const auto l_out = Ops::broadcast_pair8(left_out);
-    int c = 0;
-    // Two chunks per byte vector (|L - R| of 2L lanes at once) where the level gains by it.
-    for (; Ops::pair_absdiff && c + 2 <= chunks; c += 2) {
-        V in_lo, in_hi;
-        Ops::absdiff_widen_pair(l_in, r_in + c * L, in_lo, in_hi);
-        V a = Ops::add(Ops::load(col + c * L), in_lo);
-        V b = Ops::add(Ops::load(col + (c + 1) * L), in_hi);
-        if (r_out) {
-            V out_lo, out_hi;
-            Ops::absdiff_widen_pair(l_out, r_out + c * L, out_lo, out_hi);
-            a = Ops::sub(a, out_lo);
-            b = Ops::sub(b, out_hi);
-        }
-        Ops::store(col + c * L, a);
-        Ops::store(col + (c + 1) * L, b);
-        if (Chunks) {
-            out[c] = a;
-            out[c + 1] = b;
-        }
-    }
-    for (; c < chunks; ++c) {  // one chunk at a time (or an odd last chunk)
-        const auto l1 = Ops::broadcast8(left_in);
-        V v = Ops::add(Ops::load(col + c * L), Ops::absdiff_widen(l1, r_in + c * L));
-        if (r_out) v = Ops::sub(v, Ops::absdiff_widen(Ops::broadcast8(left_out), r_out + c * L));
+    const V l_in = Ops::broadcast_pair(left_in);
+    const V l_out = r_out ? Ops::broadcast_pair(left_out) : l_in;
+    for (int c = 0; c < chunks; ++c) {
+        V v = Ops::add(Ops::load(col + c * L), Ops::absdiff(l_in, Ops::load(r_in + c * L)));
+        if (r_out) v = Ops::sub(v, Ops::absdiff(l_out, Ops::load(r_out + c * L)));
         Ops::store(col + c * L, v);
         if (Chunks) out[c] = v;
     }
@@ -63,10 +43,10 @@ VIDET_MCA_NOINLINE void sad_step_n(const SadStep& s) {
     const int columns = s.width + 2 * s.radius;
     const int span = 2 * s.radius;  // cost(x) sums columns x .. x + span
     const std::size_t stride = static_cast<std::size_t>(s.stride);
-    const std::uint8_t* const r_in0 = s.right_in + s.right_offset;
-    const std::uint8_t* const r_out0 = s.right_out ? s.right_out + s.right_offset : nullptr;
+    const std::uint16_t* const r_in0 = s.right_in + s.right_offset;
+    const std::uint16_t* const r_out0 = s.right_out ? s.right_out + s.right_offset : nullptr;
     auto update = [&](int u) {
-        update_column<Ops, 0>(s.left_in[u], r_out0 ? s.left_out[u] : 0, chunks, s.column + u * stride, r_in0 - u,
+        update_column<Ops, 0>(s.left_in + u, r_out0 ? s.left_out + u : nullptr, chunks, s.column + u * stride, r_in0 - u,
                               r_out0 ? r_out0 - u : nullptr, nullptr);
     };
     if (!s.cost || columns <= span) {
@@ -256,13 +236,13 @@ VIDET_MCA_NOINLINE void sad_step_winners_n(const SadStep& s, const WinnerJob& j)
     const int span = 2 * s.radius;
     const std::size_t stride = static_cast<std::size_t>(s.stride);
     std::uint16_t* const column = s.column;
-    const std::uint8_t* const r_in0 = s.right_in + s.right_offset;
-    const std::uint8_t* const r_out0 = s.right_out ? s.right_out + s.right_offset : nullptr;
-    const std::uint8_t* const left_in = s.left_in;
-    const std::uint8_t* const left_out = s.left_out;
+    const std::uint16_t* const r_in0 = s.right_in + s.right_offset;
+    const std::uint16_t* const r_out0 = s.right_out ? s.right_out + s.right_offset : nullptr;
+    const std::uint32_t* const left_in = s.left_in;
+    const std::uint32_t* const left_out = s.left_out;
     V fresh[Chunks], cost[Chunks];
     auto update = [&](int u) {  // column u to this row; its new sums in `fresh`
-        update_column<Ops, Chunks>(left_in[u], r_out0 ? left_out[u] : 0, Chunks, column + u * stride, r_in0 - u,
+        update_column<Ops, Chunks>(left_in + u, r_out0 ? left_out + u : nullptr, Chunks, column + u * stride, r_in0 - u,
                                    r_out0 ? r_out0 - u : nullptr, fresh);
     };
     // Pixel 0's window whole; each later pixel's by the running sum.
