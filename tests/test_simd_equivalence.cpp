@@ -171,11 +171,13 @@ TEST_P(SimdEquivalence, PreprocessingMatchesScalar) {
 }
 
 TEST_P(SimdEquivalence, MatcherOnRandomPairsOfOddSizes) {
-    // Ranges of 32 and 64 disparities exactly (no padding lanes), padded ones, one whose right
-    // winners are still in flight when the row ends, and one past the disparity-lane layout's 128.
+    // Ranges of 32, 64, 96 and 128 disparities exactly (no padding lanes), padded ones of 1 to 4
+    // vectors of lanes, one whose right winners are still in flight when the row ends, and one
+    // past the disparity-lane layout's 128.
     for (auto [w, h, min_d, max_d, window] :
          {std::tuple{97, 31, 8, 40, 9}, {33, 17, 6, 31, 3}, {211, 45, 20, 100, 15}, {64, 9, 12, 63, 7},
-          {70, 12, 0, 63, 9}, {50, 11, 0, 31, 5}, {48, 10, 0, 47, 9}, {81, 13, 17, 48, 11}, {340, 12, 3, 170, 9}}) {
+          {70, 12, 0, 63, 9}, {50, 11, 0, 31, 5}, {48, 10, 0, 47, 9}, {81, 13, 17, 48, 11}, {340, 12, 3, 170, 9},
+          {230, 9, 1, 96, 7}, {260, 9, 5, 110, 9}, {300, 9, 0, 127, 9}}) {
         const ImageU8 l = test::random_image(w, h, 100u + w), r = test::random_image(w, h, 200u + w);
         StereoParams p;
         p.max_disparity = max_d;

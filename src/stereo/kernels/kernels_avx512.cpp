@@ -113,15 +113,15 @@ void spread_records(const std::uint32_t* __restrict records, int width, int min_
     }
 }
 
-// The fused SAD step and winner selection (sad_step_winners_n in simd_kernels.inc) written out
-// for up to 64 disparities (C = 1 or 2 vectors), with every value in registers: lanes are read
+// The fused SAD step and winner selection (sad_step_winners_n in lane_kernels.inc) written out
+// for up to 128 disparities (C = 1 .. 4 vectors), with every value in registers: lanes are read
 // out with permutes instead of through memory, and nothing branches on the data. Padded: lanes
 // past the range; Sub / Right: the sub-pixel neighbours / right winners are wanted. Rows with a
 // leaving row only (the first row of a band goes to the generic kernel). Same results, bit for
 // bit.
 template <int C, bool Padded, bool Sub, bool Right>
 VIDET_MCA_NOINLINE void fused_sad_winners(const SadStep& s, const WinnerJob& j) {
-    static_assert(C == 1 || C == 2);
+    static_assert(C >= 1 && C <= 4);
     const int span = 2 * s.radius;
     const std::size_t stride = static_cast<std::size_t>(s.stride);
     std::uint16_t* const column = s.column;
@@ -187,14 +187,21 @@ VIDET_MCA_NOINLINE void fused_sad_winners(const SadStep& s, const WinnerJob& j) 
     // The sub-pixel neighbours of pixel x, read one pixel later (the permute then does not wait
     // for the winner search of its own pixel: match 2.30 -> 2.24 ms at 640x480/64), just before
     // cost[] advances to pixel x + 1 (so no copy of the costs is kept). The permute reads lanes
-    // 0 and 1 of its index only, k - 1 and k + 1 in their 6 (C = 2) or 5 (C = 1) low bits:
-    // k * 0x10001 + 0xFFFF is that for k >= 1. Lanes it picks out of range (k - 1 < 0, k + 1 past
-    // the last) are overwritten by ~keep.
+    // 0 and 1 of its index only, k - 1 and k + 1 in their 6 (C >= 2) or 5 (C = 1) low bits:
+    // k * 0x10001 + 0xFFFF is that for k >= 1. Beyond 64 disparities each pair of vectors has
+    // its permute, and bit 6 of k - 1 and of k + 1 (neighbour_upper) picks the pair. Lanes it
+    // picks out of range (k - 1 < 0, k + 1 past the last) are overwritten by ~keep.
     unsigned neighbour_pick = 0;
     unsigned neighbour_keep = 0;  // all ones where the winner has both neighbours in range
+    __mmask32 neighbour_upper = 0;
     auto neighbours = [&](int x) {
         const __m512i pick = _mm512_castsi128_si512(_mm_cvtsi32_si128(static_cast<int>(neighbour_pick)));
-        const __m512i both = C == 2 ? _mm512_permutex2var_epi16(cost[0], pick, cost[C - 1]) : _mm512_permutexvar_epi16(pick, cost[0]);
+        __m512i both;
+        if constexpr (C == 1) both = _mm512_permutexvar_epi16(pick, cost[0]);
+        else if constexpr (C == 2) both = _mm512_permutex2var_epi16(cost[0], pick, cost[1]);
+        else
+            both = _mm512_mask_blend_epi16(neighbour_upper, _mm512_permutex2var_epi16(cost[0], pick, cost[1]),
+                                           _mm512_permutex2var_epi16(cost[2], pick, cost[C - 1]));
         static_assert(videt::stereo::kNoNeighbourCost == 0xFFFF);  // what ~keep gives outside [1, last)
         records[2 * x + 1] = static_cast<unsigned>(_mm_cvtsi128_si32(_mm512_castsi512_si128(both))) | ~neighbour_keep;
     };
@@ -212,21 +219,32 @@ VIDET_MCA_NOINLINE void fused_sad_winners(const SadStep& s, const WinnerJob& j) 
                 w[c] = v[c];
                 if (!Full) w[c] = _mm512_mask_blend_epi16(_mm512_cmpgt_epi16_mask(idx[c], _mm512_set1_epi16(static_cast<short>(last))), v[c], ones);
             }
-            const __m512i m = C == 2 ? _mm512_min_epu16(w[0], w[C - 1]) : w[0];
+            __m512i m = w[0];
+            for (int c = 1; c < C; ++c) m = _mm512_min_epu16(m, w[c]);
             const __m256i m256 = _mm256_min_epu16(_mm512_castsi512_si256(m), _mm512_extracti64x4_epi64(m, 1));
             const __m128i m128 = _mm_min_epu16(_mm256_castsi256_si128(m256), _mm256_extracti128_si256(m256, 1));
             const __m128i mn = _mm_minpos_epu16(m128);  // lane 0: the minimum
             const __m512i target = _mm512_broadcastw_epi16(mn);
-            const __mmask32 hits_lo = _mm512_cmpeq_epi16_mask(w[0], target);
-            const std::uint64_t hits =
-                C == 2 ? _cvtmask64_u64(_mm512_kunpackd(_mm512_cmpeq_epi16_mask(w[C - 1], target), hits_lo))
-                       : _cvtmask32_u32(hits_lo);
-            k = __builtin_ctzll(hits);  // hits is never 0: some lane holds the minimum
+            // The lanes holding it, 64 to a mask: hits (lanes 0 .. 63) and upper (64 .. 127).
+            auto hits_of = [&](int c) -> std::uint64_t {
+                const __mmask32 lo = _mm512_cmpeq_epi16_mask(w[c], target);
+                if (c + 1 >= C) return _cvtmask32_u32(lo);
+                return _cvtmask64_u64(_mm512_kunpackd(_mm512_cmpeq_epi16_mask(w[c + 1], target), lo));
+            };
+            const std::uint64_t hits = hits_of(0);
+            if constexpr (C <= 2) {
+                k = __builtin_ctzll(hits);  // hits is never 0: some lane holds the minimum
+            } else {
+                const std::uint64_t upper = hits_of(2);
+                k = hits ? __builtin_ctzll(hits) : 64 + __builtin_ctzll(upper);  // one of them is not 0
+            }
             records[2 * x] = static_cast<unsigned>(k) | static_cast<unsigned>(_mm_cvtsi128_si32(mn)) << 16;
         }
         if constexpr (Sub) {  // lanes k - 1 and k + 1: read out by one permute, one pixel later
             neighbour_keep = 0u - static_cast<unsigned>(static_cast<unsigned>(k - 1) < static_cast<unsigned>(last - 1));
             neighbour_pick = static_cast<unsigned>(k) * 0x10001u + 0xFFFFu;
+            if constexpr (C > 2)
+                neighbour_upper = _cvtu32_mask32((static_cast<unsigned>(k - 1) >> 6 & 1u) | (static_cast<unsigned>(k + 1) >> 6 & 1u) << 1);
         }
         if constexpr (!Right) return;
         // The last vector first: each old vector's last reader is then its own shift, which may
@@ -289,6 +307,8 @@ bool sad_step_winners_avx512(const SadStep& s, const WinnerJob& j) {
     switch (s.stride) {
         case 32: return padded ? fused_sad_winners_for<1, true>(s, j) : fused_sad_winners_for<1, false>(s, j), true;
         case 64: return padded ? fused_sad_winners_for<2, true>(s, j) : fused_sad_winners_for<2, false>(s, j), true;
+        case 96: return padded ? fused_sad_winners_for<3, true>(s, j) : fused_sad_winners_for<3, false>(s, j), true;
+        case 128: return padded ? fused_sad_winners_for<4, true>(s, j) : fused_sad_winners_for<4, false>(s, j), true;
         default: return sad_step_winners_simd<LaneOpsAvx512>(s, j);
     }
 }
