@@ -126,6 +126,7 @@ videt_test(test_synthetic_scene)
 videt_test(test_gray_level)
 videt_test(test_pipeline_sources)
 videt_test(test_pipeline_dynamic CPU_SLOTS 1)
+videt_test(test_video_side)  # VSA and the relief rebuild of a run: nothing allocated, the first frame included
 videt_test(test_haptic_loop)
 videt_test(test_run_cli CPU_SLOTS 1)
 videt_test(test_relief_scale)  # a metric relief from f·B at a stated scale

@@ -75,9 +75,10 @@ PipelineResult collect_result(PipelineMetrics m, const HapticSide& haptic, const
     r.last_disparity = video.result().disparity;
     r.last_left = last_frame.left;
     r.last_ground_truth = last_frame.ground_truth_px;
-    // The newest relief: the published one if the haptic side has not taken it, else its own.
+    // The newest relief: the published one if the haptic side has not taken it, else its own
+    // (none when no frame was ever published: the slots' blank set-up reliefs are not results).
     reliefs.refresh();
-    r.last_relief = reliefs.read_slot().model;
+    r.last_relief = reliefs.read_slot().frame >= 0 ? reliefs.read_slot().model : std::make_shared<relief::ReliefModel>();
     return r;
 }
 

@@ -60,6 +60,13 @@ VideoSide::VideoSide(const PipelineOptions& o, int width, int height, LatestValu
       view_(o.view),
       max_disparity_px_(o.stereo.max_disparity) {
     stereo_ms_.reserve(1 << 16);
+    // One frame of work before the run, on a blank pair: the matcher's buffers and every relief
+    // slot's are sized here, so that no frame of the run allocates (at 640x480 the first rebuild
+    // of each slot took 9-13 ms, against 1.6 ms after, and made the first frames' spikes). The
+    // slots keep frame -1: none of this is ever published.
+    const ImageU8 blank(width, height);
+    matcher_.compute(blank, blank, result_);
+    for (int i = 0; i < LatestValue<ReliefSlot>::kSlots; ++i) reliefs_.slot(i).model->rebuild(result_.disparity, relief_params_);
 }
 
 void VideoSide::process(const FrameSlot& f) {

@@ -44,13 +44,14 @@ public:
     // Whether a value is waiting for the reader (either thread may ask).
     bool fresh() const { return (state_.load(std::memory_order_acquire) & kFresh) != 0; }
 
-    // Every slot, for set-up and tear-down while neither thread runs.
+    // Every slot (i < kSlots), for set-up and tear-down while neither thread runs.
+    static constexpr int kSlots = 3;
     T& slot(int i) { return slots_[i]; }
 
 private:
     static constexpr std::uint8_t kIndex = 3;
     static constexpr std::uint8_t kFresh = 4;
-    T slots_[3]{};
+    T slots_[kSlots]{};
     std::uint8_t front_ = 0;                 // reader's
     std::uint8_t back_ = 2;                  // writer's
     std::atomic<std::uint8_t> state_{1};     // middle slot index | fresh flag

@@ -1,0 +1,56 @@
+// VideoSide (src/pipeline/sides.hpp): VSA and the relief rebuild of each frame of a run. Its
+// buffers and every relief slot's are sized when it is made, so no frame of the run allocates,
+// the first included.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "pipeline/sides.hpp"
+#include "videt/pipeline/source.hpp"
+
+// Count every heap allocation of the process.
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+    ++g_allocations;
+    if (void* p = std::malloc(n ? n : 1)) return p;
+    throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace videt::pipeline {
+namespace {
+
+TEST(VideoSide, NoFrameOfARunAllocatesTheFirstIncluded) {
+    SourceOptions so;
+    so.width = 320, so.height = 240, so.max_disparity = 31;
+    const auto source = open_source("synthetic:person", so);
+    PipelineOptions o;
+    o.stereo.max_disparity = so.max_disparity;
+    // Frames of the scene moving, taken before the count starts (the source allocates).
+    std::vector<FrameSlot> frames(4);
+    for (FrameSlot& f : frames) ASSERT_TRUE(source->next(f.frame));
+    LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
+    VideoSide video(o, so.width, so.height, reliefs, nullptr, 0.0);
+    // The set-up reliefs are no frame's (collect_result reports none for them).
+    for (int i = 0; i < LatestValue<ReliefSlot>::kSlots; ++i) EXPECT_EQ(reliefs.slot(i).frame, -1);
+    EXPECT_FALSE(reliefs.fresh());
+    const long before = g_allocations.load();
+    for (int pass = 0; pass < 3; ++pass)  // every slot of `reliefs` written more than once
+        for (const FrameSlot& f : frames) {
+            video.process(f);
+            if (pass == 1) reliefs.refresh();  // the reader takes one now and then, as the haptic side does
+        }
+    EXPECT_EQ(g_allocations.load() - before, 0);
+    EXPECT_EQ(video.frames(), 12);
+    // What it published is a real relief of the last frame, not the blank set-up one.
+    reliefs.refresh();
+    EXPECT_EQ(reliefs.read_slot().frame, frames.back().frame.index);
+    EXPECT_FALSE(reliefs.read_slot().model->empty());
+    EXPECT_GT(reliefs.read_slot().model->bounds().max_mm.z(), 1.0) << "mm: the person stands out of the relief";
+}
+
+}  // namespace
+}  // namespace videt::pipeline
