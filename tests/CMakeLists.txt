@@ -54,7 +54,7 @@ videt_test(test_subpixel)
 videt_test(test_median)
 videt_test(test_fill)
 videt_test(test_smooth)
-videt_test(test_matcher)
+videt_test(test_matcher allocation_count.cpp)
 videt_test(test_stereo_cli)
 videt_test(test_simd_equivalence)
 videt_test(test_middlebury)
@@ -126,7 +126,7 @@ videt_test(test_synthetic_scene)
 videt_test(test_gray_level)
 videt_test(test_pipeline_sources)
 videt_test(test_pipeline_dynamic CPU_SLOTS 1)
-videt_test(test_video_side)  # VSA and the relief rebuild of a run: nothing allocated, the first frame included
+videt_test(test_video_side allocation_count.cpp)  # VSA and the relief rebuild of a run: nothing allocated, the first frame included
 videt_test(test_haptic_loop)
 videt_test(test_run_cli CPU_SLOTS 1)
 videt_test(test_relief_scale)  # a metric relief from f·B at a stated scale

@@ -2,24 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
+#include "allocation_count.hpp"
 #include "reference.hpp"
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
-
-// Count every heap allocation of the process, to prove the second frame allocates nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-    ++g_allocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace videt;
 using namespace videt::stereo;
@@ -41,9 +29,9 @@ TEST(Matcher, SecondFrameOfTheSameSizeAllocatesNothing) {
         StereoResult result;
         matcher.compute(l, r, result);
         const float* before = result.disparity.data();
-        const long count = g_allocations.load();
+        const long count = test::allocations();
         matcher.compute(l, r, result);
-        EXPECT_EQ(g_allocations.load() - count, 0) << threads << " thread(s)";
+        EXPECT_EQ(test::allocations() - count, 0) << threads << " thread(s)";
         EXPECT_EQ(result.disparity.data(), before);
     }
 }

@@ -3,22 +3,9 @@
 // the first included.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "allocation_count.hpp"
 #include "pipeline/sides.hpp"
 #include "videt/pipeline/source.hpp"
-
-// Count every heap allocation of the process.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-    ++g_allocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace videt::pipeline {
 namespace {
@@ -37,13 +24,13 @@ TEST(VideoSide, NoFrameOfARunAllocatesTheFirstIncluded) {
     // The set-up reliefs are no frame's (collect_result reports none for them).
     for (int i = 0; i < LatestValue<ReliefSlot>::kSlots; ++i) EXPECT_EQ(reliefs.slot(i).frame, -1);
     EXPECT_FALSE(reliefs.fresh());
-    const long before = g_allocations.load();
+    const long before = test::allocations();
     for (int pass = 0; pass < 3; ++pass)  // every slot of `reliefs` written more than once
         for (const FrameSlot& f : frames) {
             video.process(f);
             if (pass == 1) reliefs.refresh();  // the reader takes one now and then, as the haptic side does
         }
-    EXPECT_EQ(g_allocations.load() - before, 0);
+    EXPECT_EQ(test::allocations() - before, 0);
     EXPECT_EQ(video.frames(), 12);
     // What it published is a real relief of the last frame, not the blank set-up one.
     reliefs.refresh();
