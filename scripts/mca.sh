@@ -43,10 +43,12 @@ work=$(mktemp -d)
 trap '[ -n "${VIDET_MCA_KEEP:-}" ] || rm -rf "$work"' EXIT
 
 # level;file;then for each kernel the match runs at 64 disparities: the demangled function (a
-# regular expression) = the pixel-disparities one iteration of its loops does. Each level steps the
-# disparity planes (SSE2 in four loops over stored runs, AVX2 and AVX-512 in one with the window
-# sums in registers) and takes the left winners (with the sub-pixel neighbours) and the right
-# winners, blocks of 4 vectors of pixels a plane (kernels/simd_kernels.inc).
+# regular expression) = the pixel-disparities one iteration of its loops does. SSE2 and AVX2 step
+# the disparity planes (SSE2 in four loops over stored runs; AVX2 in one with the window sums in
+# registers, two planes to a vector, two vectors an iteration: 32) and take the left winners (with
+# the sub-pixel neighbours) and the right winners, blocks of 4 vectors of pixels a plane
+# (kernels/plane_kernels.inc); AVX-512 runs the fused pass over the disparity lanes, a pixel an
+# iteration (kernels_avx512.cpp).
 levels=(
   "sse2;kernels_sse2.cpp;plane_step_chunk<.*OpsSse2, 4, true>=8;left_block<.*OpsSse2, 4, false>=32;winner_neighbours=64;right_block<.*OpsSse2, 4, false>=32"
   "avx2;kernels_avx2.cpp;plane_step_groups<.*OpsAvx2, 4, true>=32;left_block<.*OpsAvx2, 4, false>=64;OpsAvx2::neighbours=512;right_block<.*OpsAvx2, 4, false>=64"
