@@ -8,12 +8,15 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
 endif()
 
 # One test program per unit; each is registered with CTest test by test.
-# videt_test(name [ENVIRONMENT VAR=VALUE] [CPU_SLOTS 1|2]): one test program, its tests
-# registered one by one. CPU_SLOTS: how many of the two slots of cpu_slots.json each of its tests
-# holds — 1 for a program that runs a real-time loop (SCHED_FIFO, spinning on a core), 2 for one
-# that needs both cores free of such loops; the others hold none and run beside anything.
+# videt_test(name [ENVIRONMENT VAR=VALUE] [CPU_SLOTS 1|2] [COST SECONDS]): one test program, its
+# tests registered one by one. CPU_SLOTS: how many of the two slots of cpu_slots.json each of its
+# tests holds — 1 for a program that runs a real-time loop (SCHED_FIFO, spinning on a core), 2 for
+# one that needs both cores free of such loops; the others hold none and run beside anything.
+# COST: about how long each of its tests takes under the sanitizers, for a program whose tests are
+# long: CTest starts the costliest first, so that a fresh clone (no timings recorded yet) does not
+# leave them to the end of a parallel run.
 function(videt_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "CPU_SLOTS" "ENVIRONMENT")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "CPU_SLOTS;COST" "ENVIRONMENT")
   # Under the sanitizers: the OpenCV adapter opens files through FFmpeg and cameras through V4L2
   # by name, so that OpenCV never probes gphoto2 cameras (whose libraries, libgphoto2 and libusb,
   # leak at exit); lsan.supp names those libraries in case another OpenCV build still does.
@@ -29,15 +32,18 @@ function(videt_test name)
                              VIDET_REQUIRE_TEST_TOOLS=$<BOOL:${VIDET_REQUIRE_TEST_TOOLS}>
                              VIDET_SANITIZED=$<BOOL:${videt_sanitized}>)
   # Each test is labelled with its program's name (ctest -L test_run_cli runs that program's tests).
-  set(slots)
+  set(properties)
   if(arg_CPU_SLOTS)
-    set(slots RESOURCE_GROUPS cpus:${arg_CPU_SLOTS})
+    list(APPEND properties RESOURCE_GROUPS cpus:${arg_CPU_SLOTS})
+  endif()
+  if(arg_COST)
+    list(APPEND properties COST ${arg_COST})
   endif()
   if(arg_ENVIRONMENT)  # (an empty ENVIRONMENT would take the next word as its value)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${slots}
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${properties}
                          ENVIRONMENT "${arg_ENVIRONMENT}")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${slots})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${properties})
   endif()
 endfunction()
 
@@ -139,10 +145,10 @@ if(VIDET_HAVE_OPENCV)
   videt_test(test_rectify)
   target_link_libraries(test_rectify PRIVATE videt_opencv ${OpenCV_LIBS})
   target_include_directories(test_rectify SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  videt_test(test_calibrate_cli)
+  videt_test(test_calibrate_cli COST 25)
   target_link_libraries(test_calibrate_cli PRIVATE ${OpenCV_LIBS})
   target_include_directories(test_calibrate_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  videt_test(test_calibration_synthetic)
+  videt_test(test_calibration_synthetic COST 200)
 endif()
 
 # The installed package as a project outside this tree uses it (README "Use videt from your own

@@ -167,9 +167,14 @@ double bad_1px_percent(const ImageF32& estimate, const ImageF32& truth) {
 
 }  // namespace
 
-TEST(CalibrationSynthetic, CalibrateRecoversTheFocalLengthAndBaselineWithinHalfAPercent) {
+// One test, one calibration: rendering the 36 board views and calibrating on them is most of its
+// time (about 130 s under the sanitizers), so the checks of what the calibration gives follow on
+// the same one.
+TEST(CalibrationSynthetic, CalibrationRecoversFocalAndBaselineAndRectifiesTheRawPairToMatchAndGiveTheWallsDepth) {
     const ScratchDir scratch;
-    const nlohmann::json j = calibrate(scratch.path());
+    const fs::path& dir = scratch.path();
+    // The focal length and the baseline within half a percent.
+    const nlohmann::json j = calibrate(dir);
     ASSERT_FALSE(j.is_null());
     EXPECT_EQ(j["views_used"], 18);
     EXPECT_LT(j["rms_px"].get<double>(), 0.2);
@@ -183,15 +188,8 @@ TEST(CalibrationSynthetic, CalibrateRecoversTheFocalLengthAndBaselineWithinHalfA
     EXPECT_NEAR(baseline, kBaselineMm, 0.005 * kBaselineMm);
     EXPECT_NEAR(j["baseline_mm"].get<double>(), baseline, 1e-9);
     EXPECT_NEAR(j["focal_px"].get<double>(), c.focal_px(), 1e-9);
-}
 
-// One calibration, one raw pair and one rendered-rectified truth for both checks (each costs
-// 30-60 s under the sanitizers).
-TEST(CalibrationSynthetic, TheRawPairRectifiedMatchesLikeThePairRenderedRectifiedAndGivesTheWallsDepthWithinOnePercent) {
-    const ScratchDir scratch;
-    const fs::path& dir = scratch.path();
-    ASSERT_FALSE(calibrate(dir).is_null());
-    const calibration::StereoCalibration c = calibration::read_calibration(scratch / "calib.json");
+    // The raw pair rectified: matched like the pair rendered rectified, and the wall's depth.
     write_raw_scene(dir);
     const RectifiedTruth truth = render_rectified(c);
     write_png(scratch / "rect_left.png", truth.left);

@@ -33,5 +33,5 @@ add_test(NAME Browser.Viewer
          COMMAND ${VIDET_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.mjs
                  --videt $<TARGET_FILE:videt_cli> --data ${PROJECT_SOURCE_DIR}/data --scratch ${browser_scratch})
 # One CPU slot (tests/CMakeLists.txt): a starting Chromium holds a small machine's CPU long enough
-# to lose an emulated device.
-set_tests_properties(Browser.Viewer PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_GROUPS cpus:1)
+# to lose an emulated device. COST (its seconds, about): started among the first.
+set_tests_properties(Browser.Viewer PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_GROUPS cpus:1 COST 75)
