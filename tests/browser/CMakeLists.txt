@@ -32,6 +32,8 @@ set(browser_scratch ${CMAKE_CURRENT_BINARY_DIR}/viewer_scratch)
 add_test(NAME Browser.Viewer
          COMMAND ${VIDET_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.mjs
                  --videt $<TARGET_FILE:videt_cli> --data ${PROJECT_SOURCE_DIR}/data --scratch ${browser_scratch})
-# One CPU slot (tests/CMakeLists.txt): a starting Chromium holds a small machine's CPU long enough
-# to lose an emulated device. COST (its seconds, about): started among the first.
-set_tests_properties(Browser.Viewer PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_GROUPS cpus:1 COST 75)
+# Both CPU slots (tests/CMakeLists.txt): a starting Chromium holds a small machine's CPU long
+# enough to lose an emulated device or to slow a real-time run beside it below its rate (seen once
+# with a `--serve` run holding the other slot). COST (its seconds, about): started first, beside
+# the tests that hold no slot.
+set_tests_properties(Browser.Viewer PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_GROUPS cpus:2 COST 75)
