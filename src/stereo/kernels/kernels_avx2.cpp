@@ -2,8 +2,14 @@
 #include <immintrin.h>
 
 #include "kernels.hpp"
+// Switches for comparisons (the defaults are the kernels kept): VIDET_AVX2_PLANE_GROUP 1 steps
+// one plane a vector for every window, with whole-vector shifts; where planes are stepped one a
+// vector, VIDET_AVX2_SHIFTS 0 stores the window's runs and reads them back as SSE2 does.
 #ifndef VIDET_AVX2_SHIFTS
 #define VIDET_AVX2_SHIFTS 1
+#endif
+#ifndef VIDET_AVX2_PLANE_GROUP
+#define VIDET_AVX2_PLANE_GROUP 2
 #endif
 #include "median_network.inc"
 #include "row_kernels.inc"
@@ -29,9 +35,6 @@ struct OpsAvx2 {
     // Planes k and k + 1 in a vector's two halves for the row step of the 9-column window
     // (plane_step_groups): shift_in<m>, lanes m .. 7 of each half of a then the first m of b's,
     // is one in-lane align, where shift<m> takes a cross-lane permute as well.
-#ifndef VIDET_AVX2_PLANE_GROUP
-#define VIDET_AVX2_PLANE_GROUP 2
-#endif
     static constexpr int plane_group = VIDET_AVX2_PLANE_GROUP, part_lanes = 8;
     template <int m>
     static V shift_in(V a, V b) {
