@@ -75,9 +75,8 @@ private:
     Aligned<std::int16_t> runs_, carry_;  // scratch of the plane step
     // The disparity-lane layout: padded rows entering and leaving the window (left[u] = L(u - r)
     // twice in 32 bits; right reversed, so that consecutive disparities read consecutive 16-bit
-    // values: kernels.hpp, SadStep), the
-    // column sums of |L - R| ((width + 2r) x stride), the window costs of the current row
-    // (width x stride) and the winner kernels' scratch (2 x width).
+    // values: kernels.hpp, SadStep), the column sums of |L - R| ((width + 2r) x stride), the
+    // window costs of the current row (width x stride) and the winner kernels' scratch (2 x width).
     struct LaneBuffers {
         int stride = 0, right_offset = 0;
         std::vector<std::uint32_t> left_in, left_out;
