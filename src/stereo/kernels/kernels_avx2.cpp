@@ -117,10 +117,12 @@ struct CompressTable {
 };
 constexpr CompressTable kCompress{};
 
-// own_checks_row (kernels.hpp) 8 pixels at a time, without branches: the right view's winner by
-// a gather (32-bit words at 2-byte steps, hence one readable entry past the row), the reasons in
-// validate.hpp's order by blends, the accepted pixels packed to the front by a permute and
-// stored whole (the lists have 16 entries of room).
+// own_checks_row (kernels.hpp) 8 pixels at a time, without branches: the right view's winners
+// by 8 scalar loads put together in a vector (with a gather of them instead, Zen 5 took 0.75
+// against 0.47 ms for the validate stage at 640x480/64, and on the Intel cores with the Gather
+// Data Sampling microcode gathers can be much slower), the reasons in validate.hpp's order by
+// blends, the accepted pixels packed to the front by a permute and stored whole (the lists have
+// 16 entries of room).
 int own_checks_row_avx2(const OwnChecksRow& j) {
     using videt::stereo::Rejection;
     using videt::stereo::to_byte;
@@ -131,7 +133,7 @@ int own_checks_row_avx2(const OwnChecksRow& j) {
     const __m256i border_reason = _mm256_set1_epi32(to_byte(Rejection::border));
     const __m256i texture_reason = _mm256_set1_epi32(to_byte(Rejection::texture));
     const __m256i left_right_reason = _mm256_set1_epi32(to_byte(Rejection::left_right));
-    const int* const right_words = reinterpret_cast<const int*>(j.right_d);
+    const std::int16_t* const right_d = j.right_d;
     int n = 0, x = 0;
     for (; x + 8 <= width; x += 8) {
         const __m256i d = _mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(j.disparity + x)));
@@ -142,9 +144,10 @@ int own_checks_row_avx2(const OwnChecksRow& j) {
             textureless = _mm256_cmpeq_epi32(
                 _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(j.texture_ok + x))), zero);
         if (j.right_d) {
-            const __m256i xr = _mm256_sub_epi32(xs, _mm256_andnot_si256(border, d));  // x - d, or x
-            const __m256i words = _mm256_i32gather_epi32(right_words, xr, 2);
-            const __m256i dr = _mm256_srai_epi32(_mm256_slli_epi32(words, 16), 16);
+            alignas(32) int xr[8];  // x - d, or x
+            _mm256_store_si256(reinterpret_cast<__m256i*>(xr), _mm256_sub_epi32(xs, _mm256_andnot_si256(border, d)));
+            const __m256i dr = _mm256_setr_epi32(right_d[xr[0]], right_d[xr[1]], right_d[xr[2]], right_d[xr[3]],
+                                                 right_d[xr[4]], right_d[xr[5]], right_d[xr[6]], right_d[xr[7]]);
             inconsistent = _mm256_or_si256(_mm256_cmpgt_epi32(zero, dr),
                                            _mm256_cmpgt_epi32(_mm256_abs_epi32(_mm256_sub_epi32(dr, d)), tolerance));
         }
