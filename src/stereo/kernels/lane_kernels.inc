@@ -15,8 +15,9 @@ using videt::stereo::kernels::WinnerJob;
 
 // Adds the entering row's |L - R| to padded column u's sums and takes the leaving row's out;
 // returns nothing, the column is updated in memory (it is read again 2r + 1 columns later).
-// (Vector stores may alias anything, so the caller passes plain values, not the job.)
-// left_in / left_out: the left pixel's value twice in 32 bits (kernels.hpp, SadStep).
+// (Vector stores may alias anything, so the caller passes the row pointers, not the job.)
+// left_in / left_out: the left pixel's value twice in 32 bits (kernels.hpp, SadStep), read once
+// before any store.
 template <class Ops, int Chunks>
 [[gnu::always_inline]] inline void update_column(const std::uint32_t* left_in, const std::uint32_t* left_out, int chunks,
                                                  std::uint16_t* col, const std::uint16_t* r_in,
