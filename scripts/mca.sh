@@ -45,7 +45,8 @@ trap '[ -n "${VIDET_MCA_KEEP:-}" ] || rm -rf "$work"' EXIT
 # level;file;then for each kernel the match runs at 64 disparities: the demangled function (a
 # regular expression) = the pixel-disparities one iteration of its loops does. SSE2 and AVX2 step
 # the disparity planes (SSE2 in four loops over stored runs; AVX2 in one with the window sums in
-# registers, two planes to a vector, two vectors an iteration: 32) and take the left winners (with
+# registers, two planes to a vector, the rows entering and leaving the window read as byte pairs,
+# two vectors an iteration: 32) and take the left winners (with
 # the sub-pixel neighbours) and the right winners, blocks of 4 vectors of pixels a plane
 # (kernels/plane_kernels.inc); AVX-512 runs the fused pass over the disparity lanes, a pixel an
 # iteration (kernels_avx512.cpp).

@@ -46,7 +46,7 @@ void SadRowCost::configure(int width, int height, int min_disparity, int max_dis
     for (auto* row : {&left_in_, &left_out_}) row->assign(kernels::plane_left_row_size(width, radius_), 0);
     for (auto* row : {&right_in_, &right_out_}) row->assign(kernels::plane_right_row_size(width, radius_, count_), 0);
     planes_.assign(kernels::plane_values(width, count_), 0x8000);
-    carry_.assign(kernels::plane_carry_values(count_), 0);
+    scratch_.assign(kernels::plane_scratch_values(width, radius_, count_), 0);
     runs_.assign(kernels::kPlaneRunRows * kernels::plane_run_stride(width, radius_), 0);
 }
 
@@ -146,7 +146,7 @@ void SadRowCost::step(int row_in, int row_out, const WinnerRow* winners) {
     s.radius = radius_;
     s.disparity_count = count_;
     s.runs = runs_.data;
-    s.carry = carry_.data;
+    s.scratch = scratch_.data;
     s.run_stride = kernels::plane_run_stride(width_, radius_);
     const kernels::Kernels& k = kernels_of(kernels_);
     if (!winners) return k.match_row(s, nullptr);

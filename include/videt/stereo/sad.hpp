@@ -72,7 +72,7 @@ private:
     };
     Aligned<std::int16_t> left_in_, right_in_, left_out_, right_out_;
     Aligned<std::uint16_t> planes_;  // disparity planes of the current row, biased (kernels.hpp)
-    Aligned<std::int16_t> runs_, carry_;  // scratch of the plane step
+    Aligned<std::int16_t> runs_, scratch_;  // scratch of the plane step
     // The disparity-lane layout: padded rows entering and leaving the window (left[u] = L(u - r)
     // twice in 32 bits; right reversed, so that consecutive disparities read consecutive 16-bit
     // values: kernels.hpp, SadStep), the column sums of |L - R| ((width + 2r) x stride), the

@@ -115,7 +115,7 @@ VIDET_MCA_NOINLINE void plane_step_chunk(const PlaneStep& s, int x0, int n) {
 // and 8 columns are summed from each vector and the next, pipelined along the row (column
 // differences three vectors ahead), and nothing but the plane is stored. A row is stepped in
 // chunks (to keep their planes in the L1 cache for the winners): each plane's pipeline is saved
-// at a chunk's end in PlaneStep::carry (6 vectors a plane) and taken up again at the next.
+// at a chunk's end in PlaneStep::scratch (6 vectors a plane) and taken up again at the next.
 template <class Ops, int R, bool Out>
 VIDET_MCA_NOINLINE void plane_step_shifts(const PlaneStep& s, int x0, int n) {
     using V = typename Ops::V;
@@ -137,7 +137,7 @@ VIDET_MCA_NOINLINE void plane_step_shifts(const PlaneStep& s, int x0, int n) {
         };
         // Differences of vectors v .. v + 3, sums of 2 columns of v .. v + 2, of 4 of v, v + 1.
         V d0, d1, d2, s2_0, s2_1, s4_0;
-        std::int16_t* const carry = s.carry + static_cast<std::size_t>(k) * 6 * L;
+        std::int16_t* const carry = s.scratch + static_cast<std::size_t>(k) * 6 * L;
         if (x0 == 0) {
             d0 = delta(0), d1 = delta(L), d2 = delta(2 * L);
             s2_0 = Ops::add(d0, Ops::template shift<1>(d0, d1)), s2_1 = Ops::add(d1, Ops::template shift<1>(d1, d2));
@@ -173,6 +173,56 @@ VIDET_MCA_NOINLINE void plane_step_shifts(const PlaneStep& s, int x0, int n) {
     }
 }
 
+// Whether the level takes the differences of the rows entering and leaving the window in one
+// operation on rows of byte pairs (Ops::takes_row_pairs, Ops::pair_delta: plane_step_groups below).
+template <class Ops, class = void>
+struct TakesRowPairs : std::false_type {};
+template <class Ops>
+struct TakesRowPairs<Ops, std::void_t<decltype(Ops::takes_row_pairs)>> : std::bool_constant<Ops::takes_row_pairs> {};
+
+// The padded rows entering and leaving the window as rows of byte pairs, in | out << 8 (out 0
+// where no row leaves, so that its differences are 0), built in PlaneStep::scratch at the row's
+// first chunk and read by its other chunks: the left row, and the right row as groups, entry v
+// (G * P values from v * G * P) holding the values v .. v + P - 1, then v - 1 .. v + P - 2 and so
+// on for the G parts, the right rows of G consecutive planes from plane k (for which v is
+// x + count - 1 - k): one load where G parts took a load and G - 1 inserts.
+struct RowPairs {
+    const std::int16_t* left;
+    const std::int16_t* right;
+    const std::int16_t* right_groups;
+};
+template <class Ops>
+RowPairs row_pairs(const PlaneStep& s, int x0) {
+    using videt::stereo::kernels::plane_left_row_size;
+    using videt::stereo::kernels::plane_right_row_size;
+    constexpr int G = Ops::plane_group, P = Ops::part_lanes;
+    static_assert(G * P <= videt::stereo::kernels::kPlaneGroupValues);
+    const int left_n = static_cast<int>(plane_left_row_size(s.width, s.radius));
+    const int right_n = static_cast<int>(plane_right_row_size(s.width, s.radius, s.disparity_count));
+    std::int16_t* const left = s.scratch;
+    std::int16_t* const right = left + (left_n + 31) / 32 * 32 + 32;  // after 32 values that entry 0 may read
+    std::int16_t* const groups = right + (right_n + 31) / 32 * 32;
+    if (x0 == 0) {
+        auto pair = [](const std::int16_t* __restrict in, const std::int16_t* __restrict out, int n,
+                       std::int16_t* __restrict pairs) {
+            if (out)
+                for (int i = 0; i < n; ++i) pairs[i] = static_cast<std::int16_t>(in[i] | out[i] << 8);
+            else
+                for (int i = 0; i < n; ++i) pairs[i] = in[i];
+        };
+        pair(s.left_in, s.left_out, left_n, left);
+        pair(s.right_in, s.right_out, right_n, right);
+        // Entries 0 .. right_n - P (those before G - 1 hold values from before the row's first,
+        // which only a last group's missing parts read).
+        for (int v = 0; v + P <= right_n; ++v) {
+            const std::int16_t* parts[G];
+            for (int g = 0; g < G; ++g) parts[g] = right + v - g;
+            Ops::store(groups + static_cast<std::size_t>(v) * G * P, Ops::load_parts(parts, 0));
+        }
+    }
+    return {left, right, groups};
+}
+
 // Whether the level steps its planes G to a vector (plane_step_groups below) for radius R.
 template <class Ops, int R, class = void>
 struct StepsPlaneGroups : std::false_type {};
@@ -196,28 +246,44 @@ struct StepsPlaneGroups<Ops, R, std::void_t<decltype(Ops::plane_group)>>
 // (the last differences and runs), where sums reaching ahead took three vectors of lookahead and
 // six carried. Two iterations are written out, so the carried vectors swap names instead of being
 // copied.
+//
+// Where the level takes row pairs (TakesRowPairs), the rows entering and leaving are read as one
+// row of byte pairs, and both differences come from one pair of loads and one Ops::pair_delta
+// (AVX2: byte absolute differences, then a multiply-add by +1 and -1 into 16 bits), where two
+// rows took two pairs of loads, two absolute differences and a subtraction.
 template <class Ops, int R, bool Out>
 VIDET_MCA_NOINLINE void plane_step_groups(const PlaneStep& s, int x0, int n) {
     using V = typename Ops::V;
     constexpr int G = Ops::plane_group, P = Ops::part_lanes;
     static_assert(2 * R == P && P == 8, "the window is P + 1 columns: runs of 2, 4, 8 and one more");
+    constexpr bool pairs = TakesRowPairs<Ops>::value;
     const int count = s.disparity_count;
-    const std::int16_t* const left_in = s.left_in + x0;
-    const std::int16_t* const left_out = Out ? s.left_out + x0 : nullptr;
+    const RowPairs rows = pairs ? row_pairs<Ops>(s, x0) : RowPairs{s.left_in, s.right_in, nullptr};
+    const std::int16_t* const left_in = rows.left + x0;
+    const std::int16_t* const left_out = Out && !pairs ? s.left_out + x0 : nullptr;
     for (int k = 0; k < count; k += G) {
         const std::int16_t* right_in[G];
         const std::int16_t* right_out[G];
         std::int16_t* plane[G];
         for (int g = 0; g < G; ++g) {
-            const int kg = std::min(k + g, count - 1);
-            right_in[g] = s.right_in + x0 + (count - 1 - kg);
-            right_out[g] = Out ? s.right_out + x0 + (count - 1 - kg) : nullptr;
+            // A last group with fewer planes: with row pairs, the missing parts are stepped into
+            // the spare plane past the last (plane_values), from right values before the row's
+            // first (rows.right_groups); otherwise they repeat the last plane.
+            const int kg = pairs ? k + g : std::min(k + g, count - 1);
+            right_in[g] = rows.right + x0 + (count - 1 - kg);
+            right_out[g] = Out && !pairs ? s.right_out + x0 + (count - 1 - kg) : nullptr;
             plane[g] = reinterpret_cast<std::int16_t*>(s.planes + static_cast<std::size_t>(kg) * s.plane_stride) + x0;
         }
+        // The group's right rows: one entry of rows.right_groups a vector.
+        const std::int16_t* const group = pairs ? rows.right_groups + static_cast<std::size_t>(right_in[0] - rows.right) * G * P : nullptr;
         auto delta = [&](int u) {  // the column differences of columns u .. u + P - 1 of each plane
-            V d = Ops::absdiff(Ops::load_same(left_in + u), Ops::load_parts(right_in, u));
-            if constexpr (Out) d = Ops::sub(d, Ops::absdiff(Ops::load_same(left_out + u), Ops::load_parts(right_out, u)));
-            return d;
+            if constexpr (pairs) {
+                return Ops::pair_delta(Ops::load_same(left_in + u), Ops::load(group + static_cast<std::size_t>(u) * G * P));
+            } else {
+                V d = Ops::absdiff(Ops::load_same(left_in + u), Ops::load_parts(right_in, u));
+                if constexpr (Out) d = Ops::sub(d, Ops::absdiff(Ops::load_same(left_out + u), Ops::load_parts(right_out, u)));
+                return d;
+            }
         };
         // The vector of columns u: its differences and runs of 2 and 4 from the previous vector's
         // (d, s2, s4), which it replaces, and the pixels of u - P stepped.
@@ -253,7 +319,9 @@ VIDET_MCA_NOINLINE void plane_step_groups(const PlaneStep& s, int x0, int n) {
 
 template <class Ops, int R>
 void plane_step_for(const PlaneStep& s, int x0, int n) {
-    if constexpr (StepsPlaneGroups<Ops, R>::value) {
+    if constexpr (StepsPlaneGroups<Ops, R>::value && TakesRowPairs<Ops>::value) {
+        plane_step_groups<Ops, R, true>(s, x0, n);  // a row with none leaving is paired with zeros
+    } else if constexpr (StepsPlaneGroups<Ops, R>::value) {
         if (s.left_out) plane_step_groups<Ops, R, true>(s, x0, n); else plane_step_groups<Ops, R, false>(s, x0, n);
     } else if constexpr (Ops::register_shifts) {
         if (s.left_out) plane_step_shifts<Ops, R, true>(s, x0, n); else plane_step_shifts<Ops, R, false>(s, x0, n);
