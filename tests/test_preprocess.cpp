@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "reference.hpp"
+#include "videt/simd.hpp"
 
 using namespace videt;
 using namespace videt::stereo;
@@ -92,4 +95,48 @@ TEST(Preprocess, FloatRoundedMeanIsExactForEveryWindowAndSum) {
             ASSERT_EQ(static_cast<int>(float(2 * s + std::uint32_t(n)) * inv), exact) << "window " << window << " s " << s;
         }
     }
+}
+
+TEST(Preprocess, TextureThresholdIsExactAtEachPixelsOwnVarianceOnEveryLevelAndWindow) {
+    // Windows up to 19 take the variance test in 32-bit integers, larger ones in doubles: both
+    // must give area * S2 - S^2 >= min_variance * area^2 exactly. Thresholds are set at pixels'
+    // own variances and the doubles either side, where a rounding or an off-by-one would show.
+    // Gray levels of 0 and 255 only: variances near the largest there is, where 32 bits would
+    // not hold the test beyond 19 x 19.
+    ImageU8 img = test::random_image(41, 13, 29);
+    for (std::size_t i = 0; i < img.size(); ++i) img.data()[i] = img.data()[i] < 128 ? 0 : 255;
+    int levels = 0;
+    for (const SimdLevel level : {SimdLevel::scalar, SimdLevel::sse2, SimdLevel::avx2, SimdLevel::avx512}) {
+        if (!simd_supported(level)) continue;
+        ++levels;
+        for (int window = 3; window <= 31; window += 2) {
+            const int r = window / 2, n = window * window;
+            std::vector<std::int64_t> scaled;  // area * S2 - S^2 of every pixel
+            for (int y = 0; y < img.height(); ++y)
+                for (int x = 0; x < img.width(); ++x) {
+                    std::uint64_t s, s2;
+                    test::brute_box_sum(img, r, x, y, s, s2);
+                    scaled.push_back(static_cast<std::int64_t>(n * s2) - static_cast<std::int64_t>(s * s));
+                }
+            int splits = 0;  // thresholds with pixels on both sides
+            for (const std::size_t at : {std::size_t{0}, std::size_t{77}, std::size_t{300}, scaled.size() - 1}) {
+                const double own = double(scaled[at]) / (double(n) * double(n));
+                for (const double variance : {std::nextafter(own, 0.0), own, std::nextafter(own, 1e300)}) {
+                    ImageU8 norm(img.width(), img.height()), tex(img.width(), img.height());
+                    BoxSumRows box;
+                    preprocess_rows(img, window, variance, 0, img.height(), box, norm, &tex, level);
+                    const double min_scaled = variance * double(n) * double(n);
+                    int ok = 0;
+                    for (std::size_t i = 0; i < scaled.size(); ++i) {
+                        ASSERT_EQ(tex.data()[i], double(scaled[i]) >= min_scaled ? 1 : 0)
+                            << simd_name(level) << " window " << window << " pixel " << i << " variance " << variance;
+                        ok += tex.data()[i];
+                    }
+                    splits += ok > 0 && ok < static_cast<int>(scaled.size());
+                }
+            }
+            EXPECT_GT(splits, 0) << simd_name(level) << " window " << window;
+        }
+    }
+    EXPECT_GE(levels, 2);
 }

@@ -4,6 +4,7 @@
 // division whose truncation is exact for these ranges (see preprocess_row), so every level
 // gives the same bits.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -106,6 +107,9 @@ void box_row_step_impl(const videt::stereo::kernels::BoxRowStep& s) {
     if (s.col_sum_sq) box_columns(s.in, s.out, s.col_sum_sq, s.width, s.radius, true, s.sum_sq, s.runs);
 }
 
+// The largest window area whose variance test preprocess_row takes in 32-bit integers (19 x 19).
+constexpr int kIntegerVarianceArea = 361;
+
 void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
     const int n = job.area;
     // round_half_up(s / n) = floor((2 s + n) / (2 n)). The float quotient truncates exactly:
@@ -127,6 +131,24 @@ void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
         for (int x = 0; x < width; ++x) {
             const int mean = static_cast<int>(float(2 * sum[x] + n) * inv);
             normalised[x] = static_cast<std::uint8_t>(std::clamp(int(src[x]) - mean + 128, 0, 255));
+        }
+        return;
+    }
+    if (n <= kIntegerVarianceArea) {
+        // area * sum_sq - sum^2 in 32-bit wrap-around arithmetic, 8 lanes to a 256-bit vector
+        // where doubles took 4: exact, since the true value, area^2 times the window's variance,
+        // is below 361^2 * 127.5^2 < 2^31 (the largest variance of values 0..255 is 127.5^2). For
+        // an integer v, v >= min_scaled <=> v > ceil(min_scaled) - 1 (NaN: never, as in doubles).
+        const double t = std::ceil(min_scaled) - 1;
+        const std::int32_t above = !(t < 2147483647.0) ? std::numeric_limits<std::int32_t>::max()
+                                   : t < -2147483648.0 ? std::numeric_limits<std::int32_t>::min()
+                                                       : static_cast<std::int32_t>(t);
+        for (int x = 0; x < width; ++x) {
+            const int mean = static_cast<int>(float(2 * sum[x] + n) * inv);
+            normalised[x] = static_cast<std::uint8_t>(std::clamp(int(src[x]) - mean + 128, 0, 255));
+            const auto s = static_cast<std::uint32_t>(sum[x]);
+            const auto var_scaled = static_cast<std::int32_t>(static_cast<std::uint32_t>(n) * static_cast<std::uint32_t>(sum_sq[x]) - s * s);
+            texture_ok[x] = var_scaled > above ? 1 : 0;
         }
         return;
     }
