@@ -2,7 +2,6 @@
 // The inner loops of the VSA stages, built once per SIMD level (kernels_<level>.cpp, each
 // compiled for its instruction set) and chosen at run time. Every level gives bit-identical
 // results; the scalar level is the reference the others are tested against.
-#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -47,8 +46,8 @@ struct PlaneStep {
     int width = 0, radius = 0, disparity_count = 0;
     std::int16_t* runs = nullptr;
     std::size_t run_stride = 0;
-    // Scratch of plane_scratch_values(width, radius, count), the level's own: its state between
-    // the chunks of a row, or rows of its own built from the padded ones at the row's first chunk.
+    // Scratch of plane_scratch_values(width, radius, count), the level's own: rows of its own
+    // built from the padded ones at the row's first chunk.
     std::int16_t* scratch = nullptr;
 };
 // Rows and values a row of PlaneStep::runs: the padded row and room for a vector's overrun (a
@@ -60,14 +59,13 @@ inline std::size_t plane_left_row_size(int width, int radius) { return static_ca
 inline std::size_t plane_right_row_size(int width, int radius, int count) {
     return plane_left_row_size(width, radius) + static_cast<std::size_t>(count);
 }
-// Values of PlaneStep::scratch: 6 vectors (of up to 32 values) a plane, or a left and a right
-// row, each rounded up to a cache line, and the right row again in entries of up to
-// kPlaneGroupValues values, one for each of its values.
+// Values of PlaneStep::scratch: a left and a right row, each rounded up to a cache line (and 32
+// values before the right one), and the right row again in entries of up to kPlaneGroupValues
+// values, one for each of its values.
 inline constexpr int kPlaneGroupValues = 16;
 inline std::size_t plane_scratch_values(int width, int radius, int count) {
     const std::size_t right = plane_right_row_size(width, radius, count);
-    const std::size_t rows = (plane_left_row_size(width, radius) + 31) / 32 * 32 + 32 + (right + 31) / 32 * 32;
-    return std::max(static_cast<std::size_t>(count) * 6 * 32, rows + right * kPlaneGroupValues);
+    return (plane_left_row_size(width, radius) + 31) / 32 * 32 + 32 + (right + 31) / 32 * 32 + right * kPlaneGroupValues;
 }
 // Plane stride and the values the planes take, with the room the kernels may read past them and
 // a spare plane past the last, which a level's step may write (nothing reads it).

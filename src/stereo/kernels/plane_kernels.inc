@@ -114,8 +114,8 @@ VIDET_MCA_NOINLINE void plane_step_chunk(const PlaneStep& s, int x0, int n) {
 // vectors cheaply (Ops::shift<m>(a, b): lanes m.. of a, then the first m of b), the runs of 2, 4
 // and 8 columns are summed from each vector and the next, pipelined along the row (column
 // differences three vectors ahead), and nothing but the plane is stored. A row is stepped in
-// chunks (to keep their planes in the L1 cache for the winners): each plane's pipeline is saved
-// at a chunk's end in PlaneStep::scratch (6 vectors a plane) and taken up again at the next.
+// chunks (to keep their planes in the L1 cache for the winners), each plane's pipeline started
+// afresh at each chunk.
 template <class Ops, int R, bool Out>
 VIDET_MCA_NOINLINE void plane_step_shifts(const PlaneStep& s, int x0, int n) {
     using V = typename Ops::V;
@@ -135,17 +135,12 @@ VIDET_MCA_NOINLINE void plane_step_shifts(const PlaneStep& s, int x0, int n) {
             if constexpr (Out) d = Ops::sub(d, Ops::absdiff(Ops::load(left_out + u), Ops::load(right_out + u)));
             return d;
         };
-        // Differences of vectors v .. v + 3, sums of 2 columns of v .. v + 2, of 4 of v, v + 1.
-        V d0, d1, d2, s2_0, s2_1, s4_0;
-        std::int16_t* const carry = s.scratch + static_cast<std::size_t>(k) * 6 * L;
-        if (x0 == 0) {
-            d0 = delta(0), d1 = delta(L), d2 = delta(2 * L);
-            s2_0 = Ops::add(d0, Ops::template shift<1>(d0, d1)), s2_1 = Ops::add(d1, Ops::template shift<1>(d1, d2));
-            s4_0 = Ops::add(s2_0, Ops::template shift<2>(s2_0, s2_1));
-        } else {
-            d0 = Ops::load(carry), d1 = Ops::load(carry + L), d2 = Ops::load(carry + 2 * L);
-            s2_0 = Ops::load(carry + 3 * L), s2_1 = Ops::load(carry + 4 * L), s4_0 = Ops::load(carry + 5 * L);
-        }
+        // Differences of vectors v .. v + 3, sums of 2 columns of v .. v + 2, of 4 of v, v + 1:
+        // at a chunk's start, from its first three vectors (the padded rows hold every column a
+        // chunk's windows reach, so each chunk starts on its own, exactly).
+        V d0 = delta(0), d1 = delta(L), d2 = delta(2 * L);
+        V s2_0 = Ops::add(d0, Ops::template shift<1>(d0, d1)), s2_1 = Ops::add(d1, Ops::template shift<1>(d1, d2));
+        V s4_0 = Ops::add(s2_0, Ops::template shift<2>(s2_0, s2_1));
         for (int x = 0; x < n; x += L) {  // mca: match loop
             const V d3 = delta(x + 3 * L);
             const V s2_2 = Ops::add(d2, Ops::template shift<1>(d2, d3));
@@ -165,10 +160,6 @@ VIDET_MCA_NOINLINE void plane_step_shifts(const PlaneStep& s, int x0, int n) {
             d0 = d1, d1 = d2, d2 = d3;
             s2_0 = s2_1, s2_1 = s2_2;
             s4_0 = s4_1;
-        }
-        if (x0 + n < s.width) {
-            Ops::store(carry, d0), Ops::store(carry + L, d1), Ops::store(carry + 2 * L, d2);
-            Ops::store(carry + 3 * L, s2_0), Ops::store(carry + 4 * L, s2_1), Ops::store(carry + 5 * L, s4_0);
         }
     }
 }
