@@ -148,7 +148,12 @@ if(VIDET_HAVE_OPENCV)
   videt_test(test_calibrate_cli COST 25)
   target_link_libraries(test_calibrate_cli PRIVATE ${OpenCV_LIBS})
   target_include_directories(test_calibrate_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  videt_test(test_calibration_synthetic COST 200)
+  videt_test(test_calibration_synthetic COST 90)
+  # Under the sanitizers at -O1, rendering the 36 board views by ray casting took about 205 of
+  # this test's 218 s; at -O2 it takes 89 s (still instrumented: only the test's own code).
+  if(videt_sanitized)
+    target_compile_options(test_calibration_synthetic PRIVATE -O2)
+  endif()
 endif()
 
 # The installed package as a project outside this tree uses it (README "Use videt from your own
