@@ -59,13 +59,25 @@ inline std::size_t plane_left_row_size(int width, int radius) { return static_ca
 inline std::size_t plane_right_row_size(int width, int radius, int count) {
     return plane_left_row_size(width, radius) + static_cast<std::size_t>(count);
 }
-// Values of PlaneStep::scratch: a left and a right row, each rounded up to a cache line (and 32
-// values before the right one), and the right row again in entries of up to kPlaneGroupValues
-// values, one for each of its values.
+// PlaneStep::scratch, in values from its start: a left and a right row, each rounded up to a
+// cache line (and 32 values before the right one), then the right row again in entries of up to
+// kPlaneGroupValues values, one for each of its values.
 inline constexpr int kPlaneGroupValues = 16;
+struct PlaneScratchLayout {
+    std::size_t left_values, right_values;  // the rows' lengths
+    std::size_t right, groups, total;       // offsets of the right row and the entries; values in all
+};
+inline PlaneScratchLayout plane_scratch_layout(int width, int radius, int count) {
+    PlaneScratchLayout l;
+    l.left_values = plane_left_row_size(width, radius);
+    l.right_values = plane_right_row_size(width, radius, count);
+    l.right = (l.left_values + 31) / 32 * 32 + 32;
+    l.groups = l.right + (l.right_values + 31) / 32 * 32;
+    l.total = l.groups + l.right_values * kPlaneGroupValues;
+    return l;
+}
 inline std::size_t plane_scratch_values(int width, int radius, int count) {
-    const std::size_t right = plane_right_row_size(width, radius, count);
-    return (plane_left_row_size(width, radius) + 31) / 32 * 32 + 32 + (right + 31) / 32 * 32 + right * kPlaneGroupValues;
+    return plane_scratch_layout(width, radius, count).total;
 }
 // Plane stride and the values the planes take, with the room the kernels may read past them and
 // a spare plane past the last, which a level's step may write (nothing reads it).

@@ -184,15 +184,13 @@ struct RowPairs {
 };
 template <class Ops>
 RowPairs row_pairs(const PlaneStep& s, int x0) {
-    using videt::stereo::kernels::plane_left_row_size;
-    using videt::stereo::kernels::plane_right_row_size;
     constexpr int G = Ops::plane_group, P = Ops::part_lanes;
     static_assert(G * P <= videt::stereo::kernels::kPlaneGroupValues);
-    const int left_n = static_cast<int>(plane_left_row_size(s.width, s.radius));
-    const int right_n = static_cast<int>(plane_right_row_size(s.width, s.radius, s.disparity_count));
+    const auto layout = videt::stereo::kernels::plane_scratch_layout(s.width, s.radius, s.disparity_count);
+    const int left_n = static_cast<int>(layout.left_values), right_n = static_cast<int>(layout.right_values);
     std::int16_t* const left = s.scratch;
-    std::int16_t* const right = left + (left_n + 31) / 32 * 32 + 32;  // after 32 values that entry 0 may read
-    std::int16_t* const groups = right + (right_n + 31) / 32 * 32;
+    std::int16_t* const right = s.scratch + layout.right;  // after 32 values that entry 0 may read
+    std::int16_t* const groups = s.scratch + layout.groups;
     if (x0 == 0) {
         auto pair = [](const std::int16_t* __restrict in, const std::int16_t* __restrict out, int n,
                        std::int16_t* __restrict pairs) {
