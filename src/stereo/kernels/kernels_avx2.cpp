@@ -4,14 +4,14 @@
 #include "kernels.hpp"
 // Switches for comparisons (the defaults are the kernels kept): VIDET_AVX2_PLANE_GROUP 1 steps
 // one plane a vector for every window, with whole-vector shifts; where planes are stepped one a
-// vector, VIDET_AVX2_SHIFTS 0 stores the window's runs and reads them back as SSE2 does.
+// vector, VIDET_AVX2_SHIFTS 0 stores the window's runs and reads them back as SSE2 does;
+// VIDET_AVX2_ROW_PAIRS 0: the grouped step reads the rows entering and leaving separately.
 #ifndef VIDET_AVX2_SHIFTS
 #define VIDET_AVX2_SHIFTS 1
 #endif
 #ifndef VIDET_AVX2_PLANE_GROUP
 #define VIDET_AVX2_PLANE_GROUP 2
 #endif
-// VIDET_AVX2_ROW_PAIRS 0: the grouped step reads the rows entering and leaving separately.
 #ifndef VIDET_AVX2_ROW_PAIRS
 #define VIDET_AVX2_ROW_PAIRS 1
 #endif

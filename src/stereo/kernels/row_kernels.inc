@@ -127,11 +127,12 @@ void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
     std::uint8_t* __restrict texture_ok = job.texture_ok;
     const double min_scaled = job.min_scaled;
     const int width = job.width;
+    auto normalise = [&](int x) {
+        const int mean = static_cast<int>(float(2 * sum[x] + n) * inv);
+        normalised[x] = static_cast<std::uint8_t>(std::clamp(int(src[x]) - mean + 128, 0, 255));
+    };
     if (!texture_ok) {
-        for (int x = 0; x < width; ++x) {
-            const int mean = static_cast<int>(float(2 * sum[x] + n) * inv);
-            normalised[x] = static_cast<std::uint8_t>(std::clamp(int(src[x]) - mean + 128, 0, 255));
-        }
+        for (int x = 0; x < width; ++x) normalise(x);
         return;
     }
     if (n <= kIntegerVarianceArea) {
@@ -144,8 +145,7 @@ void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
                                    : t < -2147483648.0 ? std::numeric_limits<std::int32_t>::min()
                                                        : static_cast<std::int32_t>(t);
         for (int x = 0; x < width; ++x) {
-            const int mean = static_cast<int>(float(2 * sum[x] + n) * inv);
-            normalised[x] = static_cast<std::uint8_t>(std::clamp(int(src[x]) - mean + 128, 0, 255));
+            normalise(x);
             const auto s = static_cast<std::uint32_t>(sum[x]);
             const auto var_scaled = static_cast<std::int32_t>(static_cast<std::uint32_t>(n) * static_cast<std::uint32_t>(sum_sq[x]) - s * s);
             texture_ok[x] = var_scaled > above ? 1 : 0;
@@ -153,10 +153,7 @@ void preprocess_row_impl(const videt::stereo::kernels::PreprocessRow& job) {
         return;
     }
     for (int x = 0; x < width; ++x) {
-        const float q = float(2 * sum[x] + n) * inv;
-        const int mean = static_cast<int>(q);
-        const int v = std::clamp(int(src[x]) - mean + 128, 0, 255);
-        normalised[x] = static_cast<std::uint8_t>(v);
+        normalise(x);
         const double s = sum[x];
         const double var_scaled = nd * double(sum_sq[x]) - s * s;  // exact: < 2^53
         texture_ok[x] = var_scaled >= min_scaled ? 1 : 0;
