@@ -34,6 +34,24 @@ if(VIDET_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# LLVM's linker where the compiler can use it (Debian package lld, scripts/setup.sh): it links a
+# test program in about a third of the time GNU ld takes (0.36 against 1.23 s for
+# test_bad_inputs), and CI links about 80 of them in each of its three builds.
+# VIDET_LINKER=default keeps the toolchain's own.
+set(VIDET_LINKER "AUTO" CACHE STRING "Linker: AUTO (lld where it works), lld or default")
+if(NOT VIDET_LINKER MATCHES "^(AUTO|lld|default)$")
+  message(FATAL_ERROR "VIDET_LINKER=${VIDET_LINKER}: give AUTO, lld or default")
+endif()
+if(NOT VIDET_LINKER STREQUAL "default")
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld VIDET_HAVE_LLD)
+  if(VIDET_HAVE_LLD)
+    add_link_options(-fuse-ld=lld)
+  elseif(VIDET_LINKER STREQUAL "lld")
+    message(FATAL_ERROR "VIDET_LINKER=lld: ${CMAKE_CXX_COMPILER} cannot link with -fuse-ld=lld (Debian package lld)")
+  endif()
+endif()
+
 find_package(PNG REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

@@ -6,8 +6,9 @@ cd "$(dirname "$0")/.."
 build_dir=${1:-build}
 
 packages=(
-  # toolchain; clang-14 and its runtimes build the ASan + UBSan suite and the libFuzzer targets
-  g++ cmake ninja-build pkg-config git clang-14 libclang-rt-14-dev
+  # toolchain; clang-14 and its runtimes build the ASan + UBSan suite and the libFuzzer targets;
+  # lld links every build (CMakeLists.txt, VIDET_LINKER)
+  g++ cmake ninja-build pkg-config git clang-14 libclang-rt-14-dev lld
   # core library and tools
   libeigen3-dev libpng-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   # tests and benchmarks (universal-ctags: the function-length test, scripts/function_lengths.sh)

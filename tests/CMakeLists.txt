@@ -7,6 +7,21 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
   set(videt_sanitized ON)
 endif()
 
+# The test programs' own code (fixtures, expectations, the plain references some of them hold)
+# is compiled at -O1, and at -O0 in the ASan + UBSan build, whatever the build type: the library
+# and the commands they test keep the build's level (-O3 in Release), and the tests' time goes to
+# them. Compiling the test files was about half of each CI build (408 of 830 CPU seconds in
+# Release at -O3, 467 of 1195 under ASan at -O1); -O1 and -O0 cut a test file's time by about a
+# third and by nearly half. The ThreadSanitizer build (its flags' -O1) keeps its level: the
+# real-time tests it runs have their own loops. A program whose own code computes a lot sets its
+# level after videt_test (test_calibration_synthetic).
+set(videt_test_optimisation)
+if(VIDET_SANITIZE)
+  set(videt_test_optimisation -O0)
+elseif(NOT videt_sanitized)
+  set(videt_test_optimisation -O1)
+endif()
+
 # One test program per unit; each is registered with CTest test by test.
 # videt_test(name [ENVIRONMENT VAR=VALUE] [CPU_SLOTS 1|2] [COST SECONDS]): one test program, its
 # tests registered one by one. CPU_SLOTS: how many of the two slots of cpu_slots.json each of its
@@ -27,6 +42,7 @@ function(videt_test name)
   add_dependencies(${name} videt_cli)
   target_link_libraries(${name} PRIVATE videt GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${name} PRIVATE ${videt_test_optimisation})
   target_compile_definitions(${name} PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}"
                              VIDET_CLI="$<TARGET_FILE:videt_cli>"
                              VIDET_REQUIRE_TEST_TOOLS=$<BOOL:${VIDET_REQUIRE_TEST_TOOLS}>
@@ -153,11 +169,9 @@ if(VIDET_HAVE_OPENCV)
   target_link_libraries(test_calibrate_cli PRIVATE ${OpenCV_LIBS})
   target_include_directories(test_calibrate_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   videt_test(test_calibration_synthetic COST 90)
-  # Under the sanitizers at -O1, rendering the 36 board views by ray casting took about 205 of
-  # this test's 218 s; at -O2 it takes 89 s (still instrumented: only the test's own code).
-  if(videt_sanitized)
-    target_compile_options(test_calibration_synthetic PRIVATE -O2)
-  endif()
+  # Its own code renders 36 board views by ray casting: under the sanitizers at -O1 that took
+  # about 205 of the test's 218 s, at -O2 89 s (still instrumented: only the test's own code).
+  target_compile_options(test_calibration_synthetic PRIVATE -O2)
 endif()
 
 # The installed package as a project outside this tree uses it (README "Use videt from your own
