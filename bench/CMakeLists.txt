@@ -19,3 +19,8 @@ target_compile_definitions(bench_relief PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR
 # haptic loop's timing, issue 6). Run by hand: build/bench/bench_cpu_gaps --seconds 60.
 add_executable(bench_cpu_gaps bench_cpu_gaps.cpp)
 target_link_libraries(bench_cpu_gaps PRIVATE Threads::Threads)
+
+# The match stage's parts per SIMD level: the planes' step, then the left winners, their sub-pixel
+# neighbours and the right winners added one at a time. Run by hand: build/bench/bench_match.
+add_executable(bench_match bench_match.cpp)
+target_link_libraries(bench_match PRIVATE videt benchmark::benchmark)

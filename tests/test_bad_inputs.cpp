@@ -81,6 +81,7 @@ void write_zero_png(const fs::path& p, int w, int h, int depth) {
     png_set_IHDR(png, info, w, h, depth, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
     png_set_compression_level(png, 9);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);  // (libpng would try all five filters on every row)
     png_write_info(png, info);
     std::vector<unsigned char> row(static_cast<std::size_t>(w) * depth / 8, 0);
     for (int y = 0; y < h; ++y) png_write_row(png, row.data());
@@ -201,14 +202,14 @@ TEST_F(BadInput, TruncatedAndOversizedPngsAreRefusedBeforeDecoding) {
 TEST_F(BadInput, AHugeImagePairIsRefusedFromItsHeaders) {
     // 16384 x 16384 (2^28 pixels, ~260 KB each): the old code ran it for 16 s into a 1 GB PFM.
     write_zero_png(in("left.png"), 16384, 16384, 8);
-    write_zero_png(in("right.png"), 16384, 16384, 8);
+    fs::copy_file(in("left.png"), in("right.png"));
     expect_refused("stereo " + in("left.png").string() + " " + in("right.png").string() + " -o " + out("d.pfm"),
                    {in("left.png").string(), "exceeds the limit"});
     // 8192 x 8192: a readable image, but more than the matcher takes.
     fs::create_directories(in("l"));
     fs::create_directories(in("r"));
     write_zero_png(in("l/0.png"), 8192, 8192, 8);
-    write_zero_png(in("r/0.png"), 8192, 8192, 8);
+    fs::copy_file(in("l/0.png"), in("r/0.png"));
     expect_refused("stereo " + in("l/0.png").string() + " " + in("r/0.png").string() + " -o " + out("d.pfm"),
                    {in("l/0.png").string(), "more than the stereo matcher takes"});
     expect_refused("run --simulated --seconds 0.2 --source pairs:" + in("l").string() + "," + in("r").string(),
@@ -234,7 +235,7 @@ TEST_F(BadInput, ARunWhoseViewsMakeTooLargeAReliefNamesItsSource) {
     fs::create_directories(in("l"));
     fs::create_directories(in("r"));
     write_zero_png(in("l/0.png"), 2100, 2100, 8);
-    write_zero_png(in("r/0.png"), 2100, 2100, 8);
+    fs::copy_file(in("l/0.png"), in("r/0.png"));
     expect_refused("run --simulated --seconds 0.2 --source pairs:" + in("l").string() + "," + in("r").string(),
                    {in("l").string(), "grid points"});
     expect_refused("run --simulated --seconds 0.2 --source synthetic:person --synthetic-size 3000x2000",

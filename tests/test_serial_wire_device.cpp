@@ -438,17 +438,20 @@ TEST(SerialRun, ARunEndsWhenItsDeviceIsLostOrStoppedWithItsRecordingWhole) {
         f.on_cue = true;  // and once the recording has its first frame (seconds, in a sanitizer's build)
         Firmware firmware(three_wire_handshake(), f);
         // 300 ms: the firmware here is a thread beside a whole run on a small machine, which may
-        // wait longer than the 10 ms default for a CPU (the 10 ms itself: the driver's own test).
+        // wait longer than the 10 ms default for a CPU (the 10 ms itself: the driver's own test);
+        // 2 s in a sanitizer's build, where a ThreadSanitizer run starting beside it once kept the
+        // firmware's thread from answering for 300 ms before the first frame.
+        const std::string timeout_ms = VIDET_SANITIZED ? "2000" : "300";
         test::Child run(dir.path(), {"run", "--source", "synthetic:person", "--device", "serial:" + firmware.path(),
                                      "--seconds", "60", "--json", "--record", dir / "rec", "--no-realtime-priority",
-                                     "--device-timeout-ms", "300"});
+                                     "--device-timeout-ms", timeout_ms});
         EXPECT_TRUE(test::wait_until(run, [&] { return test::whole_rows(dir / "rec/frames.csv") > 0; })) << run.err();
         firmware.cue();
         EXPECT_EQ(run.wait(), 1) << run.err();
         const std::string err = run.err();
         EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
         EXPECT_NE(err.find("serial:" + firmware.path()), std::string::npos) << err;
-        EXPECT_NE(err.find(estop ? "emergency stop" : "lost (no state for 300 ms)"), std::string::npos) << err;
+        EXPECT_NE(err.find(estop ? "emergency stop" : "lost (no state for " + timeout_ms + " ms)"), std::string::npos) << err;
         const nlohmann::json m = nlohmann::json::parse(run.out());
         EXPECT_EQ(m["end_reason"], estop ? "emergency_stop" : "device_lost");
         EXPECT_LT(m["seconds"].get<double>(), 60.0) << "it did not run its 60 s";
