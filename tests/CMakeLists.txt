@@ -31,7 +31,7 @@ endif()
 # one that needs both cores free of such loops; the others hold none and run beside anything.
 # COST: about how long each of its tests takes under the sanitizers, for a program whose tests are
 # long: CTest starts the costliest first, so that a fresh clone (no timings recorded yet) does not
-# leave them to the end of a parallel run.
+# leave them to the end of a parallel run. COMPUTES: its own code does much of the work (above).
 function(videt_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "COMPUTES" "CPU_SLOTS;COST" "ENVIRONMENT")
   # Under the sanitizers: the OpenCV adapter opens files through FFmpeg and cameras through V4L2
