@@ -439,9 +439,10 @@ TEST(SerialRun, ARunEndsWhenItsDeviceIsLostOrStoppedWithItsRecordingWhole) {
         Firmware firmware(three_wire_handshake(), f);
         // 300 ms: the firmware here is a thread beside a whole run on a small machine, which may
         // wait longer than the 10 ms default for a CPU (the 10 ms itself: the driver's own test);
-        // 2 s in a sanitizer's build, where a ThreadSanitizer run starting beside it once kept the
-        // firmware's thread from answering for 300 ms before the first frame.
-        const std::string timeout_ms = VIDET_SANITIZED ? "2000" : "300";
+        // in a sanitizer's build the option's largest value, 1 s, since a ThreadSanitizer run
+        // starting beside it once kept the firmware's thread from answering for 300 ms before
+        // the first frame.
+        const std::string timeout_ms = VIDET_SANITIZED ? "1000" : "300";
         test::Child run(dir.path(), {"run", "--source", "synthetic:person", "--device", "serial:" + firmware.path(),
                                      "--seconds", "60", "--json", "--record", dir / "rec", "--no-realtime-priority",
                                      "--device-timeout-ms", timeout_ms});
