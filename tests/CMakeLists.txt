@@ -8,32 +8,29 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
 endif()
 
 # The test programs' own code (fixtures, expectations, the plain references some of them hold)
-# is compiled at -O1, and at -O0 in the ASan + UBSan build, whatever the build type: the library
-# and the commands they test keep the build's level (-O3 in Release), and the tests' time goes to
-# them. Compiling the test files was about half of each CI build (408 of 830 CPU seconds in
-# Release at -O3, 467 of 1195 under ASan at -O1); -O1 and -O0 cut a test file's time by about a
-# third and by nearly half. A program marked COMPUTES, whose own brute-force references do much
-# of its work, keeps the sanitized build's -O1 (at -O0 under ASan, test_tension_distribution's
-# four tests took 283 s and test_relief_surface's brute force 114 s, none of them 9.5 s at -O1);
-# test_calibration_synthetic sets -O2 itself. The ThreadSanitizer build (its flags' -O1) keeps
-# its level for all: the real-time tests it runs have their own loops.
+# is compiled at -O1 in the plain builds, whatever the build type: the library and the commands
+# they test keep the build's level (-O3 in Release), and the tests' time goes to them. Compiling
+# the test files at -O3 was about half of the Release build (408 of 830 CPU seconds); -O1 cuts a
+# test file's time by about a third, and the suite took no longer. The sanitized builds keep
+# their flags' -O1: at -O0 under ASan the test files compiled in nearly half the time, but their
+# brute-force references ran so much slower (test_tension_distribution's four tests 283 s,
+# test_relief_surface's brute force 114 s, none of them 9.5 s at -O1) that the ASan suite took
+# 665 s instead of about 320. test_calibration_synthetic sets -O2 itself.
 set(videt_test_optimisation)
-if(VIDET_SANITIZE)
-  set(videt_test_optimisation -O0)
-elseif(NOT videt_sanitized)
+if(NOT videt_sanitized)
   set(videt_test_optimisation -O1)
 endif()
 
 # One test program per unit; each is registered with CTest test by test.
-# videt_test(name [COMPUTES] [ENVIRONMENT VAR=VALUE] [CPU_SLOTS 1|2] [COST SECONDS]): one test program, its
+# videt_test(name [ENVIRONMENT VAR=VALUE] [CPU_SLOTS 1|2] [COST SECONDS]): one test program, its
 # tests registered one by one. CPU_SLOTS: how many of the two slots of cpu_slots.json each of its
 # tests holds — 1 for a program that runs a real-time loop (SCHED_FIFO, spinning on a core), 2 for
 # one that needs both cores free of such loops; the others hold none and run beside anything.
 # COST: about how long each of its tests takes under the sanitizers, for a program whose tests are
 # long: CTest starts the costliest first, so that a fresh clone (no timings recorded yet) does not
-# leave them to the end of a parallel run. COMPUTES: its own code does much of the work (above).
+# leave them to the end of a parallel run.
 function(videt_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "COMPUTES" "CPU_SLOTS;COST" "ENVIRONMENT")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "CPU_SLOTS;COST" "ENVIRONMENT")
   # Under the sanitizers: the OpenCV adapter opens files through FFmpeg and cameras through V4L2
   # by name, so that OpenCV never probes gphoto2 cameras (whose libraries, libgphoto2 and libusb,
   # leak at exit); lsan.supp names those libraries in case another OpenCV build still does.
@@ -44,9 +41,7 @@ function(videt_test name)
   add_dependencies(${name} videt_cli)
   target_link_libraries(${name} PRIVATE videt GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-  if(NOT (arg_COMPUTES AND videt_sanitized))
-    target_compile_options(${name} PRIVATE ${videt_test_optimisation})
-  endif()
+  target_compile_options(${name} PRIVATE ${videt_test_optimisation})
   target_compile_definitions(${name} PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}"
                              VIDET_CLI="$<TARGET_FILE:videt_cli>"
                              VIDET_REQUIRE_TEST_TOOLS=$<BOOL:${VIDET_REQUIRE_TEST_TOOLS}>
@@ -74,7 +69,7 @@ videt_test(test_disparity_io)
 target_link_libraries(test_image_io PRIVATE PNG::PNG)  # an independent reader of what we write
 videt_test(test_thread_pool)
 videt_test(test_preprocess)
-videt_test(test_sad COMPUTES)
+videt_test(test_sad)
 videt_test(test_validate)
 videt_test(test_subpixel)
 videt_test(test_median)
@@ -112,7 +107,7 @@ endif()
 
 # Relief model, queries, exports (independent readers where installed) and pictures.
 videt_test(test_relief_model)
-videt_test(test_relief_queries COMPUTES)
+videt_test(test_relief_queries)
 videt_test(test_relief_export)
 target_compile_definitions(test_relief_export PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(tinyobjloader CONFIG QUIET)  # Debian libtinyobjloader-dev: the independent OBJ reader
@@ -128,12 +123,12 @@ videt_test(test_relief_cli)
 add_dependencies(test_relief_cli videt_cli)
 
 # Haptics: contact, devices, control, exploration.
-videt_test(test_tension_distribution COMPUTES)
+videt_test(test_tension_distribution)
 videt_test(test_wire_geometry)
 videt_test(test_wire_device)
 videt_test(test_tension_controller)
 videt_test(test_proxy_contact)
-videt_test(test_relief_surface COMPUTES)
+videt_test(test_relief_surface)
 videt_test(test_haptic_safety)
 videt_test(test_plane_stability)
 videt_test(test_exploration)
