@@ -79,11 +79,12 @@ videt_test(test_matcher allocation_count.cpp)
 videt_test(test_stereo_cli)
 # Twice: with the kernels' gathers, and with the scalar loads that replace them where the Gather
 # Data Sampling microcode slows gathers (videt::gathers_slow()), whatever this CPU does — the
-# second time only the tests that reach those kernels: AVX2's sub-pixel neighbours (the winner
-# kernel, the matcher) and AVX-512's own checks beyond 64 disparities (validation, the matcher).
+# second time only the tests that reach those kernels — AVX2's sub-pixel neighbours (the winner
+# kernel, the matcher) and AVX-512's own checks beyond 64 disparities (validation, the matcher) —
+# and the test of the switch itself, which checks that the override takes effect either way.
 videt_test(test_simd_equivalence ENVIRONMENT VIDET_SLOW_GATHERS=0)
 gtest_discover_tests(test_simd_equivalence TEST_PREFIX "ScalarLoads." DISCOVERY_TIMEOUT 60
-                     TEST_FILTER "*.MatcherOn*/avx2:*.MatcherOn*/avx512:*.WinnerKernelMatchesTheReference*/avx2:*.ValidationEquals*/avx512"
+                     TEST_FILTER "*.MatcherOn*/avx2:*.MatcherOn*/avx512:*.WinnerKernelMatchesTheReference*/avx2:*.ValidationEquals*/avx512:SimdLevels.SlowGathers*"
                      PROPERTIES TIMEOUT 600 LABELS test_simd_equivalence ENVIRONMENT VIDET_SLOW_GATHERS=1)
 videt_test(test_middlebury)
 videt_test(test_scene)
