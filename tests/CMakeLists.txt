@@ -78,9 +78,9 @@ videt_test(test_smooth)
 videt_test(test_matcher allocation_count.cpp)
 videt_test(test_stereo_cli)
 # Twice: with the kernels' gathers, and with the scalar loads that replace them where the Gather
-# Data Sampling microcode slows gathers (videt::gathers_slow()), whatever this CPU does — the
-# second time only the tests that reach those kernels — AVX2's sub-pixel neighbours (the winner
-# kernel, the matcher) and AVX-512's own checks beyond 64 disparities (validation, the matcher) —
+# Data Sampling microcode slows gathers (videt::gathers_slow()), whatever this CPU does. The
+# second time only the tests that reach those kernels (AVX2's sub-pixel neighbours: the winner
+# kernel and the matcher; AVX-512's own checks beyond 64 disparities: validation and the matcher)
 # and the test of the switch itself, which checks that the override takes effect either way.
 videt_test(test_simd_equivalence ENVIRONMENT VIDET_SLOW_GATHERS=0)
 gtest_discover_tests(test_simd_equivalence TEST_PREFIX "ScalarLoads." DISCOVERY_TIMEOUT 60
