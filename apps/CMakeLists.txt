@@ -27,11 +27,20 @@ target_compile_definitions(videt_cli PRIVATE VIDET_DATA_DIR="${VIDET_DATA_DIR}")
 target_link_libraries(videt_cli PRIVATE videt videt_eval_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
                       spdlog::spdlog)
 
-# The OpenCV adapter (video files and cameras as stereo sources) when OpenCV is there.
+# The OpenCV adapter (video files and cameras as stereo sources, `videt calibrate`) when OpenCV
+# is there: the module videt-opencv.so (src/CMakeLists.txt), loaded on first use
+# (opencv_adapter.hpp), so that the command starts without OpenCV's 240-odd libraries. The
+# command exports the core library's symbols (namespace videt) for the module to use; the path
+# from the installed command to the installed module is built in.
 if(VIDET_HAVE_OPENCV)
-  target_sources(videt_cli PRIVATE calibrate.cpp)
-  target_link_libraries(videt_cli PRIVATE videt_opencv)
-  target_compile_definitions(videt_cli PRIVATE VIDET_HAVE_OPENCV=1)
+  target_sources(videt_cli PRIVATE calibrate.cpp opencv_adapter.cpp)
+  add_dependencies(videt_cli videt_opencv_module)
+  target_link_libraries(videt_cli PRIVATE ${CMAKE_DL_LIBS})
+  target_link_options(videt_cli PRIVATE "LINKER:--export-dynamic-symbol=_ZN5videt*"
+                      "LINKER:--export-dynamic-symbol=_ZNK5videt*")
+  file(RELATIVE_PATH adapter_from_bindir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/videt)
+  target_compile_definitions(videt_cli PRIVATE VIDET_HAVE_OPENCV=1 VIDET_VERSION="${PROJECT_VERSION}"
+                             VIDET_OPENCV_ADAPTER_FROM_BINDIR="${adapter_from_bindir}")
 endif()
 
 # The live viewer: `--serve` on run and demo, and `videt view`.

@@ -1,5 +1,6 @@
 // `videt calibrate`: stereo calibration from chessboard views (the OpenCV adapter,
-// opencv/stereo_calibration.hpp) → CALIB.json, a quality report and a coverage picture.
+// opencv/stereo_calibration.hpp, loaded when the command runs: opencv_adapter.hpp) → CALIB.json,
+// a quality report and a coverage picture.
 #include <glob.h>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "opencv_adapter.hpp"
 #include "image/output_set.hpp"
 #include "videt/calibration/calibration.hpp"
 #include "videt/error.hpp"
@@ -108,7 +110,7 @@ int run_calibrate(const CalibrateOptions& o) {
     files.output(o.output, "-o");
     if (!o.coverage.empty()) files.output(o.coverage, "--coverage");
 
-    const opencv::CalibrationRun run = opencv::calibrate_stereo(left, right, options);
+    const opencv::CalibrationRun run = opencv_adapter().calibrate_stereo(left, right, options);
     calibration::write_calibration(files.stage(o.output), run.calibration);
     if (!o.coverage.empty()) write_png(files.stage(o.coverage), run.coverage);
     files.commit();

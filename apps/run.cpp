@@ -23,7 +23,7 @@
 #include "videt/pipeline/rectified_source.hpp"
 #include "videt/pipeline/source.hpp"
 #ifdef VIDET_HAVE_OPENCV
-#include "videt/opencv/video_sources.hpp"
+#include "opencv_adapter.hpp"
 #endif
 
 namespace videt::cli {
@@ -205,7 +205,7 @@ int run(const RunOptions& o) {
 
 void add_run_command(CLI::App& app, Action& action) {
 #ifdef VIDET_HAVE_OPENCV
-    opencv::register_opencv_sources();
+    register_opencv_sources_on_demand();  // OpenCV loads only for a video or a camera
 #endif
     auto o = std::make_shared<RunOptions>();
     CLI::App* cmd = app.add_subcommand("run", "Run the whole system: stereo source -> VSA -> relief -> 1 kHz haptic loop");

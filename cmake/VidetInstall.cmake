@@ -41,6 +41,9 @@ if(VIDET_HAVE_OPENCV)
   set_target_properties(videt_opencv PROPERTIES EXPORT_NAME opencv)
   install(TARGETS videt_opencv EXPORT videtOpenCVTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  # The module the `videt` command loads for calibration, videos and cameras (where the
+  # command looks for it: apps/opencv_adapter.hpp).
+  install(TARGETS videt_opencv_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/videt)
   install(EXPORT videtOpenCVTargets NAMESPACE videt:: DESTINATION ${VIDET_INSTALL_CMAKEDIR})
   install(FILES ${PROJECT_SOURCE_DIR}/cmake/FindOpenCV.cmake DESTINATION ${VIDET_INSTALL_CMAKEDIR}/modules)
   foreach(lib IN LISTS OpenCV_LIBS)

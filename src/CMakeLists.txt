@@ -92,12 +92,30 @@ target_include_directories(videt PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/
 target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_features(videt PUBLIC cxx_std_20)
 
-# The OpenCV adapter: video files and cameras as stereo sources (only with OpenCV; the core
-# library above never links it).
+# The OpenCV adapter: video files and cameras as stereo sources, and stereo calibration (only
+# with OpenCV; the core library above never links it). Its two files are compiled once,
+# position-independent, into two things: the library videt_opencv, for programs that link the
+# adapter (installed as videt::opencv), and the module videt-opencv.so that the `videt` command
+# loads on first use (opencv/adapter_module.hpp). The module holds no copy of the core: the
+# command exports the core symbols it needs (apps/CMakeLists.txt).
 if(VIDET_HAVE_OPENCV)
-  add_library(videt_opencv STATIC opencv/video_sources.cpp opencv/stereo_calibration.cpp)
+  add_library(videt_opencv_objects OBJECT opencv/video_sources.cpp opencv/stereo_calibration.cpp)
+  set_target_properties(videt_opencv_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(videt_opencv_objects PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  target_include_directories(videt_opencv_objects SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(videt_opencv_objects PRIVATE Eigen3::Eigen)
+  target_compile_features(videt_opencv_objects PRIVATE cxx_std_20)
+
+  add_library(videt_opencv STATIC $<TARGET_OBJECTS:videt_opencv_objects>)
   target_link_libraries(videt_opencv PUBLIC videt PRIVATE ${OpenCV_LIBS})
-  target_include_directories(videt_opencv SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+  add_library(videt_opencv_module MODULE opencv/adapter_module.cpp $<TARGET_OBJECTS:videt_opencv_objects>)
+  set_target_properties(videt_opencv_module PROPERTIES PREFIX "" OUTPUT_NAME videt-opencv
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/videt)
+  target_include_directories(videt_opencv_module PRIVATE ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(videt_opencv_module PRIVATE VIDET_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(videt_opencv_module PRIVATE Eigen3::Eigen Threads::Threads ${OpenCV_LIBS})
+  target_compile_features(videt_opencv_module PRIVATE cxx_std_20)
 endif()
 
 # The live viewer (docs/viewer.md): its server and messages, and the page's files copied into

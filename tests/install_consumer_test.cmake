@@ -5,7 +5,8 @@
 #   2. tests/consumer configured with -DCMAKE_PREFIX_PATH=SCRATCH_DIR/prefix (same generator and
 #      compiler as the main build; the package must come from that prefix) and built;
 #   3. the consumer and the installed `videt stereo` on one scene with the same STEREO_ARGS: the
-#      two disparity maps (PFM) must be byte-identical; with OpenCV, the adapter's consumer runs.
+#      two disparity maps (PFM) must be byte-identical; with OpenCV, the adapter's consumer runs
+#      and the installed `videt` loads the installed adapter module.
 # Any failing step stops with FATAL_ERROR naming the step, the command and its output.
 #
 # cmake -DBUILD_DIR=... -DCONFIG=... -DSCRATCH_DIR=... -DCONSUMER_SOURCE_DIR=... -DGENERATOR=...
@@ -72,6 +73,7 @@ foreach(f videtConfig.cmake videtConfigVersion.cmake videtTargets.cmake)
 endforeach()
 if(WITH_OPENCV)
   require_file(1 "${prefix}/${INSTALL_LIBDIR}/libvidet_opencv.a")
+  require_file(1 "${prefix}/${INSTALL_LIBDIR}/videt/videt-opencv.so")
   require_file(1 "${prefix}/${INSTALL_CMAKEDIR}/videtOpenCVTargets.cmake")
 endif()
 set(include_root "${prefix}/${INSTALL_INCLUDEDIR}")
@@ -154,4 +156,13 @@ message(STATUS "install_consumer: 3: the two disparity maps are byte-identical")
 if(WITH_OPENCV)
   consumer_program(opencv_consumer opencv_consumer)
   run(STEP "3 (the OpenCV adapter's consumer)" NAME opencv-consumer-run COMMAND "${opencv_consumer}")
+  # The installed command finds its installed adapter module: a video that is not there is
+  # refused by the adapter itself ("cannot open the video"), not for want of the module.
+  execute_process(COMMAND "${videt_cmd}" run --simulated --seconds 1 --source "sbs:${SCRATCH_DIR}/missing.avi"
+                  WORKING_DIRECTORY "${SCRATCH_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(rc STREQUAL "0" OR NOT out MATCHES "missing.avi: cannot open the video")
+    message(FATAL_ERROR "install_consumer: step 3: the installed videt did not load its OpenCV adapter "
+                        "(exit ${rc}):\n${out}")
+  endif()
+  message(STATUS "install_consumer: 3: the installed videt loads the installed OpenCV adapter")
 endif()

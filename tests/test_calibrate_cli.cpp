@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -265,4 +267,80 @@ TEST(CalibrateCli, OutputsNeverLandOnTheirInputs) {
                    {"-o", "l.png"}, {});
     EXPECT_EQ(read_text(dir / "l.png"), before);
     EXPECT_EQ(read_text(calib), calib_before);
+}
+
+namespace {
+
+// The shared objects the dynamic loader opened for a run of `videt args` (LD_DEBUG=files, its
+// log in dir/ld.*), one file name per line.
+std::string libraries_loaded(const std::string& args, const fs::path& dir, CliResult& r) {
+    const fs::path log_dir = dir / "ld";
+    fs::remove_all(log_dir);
+    fs::create_directories(log_dir);
+    r = run_program("LD_DEBUG=files LD_DEBUG_OUTPUT=" + (log_dir / "ld").string() + " " + VIDET_CLI, args, dir);
+    std::string loaded;
+    for (const auto& entry : fs::directory_iterator(log_dir)) {
+        std::istringstream lines(read_text(entry.path()));
+        for (std::string line; std::getline(lines, line);)
+            if (const auto at = line.find("file="); at != std::string::npos)
+                loaded += line.substr(at + 5, line.find(' ', at) - at - 5) + "\n";
+    }
+    return loaded;
+}
+
+}  // namespace
+
+// The command loads the OpenCV adapter (videt-opencv.so, and with it OpenCV's libraries) only
+// for calibration, videos and cameras: every other command starts without them.
+TEST(OpenCvAdapter, LoadsOnlyForCalibrationVideosAndCameras) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    write_png_pair(3, dir / "l.png", dir / "r.png");
+    CliResult r;
+    std::string loaded = libraries_loaded("stereo " + (dir / "l.png").string() + " " + (dir / "r.png").string() +
+                                              " --max-disparity 31 -o " + (dir / "d.pfm").string(),
+                                          dir, r);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(loaded.find("libstdc++"), std::string::npos) << "LD_DEBUG logged nothing:\n" << loaded;
+    EXPECT_EQ(loaded.find("videt-opencv.so"), std::string::npos) << loaded;
+    EXPECT_EQ(loaded.find("libopencv"), std::string::npos) << loaded;
+
+    write_png_pair(3, dir / "l_0.png", dir / "r_0.png");
+    loaded = libraries_loaded("run --simulated --seconds 0.2 --source pairs:" + (dir / "l_%d.png").string() + "," +
+                                  (dir / "r_%d.png").string(),
+                              dir, r);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(loaded.find("libopencv"), std::string::npos) << loaded;
+
+    // A video: the adapter loads, and its own error names the file.
+    loaded = libraries_loaded("run --simulated --seconds 1 --source sbs:" + (dir / "missing.avi").string(), dir, r);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.err.find("missing.avi: cannot open the video"), std::string::npos) << r.err;
+    EXPECT_NE(loaded.find("videt-opencv.so"), std::string::npos) << loaded;
+    EXPECT_NE(loaded.find("libopencv_videoio"), std::string::npos) << loaded;
+
+    loaded = libraries_loaded(calibrate_args(kSample + "/left0[1-6].jpg", kSample + "/right0[1-6].jpg", dir / "c.json"), dir, r);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(loaded.find("libopencv_calib3d"), std::string::npos) << loaded;
+}
+
+// Without its adapter the command still runs everything else, and what needs the adapter is
+// refused in one line naming the module's file, with nothing written.
+TEST(OpenCvAdapter, AMissingOrBrokenModuleIsOneClearLine) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    write_text(dir / "not-a-module.so", "this is not an ELF file\n");
+    for (const fs::path& module : {dir / "missing.so", dir / "not-a-module.so"}) {
+        SCOPED_TRACE(module.string());
+        const std::string env = "VIDET_OPENCV_ADAPTER=" + module.string() + " " + VIDET_CLI;
+        const fs::path out = dir / "c.json";
+        CliResult r = run_program(env, calibrate_args(kSample + "/left*.jpg", kSample + "/right*.jpg", out), dir);
+        expect_refused(r, {"the OpenCV adapter " + module.string() + " cannot be loaded"}, {out});
+        r = run_program(env, "run --simulated --seconds 1 --source sbs:" + (dir / "v.avi").string(), dir);
+        expect_refused(r, {"the OpenCV adapter " + module.string() + " cannot be loaded"}, {});
+        write_png_pair(3, dir / "l.png", dir / "r.png");
+        r = run_program(env, "stereo " + (dir / "l.png").string() + " " + (dir / "r.png").string() +
+                                 " --max-disparity 31 -o " + (dir / "d.pfm").string(), dir);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+    }
 }

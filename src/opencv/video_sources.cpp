@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -135,7 +136,27 @@ private:
     long long count_ = 0;
 };
 
-std::unique_ptr<StereoSource> open(const std::string& kind, const std::string& argument, const SourceOptions& o) {
+// Our errors say what went wrong in one line; OpenCV's own warnings would only repeat it. The
+// libraries below it print on stderr past that logger, each set before its first use (a value the
+// user set wins): FFmpeg logs through its own av_log unless OpenCV's FFmpeg backend is given a
+// level when it starts, AV_LOG_QUIET (-8); OpenCV's own MJPEG reader, tried after FFmpeg fails,
+// prints its AVI parse errors ("Unexpected element") and reads nothing FFmpeg cannot, so it is
+// left out. Once, before the first capture opens.
+void quiet_opencv() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+        ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);
+        ::setenv("OPENCV_VIDEOIO_PRIORITY_CV_MJPEG", "0", /*overwrite=*/0);
+    });
+}
+
+}  // namespace
+
+std::unique_ptr<StereoSource> open_video_source(const std::string& kind, const std::string& argument,
+                                               const SourceOptions& o) {
+    if (kind != "sbs" && kind != "interlaced" && kind != "camera") return nullptr;
+    quiet_opencv();
     const std::string spec = kind + ":" + argument;
     if (kind == "sbs" || kind == "interlaced") {
         auto source = std::make_unique<CaptureSource>(
@@ -167,19 +188,6 @@ std::unique_ptr<StereoSource> open(const std::string& kind, const std::string& a
     return nullptr;
 }
 
-}  // namespace
-
-void register_opencv_sources() {
-    // Our errors say what went wrong in one line; OpenCV's own warnings would only repeat it.
-    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-    // The libraries below it print on stderr past that logger, each set before its first use
-    // (a value the user set wins): FFmpeg logs through its own av_log unless OpenCV's FFmpeg
-    // backend is given a level when it starts, AV_LOG_QUIET (-8); OpenCV's own MJPEG reader,
-    // tried after FFmpeg fails, prints its AVI parse errors ("Unexpected element") and reads
-    // nothing FFmpeg cannot, so it is left out.
-    ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);
-    ::setenv("OPENCV_VIDEOIO_PRIORITY_CV_MJPEG", "0", /*overwrite=*/0);
-    pipeline::register_source_opener(&open);
-}
+void register_opencv_sources() { pipeline::register_source_opener(&open_video_source); }
 
 }  // namespace videt::opencv
