@@ -38,6 +38,10 @@ if(VIDET_HAVE_OPENCV)
   target_link_libraries(videt_cli PRIVATE ${CMAKE_DL_LIBS})
   target_link_options(videt_cli PRIVATE "LINKER:--export-dynamic-symbol=_ZN5videt*"
                       "LINKER:--export-dynamic-symbol=_ZNK5videt*")
+  if(VIDET_SANITIZE)
+    target_sources(videt_cli PRIVATE sanitizer_options.cpp)
+    set_source_files_properties(sanitizer_options.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
   file(RELATIVE_PATH adapter_from_bindir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/videt)
   target_compile_definitions(videt_cli PRIVATE VIDET_HAVE_OPENCV=1 VIDET_VERSION="${PROJECT_VERSION}"
                              VIDET_OPENCV_ADAPTER_FROM_BINDIR="${adapter_from_bindir}")

@@ -173,8 +173,14 @@ if(VIDET_HAVE_OPENCV)
   target_include_directories(test_calibrate_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   videt_test(test_calibration_synthetic COST 90)
   # Its own code renders 36 board views by ray casting: under the sanitizers at -O1 that took
-  # about 205 of the test's 218 s, at -O2 89 s (still instrumented: only the test's own code).
+  # about 205 of the test's 218 s, at -O2 89 s, and 129 s in a whole ASan suite (a fifth of the
+  # suite's CPU time). So under the sanitizers this file (the ray caster and the checks) is not
+  # instrumented; what it tests still is: the library it links and the `videt calibrate` and
+  # `videt stereo` it runs come from the sanitized build.
   target_compile_options(test_calibration_synthetic PRIVATE -O2)
+  if(VIDET_SANITIZE)
+    target_compile_options(test_calibration_synthetic PRIVATE -fno-sanitize=address,undefined)
+  endif()
 endif()
 
 # The installed package as a project outside this tree uses it (README "Use videt from your own
