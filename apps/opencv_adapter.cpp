@@ -47,8 +47,7 @@ std::unique_ptr<pipeline::StereoSource> open_on_demand(const std::string& kind, 
     return opencv_adapter().open_video_source(kind, argument, options);
 }
 
-}  // namespace
-
+// The file to load (opencv_adapter.hpp).
 std::string opencv_adapter_path() {
     if (const char* env = std::getenv("VIDET_OPENCV_ADAPTER"); env && *env) return env;
     std::error_code ec;
@@ -58,6 +57,8 @@ std::string opencv_adapter_path() {
         if (fs::is_regular_file(candidate, ec)) return candidate.lexically_normal().string();
     return installed.lexically_normal().string();
 }
+
+}  // namespace
 
 const opencv::OpenCvAdapter& opencv_adapter() {
     // Loaded once (a throw leaves it unloaded, and the next call tries again).

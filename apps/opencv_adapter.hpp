@@ -6,9 +6,8 @@
 //
 // Where the module is looked for: $VIDET_OPENCV_ADAPTER (the file) when set; else
 // lib/videt/videt-opencv.so beside the program (the build tree), then the installed place
-// (<prefix>/<libdir>/videt, found from <prefix>/<bindir>).
-#include <string>
-
+// (<prefix>/<libdir>/videt, found from <prefix>/<bindir>); the first of those that has one,
+// else the installed one (and its name in the error).
 #include "opencv/adapter_module.hpp"
 
 namespace videt::cli {
@@ -20,8 +19,5 @@ const opencv::OpenCvAdapter& opencv_adapter();
 // Registers (pipeline::register_source_opener) an opener that loads the adapter only when a
 // source of kind sbs, interlaced (a video) or camera is opened.
 void register_opencv_sources_on_demand();
-
-// The file opencv_adapter() loads: the first place above that has one, else the installed one.
-std::string opencv_adapter_path();
 
 }  // namespace videt::cli

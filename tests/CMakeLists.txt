@@ -22,15 +22,16 @@ if(NOT videt_sanitized)
 endif()
 
 # One test program per unit; each is registered with CTest test by test.
-# videt_test(name [ENVIRONMENT VAR=VALUE] [CPU_SLOTS 1|2] [COST SECONDS]): one test program, its
-# tests registered one by one. CPU_SLOTS: how many of the two slots of cpu_slots.json each of its
+# videt_test(name [ENVIRONMENT VAR=VALUE] [CPU_SLOTS 1|2] [COST SECONDS] [FILTER PATTERN]): one
+# test program, its tests registered one by one (FILTER: only those a --gtest_filter PATTERN
+# names; a second gtest_discover_tests registers the others with other properties). CPU_SLOTS: how many of the two slots of cpu_slots.json each of its
 # tests holds — 1 for a program that runs a real-time loop (SCHED_FIFO, spinning on a core), 2 for
 # one that needs both cores free of such loops; the others hold none and run beside anything.
 # COST: about how long each of its tests takes under the sanitizers, for a program whose tests are
 # long: CTest starts the costliest first, so that a fresh clone (no timings recorded yet) does not
 # leave them to the end of a parallel run.
 function(videt_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "CPU_SLOTS;COST" "ENVIRONMENT")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "CPU_SLOTS;COST;FILTER" "ENVIRONMENT")
   # Under the sanitizers: the OpenCV adapter opens files through FFmpeg and cameras through V4L2
   # by name, so that OpenCV never probes gphoto2 cameras (whose libraries, libgphoto2 and libusb,
   # leak at exit); lsan.supp names those libraries in case another OpenCV build still does.
@@ -54,11 +55,15 @@ function(videt_test name)
   if(arg_COST)
     list(APPEND properties COST ${arg_COST})
   endif()
+  set(filter)
+  if(arg_FILTER)
+    set(filter TEST_FILTER "${arg_FILTER}")
+  endif()
   if(arg_ENVIRONMENT)  # (an empty ENVIRONMENT would take the next word as its value)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${properties}
+    gtest_discover_tests(${name} ${filter} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${properties}
                          ENVIRONMENT "${arg_ENVIRONMENT}")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${properties})
+    gtest_discover_tests(${name} ${filter} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${properties})
   endif()
 endfunction()
 
@@ -225,7 +230,12 @@ endif()
 if(VIDET_HAVE_VIEWER)
   videt_test(test_viewer_messages)
   target_link_libraries(test_viewer_messages PRIVATE videt_viewer ZLIB::ZLIB)
-  videt_test(test_viewer_server CPU_SLOTS 1)
+  # A whole `videt run --serve` holds both slots: its haptic loop spins on one core, and its
+  # vision thread and the viewer's encoder (at nice 10) need the other. Beside another real-time
+  # loop, a ThreadSanitizer run once sent its page no frame in 6 s.
+  videt_test(test_viewer_server CPU_SLOTS 1 FILTER "-ServeOption.ARunServesItsPages*")
+  gtest_discover_tests(test_viewer_server TEST_FILTER "ServeOption.ARunServesItsPages*" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 LABELS test_viewer_server RESOURCE_GROUPS cpus:2)
   target_link_libraries(test_viewer_server PRIVATE videt_viewer)
   target_compile_definitions(test_viewer_server PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer")
   add_subdirectory(browser)
