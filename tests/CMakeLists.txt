@@ -23,10 +23,11 @@ endif()
 
 # One test program per unit; each is registered with CTest test by test.
 # videt_test(name [ENVIRONMENT VAR=VALUE] [CPU_SLOTS 1|2] [COST SECONDS] [FILTER PATTERN]): one
-# test program, its tests registered one by one (FILTER: only those a --gtest_filter PATTERN
-# names; a second gtest_discover_tests registers the others with other properties). CPU_SLOTS: how many of the two slots of cpu_slots.json each of its
-# tests holds — 1 for a program that runs a real-time loop (SCHED_FIFO, spinning on a core), 2 for
-# one that needs both cores free of such loops; the others hold none and run beside anything.
+# test program, its tests registered one by one. FILTER: only the tests a --gtest_filter PATTERN
+# names (a second gtest_discover_tests registers the others, with other properties). CPU_SLOTS:
+# how many of the two slots of cpu_slots.json each of its tests holds — 1 for a program that runs
+# a real-time loop (SCHED_FIFO, spinning on a core), 2 for one that needs both cores free of such
+# loops; the others hold none and run beside anything.
 # COST: about how long each of its tests takes under the sanitizers, for a program whose tests are
 # long: CTest starts the costliest first, so that a fresh clone (no timings recorded yet) does not
 # leave them to the end of a parallel run.
