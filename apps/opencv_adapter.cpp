@@ -41,9 +41,8 @@ const opencv::OpenCvAdapter& load(const std::string& path) {
 
 std::unique_ptr<pipeline::StereoSource> open_on_demand(const std::string& kind, const std::string& argument,
                                                        const pipeline::SourceOptions& options) {
-    // The core asks only for the kinds it cannot open itself (sbs and interlaced that are not
-    // still images, and cameras); anything else is not the adapter's.
-    if (kind != "sbs" && kind != "interlaced" && kind != "camera") return nullptr;
+    // The core asks its openers only for the kinds it cannot open itself (sbs and interlaced
+    // that are not still images, and cameras), so the module loads for those alone.
     return opencv_adapter().open_video_source(kind, argument, options);
 }
 

@@ -330,6 +330,7 @@ TEST(OpenCvAdapter, AMissingOrBrokenModuleIsOneClearLine) {
     const ScratchDir scratch;
     const fs::path& dir = scratch.path();
     write_text(dir / "not-a-module.so", "this is not an ELF file\n");
+    write_png_pair(3, dir / "l.png", dir / "r.png");
     for (const fs::path& module : {dir / "missing.so", dir / "not-a-module.so"}) {
         SCOPED_TRACE(module.string());
         const std::string env = "VIDET_OPENCV_ADAPTER=" + module.string() + " " + VIDET_CLI;
@@ -338,7 +339,6 @@ TEST(OpenCvAdapter, AMissingOrBrokenModuleIsOneClearLine) {
         expect_refused(r, {"the OpenCV adapter " + module.string() + " cannot be loaded"}, {out});
         r = run_program(env, "run --simulated --seconds 1 --source sbs:" + (dir / "v.avi").string(), dir);
         expect_refused(r, {"the OpenCV adapter " + module.string() + " cannot be loaded"}, {});
-        write_png_pair(3, dir / "l.png", dir / "r.png");
         r = run_program(env, "stereo " + (dir / "l.png").string() + " " + (dir / "r.png").string() +
                                  " --max-disparity 31 -o " + (dir / "d.pfm").string(), dir);
         EXPECT_EQ(r.exit_code, 0) << r.err;

@@ -155,7 +155,6 @@ void quiet_opencv() {
 
 std::unique_ptr<StereoSource> open_video_source(const std::string& kind, const std::string& argument,
                                                const SourceOptions& o) {
-    if (kind != "sbs" && kind != "interlaced" && kind != "camera") return nullptr;
     quiet_opencv();
     const std::string spec = kind + ":" + argument;
     if (kind == "sbs" || kind == "interlaced") {
