@@ -23,22 +23,49 @@ endif()
 
 # One test program per unit; each is registered with CTest test by test.
 # videt_test(name [ENVIRONMENT VAR=VALUE] [CPU_SLOTS 1|2] [COST SECONDS] [FILTER PATTERN]): one
-# test program, its tests registered one by one. FILTER: only the tests a --gtest_filter PATTERN
-# names (a second gtest_discover_tests registers the others, with other properties). CPU_SLOTS:
+# test program, its tests registered one by one (videt_register_tests below). FILTER: only the
+# tests a --gtest_filter PATTERN names (videt_register_tests registers the others). CPU_SLOTS:
 # how many of the two slots of cpu_slots.json each of its tests holds — 1 for a program that runs
 # a real-time loop (SCHED_FIFO, spinning on a core), 2 for one that needs both cores free of such
 # loops; the others hold none and run beside anything.
 # COST: about how long each of its tests takes under the sanitizers, for a program whose tests are
 # long: CTest starts the costliest first, so that a fresh clone (no timings recorded yet) does not
 # leave them to the end of a parallel run.
-function(videt_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "CPU_SLOTS;COST;FILTER" "ENVIRONMENT")
+# videt_register_tests(name [PREFIX P] [FILTER PATTERN] [CPU_SLOTS 1|2] [COST SECONDS]
+# [ENVIRONMENT VAR=VALUE...]): registers program `name`'s tests one by one, each labelled with the
+# program's name (ctest -L test_run_cli runs that program's tests). videt_test calls it; called
+# again, it registers some of a program's tests a second way (PREFIX keeps their names apart, or
+# disjoint FILTERs do).
+function(videt_register_tests name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "PREFIX;FILTER;CPU_SLOTS;COST" "ENVIRONMENT")
   # Under the sanitizers: the OpenCV adapter opens files through FFmpeg and cameras through V4L2
   # by name, so that OpenCV never probes gphoto2 cameras (whose libraries, libgphoto2 and libusb,
   # leak at exit); lsan.supp names those libraries in case another OpenCV build still does.
   if(VIDET_SANITIZE)
     list(APPEND arg_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
   endif()
+  set(discovery)
+  if(arg_PREFIX)
+    list(APPEND discovery TEST_PREFIX "${arg_PREFIX}")
+  endif()
+  if(arg_FILTER)
+    list(APPEND discovery TEST_FILTER "${arg_FILTER}")
+  endif()
+  set(properties TIMEOUT 600 LABELS ${name})
+  if(arg_CPU_SLOTS)
+    list(APPEND properties RESOURCE_GROUPS cpus:${arg_CPU_SLOTS})
+  endif()
+  if(arg_COST)
+    list(APPEND properties COST ${arg_COST})
+  endif()
+  if(arg_ENVIRONMENT)  # (an empty ENVIRONMENT would take the next word as its value)
+    list(APPEND properties ENVIRONMENT "${arg_ENVIRONMENT}")
+  endif()
+  gtest_discover_tests(${name} ${discovery} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+endfunction()
+
+function(videt_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "CPU_SLOTS;COST;FILTER" "ENVIRONMENT")
   add_executable(${name} ${name}.cpp ${arg_UNPARSED_ARGUMENTS})
   add_dependencies(${name} videt_cli)
   target_link_libraries(${name} PRIVATE videt GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
@@ -48,24 +75,16 @@ function(videt_test name)
                              VIDET_CLI="$<TARGET_FILE:videt_cli>"
                              VIDET_REQUIRE_TEST_TOOLS=$<BOOL:${VIDET_REQUIRE_TEST_TOOLS}>
                              VIDET_SANITIZED=$<BOOL:${videt_sanitized}>)
-  # Each test is labelled with its program's name (ctest -L test_run_cli runs that program's tests).
-  set(properties)
-  if(arg_CPU_SLOTS)
-    list(APPEND properties RESOURCE_GROUPS cpus:${arg_CPU_SLOTS})
+  set(registration)
+  foreach(key FILTER CPU_SLOTS COST)
+    if(arg_${key})
+      list(APPEND registration ${key} "${arg_${key}}")
+    endif()
+  endforeach()
+  if(arg_ENVIRONMENT)
+    list(APPEND registration ENVIRONMENT ${arg_ENVIRONMENT})
   endif()
-  if(arg_COST)
-    list(APPEND properties COST ${arg_COST})
-  endif()
-  set(filter)
-  if(arg_FILTER)
-    set(filter TEST_FILTER "${arg_FILTER}")
-  endif()
-  if(arg_ENVIRONMENT)  # (an empty ENVIRONMENT would take the next word as its value)
-    gtest_discover_tests(${name} ${filter} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${properties}
-                         ENVIRONMENT "${arg_ENVIRONMENT}")
-  else()
-    gtest_discover_tests(${name} ${filter} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name} ${properties})
-  endif()
+  videt_register_tests(${name} ${registration})
 endfunction()
 
 videt_test(test_image_io)
@@ -89,9 +108,8 @@ videt_test(test_stereo_cli)
 # kernel and the matcher; AVX-512's own checks beyond 64 disparities: validation and the matcher)
 # and the test of the switch itself, which checks that the override takes effect either way.
 videt_test(test_simd_equivalence ENVIRONMENT VIDET_SLOW_GATHERS=0)
-gtest_discover_tests(test_simd_equivalence TEST_PREFIX "ScalarLoads." DISCOVERY_TIMEOUT 60
-                     TEST_FILTER "*.MatcherOn*/avx2:*.MatcherOn*/avx512:*.WinnerKernelMatchesTheReference*/avx2:*.ValidationEquals*/avx512:SimdLevels.SlowGathers*"
-                     PROPERTIES TIMEOUT 600 LABELS test_simd_equivalence ENVIRONMENT VIDET_SLOW_GATHERS=1)
+videt_register_tests(test_simd_equivalence PREFIX "ScalarLoads." ENVIRONMENT VIDET_SLOW_GATHERS=1
+                     FILTER "*.MatcherOn*/avx2:*.MatcherOn*/avx512:*.WinnerKernelMatchesTheReference*/avx2:*.ValidationEquals*/avx512:SimdLevels.SlowGathers*")
 videt_test(test_middlebury)
 videt_test(test_scene)
 videt_test(test_scene_benchmark)
@@ -235,8 +253,7 @@ if(VIDET_HAVE_VIEWER)
   # vision thread and the viewer's encoder (at nice 10) need the other. Beside another real-time
   # loop, a ThreadSanitizer run once sent its page no frame in 6 s.
   videt_test(test_viewer_server CPU_SLOTS 1 FILTER "-ServeOption.ARunServesItsPages*")
-  gtest_discover_tests(test_viewer_server TEST_FILTER "ServeOption.ARunServesItsPages*" DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 600 LABELS test_viewer_server RESOURCE_GROUPS cpus:2)
+  videt_register_tests(test_viewer_server FILTER "ServeOption.ARunServesItsPages*" CPU_SLOTS 2)
   target_link_libraries(test_viewer_server PRIVATE videt_viewer)
   target_compile_definitions(test_viewer_server PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer")
   add_subdirectory(browser)
