@@ -96,6 +96,7 @@ int run_eval_scenes(const EvalOptions& o) {
                                   {"max_disparity", "scene.json max_disparity"},
                                   {"window", p.window},
                                   {"norm_window", p.norm_window},
+                                  {"cost_truncation", p.cost_truncation},
                                   {"left_right_check", p.left_right_check},
                                   {"left_right_tolerance_px", p.left_right_tolerance_px},
                                   {"texture_check", p.texture_check},

@@ -21,6 +21,7 @@ constexpr std::pair<std::string_view, std::string_view> kFlags[] = {
     {"StereoParams::max_disparity", "--max-disparity"},
     {"StereoParams::window", "--window"},
     {"StereoParams::norm_window", "--norm-window"},
+    {"StereoParams::cost_truncation", "--cost-truncation"},
     {"StereoParams::left_right_tolerance_px", "--lr-tolerance"},
     {"StereoParams::texture_min_variance", "--texture-variance"},
     {"StereoParams::median_window", "--median"},

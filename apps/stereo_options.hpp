@@ -13,6 +13,9 @@ inline void add_stereo_params(CLI::App& cmd, stereo::StereoParams& p, bool with_
         cmd.add_option("--min-disparity", p.min_disparity, "Smallest disparity searched, px")->capture_default_str();
     }
     cmd.add_option("--window", p.window, "SAD window side, px (odd, 3..15)")->capture_default_str();
+    cmd.add_option("--cost-truncation", p.cost_truncation,
+                   "Largest |L - R| a pixel adds to a window's cost, gray levels (1..255; 255: plain SAD)")
+        ->capture_default_str();
     cmd.add_option("--norm-window", p.norm_window, "Side of the window whose mean is subtracted (odd, 3..31)")->capture_default_str();
     cmd.add_option("--lr-tolerance", p.left_right_tolerance_px, "Left-right check tolerance, px")->capture_default_str();
     cmd.add_option("--texture-variance", p.texture_min_variance, "Texture check: minimum window variance, gray levels^2")->capture_default_str();

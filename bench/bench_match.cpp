@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "videt/simd.hpp"
+#include "videt/stereo/params.hpp"
 #include "videt/stereo/preprocess.hpp"
 #include "videt/stereo/sad.hpp"
 #include "videt/synthetic.hpp"
@@ -45,7 +46,7 @@ void BM_MatchFrame(benchmark::State& state, SimdLevel level, Winners asked) {
     }
     const NormalisedPair& p = pair();
     SadRowCost sad;
-    sad.configure(kWidth, kHeight, 0, kMaxDisparity, kWindow, level);
+    sad.configure(kWidth, kHeight, 0, kMaxDisparity, kWindow, videt::stereo::StereoParams{}.cost_truncation, level);
     std::vector<std::int16_t> left_d(kWidth), right_d(kWidth);
     std::vector<std::uint16_t> left_cost(kWidth), before(kWidth), after(kWidth);
     WinnerRow w;

@@ -30,13 +30,15 @@ inline void brute_box_sum(const ImageU8& img, int r, int x, int y, std::uint64_t
         }
 }
 
-// SAD between windows of two images at left (x, y) and right (x - d, y), borders replicated.
-inline int brute_sad(const ImageU8& l, const ImageU8& r, int radius, int x, int y, int d) {
+// SAD between windows of two images at left (x, y) and right (x - d, y), borders replicated,
+// each |L - R| truncated at `truncation` (255: none).
+inline int brute_sad(const ImageU8& l, const ImageU8& r, int radius, int x, int y, int d, int truncation = 255) {
     int sum = 0;
     for (int j = -radius; j <= radius; ++j)
         for (int i = -radius; i <= radius; ++i) {
             const int yy = clamp_index(y + j, l.height());
-            sum += std::abs(int(l(clamp_index(x + i, l.width()), yy)) - int(r(clamp_index(x + i - d, r.width()), yy)));
+            sum += std::min(truncation, std::abs(int(l(clamp_index(x + i, l.width()), yy)) -
+                                                 int(r(clamp_index(x + i - d, r.width()), yy))));
         }
     return sum;
 }

@@ -219,9 +219,14 @@ TEST(CalibrationSynthetic, CalibrationRecoversFocalAndBaselineAndRectifiesTheRaw
         for (int x = 80; x < kWidth; ++x)
             if (truth.wall(x, y) == 1.0f && std::isfinite(depth(x, y))) wall.push_back(depth(x, y));
     ASSERT_GT(wall.size(), 30000u);
-    std::nth_element(wall.begin(), wall.begin() + wall.size() / 2, wall.end());
-    const double median = wall[wall.size() / 2];
-    std::printf("wall at %.0f mm: median depth %.1f mm (%+.3f%%) over %zu px\n", kWallMm, median,
-                100 * (median / kWallMm - 1), wall.size());
-    EXPECT_NEAR(median, kWallMm, 0.01 * kWallMm);
+    // The mean, not the median: disparities come in quarter pixels, and on this flat wall nearly
+    // all of them take one of two values, so the median jumps by a whole quarter (1% of the depth)
+    // when their counts swap. Measured: mean -0.73% with the default truncation, which pulls the
+    // sub-pixel fit toward whole pixels (docs/stereo.md); about -0.3% with plain SAD.
+    double sum = 0;
+    for (const float z : wall) sum += z;
+    const double mean = sum / static_cast<double>(wall.size());
+    std::printf("wall at %.0f mm: mean depth %.1f mm (%+.3f%%) over %zu px\n", kWallMm, mean, 100 * (mean / kWallMm - 1),
+                wall.size());
+    EXPECT_NEAR(mean, kWallMm, 0.01 * kWallMm);
 }

@@ -29,7 +29,7 @@ const std::string kRoot = std::string(VIDET_DATA_DIR) + "/stereo";
 
 TEST(MiddleburyRegression, ClassicScenesStayWithinOnePointOfTheRecordedFigures) {
     // Recorded with the default StereoParams (docs/stereo.md), identical on every SIMD level.
-    const std::map<std::string, double> recorded{{"tsukuba", 8.36}, {"venus", 3.95}, {"teddy", 18.40}, {"cones", 13.49}};
+    const std::map<std::string, double> recorded{{"tsukuba", 7.89}, {"venus", 2.87}, {"teddy", 16.57}, {"cones", 11.60}};
     ThreadPool pool(2);
     for (const auto& [name, figure] : recorded) {
         const double bad = bad1_all(eval::read_scene(kRoot + "/" + name), pool);
@@ -44,5 +44,5 @@ TEST(MiddleburyRegression, ThirteenSceneMeanMeetsTheTarget) {
     ASSERT_EQ(scenes.size(), 13u);
     double sum = 0;
     for (const auto& scene : scenes) sum += bad1_all(scene, pool);
-    EXPECT_LE(sum / 13, 18.0);
+    EXPECT_LE(sum / 13, 13.5);  // the target of docs/stereo.md (12.38 measured)
 }

@@ -15,15 +15,17 @@ protected:
 };
 
 TEST_P(Sad, EveryCostEqualsTheBruteForceWindowSum) {
-    struct Case { int w, h, min_d, max_d, window; };
-    for (const Case c : {Case{41, 17, 0, 12, 3}, Case{23, 29, 0, 22, 9}, Case{50, 12, 5, 40, 5}, Case{19, 7, 3, 3, 15},
-                         Case{70, 9, 0, 63, 7}, Case{300, 6, 2, 161, 9},
+    // Truncations whose largest cost (window^2 T) fits a byte and others that need 16 bits.
+    struct Case { int w, h, min_d, max_d, window, truncation; };
+    for (const Case c : {Case{41, 17, 0, 12, 3, 28}, Case{23, 29, 0, 22, 9, 3}, Case{50, 12, 5, 40, 5, 10},
+                         Case{19, 7, 3, 3, 15, 255}, Case{70, 9, 0, 63, 7, 5}, Case{64, 8, 0, 63, 9, 255},
+                         Case{300, 6, 2, 161, 9, 3}, Case{47, 9, 0, 31, 11, 2}, Case{90, 7, 0, 40, 9, 4},
                          // an odd count in chunks of the row, a width no multiple of 8
-                         Case{333, 5, 1, 171, 9}}) {
+                         Case{333, 5, 1, 171, 9, 3}, Case{333, 5, 1, 171, 9, 255}}) {
         const ImageU8 l = test::random_image(c.w, c.h, 1u + c.w);
         const ImageU8 r = test::random_image(c.w, c.h, 2u + c.h);
         SadRowCost sad;
-        sad.configure(c.w, c.h, c.min_d, c.max_d, c.window, GetParam());
+        sad.configure(c.w, c.h, c.min_d, c.max_d, c.window, c.truncation, GetParam());
         // The AVX-512 level keeps up to 128 disparities in lanes, more in planes: both are checked.
         if (GetParam() == SimdLevel::avx512) {
             EXPECT_EQ(sad.lane_layout(), c.max_d - c.min_d + 1 <= 128);
@@ -32,8 +34,9 @@ TEST_P(Sad, EveryCostEqualsTheBruteForceWindowSum) {
             if (y == 0) sad.start(l, r, 0); else sad.next();
             for (int x = 0; x < c.w; ++x)
                 for (int d = c.min_d; d <= c.max_d; ++d)
-                    ASSERT_EQ(sad.cost(x, d - c.min_d), test::brute_sad(l, r, c.window / 2, x, y, d))
-                        << c.w << "x" << c.h << " window " << c.window << " at " << x << "," << y << " d " << d;
+                    ASSERT_EQ(sad.cost(x, d - c.min_d), test::brute_sad(l, r, c.window / 2, x, y, d, c.truncation))
+                        << c.w << "x" << c.h << " window " << c.window << " truncation " << c.truncation << " at " << x
+                        << "," << y << " d " << d;
         }
     }
 }
@@ -41,8 +44,8 @@ TEST_P(Sad, EveryCostEqualsTheBruteForceWindowSum) {
 TEST_P(Sad, StartInTheMiddleEqualsRunningDown) {
     const ImageU8 l = test::random_image(30, 30, 5), r = test::random_image(30, 30, 6);
     SadRowCost a, b;
-    a.configure(30, 30, 0, 15, 7, GetParam());
-    b.configure(30, 30, 0, 15, 7, GetParam());
+    a.configure(30, 30, 0, 15, 7, 5, GetParam());
+    b.configure(30, 30, 0, 15, 7, 5, GetParam());
     a.start(l, r, 0);
     for (int y = 1; y <= 20; ++y) a.next();
     b.start(l, r, 20);
@@ -59,9 +62,16 @@ TEST_P(Sad, LargestWindowOfSaturatedContrastFitsSixteenBits) {
             r(x, y) = (x % 2) ? 0 : 255;
         }
     SadRowCost sad;
-    sad.configure(40, 20, 0, 0, 15, GetParam());
+    sad.configure(40, 20, 0, 0, 15, 255, GetParam());
     sad.start(l, r, 10);
     EXPECT_EQ(sad.cost(20, 0), 255 * 225);
+    // Truncated: each pixel adds T, up to the largest costs that fit a byte.
+    for (const auto& [window, truncation] : {std::pair{9, 3}, std::pair{11, 2}, std::pair{3, 28}, std::pair{15, 17}}) {
+        sad.configure(40, 20, 0, 0, window, truncation, GetParam());
+        sad.start(l, r, 10);
+        for (int y = 11; y < 16; ++y) sad.next();
+        EXPECT_EQ(sad.cost(20, 0), truncation * window * window) << "window " << window << " truncation " << truncation;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(EverySimdLevel, Sad,

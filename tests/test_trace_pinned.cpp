@@ -4,7 +4,8 @@
 // shared by explore and the pipeline, which then wrote the same bytes; updated once when the
 // safety_hold column was added at the end of every row (the rows with that column removed are
 // still those bytes). A change that alters the haptic behaviour on purpose updates the checksums
-// and says why here.
+// and says why here. The simulated run's pin was updated when the matching cost became truncated
+// (StereoParams::cost_truncation): its relief, and so its trace, comes from the matcher.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -54,7 +55,7 @@ TEST(PinnedTrace, SimulatedRunWritesTheSameTraceAsBefore) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string text = read_text(dir.path() / "rec" / "trace.csv");
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3001);
-    EXPECT_EQ(fnv1a64(text), 0xf4834d5f16e089c8ull) << std::hex << fnv1a64(text);
+    EXPECT_EQ(fnv1a64(text), 0x83d52715700cb790ull) << std::hex << fnv1a64(text);
 }
 
 }  // namespace

@@ -75,7 +75,7 @@ struct StereoMatcher::Impl {
             Band& band = bands[static_cast<std::size_t>(b)];
             band.y_begin = h * b / band_count;
             band.y_end = h * (b + 1) / band_count;
-            band.sad.configure(w, h, p.min_disparity, p.max_disparity, p.window, p.simd);
+            band.sad.configure(w, h, p.min_disparity, p.max_disparity, p.window, p.cost_truncation, p.simd);
             band.median_scratch.resize(static_cast<std::size_t>(
                 std::max(3 * w + 16, horizontal_median_scratch(w, std::max(p.smooth_window, 1)))));
             band.left_d.resize(static_cast<std::size_t>(w));

@@ -26,6 +26,8 @@ void StereoParams::validate(int width, int height) const {
             std::to_string(max_disparity) + " must be less than the image width (" + std::to_string(width) + ")");
     require(max_disparity <= 4000, "max_disparity", std::to_string(max_disparity) + " exceeds 4000");
     require(odd_in(window, 3, 15), "window", std::to_string(window) + " must be odd, from 3 to 15");
+    require(cost_truncation >= 1 && cost_truncation <= 255, "cost_truncation",
+            std::to_string(cost_truncation) + " must be from 1 to 255");
     require(odd_in(norm_window, 3, 31), "norm_window", std::to_string(norm_window) + " must be odd, from 3 to 31");
     require(left_right_tolerance_px >= 0, "left_right_tolerance_px", "must be >= 0");
     require(std::isfinite(texture_min_variance) && texture_min_variance >= 0, "texture_min_variance", "must be >= 0");

@@ -20,13 +20,15 @@ void SadRowCost::Aligned<T>::assign(std::size_t n, T value) {
     data = storage.data() + ((64 - address % 64) % 64) / sizeof(T);
 }
 
-void SadRowCost::configure(int width, int height, int min_disparity, int max_disparity, int window, SimdLevel level) {
+void SadRowCost::configure(int width, int height, int min_disparity, int max_disparity, int window, int truncation,
+                           SimdLevel level) {
     width_ = width;
     height_ = height;
     min_d_ = min_disparity;
     max_d_ = max_disparity;
     count_ = max_disparity - min_disparity + 1;
     radius_ = window / 2;
+    truncation_ = truncation;
     kernels_ = &kernels::kernels_for(level);
     lane_layout_ = count_ <= kernels::kernels_for(level).lane_layout_max_count;
     if (lane_layout_) {
@@ -113,6 +115,7 @@ void SadRowCost::lane_step(int row_in, int row_out, bool with_cost, const Winner
     s.radius = radius_;
     s.stride = lanes_.stride;
     s.right_offset = lanes_.right_offset;
+    s.truncation = truncation_;
     if (!winners) {
         k.sad_step(s);
         return;
@@ -145,6 +148,7 @@ void SadRowCost::step(int row_in, int row_out, const WinnerRow* winners) {
     s.width = width_;
     s.radius = radius_;
     s.disparity_count = count_;
+    s.truncation = truncation_;
     s.runs = runs_.data;
     s.scratch = scratch_.data;
     s.run_stride = kernels::plane_run_stride(width_, radius_);

@@ -21,6 +21,11 @@ struct StereoParams {
     int max_disparity = 63;     // inclusive; must be < image width
     int window = 9;             // SAD window side (odd, 3..15)
     int norm_window = 7;        // side of the window whose mean is subtracted (odd, 3..31)
+    // The largest |L - R| one pixel adds to a window's cost, gray levels of the normalised views
+    // (1..255; 255: plain SAD). Truncation makes the cost robust to the few pixels that differ
+    // most (occlusions, specularities); 3 gave the best of the values measured on the 13 scenes
+    // (docs/stereo.md), and with a 9 px window keeps every cost in a byte (docs/performance.md).
+    int cost_truncation = 3;
 
     bool left_right_check = true;
     int left_right_tolerance_px = 1;

@@ -1,10 +1,12 @@
 #pragma once
-// VSA stage 2, matching cost: SAD between normalised windows along the scanline, for every
-// pixel x and disparity d in [min_d, max_d], by incremental box filtering — each row's window
-// costs are the previous row's plus the window sums along x of the entering row's |L - R| minus
-// the leaving row's. The cost of a (2r+1)^2 window costs O(1) per (x, d) whatever r. Borders are
-// replicated, so cost(x, y, d) = sum_{i,j in [-r, r]} |L(cx(x+i), cy(y+j)) - R(cx(x+i-d), cy(y+j))|
-// with cx, cy clamping to the image. Costs are exact 16-bit sums (window <= 15 keeps them < 2^16).
+// VSA stage 2, matching cost: truncated SAD between normalised windows along the scanline, for
+// every pixel x and disparity d in [min_d, max_d], by incremental box filtering — each row's
+// window costs are the previous row's plus the window sums along x of the entering row's
+// truncated |L - R| minus the leaving row's. The cost of a (2r+1)^2 window costs O(1) per (x, d)
+// whatever r. Borders are replicated, so
+//   cost(x, y, d) = sum_{i,j in [-r, r]} min(T, |L(cx(x+i), cy(y+j)) - R(cx(x+i-d), cy(y+j))|)
+// with cx, cy clamping to the image and T the truncation (StereoParams::cost_truncation). Costs are
+// exact sums below 2^16 (window <= 15, T <= 255).
 #include <cstdint>
 #include <vector>
 
@@ -30,8 +32,9 @@ struct WinnerRow {
 // disparity, pixels consecutive) or disparity lanes (each pixel's costs consecutive).
 class SadRowCost {
 public:
-    // level: the SIMD kernels to use (all give identical costs); must be supported by the CPU.
-    void configure(int width, int height, int min_disparity, int max_disparity, int window,
+    // truncation: T above, 1..255; level: the SIMD kernels to use (all give identical costs); must
+    // be supported by the CPU.
+    void configure(int width, int height, int min_disparity, int max_disparity, int window, int truncation,
                    SimdLevel level = SimdLevel::best);
     // Start at row y of the normalised pair (O(width * disparities * window)); with `winners`,
     // the row's winners are written there too (and in the disparity-lane layout the costs, cost(),
@@ -57,7 +60,7 @@ private:
 
     const ImageU8* left_ = nullptr;
     const ImageU8* right_ = nullptr;
-    int width_ = 0, height_ = 0, min_d_ = 0, max_d_ = 0, count_ = 0, radius_ = 0, y_ = 0;
+    int width_ = 0, height_ = 0, min_d_ = 0, max_d_ = 0, count_ = 0, radius_ = 0, truncation_ = 255, y_ = 0;
     std::size_t plane_stride_ = 0;
     bool lane_layout_ = false;
     const void* kernels_ = nullptr;

@@ -32,8 +32,9 @@ namespace videt::stereo::kernels {
 // One row step of the incremental SAD on every plane. Padded 16-bit rows: left_*[u] = L(u - r)
 // and right_*[v] = R(v - r - min_d - (count - 1)), both clamped to the image, for the rows
 // entering (in) and leaving (out, none at a band's start) the window. For every plane k and x:
-//   planes[k][x] += sum_{u = x}^{x + 2r} (|left_in[u] - right_in[u + count - 1 - k]|
-//                                         - |left_out[u] - right_out[u + count - 1 - k]|)
+//   planes[k][x] += sum_{u = x}^{x + 2r} (min(T, |left_in[u] - right_in[u + count - 1 - k]|)
+//                                         - min(T, |left_out[u] - right_out[u + count - 1 - k]|))
+// with T = truncation (sad.hpp)
 // in 16-bit wrap-around arithmetic (the sums are exact: costs < 2^16). Lanes past the width
 // carry values that callers ignore. runs: scratch, kPlaneRunRows rows of run_stride values.
 struct PlaneStep {
@@ -43,7 +44,7 @@ struct PlaneStep {
     const std::int16_t* right_out = nullptr;
     std::uint16_t* planes = nullptr;
     std::size_t plane_stride = 0;
-    int width = 0, radius = 0, disparity_count = 0;
+    int width = 0, radius = 0, disparity_count = 0, truncation = 255;
     std::int16_t* runs = nullptr;
     std::size_t run_stride = 0;
     // Scratch of plane_scratch_values(width, radius, count), the level's own: rows of its own
@@ -104,8 +105,9 @@ struct PlaneWinners {
 //
 // One row step of the incremental SAD in that layout. For every padded column u in [0, width + 2 radius) and
 // disparity lane k in [0, stride):
-//   column[u][k] += |left_in[u] - right_in[right_offset - u + k]|
-//                 - |left_out[u] - right_out[right_offset - u + k]|   (when left_out is set)
+//   column[u][k] += min(T, |left_in[u] - right_in[right_offset - u + k]|)
+//                 - min(T, |left_out[u] - right_out[right_offset - u + k]|)   (when left_out is set)
+// with T = truncation
 // then, when cost is set, cost[x][k] = sum of column[u][k] for u in [x, x + 2 radius].
 // The rows hold gray levels 0..255: right_* in 16-bit values, stored reversed so that lanes read
 // consecutive values, left_* in 32-bit words of the value twice (v | v << 16), which a vector
@@ -119,7 +121,7 @@ struct SadStep {
     const std::uint16_t* right_out = nullptr;
     std::uint16_t* column = nullptr;
     std::uint16_t* cost = nullptr;
-    int width = 0, radius = 0, stride = 0, right_offset = 0;
+    int width = 0, radius = 0, stride = 0, right_offset = 0, truncation = 255;
 };
 
 // Winner selection on one cost row (cost[x * stride + k], k = d - min_d) into `out`: left

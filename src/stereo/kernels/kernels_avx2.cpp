@@ -56,12 +56,12 @@ struct OpsAvx2 {
         _mm_storeu_si128(reinterpret_cast<__m128i*>(p[1] + u), _mm256_extracti128_si256(v, 1));
     }
     static constexpr bool takes_row_pairs = VIDET_AVX2_ROW_PAIRS;
-    // Rows of byte pairs (in | out << 8): |in_L - in_R| - |out_L - out_R| in each 16-bit lane, by
-    // byte absolute differences (exact for 0..255) and a multiply-add of each pair by +1 and -1
-    // (into -255..255, no saturation).
-    static V pair_delta(V left, V right) {
+    // Rows of byte pairs (in | out << 8): min(T, |in_L - in_R|) - min(T, |out_L - out_R|) in each
+    // 16-bit lane, by byte absolute differences (exact for 0..255) truncated at T (cap: T in every
+    // byte) and a multiply-add of each pair by +1 and -1 (into -255..255, no saturation).
+    static V pair_delta(V left, V right, V cap) {
         const V differences = _mm256_or_si256(_mm256_subs_epu8(left, right), _mm256_subs_epu8(right, left));
-        return _mm256_maddubs_epi16(differences, _mm256_set1_epi16(static_cast<short>(0xFF01)));
+        return _mm256_maddubs_epi16(_mm256_min_epu8(differences, cap), _mm256_set1_epi16(static_cast<short>(0xFF01)));
     }
     static V load(const std::int16_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
     static void store(std::int16_t* p, V v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v); }

@@ -158,7 +158,8 @@ VIDET_MCA_NOINLINE void fused_sad_winners(const SadStep& s, const WinnerJob& j) 
 
     // Column u to this row; returns its new sums. |L - R| in 16 bits from the 16-bit right rows
     // and the left value broadcast by a load (kernels.hpp, SadStep): two operations a vector,
-    // where bytes took three and a widening shuffle.
+    // where bytes took three and a widening shuffle; then the truncation, a min.
+    const __m512i cap = _mm512_set1_epi16(static_cast<short>(s.truncation));
     auto update = [&](int u, __m512i* fresh) {
         std::uint16_t* col = column + u * stride;
         const std::uint16_t* r_in = r_in0 - u;
@@ -166,8 +167,8 @@ VIDET_MCA_NOINLINE void fused_sad_winners(const SadStep& s, const WinnerJob& j) 
         const __m512i l_in = LaneOpsAvx512::broadcast_pair(left_in + u);
         const __m512i l_out = LaneOpsAvx512::broadcast_pair(left_out + u);
         for (int c = 0; c < C; ++c) {
-            const __m512i ad_in = LaneOpsAvx512::absdiff(l_in, _mm512_loadu_si512(r_in + 32 * c));
-            const __m512i ad_out = LaneOpsAvx512::absdiff(l_out, _mm512_loadu_si512(r_out + 32 * c));
+            const __m512i ad_in = _mm512_min_epu16(cap, LaneOpsAvx512::absdiff(l_in, _mm512_loadu_si512(r_in + 32 * c)));
+            const __m512i ad_out = _mm512_min_epu16(cap, LaneOpsAvx512::absdiff(l_out, _mm512_loadu_si512(r_out + 32 * c)));
             __m512i v = _mm512_loadu_si512(col + 32 * c);
             v = _mm512_sub_epi16(_mm512_add_epi16(v, ad_in), ad_out);
             _mm512_storeu_si512(col + 32 * c, v);

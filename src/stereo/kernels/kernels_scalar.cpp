@@ -19,8 +19,8 @@ void plane_step_scalar(const PlaneStep& s) {
     for (int k = 0; k < count; ++k) {
         const int shift = count - 1 - k;
         for (int u = 0; u < columns; ++u) {
-            int d = std::abs(s.left_in[u] - s.right_in[u + shift]);
-            if (s.left_out) d -= std::abs(s.left_out[u] - s.right_out[u + shift]);
+            int d = std::min(s.truncation, std::abs(s.left_in[u] - s.right_in[u + shift]));
+            if (s.left_out) d -= std::min(s.truncation, std::abs(s.left_out[u] - s.right_out[u + shift]));
             diff[u] = static_cast<std::int16_t>(d);
         }
         std::uint16_t* plane = s.planes + static_cast<std::size_t>(k) * s.plane_stride;

@@ -18,17 +18,18 @@ using videt::stereo::kernels::WinnerJob;
 // (Vector stores may alias anything, so the caller passes the row pointers, not the job.)
 // left_in / left_out: the left pixel's value twice in 32 bits (kernels.hpp, SadStep), read once
 // before any store.
+// cap: the truncation T in every lane (kernels.hpp, SadStep).
 template <class Ops, int Chunks>
 [[gnu::always_inline]] inline void update_column(const std::uint32_t* left_in, const std::uint32_t* left_out, int chunks,
                                                  std::uint16_t* col, const std::uint16_t* r_in,
-                                                 const std::uint16_t* r_out, typename Ops::V16* out) {
+                                                 const std::uint16_t* r_out, typename Ops::V16 cap, typename Ops::V16* out) {
     using V = typename Ops::V16;
     constexpr int L = Ops::lanes;
     const V l_in = Ops::broadcast_pair(left_in);
     const V l_out = r_out ? Ops::broadcast_pair(left_out) : l_in;
     for (int c = 0; c < chunks; ++c) {
-        V v = Ops::add(Ops::load(col + c * L), Ops::absdiff(l_in, Ops::load(r_in + c * L)));
-        if (r_out) v = Ops::sub(v, Ops::absdiff(l_out, Ops::load(r_out + c * L)));
+        V v = Ops::add(Ops::load(col + c * L), Ops::min(cap, Ops::absdiff(l_in, Ops::load(r_in + c * L))));
+        if (r_out) v = Ops::sub(v, Ops::min(cap, Ops::absdiff(l_out, Ops::load(r_out + c * L))));
         Ops::store(col + c * L, v);
         if (Chunks) out[c] = v;
     }
@@ -46,9 +47,10 @@ VIDET_MCA_NOINLINE void sad_step_n(const SadStep& s) {
     const std::size_t stride = static_cast<std::size_t>(s.stride);
     const std::uint16_t* const r_in0 = s.right_in + s.right_offset;
     const std::uint16_t* const r_out0 = s.right_out ? s.right_out + s.right_offset : nullptr;
+    const V cap = Ops::set1(static_cast<std::uint16_t>(s.truncation));
     auto update = [&](int u) {
         update_column<Ops, 0>(s.left_in + u, r_out0 ? s.left_out + u : nullptr, chunks, s.column + u * stride, r_in0 - u,
-                              r_out0 ? r_out0 - u : nullptr, nullptr);
+                              r_out0 ? r_out0 - u : nullptr, cap, nullptr);
     };
     if (!s.cost || columns <= span) {
         for (int u = 0; u < columns; ++u) update(u);
@@ -242,9 +244,10 @@ VIDET_MCA_NOINLINE void sad_step_winners_n(const SadStep& s, const WinnerJob& j)
     const std::uint32_t* const left_in = s.left_in;
     const std::uint32_t* const left_out = s.left_out;
     V fresh[Chunks], cost[Chunks];
+    const V cap = Ops::set1(static_cast<std::uint16_t>(s.truncation));
     auto update = [&](int u) {  // column u to this row; its new sums in `fresh`
         update_column<Ops, Chunks>(left_in + u, r_out0 ? left_out + u : nullptr, Chunks, column + u * stride, r_in0 - u,
-                                   r_out0 ? r_out0 - u : nullptr, fresh);
+                                   r_out0 ? r_out0 - u : nullptr, cap, fresh);
     };
     // Pixel 0's window whole; each later pixel's by the running sum.
     for (int u = 0; u <= span; ++u) update(u);

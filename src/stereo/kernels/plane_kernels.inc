@@ -63,6 +63,7 @@ VIDET_MCA_NOINLINE void plane_step_chunk(const PlaneStep& s, int x0, int n) {
     const int columns = n + 2 * R;
     const std::int16_t* const left_in = s.left_in + x0;
     const std::int16_t* const left_out = Out ? s.left_out + x0 : nullptr;
+    const V cap = Ops::set1(static_cast<std::int16_t>(s.truncation));  // T (kernels.hpp)
     // run(m, k): the ring entry of plane k's run of sums of m columns (m = 1, 2, 4).
     auto run = [&](int m, int k) {
         return s.runs + (static_cast<std::size_t>(m == 1 ? 0 : (m == 2 ? 1 : 2)) * kRing + (k & (kRing - 1))) * s.run_stride;
@@ -73,8 +74,8 @@ VIDET_MCA_NOINLINE void plane_step_chunk(const PlaneStep& s, int x0, int n) {
             const std::int16_t* const right_out = Out ? s.right_out + x0 + (count - 1 - k) : nullptr;
             std::int16_t* const run1 = run(1, k);
             for (int u = 0; u < columns; u += L) {  // mca: match loop
-                V d = Ops::absdiff(Ops::load(left_in + u), Ops::load(right_in + u));
-                if constexpr (Out) d = Ops::sub(d, Ops::absdiff(Ops::load(left_out + u), Ops::load(right_out + u)));
+                V d = Ops::min(cap, Ops::absdiff(Ops::load(left_in + u), Ops::load(right_in + u)));
+                if constexpr (Out) d = Ops::sub(d, Ops::min(cap, Ops::absdiff(Ops::load(left_out + u), Ops::load(right_out + u))));
                 Ops::store(run1 + u, d);
             }
         }
@@ -126,13 +127,14 @@ VIDET_MCA_NOINLINE void plane_step_shifts(const PlaneStep& s, int x0, int n) {
     const int count = s.disparity_count;
     const std::int16_t* const left_in = s.left_in + x0;
     const std::int16_t* const left_out = Out ? s.left_out + x0 : nullptr;
+    const V cap = Ops::set1(static_cast<std::int16_t>(s.truncation));  // T (kernels.hpp)
     for (int k = 0; k < count; ++k) {
         const std::int16_t* const right_in = s.right_in + x0 + (count - 1 - k);
         const std::int16_t* const right_out = Out ? s.right_out + x0 + (count - 1 - k) : nullptr;
         std::int16_t* const plane = reinterpret_cast<std::int16_t*>(s.planes + static_cast<std::size_t>(k) * s.plane_stride) + x0;
         auto delta = [&](int u) {  // the column differences of columns u .. u + L - 1
-            V d = Ops::absdiff(Ops::load(left_in + u), Ops::load(right_in + u));
-            if constexpr (Out) d = Ops::sub(d, Ops::absdiff(Ops::load(left_out + u), Ops::load(right_out + u)));
+            V d = Ops::min(cap, Ops::absdiff(Ops::load(left_in + u), Ops::load(right_in + u)));
+            if constexpr (Out) d = Ops::sub(d, Ops::min(cap, Ops::absdiff(Ops::load(left_out + u), Ops::load(right_out + u))));
             return d;
         };
         // Differences of vectors v .. v + 3, sums of 2 columns of v .. v + 2, of 4 of v, v + 1:
@@ -250,6 +252,8 @@ VIDET_MCA_NOINLINE void plane_step_groups(const PlaneStep& s, int x0, int n) {
     const RowPairs rows = pairs ? row_pairs<Ops>(s, x0) : RowPairs{s.left_in, s.right_in, nullptr};
     const std::int16_t* const left_in = rows.left + x0;
     const std::int16_t* const left_out = Out && !pairs ? s.left_out + x0 : nullptr;
+    const V cap = Ops::set1(static_cast<std::int16_t>(s.truncation));  // T (kernels.hpp)
+    [[maybe_unused]] const V pair_cap = Ops::set1(static_cast<std::int16_t>(s.truncation * 0x101));  // T in each byte
     for (int k = 0; k < count; k += G) {
         const std::int16_t* right_in[G];
         const std::int16_t* right_out[G];
@@ -267,10 +271,10 @@ VIDET_MCA_NOINLINE void plane_step_groups(const PlaneStep& s, int x0, int n) {
         const std::int16_t* const group = pairs ? rows.right_groups + static_cast<std::size_t>(right_in[0] - rows.right) * G * P : nullptr;
         auto delta = [&](int u) {  // the column differences of columns u .. u + P - 1 of each plane
             if constexpr (pairs) {
-                return Ops::pair_delta(Ops::load_same(left_in + u), Ops::load(group + static_cast<std::size_t>(u) * G * P));
+                return Ops::pair_delta(Ops::load_same(left_in + u), Ops::load(group + static_cast<std::size_t>(u) * G * P), pair_cap);
             } else {
-                V d = Ops::absdiff(Ops::load_same(left_in + u), Ops::load_parts(right_in, u));
-                if constexpr (Out) d = Ops::sub(d, Ops::absdiff(Ops::load_same(left_out + u), Ops::load_parts(right_out, u)));
+                V d = Ops::min(cap, Ops::absdiff(Ops::load_same(left_in + u), Ops::load_parts(right_in, u)));
+                if constexpr (Out) d = Ops::sub(d, Ops::min(cap, Ops::absdiff(Ops::load_same(left_out + u), Ops::load_parts(right_out, u))));
                 return d;
             }
         };
