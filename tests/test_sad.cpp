@@ -26,10 +26,13 @@ TEST_P(Sad, EveryCostEqualsTheBruteForceWindowSum) {
         const ImageU8 r = test::random_image(c.w, c.h, 2u + c.h);
         SadRowCost sad;
         sad.configure(c.w, c.h, c.min_d, c.max_d, c.window, c.truncation, GetParam());
-        // The AVX-512 level keeps up to 128 disparities in lanes, more in planes: both are checked.
+        // The AVX-512 level keeps up to 128 disparities in lanes, more in planes; AVX2 keeps costs
+        // that fit a byte (window^2 T <= 255) in byte planes, the others in 16-bit ones: all are
+        // checked.
         if (GetParam() == SimdLevel::avx512) {
             EXPECT_EQ(sad.lane_layout(), c.max_d - c.min_d + 1 <= 128);
         }
+        EXPECT_EQ(sad.byte_layout(), GetParam() == SimdLevel::avx2 && c.window * c.window * c.truncation <= 255);
         for (int y = 0; y < c.h; ++y) {
             if (y == 0) sad.start(l, r, 0); else sad.next();
             for (int x = 0; x < c.w; ++x)

@@ -29,8 +29,21 @@ void SadRowCost::configure(int width, int height, int min_disparity, int max_dis
     count_ = max_disparity - min_disparity + 1;
     radius_ = window / 2;
     truncation_ = truncation;
-    kernels_ = &kernels::kernels_for(level);
-    lane_layout_ = count_ <= kernels::kernels_for(level).lane_layout_max_count;
+    const kernels::Kernels& k = kernels::kernels_for(level);
+    kernels_ = &k;
+    byte_layout_ = count_ <= k.byte_plane_max_count && kernels::byte_costs_fit(window, truncation);
+    lane_layout_ = !byte_layout_ && count_ <= k.lane_layout_max_count;
+    if (byte_layout_) {
+        plane_stride_ = kernels::plane_stride_for(width);
+        const std::size_t margin = kernels::kByteRowMargin;
+        for (auto* row : {&bytes_.left_in, &bytes_.left_out})
+            row->assign(margin + kernels::plane_left_row_size(width, radius_), 0);
+        for (auto* row : {&bytes_.right_in, &bytes_.right_out})
+            row->assign(margin + kernels::plane_right_row_size(width, radius_, count_), 0);
+        bytes_.planes.assign(margin + kernels::plane_values(width, count_), 0x80);
+        bytes_.first_plane = bytes_.planes.data + margin;
+        return;
+    }
     if (lane_layout_) {
         // Reversed right row: right[j] = R(clamp(width - 1 + r - min_d - j)); lane k of padded
         // column u (image column u - r, disparity min_d + k) then reads right[right_offset - u + k].
@@ -52,7 +65,8 @@ void SadRowCost::configure(int width, int height, int min_disparity, int max_dis
     runs_.assign(kernels::kPlaneRunRows * kernels::plane_run_stride(width, radius_), 0);
 }
 
-void SadRowCost::load_row(int image_row, std::int16_t* left_row, std::int16_t* right_row) const {
+template <class T>
+void SadRowCost::load_row(int image_row, T* left_row, T* right_row) const {
     const std::uint8_t* l = left_->row(image_row);
     const std::uint8_t* r = right_->row(image_row);
     const int w = width_, pad = radius_;
@@ -164,10 +178,45 @@ void SadRowCost::step(int row_in, int row_out, const WinnerRow* winners) {
     k.match_row(s, &j);
 }
 
+void SadRowCost::byte_step(int row_in, int row_out, const WinnerRow* winners) {
+    const std::size_t margin = kernels::kByteRowMargin;
+    load_row(row_in, bytes_.left_in.data + margin, bytes_.right_in.data + margin);
+    kernels::BytePlaneStep s;
+    s.left_in = bytes_.left_in.data + margin;
+    s.right_in = bytes_.right_in.data + margin;
+    if (row_out >= 0) {
+        load_row(row_out, bytes_.left_out.data + margin, bytes_.right_out.data + margin);
+        s.left_out = bytes_.left_out.data + margin;
+        s.right_out = bytes_.right_out.data + margin;
+    }
+    s.planes = bytes_.first_plane;
+    s.plane_stride = plane_stride_;
+    s.width = width_;
+    s.radius = radius_;
+    s.disparity_count = count_;
+    s.truncation = truncation_;
+    const kernels::Kernels& k = kernels_of(kernels_);
+    if (!winners) return k.match_row_bytes(s, nullptr);
+    kernels::BytePlaneWinners j;
+    j.planes = s.planes;
+    j.plane_stride = plane_stride_;
+    j.width = width_;
+    j.min_disparity = min_d_;
+    j.disparity_count = count_;
+    j.out = *winners;
+    k.match_row_bytes(s, &j);
+}
+
 void SadRowCost::start(const ImageU8& left, const ImageU8& right, int y, const WinnerRow* winners) {
     left_ = &left;
     right_ = &right;
     y_ = y;
+    if (byte_layout_) {
+        std::fill(bytes_.planes.storage.begin(), bytes_.planes.storage.end(), 0x80);
+        for (int j = -radius_; j <= radius_; ++j)
+            byte_step(clamp_index(y + j, height_), -1, j == radius_ ? winners : nullptr);
+        return;
+    }
     if (lane_layout_) {
         std::fill(lanes_.column.begin(), lanes_.column.end(), 0);
         for (int j = -radius_; j <= radius_; ++j)
@@ -180,7 +229,8 @@ void SadRowCost::start(const ImageU8& left, const ImageU8& right, int y, const W
 }
 
 void SadRowCost::next(const WinnerRow* winners) {
-    if (lane_layout_) lane_step(clamp_index(y_ + radius_ + 1, height_), clamp_index(y_ - radius_, height_), true, winners);
+    if (byte_layout_) byte_step(clamp_index(y_ + radius_ + 1, height_), clamp_index(y_ - radius_, height_), winners);
+    else if (lane_layout_) lane_step(clamp_index(y_ + radius_ + 1, height_), clamp_index(y_ - radius_, height_), true, winners);
     else step(clamp_index(y_ + radius_ + 1, height_), clamp_index(y_ - radius_, height_), winners);
     ++y_;
 }

@@ -29,7 +29,8 @@ struct WinnerRow {
 
 // The matching costs of one row at a time, updated row by row, in the layout the SIMD level's
 // kernels take for the range (kernels/kernels.hpp): disparity planes (one row of costs per
-// disparity, pixels consecutive) or disparity lanes (each pixel's costs consecutive).
+// disparity, pixels consecutive; in bytes where every cost fits one and the level has such
+// kernels) or disparity lanes (each pixel's costs consecutive).
 class SadRowCost {
 public:
     // truncation: T above, 1..255; level: the SIMD kernels to use (all give identical costs); must
@@ -45,16 +46,20 @@ public:
 
     // Cost of pixel x of the current row at disparity min_d + k, k < disparity_count().
     std::uint16_t cost(int x, int k) const {
+        if (byte_layout_) return static_cast<std::uint16_t>(bytes_.first_plane[static_cast<std::size_t>(k) * plane_stride_ + static_cast<std::size_t>(x)] ^ 0x80);
         if (lane_layout_) return lanes_.cost[static_cast<std::size_t>(x) * lanes_.stride + static_cast<std::size_t>(k)];
         return static_cast<std::uint16_t>(planes_.data[static_cast<std::size_t>(k) * plane_stride_ + static_cast<std::size_t>(x)] ^ 0x8000);
     }
     bool lane_layout() const { return lane_layout_; }
+    bool byte_layout() const { return byte_layout_; }
     int disparity_count() const { return count_; }
     int min_disparity() const { return min_d_; }
 
 private:
-    void load_row(int image_row, std::int16_t* left_row, std::int16_t* right_row) const;
+    template <class T>
+    void load_row(int image_row, T* left_row, T* right_row) const;
     void step(int row_in, int row_out, const WinnerRow* winners);
+    void byte_step(int row_in, int row_out, const WinnerRow* winners);
     void load_lane_row(int image_row, std::uint32_t* left_row, std::uint16_t* right_row) const;
     void lane_step(int row_in, int row_out, bool with_cost, const WinnerRow* winners);
 
@@ -62,7 +67,7 @@ private:
     const ImageU8* right_ = nullptr;
     int width_ = 0, height_ = 0, min_d_ = 0, max_d_ = 0, count_ = 0, radius_ = 0, truncation_ = 255, y_ = 0;
     std::size_t plane_stride_ = 0;
-    bool lane_layout_ = false;
+    bool lane_layout_ = false, byte_layout_ = false;
     const void* kernels_ = nullptr;
     // Padded 16-bit rows entering and leaving the window (kernels.hpp, PlaneStep).
     // Each buffer starts on a 64-byte boundary (a cache line): every plane (its stride a multiple
@@ -76,6 +81,12 @@ private:
     Aligned<std::int16_t> left_in_, right_in_, left_out_, right_out_;
     Aligned<std::uint16_t> planes_;  // disparity planes of the current row, biased (kernels.hpp)
     Aligned<std::int16_t> runs_, scratch_;  // scratch of the plane step
+    // The byte planes (kernels.hpp, BytePlaneStep): the planes and the padded rows of bytes, each
+    // buffer kByteRowMargin bytes before its data.
+    struct ByteBuffers {
+        Aligned<std::uint8_t> planes, left_in, right_in, left_out, right_out;
+        std::uint8_t* first_plane = nullptr;  // plane 0, past the margin
+    } bytes_;
     // The disparity-lane layout: padded rows entering and leaving the window (left[u] = L(u - r)
     // twice in 32 bits; right reversed, so that consecutive disparities read consecutive 16-bit
     // values: kernels.hpp, SadStep), the column sums of |L - R| ((width + 2r) x stride), the

@@ -98,6 +98,34 @@ struct PlaneWinners {
     WinnerRow out;  // where the winners go (sad.hpp)
 };
 
+// The disparity planes with costs in bytes, where every cost fits one: the largest, window^2 T,
+// is below 256 (with the default 9 px window and T = 3, 243). Plane k holds the costs of pixel x
+// at planes[k * plane_stride + x], biased by 0x80 (cost ^ 0x80, so that signed byte min and
+// compare order them as unsigned); a vector holds twice the pixels of the 16-bit planes. The row
+// step is PlaneStep's, on rows of bytes, in 8-bit wrap-around arithmetic (exact: the costs are
+// below 256): left_*[u] = L(u - r) and right_*[v] = R(v - r - min_d - (count - 1)), clamped to the
+// image, each row readable from kByteRowMargin values before its first; planes: count + 1
+// planes of plane_stride_for(width) bytes (the last a spare a level may write) and 256 bytes
+// more, from kByteRowMargin bytes into a buffer.
+inline constexpr int kByteRowMargin = 64;
+inline bool byte_costs_fit(int window, int truncation) { return window * window * truncation <= 255; }
+struct BytePlaneStep {
+    const std::uint8_t* left_in = nullptr;
+    const std::uint8_t* right_in = nullptr;
+    const std::uint8_t* left_out = nullptr;  // null where no row leaves
+    const std::uint8_t* right_out = nullptr;
+    std::uint8_t* planes = nullptr;
+    std::size_t plane_stride = 0;
+    int width = 0, radius = 0, disparity_count = 0, truncation = 255;
+};
+// Winner selection on byte planes, as PlaneWinners on 16-bit ones.
+struct BytePlaneWinners {
+    const std::uint8_t* planes = nullptr;
+    std::size_t plane_stride = 0;
+    int width = 0, min_disparity = 0, disparity_count = 0;
+    WinnerRow out;  // where the winners go (sad.hpp)
+};
+
 // The other layout, disparity lanes (the AVX-512 level's, up to kLaneLayoutMaxCount disparities:
 // there all of a pixel's costs fit in the registers, and on the cores measured and modelled this
 // layout's fused kernel was faster than the planes, docs/performance.md): the costs of pixel x are a row of `stride`
@@ -256,6 +284,10 @@ struct Kernels {
     // px = quarters / 4 for a row of quarter-pixel disparities, +inf where -1.
     void (*quarters_to_pixels)(const std::int16_t* quarters, int width, float* pixels);
     int (*own_checks_row)(const OwnChecksRow&);
+    // Ranges of up to this many disparities, where byte_costs_fit, take the byte planes (0: the
+    // level has none), by this kernel: the row step and (when winners is set) the row's winners.
+    int byte_plane_max_count;
+    void (*match_row_bytes)(const BytePlaneStep&, const BytePlaneWinners* winners);
 };
 
 // The kernels of a level (best resolved to the widest supported). The caller checks support.

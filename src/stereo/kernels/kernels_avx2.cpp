@@ -18,6 +18,7 @@
 #include "median_network.inc"
 #include "row_kernels.inc"
 #include "plane_kernels.inc"
+#include "byte_plane_kernels.inc"
 
 namespace videt::stereo::kernels {
 namespace {
@@ -165,6 +166,77 @@ struct OpsAvx2 {
     }
 };
 
+// The byte planes (byte_plane_kernels.inc): 32 pixel lanes per vector, 16 to each half in the
+// step, where the two halves hold planes k and k + 1.
+struct ByteOpsAvx2 {
+    using V = __m256i;
+    using Wide = OpsAvx2;
+    static constexpr int lanes = 32;
+    static constexpr int winner_block = 4;  // vectors of pixels per winner block
+    static constexpr int plane_group = 2, part_lanes = 16;
+    template <int m>
+    static V shift_in(V a, V b) {  // lanes m .. 15 of each half of a, then the first m of b's
+        static_assert(m > 0 && m < 16);
+        return _mm256_alignr_epi8(b, a, m);
+    }
+    static V load_same(const std::uint8_t* p) { return _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))); }
+    template <class T>
+    static V load_parts(T* const (&p)[2], int u) {
+        return _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p[0] + u))),
+                                       _mm_loadu_si128(reinterpret_cast<const __m128i*>(p[1] + u)), 1);
+    }
+    static void store_parts(std::uint8_t* const (&p)[2], int u, V v) {
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(p[0] + u), _mm256_castsi256_si128(v));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(p[1] + u), _mm256_extracti128_si256(v, 1));
+    }
+    static V load(const std::int8_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+    static V set1(std::int8_t v) { return _mm256_set1_epi8(v); }
+    static V add(V a, V b) { return _mm256_add_epi8(a, b); }
+    static V sub(V a, V b) { return _mm256_sub_epi8(a, b); }
+    // |a - b| of bytes 0..255: the larger less the smaller.
+    static V absdiff(V a, V b) { return _mm256_sub_epi8(_mm256_max_epu8(a, b), _mm256_min_epu8(a, b)); }
+    static V umin(V a, V b) { return _mm256_min_epu8(a, b); }
+    static V max(V a, V b) { return _mm256_max_epi8(a, b); }
+    static V xor_(V a, V b) { return _mm256_xor_si256(a, b); }
+    static void improve(V c, V k1, V& best, V& best_k1) {  // as OpsAvx2::improve, on signed bytes
+        const V smaller = _mm256_cmpgt_epi8(best, c);
+        best_k1 = _mm256_blendv_epi8(best_k1, k1, smaller);
+        best = _mm256_min_epi8(c, best);
+    }
+    static __m256i widen_low(V v) { return _mm256_cvtepu8_epi16(_mm256_castsi256_si128(v)); }
+    static __m256i widen_high(V v) { return _mm256_cvtepu8_epi16(_mm256_extracti128_si256(v, 1)); }
+    // The sub-pixel neighbours of the left winners of pixels [x0, x1), 8 at a time by gathers of
+    // 32-bit words at byte steps (the planes' slack past their end covers the 3 bytes read past
+    // a pixel), or by the scalar loop where gathers are slow (OpsAvx2::neighbours).
+    static void neighbours(const BytePlaneWinners& j, int x0, int x1) {
+        if (videt::gathers_slow()) return byte_winner_neighbours(j, x0, x1);
+        const __m256i stride = _mm256_set1_epi32(static_cast<int>(j.plane_stride));
+        const __m256i min_d = _mm256_set1_epi32(j.min_disparity);
+        const __m256i low8 = _mm256_set1_epi32(0xFF), bias = _mm256_set1_epi32(0x80), none = _mm256_set1_epi32(0xFFFF);
+        const int* const words = reinterpret_cast<const int*>(j.planes);
+        int x = x0;
+        for (; x + 8 <= x1; x += 8) {  // mca: match loop
+            const __m256i d = _mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(j.out.left_d + x)));
+            const __m256i xs = _mm256_add_epi32(_mm256_set1_epi32(x), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+            const __m256i k = _mm256_sub_epi32(d, min_d);
+            const __m256i last = _mm256_min_epi32(_mm256_set1_epi32(j.disparity_count - 1), _mm256_sub_epi32(xs, min_d));
+            const __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(k, _mm256_setzero_si256()), _mm256_cmpgt_epi32(last, k));
+            const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(k, stride), xs);
+            // Each lane's byte unbiased, 0xFFFF (kNoNeighbourCost) where the winner lacks a neighbour.
+            auto cost = [&](__m256i index) {
+                const __m256i v = _mm256_mask_i32gather_epi32(none, words, index, inside, 1);
+                return _mm256_or_si256(_mm256_xor_si256(_mm256_and_si256(v, low8), bias), _mm256_andnot_si256(inside, none));
+            };
+            auto pack = [](__m256i v) {  // the 8 lanes' low 16 bits, in order
+                return _mm256_castsi256_si128(_mm256_permute4x64_epi64(_mm256_packus_epi32(v, v), 0x08));
+            };
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(j.out.cost_before + x), pack(cost(_mm256_sub_epi32(at, stride))));
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(j.out.cost_after + x), pack(cost(_mm256_add_epi32(at, stride))));
+        }
+        byte_winner_neighbours(j, x, x1);
+    }
+};
+
 // Indices of the set bits of each 8-bit mask, in order (the rest 0): the lanes a permute packs to
 // the front.
 struct CompressTable {
@@ -245,7 +317,8 @@ struct MedianOpsAvx2 {
 const Kernels& avx2_kernels() {
     static const Kernels k{SimdLevel::avx2, match_row_simd<OpsAvx2>, plane_winners_simd<OpsAvx2>, 0, nullptr, nullptr, nullptr, box_row_step_impl, preprocess_row_impl,
                            median3_row_impl,
-                           median_taps_impl<MedianOpsAvx2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_avx2};
+                           median_taps_impl<MedianOpsAvx2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_avx2,
+                           255, match_row_bytes_simd<ByteOpsAvx2>};
     return k;
 }
 

@@ -437,7 +437,7 @@ const Kernels& avx512_kernels() {
                            sad_step_simd<LaneOpsAvx512>, winners_simd<LaneOpsAvx512>, sad_step_winners_avx512, box_row_step_impl, preprocess_row_impl,
                            median3_row_impl,
                            median_taps_impl<MedianOpsAvx512>, semi_dense_row_impl, quarters_to_pixels_impl,
-                           own_checks_row_avx512};
+                           own_checks_row_avx512, 0, nullptr};
     return k;
 }
 

@@ -89,7 +89,7 @@ void match_row_scalar(const PlaneStep& s, const PlaneWinners* winners) {
 
 const Kernels& scalar_kernels() {
     static const Kernels k{SimdLevel::scalar, match_row_scalar, plane_winners_scalar, 0, nullptr, winners_scalar, nullptr,
-                           box_row_step_impl, preprocess_row_impl, median3_row_impl, median_taps_impl<ScalarMedianOps>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl};
+                           box_row_step_impl, preprocess_row_impl, median3_row_impl, median_taps_impl<ScalarMedianOps>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl, 0, nullptr};
     return k;
 }
 

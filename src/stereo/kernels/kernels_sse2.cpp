@@ -52,7 +52,7 @@ struct MedianOpsSse2 {
 const Kernels& sse2_kernels() {
     static const Kernels k{SimdLevel::sse2, match_row_simd<OpsSse2>, plane_winners_simd<OpsSse2>, 0, nullptr, nullptr, nullptr, box_row_step_impl, preprocess_row_impl,
                            median3_row_impl,
-                           median_taps_impl<MedianOpsSse2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl};
+                           median_taps_impl<MedianOpsSse2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl, 0, nullptr};
     return k;
 }
 
