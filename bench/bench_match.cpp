@@ -80,7 +80,7 @@ void register_level(const char* name, SimdLevel level, bool parts) {
 int main(int argc, char** argv) {
     register_level("sse2", SimdLevel::sse2, true);
     register_level("avx2", SimdLevel::avx2, true);
-    register_level("avx512", SimdLevel::avx512, false);
+    register_level("avx512", SimdLevel::avx512, true);
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();

@@ -48,12 +48,17 @@ trap '[ -n "${VIDET_MCA_KEEP:-}" ] || rm -rf "$work"' EXIT
 # registers, two planes to a vector, the rows entering and leaving the window read as byte pairs,
 # two vectors an iteration: 32) and take the left winners (with
 # the sub-pixel neighbours) and the right winners, blocks of 4 vectors of pixels a plane
-# (kernels/plane_kernels.inc); AVX-512 runs the fused pass over the disparity lanes, a pixel an
-# iteration (kernels_avx512.cpp).
+# (kernels/plane_kernels.inc). avx2-u8 is AVX2 on the byte planes, which it takes where every cost
+# fits a byte (the default window and truncation; kernels/byte_plane_kernels.inc): two vectors of
+# 16 pixels in each of two planes an iteration of the step (64), blocks of 4 vectors of 32 pixels
+# for the winners; `avx2` is then its 16-bit planes, for the other windows and truncations.
+# AVX-512 runs the fused pass over the disparity lanes, a pixel an iteration (kernels_avx512.cpp).
 levels=(
   "sse2;kernels_sse2.cpp;plane_step_chunk<.*OpsSse2, 4, true>=8;left_block<.*OpsSse2, 4, false>=32;winner_neighbours=64;right_block<.*OpsSse2, 4, false>=32"
-  "avx2;kernels_avx2.cpp;plane_step_groups<.*OpsAvx2, 4, true>=32;left_block<.*OpsAvx2, 4, false>=64;OpsAvx2::neighbours=512;right_block<.*OpsAvx2, 4, false>=64"
+  "avx2;kernels_avx2.cpp;plane_step_groups<.*::OpsAvx2, 4, true>=32;[^_]left_block<.*::OpsAvx2, 4, false>=64;::OpsAvx2::neighbours=512;[^_]right_block<.*::OpsAvx2, 4, false>=64"
+  "avx2-u8;kernels_avx2.cpp;byte_plane_step<.*ByteOpsAvx2, 4, true>=64;byte_left_block<.*ByteOpsAvx2, 4, false>=128;ByteOpsAvx2::neighbours=512;byte_right_block<.*ByteOpsAvx2, 4, false>=128"
   "avx512;kernels_avx512.cpp;fused_sad_winners<2, false, true, true>=64"
+  "avx512-u8;kernels_avx512.cpp;byte_plane_step<.*ByteOpsAvx512, 4, true>=128;byte_left_block<.*ByteOpsAvx512, 4, false>=256;ByteOpsAvx512::neighbours=1024;byte_right_block<.*ByteOpsAvx512, 4, false>=256"
 )
 cpus=(sapphirerapids icelake-server alderlake skylake znver3)
 has_avx512() { case "$1" in sapphirerapids|icelake-server) return 0 ;; *) return 1 ;; esac; }
@@ -104,7 +109,7 @@ for entry in "${levels[@]}"; do
   printf '%-8s' "$level"
   row="\"$level\": {"
   for c in "${cpus[@]}"; do
-    if [ "$level" = avx512 ] && ! has_avx512 "$c"; then
+    if [ "${level#avx512}" != "$level" ] && ! has_avx512 "$c"; then
       printf ' %15s' "-"
       row+="\"$c\": null, "
       continue

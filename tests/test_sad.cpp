@@ -26,13 +26,13 @@ TEST_P(Sad, EveryCostEqualsTheBruteForceWindowSum) {
         const ImageU8 r = test::random_image(c.w, c.h, 2u + c.h);
         SadRowCost sad;
         sad.configure(c.w, c.h, c.min_d, c.max_d, c.window, c.truncation, GetParam());
-        // The AVX-512 level keeps up to 128 disparities in lanes, more in planes; AVX2 keeps costs
-        // that fit a byte (window^2 T <= 255) in byte planes, the others in 16-bit ones: all are
-        // checked.
-        if (GetParam() == SimdLevel::avx512) {
-            EXPECT_EQ(sad.lane_layout(), c.max_d - c.min_d + 1 <= 128);
-        }
-        EXPECT_EQ(sad.byte_layout(), GetParam() == SimdLevel::avx2 && c.window * c.window * c.truncation <= 255);
+        // AVX2 and AVX-512 keep costs that fit a byte (window^2 T <= 255) in byte planes; for the
+        // others AVX2 has 16-bit planes, AVX-512 lanes up to 128 disparities and planes beyond:
+        // all are checked.
+        const bool vector = GetParam() == SimdLevel::avx2 || GetParam() == SimdLevel::avx512;
+        const bool bytes = c.window * c.window * c.truncation <= 255;
+        EXPECT_EQ(sad.byte_layout(), vector && bytes);
+        EXPECT_EQ(sad.lane_layout(), GetParam() == SimdLevel::avx512 && !bytes && c.max_d - c.min_d + 1 <= 128);
         for (int y = 0; y < c.h; ++y) {
             if (y == 0) sad.start(l, r, 0); else sad.next();
             for (int x = 0; x < c.w; ++x)

@@ -174,30 +174,34 @@ TEST_P(SimdEquivalence, PreprocessingMatchesScalar) {
 TEST_P(SimdEquivalence, MatcherOnRandomPairsOfOddSizes) {
     // Ranges of 32, 64, 96 and 128 disparities exactly (no padding lanes), padded ones of 1 to 4
     // vectors of lanes, one whose right winners are still in flight when the row ends, and one
-    // past the disparity-lane layout's 128.
+    // past the disparity-lane layout's 128. Each with truncations whose costs fit a byte at some
+    // of these windows (the byte planes of AVX2 and AVX-512) and one that needs 16 bits.
     for (auto [w, h, min_d, max_d, window] :
          {std::tuple{97, 31, 8, 40, 9}, {33, 17, 6, 31, 3}, {211, 45, 20, 100, 15}, {64, 9, 12, 63, 7},
           {70, 12, 0, 63, 9}, {50, 11, 0, 31, 5}, {48, 10, 0, 47, 9}, {81, 13, 17, 48, 11}, {340, 12, 3, 170, 9},
           {230, 9, 1, 96, 7}, {260, 9, 5, 110, 9}, {300, 9, 0, 127, 9}}) {
         const ImageU8 l = test::random_image(w, h, 100u + w), r = test::random_image(w, h, 200u + w);
-        StereoParams p;
-        p.max_disparity = max_d;
-        p.min_disparity = min_d;
-        p.window = window;
-        for (int tolerance : {0, 1, 2, 3}) {
-            p.left_right_tolerance_px = tolerance;
-            expect_same(run(l, r, p, SimdLevel::scalar), run(l, r, p, GetParam(), 2),
-                        std::to_string(w) + "x" + std::to_string(h) + " tolerance " + std::to_string(tolerance));
-        }
-        // Without the sub-pixel fit, without the left-right check, without both: the kernels'
-        // versions that leave those outputs out.
-        for (const auto& [subpixel, left_right] : {std::pair{false, true}, {true, false}, {false, false}}) {
-            StereoParams q = p;
-            q.subpixel = subpixel;
-            q.left_right_check = left_right;
-            expect_same(run(l, r, q, SimdLevel::scalar), run(l, r, q, GetParam(), 2),
-                        std::to_string(w) + "x" + std::to_string(h) + " subpixel " + std::to_string(subpixel) +
-                            ", left-right check " + std::to_string(left_right));
+        for (const int truncation : {3, 2, 255}) {
+            StereoParams p;
+            p.max_disparity = max_d;
+            p.min_disparity = min_d;
+            p.window = window;
+            p.cost_truncation = truncation;
+            const std::string size = std::to_string(w) + "x" + std::to_string(h) + " window " + std::to_string(window) +
+                                     " truncation " + std::to_string(truncation);
+            for (int tolerance : {0, 1, 2, 3}) {
+                p.left_right_tolerance_px = tolerance;
+                expect_same(run(l, r, p, SimdLevel::scalar), run(l, r, p, GetParam(), 2), size + " tolerance " + std::to_string(tolerance));
+            }
+            // Without the sub-pixel fit, without the left-right check, without both: the kernels'
+            // versions that leave those outputs out.
+            for (const auto& [subpixel, left_right] : {std::pair{false, true}, {true, false}, {false, false}}) {
+                StereoParams q = p;
+                q.subpixel = subpixel;
+                q.left_right_check = left_right;
+                expect_same(run(l, r, q, SimdLevel::scalar), run(l, r, q, GetParam(), 2),
+                            size + " subpixel " + std::to_string(subpixel) + ", left-right check " + std::to_string(left_right));
+            }
         }
     }
 }
@@ -212,7 +216,12 @@ TEST_P(SimdEquivalence, MatcherOnEveryMiddleburyScene) {
         const ImageU8 r = read_gray8((entry.path() / "right.png").string());
         StereoParams p;
         p.max_disparity = j["max_disparity"].get<int>();
-        expect_same(run(l, r, p, SimdLevel::scalar), run(l, r, p, GetParam(), 2), entry.path().filename().string());
+        // The default truncation (byte costs on AVX2 and AVX-512) and plain SAD (16 bits).
+        for (const int truncation : {p.cost_truncation, 255}) {
+            p.cost_truncation = truncation;
+            expect_same(run(l, r, p, SimdLevel::scalar), run(l, r, p, GetParam(), 2),
+                        entry.path().filename().string() + " truncation " + std::to_string(truncation));
+        }
         ++scenes;
     }
     EXPECT_EQ(scenes, 13);

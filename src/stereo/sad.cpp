@@ -40,7 +40,7 @@ void SadRowCost::configure(int width, int height, int min_disparity, int max_dis
             row->assign(margin + kernels::plane_left_row_size(width, radius_), 0);
         for (auto* row : {&bytes_.right_in, &bytes_.right_out})
             row->assign(margin + kernels::plane_right_row_size(width, radius_, count_), 0);
-        bytes_.planes.assign(margin + kernels::plane_values(width, count_), 0x80);
+        bytes_.planes.assign(margin + kernels::byte_plane_values(width, count_), 0x80);
         bytes_.first_plane = bytes_.planes.data + margin;
         return;
     }

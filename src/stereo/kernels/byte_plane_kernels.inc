@@ -1,9 +1,9 @@
 // The SAD step and winner selection on disparity planes of byte costs (kernels.hpp,
 // BytePlaneStep), written over a small set of byte-vector operations (`Ops`), instantiated by
-// kernels_avx2.cpp. It follows plane_kernels.inc (included before it: store_first and
-// disparity_of come from there), with twice the pixels a vector: 16 to each 128-bit part, and two
-// planes to a vector in the step. All arithmetic is integer, so the results are exactly the
-// scalar reference's.
+// kernels_avx2.cpp and kernels_avx512.cpp. It follows plane_kernels.inc (included before it:
+// store_first and disparity_of come from there), with twice the pixels a vector: 16 to each
+// 128-bit part, and in the step one plane to each part (two planes a vector with AVX2, four with
+// AVX-512). All arithmetic is integer, so the results are exactly the scalar reference's.
 //
 // Ops: V (L = 32 byte lanes), load / store, set1, add, sub (8-bit wrap-around), absdiff (of
 // values 0..255), umin (unsigned), max (signed), improve (as plane_kernels.inc's, on signed
@@ -41,20 +41,21 @@ template <int L>
 inline constexpr ByteLaneMarks<L> kByteLaneMarks{};
 
 // The row step of every plane over the pixels [x0, x0 + n) of a chunk (n a multiple of P but at
-// the row's end), window 2R + 1, with (Out) or without a leaving row. Two planes (G) to a vector,
-// one to each part of P = 16 pixels, as plane_step_groups does with 16-bit lanes; the window sums
+// the row's end), window 2R + 1, with (Out) or without a leaving row. G planes to a vector, one
+// to each part of P = 16 pixels, as plane_step_groups does with 16-bit lanes; the window sums
 // trail: the runs of 2, 4 and 8 columns ending at each column of a vector are summed from it and
 // the vector before (one in-lane align each), and the window ending at padded column c is pixel
 // c - 2R's. The columns are read from 2R - P before the chunk (`lead` columns that no stored
 // window reaches; the rows' margin holds them at the row's start), so that each vector after the
 // first finishes the P pixels of a whole vector of the planes. A chunk starts on its own, exactly.
-// A last group of one plane steps the spare plane past the last as its second part.
+// A last group of fewer planes steps the spare planes past the last (byte_plane_values) in its
+// other parts.
 template <class Ops, int R, bool Out>
 VIDET_MCA_NOINLINE void byte_plane_step(const BytePlaneStep& s, int x0, int n) {
     using V = typename Ops::V;
     constexpr int G = Ops::plane_group, P = Ops::part_lanes;
     constexpr int span = 2 * R, lead = P - span, window = span + 1;
-    static_assert(G == 2 && span < P, "two planes a vector; a window reaches one part back");
+    static_assert(span < P, "a window reaches one part back");
     constexpr int top = static_cast<int>(std::bit_floor(static_cast<unsigned>(window)));  // 2, 4 or 8
     // Where the window's other runs end, before the column of the top run: 4, 2 and 1 columns.
     constexpr int after4 = top;
@@ -71,7 +72,7 @@ VIDET_MCA_NOINLINE void byte_plane_step(const BytePlaneStep& s, int x0, int n) {
         const std::uint8_t* right_out[G];
         std::uint8_t* plane[G];
         for (int g = 0; g < G; ++g) {
-            const int kg = k + g;  // count: the spare plane
+            const int kg = k + g;  // count and beyond: the spare planes
             right_in[g] = s.right_in + x0 - lead + (count - 1 - kg);
             right_out[g] = Out ? s.right_out + x0 - lead + (count - 1 - kg) : nullptr;
             plane[g] = s.planes + static_cast<std::size_t>(kg) * s.plane_stride + x0 - P;  // the vector at u: pixels u - P

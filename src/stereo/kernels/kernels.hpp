@@ -104,10 +104,14 @@ struct PlaneWinners {
 // compare order them as unsigned); a vector holds twice the pixels of the 16-bit planes. The row
 // step is PlaneStep's, on rows of bytes, in 8-bit wrap-around arithmetic (exact: the costs are
 // below 256): left_*[u] = L(u - r) and right_*[v] = R(v - r - min_d - (count - 1)), clamped to the
-// image, each row readable from kByteRowMargin values before its first; planes: count + 1
-// planes of plane_stride_for(width) bytes (the last a spare a level may write) and 256 bytes
-// more, from kByteRowMargin bytes into a buffer.
+// image, each row readable from kByteRowMargin values before its first; planes: byte_plane_values
+// bytes from kByteRowMargin bytes into a buffer.
 inline constexpr int kByteRowMargin = 64;
+// count planes of plane_stride_for(width) bytes, 3 spare planes past the last (a level may write
+// them: it steps up to 4 planes at a time) and 256 bytes more, which kernels may read.
+inline std::size_t byte_plane_values(int width, int count) {
+    return static_cast<std::size_t>(count + 3) * plane_stride_for(width) + 256;
+}
 inline bool byte_costs_fit(int window, int truncation) { return window * window * truncation <= 255; }
 struct BytePlaneStep {
     const std::uint8_t* left_in = nullptr;

@@ -208,7 +208,7 @@ struct ByteOpsAvx2 {
     // The sub-pixel neighbours of the left winners of pixels [x0, x1), 8 at a time by gathers of
     // 32-bit words at byte steps (the planes' slack past their end covers the 3 bytes read past
     // a pixel), or by the scalar loop where gathers are slow (OpsAvx2::neighbours).
-    static void neighbours(const BytePlaneWinners& j, int x0, int x1) {
+    VIDET_MCA_NOINLINE static void neighbours(const BytePlaneWinners& j, int x0, int x1) {
         if (videt::gathers_slow()) return byte_winner_neighbours(j, x0, x1);
         const __m256i stride = _mm256_set1_epi32(static_cast<int>(j.plane_stride));
         const __m256i min_d = _mm256_set1_epi32(j.min_disparity);

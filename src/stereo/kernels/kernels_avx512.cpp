@@ -11,6 +11,7 @@
 #include "row_kernels.inc"
 #include "lane_kernels.inc"
 #include "plane_kernels.inc"
+#include "byte_plane_kernels.inc"
 
 namespace videt::stereo::kernels {
 namespace {
@@ -51,6 +52,78 @@ struct PlaneOpsAvx512 {
         const __mmask32 smaller = _mm512_cmpgt_epi16_mask(best, c);
         best = _mm512_min_epi16(best, c);
         best_k1 = _mm512_mask_mov_epi16(best_k1, smaller, k1);
+    }
+};
+
+// The byte planes (byte_plane_kernels.inc): 64 pixel lanes per vector; in the step, planes k to
+// k + 3 in the four 128-bit parts, 16 pixels each.
+struct ByteOpsAvx512 {
+    using V = __m512i;
+    using Wide = PlaneOpsAvx512;
+    static constexpr int lanes = 64;
+    static constexpr int winner_block = 4;  // vectors of pixels per winner block
+    static constexpr int plane_group = 4, part_lanes = 16;
+    template <int m>
+    static V shift_in(V a, V b) {  // lanes m .. 15 of each part of a, then the first m of b's
+        static_assert(m > 0 && m < 16);
+        return _mm512_alignr_epi8(b, a, m);
+    }
+    static V load_same(const std::uint8_t* p) { return _mm512_broadcast_i32x4(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))); }
+    template <class T>
+    static V load_parts(T* const (&p)[4], int u) {
+        auto part = [&](int g) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p[g] + u)); };
+        const __m256i low = _mm256_inserti128_si256(_mm256_castsi128_si256(part(0)), part(1), 1);
+        const __m256i high = _mm256_inserti128_si256(_mm256_castsi128_si256(part(2)), part(3), 1);
+        return _mm512_inserti64x4(_mm512_castsi256_si512(low), high, 1);
+    }
+    static void store_parts(std::uint8_t* const (&p)[4], int u, V v) {
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(p[0] + u), _mm512_castsi512_si128(v));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(p[1] + u), _mm512_extracti32x4_epi32(v, 1));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(p[2] + u), _mm512_extracti32x4_epi32(v, 2));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(p[3] + u), _mm512_extracti32x4_epi32(v, 3));
+    }
+    static V load(const std::int8_t* p) { return _mm512_loadu_si512(p); }
+    static V set1(std::int8_t v) { return _mm512_set1_epi8(v); }
+    static V add(V a, V b) { return _mm512_add_epi8(a, b); }
+    static V sub(V a, V b) { return _mm512_sub_epi8(a, b); }
+    // |a - b| of bytes 0..255: the larger less the smaller.
+    static V absdiff(V a, V b) { return _mm512_sub_epi8(_mm512_max_epu8(a, b), _mm512_min_epu8(a, b)); }
+    static V umin(V a, V b) { return _mm512_min_epu8(a, b); }
+    static V max(V a, V b) { return _mm512_max_epi8(a, b); }
+    static V xor_(V a, V b) { return _mm512_xor_si512(a, b); }
+    static void improve(V c, V k1, V& best, V& best_k1) {  // as PlaneOpsAvx512::improve, on signed bytes
+        const __mmask64 smaller = _mm512_cmpgt_epi8_mask(best, c);
+        best = _mm512_min_epi8(best, c);
+        best_k1 = _mm512_mask_mov_epi8(best_k1, smaller, k1);
+    }
+    static __m512i widen_low(V v) { return _mm512_cvtepu8_epi16(_mm512_castsi512_si256(v)); }
+    static __m512i widen_high(V v) { return _mm512_cvtepu8_epi16(_mm512_extracti64x4_epi64(v, 1)); }
+    // The sub-pixel neighbours of the left winners of pixels [x0, x1), 16 at a time by gathers of
+    // 32-bit words at byte steps, or by the scalar loop where gathers are slow (the own checks
+    // switch likewise).
+    VIDET_MCA_NOINLINE static void neighbours(const BytePlaneWinners& j, int x0, int x1) {
+        if (videt::gathers_slow()) return byte_winner_neighbours(j, x0, x1);
+        const __m512i stride = _mm512_set1_epi32(static_cast<int>(j.plane_stride));
+        const __m512i min_d = _mm512_set1_epi32(j.min_disparity);
+        const __m512i low8 = _mm512_set1_epi32(0xFF), bias = _mm512_set1_epi32(0x80), none = _mm512_set1_epi32(0xFFFF);
+        const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        int x = x0;
+        for (; x + 16 <= x1; x += 16) {  // mca: match loop
+            const __m512i d = _mm512_cvtepi16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.out.left_d + x)));
+            const __m512i xs = _mm512_add_epi32(_mm512_set1_epi32(x), lane);
+            const __m512i k = _mm512_sub_epi32(d, min_d);
+            const __m512i last = _mm512_min_epi32(_mm512_set1_epi32(j.disparity_count - 1), _mm512_sub_epi32(xs, min_d));
+            const __mmask16 inside = _mm512_cmpgt_epi32_mask(k, _mm512_setzero_si512()) & _mm512_cmpgt_epi32_mask(last, k);
+            const __m512i at = _mm512_add_epi32(_mm512_mullo_epi32(k, stride), xs);
+            // Each lane's byte unbiased, 0xFFFF (kNoNeighbourCost) where the winner lacks a neighbour.
+            auto cost = [&](__m512i index) {
+                const __m512i v = _mm512_mask_i32gather_epi32(none, inside, index, j.planes, 1);
+                return _mm512_mask_xor_epi32(none, inside, _mm512_and_si512(v, low8), bias);
+            };
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.out.cost_before + x), _mm512_cvtepi32_epi16(cost(_mm512_sub_epi32(at, stride))));
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.out.cost_after + x), _mm512_cvtepi32_epi16(cost(_mm512_add_epi32(at, stride))));
+        }
+        byte_winner_neighbours(j, x, x1);
     }
 };
 
@@ -437,7 +510,7 @@ const Kernels& avx512_kernels() {
                            sad_step_simd<LaneOpsAvx512>, winners_simd<LaneOpsAvx512>, sad_step_winners_avx512, box_row_step_impl, preprocess_row_impl,
                            median3_row_impl,
                            median_taps_impl<MedianOpsAvx512>, semi_dense_row_impl, quarters_to_pixels_impl,
-                           own_checks_row_avx512, 0, nullptr};
+                           own_checks_row_avx512, 255, match_row_bytes_simd<ByteOpsAvx512>};
     return k;
 }
 
