@@ -64,23 +64,22 @@ void BM_MatchFrame(benchmark::State& state, SimdLevel level, Winners asked) {
         benchmark::Counter(double(kWidth) * kHeight * (kMaxDisparity + 1) * state.iterations(), benchmark::Counter::kIsRate);
 }
 
-// Every part on the levels that step disparity planes; AVX-512, whose pass over the disparity
-// lanes takes the step and every winner at once at 64 disparities, the whole only.
-void register_level(const char* name, SimdLevel level, bool parts) {
+// Every part, on each level's layout for the 9 px window and the default truncation (the byte
+// planes on AVX2 and AVX-512, kernels.hpp).
+void register_level(const char* name, SimdLevel level) {
     const std::pair<const char*, Winners> all[] = {
         {"step", Winners::none}, {"+left", Winners::left}, {"+neighbours", Winners::left_neighbours}, {"+right", Winners::all}};
     for (const auto& [part, asked] : all)
-        if (parts || asked == Winners::all)
-            benchmark::RegisterBenchmark((std::string("match/") + name + "/" + part).c_str(), BM_MatchFrame, level, asked)
-                ->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark((std::string("match/") + name + "/" + part).c_str(), BM_MatchFrame, level, asked)
+            ->Unit(benchmark::kMillisecond);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    register_level("sse2", SimdLevel::sse2, true);
-    register_level("avx2", SimdLevel::avx2, true);
-    register_level("avx512", SimdLevel::avx512, true);
+    register_level("sse2", SimdLevel::sse2);
+    register_level("avx2", SimdLevel::avx2);
+    register_level("avx512", SimdLevel::avx512);
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
