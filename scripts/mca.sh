@@ -92,7 +92,7 @@ region_cycles() {
 
 mca_version=$("$mca" --version | sed -n 's/.*LLVM version \([0-9.]*\).*/\1/p')
 printf '%s\n' "CPU cores modelled by llvm-mca $mca_version: cycles per pixel-disparity of the match loop (64 disparities)"
-printf '%-8s' level
+printf '%-10s' level
 for c in "${cpus[@]}"; do printf ' %15s' "$c"; done
 printf '\n'
 rows=()
@@ -106,7 +106,7 @@ for entry in "${levels[@]}"; do
       { echo "scripts/mca.sh: no marked loop in the $level function matching '${entry_k%=*}' ($file)" >&2; exit 1; }
     i=$((i + 1))
   done
-  printf '%-8s' "$level"
+  printf '%-10s' "$level"
   row="\"$level\": {"
   for c in "${cpus[@]}"; do
     if [ "${level#avx512}" != "$level" ] && ! has_avx512 "$c"; then

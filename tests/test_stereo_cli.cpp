@@ -94,6 +94,8 @@ TEST(StereoCli, BadInputGetsOneClearLineAndNoOutput) {
     expect_refused(kLeft + " " + kRight + " --window 8", "--window", dir);
     expect_refused(kLeft + " " + kRight + " --window 21", "--window", dir);
     expect_refused(kLeft + " " + kRight + " --window nine", "--window", dir);
+    expect_refused(kLeft + " " + kRight + " --cost-truncation 0", "--cost-truncation", dir);
+    expect_refused(kLeft + " " + kRight + " --cost-truncation 256", "--cost-truncation", dir);
     expect_refused(kLeft + " " + kRight + " --threads -2", "--threads", dir);
 }
 
