@@ -27,15 +27,15 @@ namespace videt::stereo::kernels {
 // planes. Plane k (disparity min_d + k) holds the window costs of every pixel x of the row at
 // planes[k * plane_stride + x], biased by 0x8000 (cost ^ 0x8000, so that signed 16-bit min and
 // compare order costs as unsigned on every level). Pixels run across the vector lanes, so the
-// winners need no horizontal reduction (docs/performance.md, "Two layouts of the cost volume").
+// winners need no horizontal reduction (docs/performance.md, "Three layouts of the cost volume").
 
 // One row step of the incremental SAD on every plane. Padded 16-bit rows: left_*[u] = L(u - r)
 // and right_*[v] = R(v - r - min_d - (count - 1)), both clamped to the image, for the rows
 // entering (in) and leaving (out, none at a band's start) the window. For every plane k and x:
 //   planes[k][x] += sum_{u = x}^{x + 2r} (min(T, |left_in[u] - right_in[u + count - 1 - k]|)
 //                                         - min(T, |left_out[u] - right_out[u + count - 1 - k]|))
-// with T = truncation (sad.hpp)
-// in 16-bit wrap-around arithmetic (the sums are exact: costs < 2^16). Lanes past the width
+// with T = truncation (sad.hpp), in 16-bit wrap-around arithmetic (the sums are exact: costs
+// < 2^16). Lanes past the width
 // carry values that callers ignore. runs: scratch, kPlaneRunRows rows of run_stride values.
 struct PlaneStep {
     const std::int16_t* left_in = nullptr;
@@ -99,7 +99,8 @@ struct PlaneWinners {
 };
 
 // The disparity planes with costs in bytes, where every cost fits one: the largest, window^2 T,
-// is below 256 (with the default 9 px window and T = 3, 243). Plane k holds the costs of pixel x
+// is below 256 (byte_costs_fit; with the default 9 px window and T = 3, 243). A level takes them
+// for up to Kernels::byte_plane_max_count disparities. Plane k holds the costs of pixel x
 // at planes[k * plane_stride + x], biased by 0x80 (cost ^ 0x80, so that signed byte min and
 // compare order them as unsigned); a vector holds twice the pixels of the 16-bit planes. The row
 // step is PlaneStep's, on rows of bytes, in 8-bit wrap-around arithmetic (exact: the costs are
