@@ -42,6 +42,7 @@ void SadRowCost::configure(int width, int height, int min_disparity, int max_dis
             row->assign(margin + kernels::plane_right_row_size(width, radius_, count_), 0);
         bytes_.planes.assign(margin + kernels::byte_plane_values(width, count_), 0x80);
         bytes_.first_plane = bytes_.planes.data + margin;
+        bytes_.right_parts.assign(kernels::byte_right_parts_values(width, count_), 0);
         return;
     }
     if (lane_layout_) {
@@ -190,6 +191,7 @@ void SadRowCost::byte_step(int row_in, int row_out, const WinnerRow* winners) {
         s.right_out = bytes_.right_out.data + margin;
     }
     s.planes = bytes_.first_plane;
+    s.right_parts = bytes_.right_parts.data;
     s.plane_stride = plane_stride_;
     s.width = width_;
     s.radius = radius_;

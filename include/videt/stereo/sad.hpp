@@ -84,7 +84,7 @@ private:
     // The byte planes (kernels.hpp, BytePlaneStep): the planes and the padded rows of bytes, each
     // buffer kByteRowMargin bytes before its data.
     struct ByteBuffers {
-        Aligned<std::uint8_t> planes, left_in, right_in, left_out, right_out;
+        Aligned<std::uint8_t> planes, left_in, right_in, left_out, right_out, right_parts;
         std::uint8_t* first_plane = nullptr;  // plane 0, past the margin
     } bytes_;
     // The disparity-lane layout: padded rows entering and leaving the window (left[u] = L(u - r)

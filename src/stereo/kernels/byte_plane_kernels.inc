@@ -40,6 +40,50 @@ struct ByteLaneMarks {
 template <int L>
 inline constexpr ByteLaneMarks<L> kByteLaneMarks{};
 
+// Whether the level reads the right rows' parts from entries prebuilt once a row
+// (Ops::prebuilt_right_parts; RightParts below).
+template <class Ops, class = void>
+struct PrebuildsRightParts : std::false_type {};
+template <class Ops>
+struct PrebuildsRightParts<Ops, std::void_t<decltype(Ops::prebuilt_right_parts)>> : std::bool_constant<Ops::prebuilt_right_parts> {};
+
+// The right rows entering and leaving the window as the step's vectors take them, built in
+// BytePlaneStep::right_parts at the row's start: the G parts of a vector are one row G values
+// apart (right[v], right[v - 1], ... of planes k, k + 1, ...), and since k steps by G and the
+// columns by P (a multiple of G), the step reads them only at the v of one residue modulo G. An
+// entry (G P bytes) holds those parts for one such v, so that a vector's right values are one
+// load where they took G loads and G - 1 inserts; each entry is read by P / G groups of planes.
+struct RightParts {
+    const std::uint8_t* in = nullptr;
+    const std::uint8_t* out = nullptr;
+    int first = 0;  // the v of entry 0
+};
+template <class Ops>
+RightParts right_parts(const BytePlaneStep& s) {
+    constexpr int G = Ops::plane_group, P = Ops::part_lanes;
+    const int lead = P - 2 * s.radius, count = s.disparity_count;
+    const int residue = ((count - 1 - lead) % G + G) % G;
+    RightParts parts;
+    parts.first = -lead + ((residue + lead) % G + G) % G;  // the first v >= -lead of that residue
+    const int entries = (s.width + P + count - parts.first) / G + 1;
+    std::uint8_t* const in = s.right_parts;
+    std::uint8_t* const out = s.right_parts + videt::stereo::kernels::byte_right_parts_values(s.width, count) / 2;
+    auto build = [&](const std::uint8_t* row, std::uint8_t* entry) {
+        for (int j = 0; j < entries; ++j, entry += G * P) {
+            const std::uint8_t* part[G];
+            for (int g = 0; g < G; ++g) part[g] = row + parts.first + j * G - g;
+            Ops::store_whole(entry, Ops::load_parts(part, 0));
+        }
+    };
+    build(s.right_in, in);
+    parts.in = in;
+    if (s.right_out) {
+        build(s.right_out, out);
+        parts.out = out;
+    }
+    return parts;
+}
+
 // The row step of every plane over the pixels [x0, x0 + n) of a chunk (n a multiple of P but at
 // the row's end), window 2R + 1, with (Out) or without a leaving row. G planes to a vector, one
 // to each part of P = 16 pixels, as plane_step_groups does with 16-bit lanes; the window sums
@@ -51,7 +95,7 @@ inline constexpr ByteLaneMarks<L> kByteLaneMarks{};
 // A last group of fewer planes steps the spare planes past the last (byte_plane_values) in its
 // other parts.
 template <class Ops, int R, bool Out>
-VIDET_MCA_NOINLINE void byte_plane_step(const BytePlaneStep& s, int x0, int n) {
+VIDET_MCA_NOINLINE void byte_plane_step(const BytePlaneStep& s, const RightParts& parts, int x0, int n) {
     using V = typename Ops::V;
     constexpr int G = Ops::plane_group, P = Ops::part_lanes;
     constexpr int span = 2 * R, lead = P - span, window = span + 1;
@@ -62,6 +106,7 @@ VIDET_MCA_NOINLINE void byte_plane_step(const BytePlaneStep& s, int x0, int n) {
     constexpr int after2 = after4 + (top > 4 && (window & 4) ? 4 : 0);
     constexpr int after1 = after2 + (top > 2 && (window & 2) ? 2 : 0);
     static_assert(after1 == span);
+    constexpr bool prebuilt = PrebuildsRightParts<Ops>::value;
     const int count = s.disparity_count;
     const V cap = Ops::set1(static_cast<std::int8_t>(s.truncation));
     const std::uint8_t* const left_in = s.left_in + x0 - lead;
@@ -77,9 +122,16 @@ VIDET_MCA_NOINLINE void byte_plane_step(const BytePlaneStep& s, int x0, int n) {
             right_out[g] = Out ? s.right_out + x0 - lead + (count - 1 - kg) : nullptr;
             plane[g] = s.planes + static_cast<std::size_t>(kg) * s.plane_stride + x0 - P;  // the vector at u: pixels u - P
         }
+        // The group's entries (RightParts): the one of its right rows' v at u = 0; u / G entries
+        // further at u.
+        const std::size_t entry = prebuilt ? static_cast<std::size_t>((x0 - lead + (count - 1 - k) - parts.first) / G) * G * P : 0;
+        auto right = [&](const std::uint8_t* const (&rows)[G], const std::uint8_t* entries, int u) {
+            if constexpr (prebuilt) return Ops::load_whole(entries + entry + static_cast<std::size_t>(u) * P);
+            else return Ops::load_parts(rows, u);
+        };
         auto delta = [&](int u) {  // the truncated column differences of columns u .. u + P - 1 of each plane
-            V d = Ops::umin(cap, Ops::absdiff(Ops::load_same(left_in + u), Ops::load_parts(right_in, u)));
-            if constexpr (Out) d = Ops::sub(d, Ops::umin(cap, Ops::absdiff(Ops::load_same(left_out + u), Ops::load_parts(right_out, u))));
+            V d = Ops::umin(cap, Ops::absdiff(Ops::load_same(left_in + u), right(right_in, parts.in, u)));
+            if constexpr (Out) d = Ops::sub(d, Ops::umin(cap, Ops::absdiff(Ops::load_same(left_out + u), right(right_out, parts.out, u))));
             return d;
         };
         // The vector of columns u from the previous vector's differences and runs of 2 and 4,
@@ -117,9 +169,9 @@ VIDET_MCA_NOINLINE void byte_plane_step(const BytePlaneStep& s, int x0, int n) {
 }
 
 template <class Ops>
-void byte_plane_step_range(const BytePlaneStep& s, int x0, int n) {
+void byte_plane_step_range(const BytePlaneStep& s, const RightParts& parts, int x0, int n) {
     auto run = [&]<int R>() {
-        if (s.left_out) byte_plane_step<Ops, R, true>(s, x0, n); else byte_plane_step<Ops, R, false>(s, x0, n);
+        if (s.left_out) byte_plane_step<Ops, R, true>(s, parts, x0, n); else byte_plane_step<Ops, R, false>(s, parts, x0, n);
     };
     switch (s.radius) {  // byte costs fit windows up to 15 (T = 1)
         case 1: return run.template operator()<1>();
@@ -259,14 +311,16 @@ void match_row_bytes_simd(const BytePlaneStep& s, const BytePlaneWinners* winner
     constexpr int block = Ops::winner_block * Ops::lanes;
     const int width = s.width, count = s.disparity_count;
     const int chunk = std::max(1, kChunkBytes / count / block) * block;
+    RightParts parts;
+    if constexpr (PrebuildsRightParts<Ops>::value) parts = right_parts<Ops>(s);
     if (!winners) {
-        for (int x0 = 0; x0 < width; x0 += chunk) byte_plane_step_range<Ops>(s, x0, std::min(chunk, width - x0));
+        for (int x0 = 0; x0 < width; x0 += chunk) byte_plane_step_range<Ops>(s, parts, x0, std::min(chunk, width - x0));
         return;
     }
     ByteRowWinners<Ops> row(*winners);
     for (int x0 = 0; x0 < width; x0 += chunk) {
         const int n = std::min(chunk, width - x0);
-        byte_plane_step_range<Ops>(s, x0, n);
+        byte_plane_step_range<Ops>(s, parts, x0, n);
         row.chunk(x0, n);
     }
     row.finish();

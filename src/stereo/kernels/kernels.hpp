@@ -122,7 +122,11 @@ struct BytePlaneStep {
     std::uint8_t* planes = nullptr;
     std::size_t plane_stride = 0;
     int width = 0, radius = 0, disparity_count = 0, truncation = 255;
+    // Scratch of byte_right_parts_values(width, count) bytes, 64-byte aligned, where a level may
+    // prebuild the right rows in the parts its vectors take (byte_plane_kernels.inc).
+    std::uint8_t* right_parts = nullptr;
 };
+inline std::size_t byte_right_parts_values(int width, int count) { return 2 * static_cast<std::size_t>(width + count + 64) * 16; }
 // Winner selection on byte planes, as PlaneWinners on 16-bit ones.
 struct BytePlaneWinners {
     const std::uint8_t* planes = nullptr;

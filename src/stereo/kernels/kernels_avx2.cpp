@@ -174,6 +174,9 @@ struct ByteOpsAvx2 {
     static constexpr int lanes = 32;
     static constexpr int winner_block = 4;  // vectors of pixels per winner block
     static constexpr int plane_group = 2, part_lanes = 16;
+    static constexpr bool prebuilt_right_parts = true;
+    static V load_whole(const std::uint8_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+    static void store_whole(std::uint8_t* p, V v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v); }
     template <int m>
     static V shift_in(V a, V b) {  // lanes m .. 15 of each half of a, then the first m of b's
         static_assert(m > 0 && m < 16);

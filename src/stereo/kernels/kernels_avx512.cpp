@@ -63,6 +63,9 @@ struct ByteOpsAvx512 {
     static constexpr int lanes = 64;
     static constexpr int winner_block = 4;  // vectors of pixels per winner block
     static constexpr int plane_group = 4, part_lanes = 16;
+    static constexpr bool prebuilt_right_parts = true;
+    static V load_whole(const std::uint8_t* p) { return _mm512_loadu_si512(p); }
+    static void store_whole(std::uint8_t* p, V v) { _mm512_storeu_si512(p, v); }
     template <int m>
     static V shift_in(V a, V b) {  // lanes m .. 15 of each part of a, then the first m of b's
         static_assert(m > 0 && m < 16);
