@@ -5,14 +5,16 @@
 // 128-bit part, and in the step one plane to each part (two planes a vector with AVX2, four with
 // AVX-512). All arithmetic is integer, so the results are exactly the scalar reference's.
 //
-// Ops: V (L = 32 byte lanes), load / store, set1, add, sub (8-bit wrap-around), absdiff (of
-// values 0..255), umin (unsigned), max (signed), improve (as plane_kernels.inc's, on signed
+// Ops: V (L byte lanes: 32 or 64), load, set1, add, sub (8-bit wrap-around), absdiff (of values
+// 0..255), umin (unsigned), max (signed), xor_, improve (as plane_kernels.inc's, on signed
 // bytes), the step's parts (plane_group, part_lanes, load_same, load_parts, store_parts,
-// shift_in) and the winners' widening (Wide: the 16-bit ops of the level; widen_low / widen_high:
-// lanes 0..15 / 16..31 zero-extended to 16 bits).
+// shift_in; with prebuilt_right_parts, load_whole / store_whole of a vector), the sub-pixel
+// neighbours (neighbours) and the winners' widening (Wide: the 16-bit ops of the level;
+// widen_low / widen_high: the low / high half of the lanes zero-extended to 16 bits).
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <type_traits>
 
 namespace {
 
