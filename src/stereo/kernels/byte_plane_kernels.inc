@@ -1,9 +1,10 @@
 // The SAD step and winner selection on disparity planes of byte costs (kernels.hpp,
 // BytePlaneStep), written over a small set of byte-vector operations (`Ops`), instantiated by
 // kernels_avx2.cpp and kernels_avx512.cpp. It follows plane_kernels.inc (included before it:
-// store_first and disparity_of come from there), with twice the pixels a vector: 16 to each
-// 128-bit part, and in the step one plane to each part (two planes a vector with AVX2, four with
-// AVX-512). All arithmetic is integer, so the results are exactly the scalar reference's.
+// store_first, disparity_of, winner_neighbours and LaneMarks come from there), with twice the
+// pixels a vector: 16 to each 128-bit part, and in the step one plane to each part (two planes a
+// vector with AVX2, four with AVX-512). All arithmetic is integer, so the results are exactly the
+// scalar reference's.
 //
 // Ops: V (L byte lanes: 32 or 64), load, set1, add, sub (8-bit wrap-around), absdiff (of values
 // 0..255), umin (unsigned), max (signed), xor_, improve (as plane_kernels.inc's, on signed
@@ -26,21 +27,9 @@ using videt::stereo::kernels::BytePlaneWinners;
 constexpr std::int8_t kByteNone = 0x7F;
 constexpr std::int8_t kByteZero = -0x80;  // cost 0, biased
 
-// Lane masks to take the max with (as LaneMarks in plane_kernels.inc): load(first_marked + L - n)
-// marks lanes < n, load(last_marked + L - n) lanes >= n.
+// The lane masks of byte costs (LaneMarks in plane_kernels.inc).
 template <int L>
-struct ByteLaneMarks {
-    std::int8_t first_marked[2 * L];
-    std::int8_t last_marked[2 * L];
-    constexpr ByteLaneMarks() : first_marked(), last_marked() {
-        for (int i = 0; i < 2 * L; ++i) {
-            first_marked[i] = i < L ? kByteNone : kByteZero;
-            last_marked[i] = i < L ? kByteZero : kByteNone;
-        }
-    }
-};
-template <int L>
-inline constexpr ByteLaneMarks<L> kByteLaneMarks{};
+inline constexpr LaneMarks<std::int8_t, L> kByteLaneMarks{kByteNone, kByteZero};
 
 // Whether the level reads the right rows' parts from entries prebuilt once a row
 // (Ops::prebuilt_right_parts; RightParts below).
@@ -261,21 +250,6 @@ VIDET_MCA_INLINE void byte_right_block(const BytePlaneWinners& j, int xr0) {
         k1 = Ops::add(k1, one);
     }
     store_byte_winners<Ops, B>(best, best_k1, xr0, width, min_d, j.out.right_d, nullptr);
-}
-
-// The sub-pixel neighbours of the left winners of pixels [x0, x1), read from their planes (as
-// winner_neighbours in plane_kernels.inc).
-VIDET_MCA_INLINE void byte_winner_neighbours(const BytePlaneWinners& j, int x0, int x1) {
-    const int min_d = j.min_disparity, count = j.disparity_count;
-    const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(j.plane_stride);
-    for (int x = x0; x < x1; ++x) {
-        const int d = j.out.left_d[x], k = d - min_d;
-        const int last = std::min(count - 1, x - min_d);
-        const bool inside = d >= 0 && k > 0 && k < last;
-        const std::uint8_t* at = j.planes + (inside ? k : 1) * stride + x;
-        j.out.cost_before[x] = inside ? static_cast<std::uint16_t>(at[-stride] ^ 0x80) : videt::stereo::kNoNeighbourCost;
-        j.out.cost_after[x] = inside ? static_cast<std::uint16_t>(at[stride] ^ 0x80) : videt::stereo::kNoNeighbourCost;
-    }
 }
 
 // The winners of a row of byte planes as they are stepped, chunk by chunk (as RowWinners in

@@ -212,7 +212,7 @@ struct ByteOpsAvx2 {
     // 32-bit words at byte steps (the planes' slack past their end covers the 3 bytes read past
     // a pixel), or by the scalar loop where gathers are slow (OpsAvx2::neighbours).
     VIDET_MCA_NOINLINE static void neighbours(const BytePlaneWinners& j, int x0, int x1) {
-        if (videt::gathers_slow()) return byte_winner_neighbours(j, x0, x1);
+        if (videt::gathers_slow()) return winner_neighbours(j, x0, x1);
         const __m256i stride = _mm256_set1_epi32(static_cast<int>(j.plane_stride));
         const __m256i min_d = _mm256_set1_epi32(j.min_disparity);
         const __m256i low8 = _mm256_set1_epi32(0xFF), bias = _mm256_set1_epi32(0x80), none = _mm256_set1_epi32(0xFFFF);
@@ -236,7 +236,7 @@ struct ByteOpsAvx2 {
             _mm_storeu_si128(reinterpret_cast<__m128i*>(j.out.cost_before + x), pack(cost(_mm256_sub_epi32(at, stride))));
             _mm_storeu_si128(reinterpret_cast<__m128i*>(j.out.cost_after + x), pack(cost(_mm256_add_epi32(at, stride))));
         }
-        byte_winner_neighbours(j, x, x1);
+        winner_neighbours(j, x, x1);
     }
 };
 

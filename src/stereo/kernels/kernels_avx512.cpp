@@ -105,7 +105,7 @@ struct ByteOpsAvx512 {
     // 32-bit words at byte steps, or by the scalar loop where gathers are slow (the own checks
     // switch likewise).
     VIDET_MCA_NOINLINE static void neighbours(const BytePlaneWinners& j, int x0, int x1) {
-        if (videt::gathers_slow()) return byte_winner_neighbours(j, x0, x1);
+        if (videt::gathers_slow()) return winner_neighbours(j, x0, x1);
         const __m512i stride = _mm512_set1_epi32(static_cast<int>(j.plane_stride));
         const __m512i min_d = _mm512_set1_epi32(j.min_disparity);
         const __m512i low8 = _mm512_set1_epi32(0xFF), bias = _mm512_set1_epi32(0x80), none = _mm512_set1_epi32(0xFFFF);
@@ -126,7 +126,7 @@ struct ByteOpsAvx512 {
             _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.out.cost_before + x), _mm512_cvtepi32_epi16(cost(_mm512_sub_epi32(at, stride))));
             _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.out.cost_after + x), _mm512_cvtepi32_epi16(cost(_mm512_add_epi32(at, stride))));
         }
-        byte_winner_neighbours(j, x, x1);
+        winner_neighbours(j, x, x1);
     }
 };
 

@@ -25,22 +25,22 @@ using videt::stereo::kernels::PlaneWinners;
 constexpr std::int16_t kBiasedNone = 0x7FFF;
 constexpr std::int16_t kBiasedZero = -0x8000;
 
-// Lane masks as values to take the max with: lanes marked get kBiasedNone, the others
-// kBiasedZero (the max leaves them unchanged). load(first_marked + L - n) marks lanes < n;
-// load(last_marked + L - n) marks lanes >= n.
-template <int L>
+// Lane masks as values to take the max with, for L lanes of biased costs of type T: lanes marked
+// get `none`, the others `zero` (the max leaves them unchanged). load(first_marked + L - n) marks
+// lanes < n; load(last_marked + L - n) marks lanes >= n. kLaneMarks: the 16-bit planes'.
+template <class T, int L>
 struct LaneMarks {
-    std::int16_t first_marked[2 * L];
-    std::int16_t last_marked[2 * L];
-    constexpr LaneMarks() : first_marked(), last_marked() {
+    T first_marked[2 * L];
+    T last_marked[2 * L];
+    constexpr LaneMarks(T none, T zero) : first_marked(), last_marked() {
         for (int i = 0; i < 2 * L; ++i) {
-            first_marked[i] = i < L ? kBiasedNone : kBiasedZero;
-            last_marked[i] = i < L ? kBiasedZero : kBiasedNone;
+            first_marked[i] = i < L ? none : zero;
+            last_marked[i] = i < L ? zero : none;
         }
     }
 };
 template <int L>
-inline constexpr LaneMarks<L> kLaneMarks{};
+inline constexpr LaneMarks<std::int16_t, L> kLaneMarks{kBiasedNone, kBiasedZero};
 
 // The row step of every plane over the pixels [x0, x0 + n) of a chunk (n a multiple of L but at
 // the row's end) for window 2R + 1, with (Out) or without a leaving row. For each plane: its
@@ -389,17 +389,21 @@ VIDET_MCA_INLINE void left_block(const PlaneWinners& j, int x0) {
 
 // The sub-pixel neighbours of the left winners of pixels [x0, x1), read from their planes (the
 // planes a pixel's winner search has just read, still in the L1 cache): two loads a pixel, where
-// keeping them during the search took two selects a pixel and plane.
-VIDET_MCA_INLINE void winner_neighbours(const PlaneWinners& j, int x0, int x1) {
+// keeping them during the search took two selects a pixel and plane. Job: PlaneWinners, or
+// BytePlaneWinners (byte_plane_kernels.inc); the costs are biased by their top bit.
+template <class Job>
+VIDET_MCA_INLINE void winner_neighbours(const Job& j, int x0, int x1) {
+    using Cost = std::remove_cv_t<std::remove_pointer_t<decltype(j.planes)>>;
+    constexpr unsigned bias = 1u << (8 * sizeof(Cost) - 1);  // 0x8000 or 0x80
     const int min_d = j.min_disparity, count = j.disparity_count;
     const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(j.plane_stride);
     for (int x = x0; x < x1; ++x) {  // mca: match loop
         const int d = j.out.left_d[x], k = d - min_d;
         const int last = std::min(count - 1, x - min_d);
         const bool inside = d >= 0 && k > 0 && k < last;
-        const std::uint16_t* at = j.planes + (inside ? k : 1) * stride + x;
-        j.out.cost_before[x] = inside ? static_cast<std::uint16_t>(at[-stride] ^ 0x8000) : videt::stereo::kNoNeighbourCost;
-        j.out.cost_after[x] = inside ? static_cast<std::uint16_t>(at[stride] ^ 0x8000) : videt::stereo::kNoNeighbourCost;
+        const Cost* at = j.planes + (inside ? k : 1) * stride + x;
+        j.out.cost_before[x] = inside ? static_cast<std::uint16_t>(at[-stride] ^ bias) : videt::stereo::kNoNeighbourCost;
+        j.out.cost_after[x] = inside ? static_cast<std::uint16_t>(at[stride] ^ bias) : videt::stereo::kNoNeighbourCost;
     }
 }
 
