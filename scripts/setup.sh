@@ -10,14 +10,14 @@ packages=(
   # lld links every build (CMakeLists.txt, VIDET_LINKER)
   g++ cmake ninja-build pkg-config git clang-14 libclang-rt-14-dev lld
   # core library and tools
-  libeigen3-dev libpng-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
+  libeigen3-dev libpng-dev libturbojpeg0-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   # tests and benchmarks (universal-ctags: the function-length test, scripts/function_lengths.sh)
   libgtest-dev libgmock-dev libbenchmark-dev universal-ctags
   # OpenCV adapter, baseline comparison and benchmarks (the core library never links it)
   libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
-  # the live viewer (docs/viewer.md): HTTP + WebSocket server, frame compression, the page's
-  # three.js; Chromium runs the viewer's browser test (tests/browser)
-  libcivetweb-dev zlib1g-dev libjs-three chromium
+  # the live viewer (docs/viewer.md): HTTP + WebSocket server (Boost.Beast, header-only), frame
+  # compression, the page's three.js; Chromium runs the viewer's browser test (tests/browser)
+  libboost-dev libcivetweb-dev zlib1g-dev libjs-three chromium
   # the wire device core built freestanding for a Cortex-M7, as a firmware builds it (docs/device-protocol.md)
   gcc-arm-none-eabi
   # independent readers the relief export tests run: ADMesh (STL), tovrmlx3d (VRML), tinyobjloader (OBJ)
