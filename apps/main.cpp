@@ -3,9 +3,13 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "videt/error.hpp"
 
 int main(int argc, char** argv) {
+    // However the process fails (SIGABRT, an exception escaping a thread), a real device open is
+    // sent a disable first (stop_signals.hpp).
+    videt::cli::install_host_failure_disable();
     CLI::App app{"videt: stereo depth -> bas-relief model -> wire-actuated haptic rendering"};
     app.require_subcommand(1);
     videt::cli::Action action;

@@ -138,6 +138,10 @@ int run(const RunOptions& o) {
     po.seconds = o.seconds;
     po.stereo.max_disparity = o.max_disparity;
     po.stereo_threads = o.stereo_threads;
+    // From here a stop signal ends the run early (its outputs written) and sends an open real
+    // device a disable; the device's own last command, whatever the ending, is a disable too
+    // (~SerialWireDevice). Made before the device opens, so that no signal finds it unguarded.
+    const StopSignals stop;
     // A device on a serial line: its driver, and its configuration from the handshake.
     std::unique_ptr<haptics::SerialWireDevice> serial;
     if (const std::string path = haptics::serial_device_path(o.device); !path.empty()) {
@@ -171,7 +175,6 @@ int run(const RunOptions& o) {
     ServedViewer viewer(o.serve, "run");
     viewer.attach(po);
 
-    const StopSignals stop;
     po.stop = stop.flag();
     pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
     viewer.fill(r.metrics);
@@ -187,10 +190,12 @@ int run(const RunOptions& o) {
                      static_cast<long long>(m.frames), o.record_dir.empty() ? "" : "; the recording is complete up to there");
         return 1;
     }
-    if (m.end_reason == "device_lost" || m.end_reason == "emergency_stop") {
-        const std::string what = m.end_reason == "device_lost"
-                                     ? "lost (no state for " + std::to_string(static_cast<int>(o.device_timeout_ms)) + " ms)"
-                                     : "emergency stop";
+    if (m.end_reason == "device_lost" || m.end_reason == "emergency_stop" || m.end_reason == "device_fault") {
+        const std::string what =
+            m.end_reason == "device_lost"
+                ? "lost (no usable state for " + std::to_string(static_cast<int>(o.device_timeout_ms)) + " ms)"
+            : m.end_reason == "device_fault" ? "device fault: " + (serial ? serial->fault() : std::string("?")) + ", disabled"
+                                             : "emergency stop";
         std::fprintf(stderr, "videt: error: %s: %s after %.2f s%s\n", o.device.c_str(), what.c_str(), m.seconds,
                      o.record_dir.empty() ? "" : "; the recording is complete up to there");
         return 1;

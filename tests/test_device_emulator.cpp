@@ -157,7 +157,7 @@ TEST(DeviceEmulator, InjectedFaultsAreCountedAsInjectedAndSilenceLosesTheDevice)
     const json e = emulator.stop();
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_EQ(one_line(r.err), "");
-    EXPECT_NE(r.err.find(emulator.device() + ": lost (no state for 300 ms)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(emulator.device() + ": lost (no usable state for 300 ms)"), std::string::npos) << r.err;
     const json& m = r.metrics;
     ASSERT_TRUE(m.is_object()) << "the JSON is printed when the device is lost";
     EXPECT_EQ(m["end_reason"], "device_lost");

@@ -452,7 +452,7 @@ TEST(SerialRun, ARunEndsWhenItsDeviceIsLostOrStoppedWithItsRecordingWhole) {
         const std::string err = run.err();
         EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
         EXPECT_NE(err.find("serial:" + firmware.path()), std::string::npos) << err;
-        EXPECT_NE(err.find(estop ? "emergency stop" : "lost (no state for " + timeout_ms + " ms)"), std::string::npos) << err;
+        EXPECT_NE(err.find(estop ? "emergency stop" : "lost (no usable state for " + timeout_ms + " ms)"), std::string::npos) << err;
         const nlohmann::json m = nlohmann::json::parse(run.out());
         EXPECT_EQ(m["end_reason"], estop ? "emergency_stop" : "device_lost");
         EXPECT_LT(m["seconds"].get<double>(), 60.0) << "it did not run its 60 s";

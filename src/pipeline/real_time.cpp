@@ -2,6 +2,7 @@
 // the trace, rewrites the metrics and draws the status line.
 #include <pthread.h>
 #include <sched.h>
+#include <signal.h>
 #include <sys/mman.h>
 
 #include <chrono>
@@ -145,8 +146,10 @@ public:
             drain();
             if (o_.stop && o_.stop->load()) return "interrupted";
             if (!s_.error_text().empty()) return "error";
-            if (o_.hardware && o_.hardware->lost()) return "device_lost";
+            // The device's own word first: a fault or its emergency stop may also silence it.
+            if (o_.hardware && o_.hardware->faulted()) return "device_fault";
             if (o_.hardware && o_.hardware->emergency_stopped()) return "emergency_stop";
+            if (o_.hardware && o_.hardware->lost()) return "device_lost";
             if (s_.video_done.load()) return "source_ended";
             if (t - origin_ >= o_.seconds) return "time";
             if (o_.status && t >= next_status) {
@@ -229,6 +232,12 @@ PipelineResult run_real_time(StereoSource& source, const PipelineOptions& o, Pip
     if (o.realtime_priority) m.memory_locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
     HapticLoopResult loop_result;
     std::thread haptic_thread([&] {
+        // The stop signals' handlers run on another thread (they write a real device's disable,
+        // which must not interrupt this thread's command): serial_wire_device.hpp.
+        sigset_t stop_signals;
+        sigemptyset(&stop_signals);
+        for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGABRT}) sigaddset(&stop_signals, sig);
+        pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
         haptics::TraceRow row;
         try {
             loop_result = loop.run(

@@ -37,6 +37,13 @@ enum StatusFlag : uint16_t {
     kNotCommanded = 1u << 3,     // no session yet (waiting for hello) or after the watchdog
     kCommandClamped = 1u << 4,   // the last command had a torque beyond the limit (applied clamped)
 };
+// The flags protocol 1 defines; a state with any other bit set comes from a device this host
+// cannot judge (docs/device-protocol.md, "Status flags").
+inline constexpr uint16_t kDefinedStatusFlags = kOverCurrent | kEmergencyStop | kWatchdogTripped | kNotCommanded | kCommandClamped;
+// The flags that say the hardware is not safe to drive: the host disables it and ends the session
+// (device_fault). The emergency stop has its own ending; the watchdog, "not commanded" and
+// "clamped" are states of a safe device.
+inline constexpr uint16_t kUnsafeHardwareFlags = kOverCurrent;
 
 enum class FaultCode : uint8_t {
     watchdog = 1,         // no valid command for kWatchdogUs

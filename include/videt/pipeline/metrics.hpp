@@ -48,7 +48,10 @@ struct SourceCost {
 struct PipelineMetrics {
     std::string source;
     std::string clock;        // "real_time" or "simulated"
-    std::string end_reason;   // "time", "source_ended", "interrupted", "error", "device_lost" or "emergency_stop"
+    // "time", "source_ended", "interrupted" (a stop signal), "error", or a real device's:
+    // "device_lost" (no usable state for its timeout), "emergency_stop" or "device_fault" (it
+    // said its hardware is not safe: WireDevice::fault()).
+    std::string end_reason;
     std::string error;        // the message when end_reason is "error"
     int width = 0, height = 0, max_disparity = 0, stereo_threads = 1;
     double seconds = 0.0;     // how long the run lasted (wall or simulated)

@@ -56,8 +56,9 @@ struct PipelineOptions {
     double margin_mm = 5.0;          // the path's inset from the model's border
     std::uint64_t seed = 1;          // sensor noise of the simulated device
     // A real device (its driver) instead of the simulated device and virtual user; not owned.
-    // Real clock only. When it is lost or its emergency stop trips, the run ends (end_reason
-    // "device_lost" or "emergency_stop"), its recording complete up to there.
+    // Real clock only. When it is lost, its emergency stop trips or it faults, the run ends
+    // (end_reason "device_lost", "emergency_stop" or "device_fault"), its recording complete up
+    // to there.
     haptics::WireDevice* hardware = nullptr;
 
     // Recording into a folder: disparity/frame_NNNNNN.pfm (every record_every-th frame; 0: none),

@@ -3,6 +3,10 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
+#include <signal.h>
+#include <time.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -10,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include "core/realtime_thread.hpp"
 #include "videt/error.hpp"
@@ -29,23 +34,68 @@ std::string version_text(const dc::Handshake& h) {
     return std::to_string(h.firmware[0]) + "." + std::to_string(h.firmware[1]) + "." + std::to_string(h.firmware[2]);
 }
 
-// Why a handshake cannot describe a device; empty when it can.
+// Why a handshake cannot describe a device; empty when it can. Each value within its physical
+// range (serial_wire_device.hpp, docs/device-protocol.md "Handshake ranges"), named with it.
 std::string handshake_problem(const dc::Handshake& h) {
-    const auto positive = [](float v) { return std::isfinite(v) && v > 0.0f; };
+    const auto number = [](double v) {
+        std::ostringstream s;
+        s << v;
+        return s.str();
+    };
+    const auto outside = [&](const char* field, double v, double lo, double hi, const char* unit) -> std::string {
+        if (v >= lo && v <= hi) return "";  // (false for NaN)
+        return std::string(field) + " " + number(v) + " is outside [" + number(lo) + ", " + number(hi) + "] " + unit;
+    };
     if (h.wires < 1 || h.wires > dc::kMaxWires) return std::to_string(h.wires) + " wires (1 to 4)";
-    if (!positive(h.counts_per_mm)) return "encoder counts per mm " + std::to_string(h.counts_per_mm);
-    if (!positive(h.tension_n_per_count)) return "tension scale " + std::to_string(h.tension_n_per_count) + " N per count";
-    if (!positive(h.tension_sensor_max_n)) return "tension sensor range " + std::to_string(h.tension_sensor_max_n) + " N";
-    if (!positive(h.torque_max_nm)) return "largest torque " + std::to_string(h.torque_max_nm) + " N·m";
-    if (!positive(h.drum_radius_mm)) return "drum radius " + std::to_string(h.drum_radius_mm) + " mm";
+    for (const std::string& p :
+         {outside("encoder counts per mm", h.counts_per_mm, kCountsPerMmRange.lo, kCountsPerMmRange.hi, "counts/mm"),
+          outside("tension scale", h.tension_n_per_count, kTensionNPerCountRange.lo, kTensionNPerCountRange.hi, "N per count"),
+          outside("largest torque", h.torque_max_nm, 0.0, kTorqueMaxNm, "N·m"),
+          outside("drum radius", h.drum_radius_mm, kDrumRadiusMmRange.lo, kDrumRadiusMmRange.hi, "mm")})
+        if (!p.empty()) return p;
+    if (!(h.torque_max_nm > 0.0f)) return "largest torque " + number(h.torque_max_nm) + " N·m is not above 0";
     if (!(std::isfinite(h.tension_min_n) && h.tension_min_n >= 0.0f && std::isfinite(h.tension_max_n) &&
           h.tension_min_n < h.tension_max_n))
-        return "tension limits " + std::to_string(h.tension_min_n) + " .. " + std::to_string(h.tension_max_n) + " N";
+        return "tension limits " + number(h.tension_min_n) + " .. " + number(h.tension_max_n) + " N";
+    if (std::string p = outside("maximum tension", h.tension_max_n, 0.0, kTensionMaxN, "N"); !p.empty()) return p;
+    if (std::string p = outside("tension sensor range", h.tension_sensor_max_n, h.tension_max_n, kTensionSensorMaxN,
+                                "N (from the maximum tension up)");
+        !p.empty())
+        return p;
+    // Its whole range must be a count a state can carry (an i32).
+    if (h.tension_sensor_max_n / h.tension_n_per_count > 2147483647.0)
+        return "tension sensor range " + number(h.tension_sensor_max_n) + " N at " + number(h.tension_n_per_count) +
+               " N per count is more counts than a state carries";
     if (h.has_anchors)
         for (int w = 0; w < h.wires; ++w)
-            for (float a : h.anchors_mm[w])
-                if (!std::isfinite(a)) return "anchor " + std::to_string(w + 1) + " is not finite";
+            for (int a = 0; a < 3; ++a) {
+                const double v = h.anchors_mm[w][a];
+                if (!std::isfinite(v)) return "anchor " + std::to_string(w + 1) + " is not finite";
+                const std::string field = "anchor " + std::to_string(w + 1) + " " + "xyz"[a];
+                if (std::string p = outside(field.c_str(), v, -kAnchorMaxAbsMm, kAnchorMaxAbsMm, "mm"); !p.empty()) return p;
+            }
     return "";
+}
+
+// The open devices' disable frames, for disable_open_serial_devices (a signal handler): fixed
+// slots of lock-free atomics, no allocation, no lock.
+constexpr int kFailSafeSlots = 8;
+constexpr std::uint16_t kFailSafeSequence = 0xFFFF;  // the device takes any command sequence number
+
+double monotonic_s() noexcept {  // async-signal-safe
+    timespec t{};
+    ::clock_gettime(CLOCK_MONOTONIC, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The signals that stop or abort a run, kept off the driver's I/O thread (and the haptic
+// thread): their handlers write the disable from another thread, never interrupting a command
+// being written.
+void block_stop_signals(sigset_t& previous) {
+    sigset_t blocked;
+    sigemptyset(&blocked);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGABRT}) sigaddset(&blocked, sig);
+    pthread_sigmask(SIG_BLOCK, &blocked, &previous);
 }
 
 // The device's configuration: the built-in device of its wire count (or the file), with the
@@ -80,6 +130,36 @@ WireDeviceConfig config_from(const dc::Handshake& h, const SerialDeviceOptions& 
 
 }  // namespace
 
+struct SerialFailSafeSlot {
+    std::atomic<bool> claimed{false};
+    std::atomic<int> fd{-1};
+    std::atomic<int> handlers{0};  // disable_open_serial_devices calls using fd now
+    std::atomic<int> writers{0};   // the device's threads inside send_command
+    std::atomic<bool> host_failed{false};
+    std::uint8_t frame[dc::kMaxFrameBytes] = {};
+    std::size_t bytes = 0;
+};
+
+namespace {
+SerialFailSafeSlot g_failsafe[kFailSafeSlots];
+static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free,
+              "a signal handler may only use lock-free atomics");
+}  // namespace
+
+void disable_open_serial_devices() noexcept {
+    for (SerialFailSafeSlot& slot : g_failsafe) {
+        slot.handlers.fetch_add(1);
+        if (const int fd = slot.fd.load(); fd >= 0) {
+            slot.host_failed.store(true);  // every later command is a disable
+            const double until = monotonic_s() + 0.005;
+            while (slot.writers.load() > 0 && monotonic_s() < until) {
+            }
+            (void)!::write(fd, slot.frame, slot.bytes);
+        }
+        slot.handlers.fetch_sub(1);
+    }
+}
+
 std::string serial_device_path(const std::string& device) {
     return device.rfind("serial:", 0) == 0 ? device.substr(7) : "";
 }
@@ -109,9 +189,34 @@ SerialWireDevice::SerialWireDevice(const SerialDeviceOptions& options) : options
         ::close(fd_);
         throw;
     }
+    // This device's slot for disable_open_serial_devices: its disable frame made now, published
+    // (fd last) for a signal handler.
+    for (SerialFailSafeSlot& slot : g_failsafe)
+        if (!slot.claimed.exchange(true)) {
+            failsafe_ = &slot;
+            break;
+        }
+    if (!failsafe_) {
+        ::close(fd_);
+        throw Error(name + ": " + std::to_string(kFailSafeSlots) + " serial devices are open already");
+    }
+    {
+        dc::Command disable;
+        disable.enable = false;
+        disable.wires = static_cast<std::uint8_t>(handshake_.wires);
+        std::uint8_t payload[dc::kMaxPayloadBytes];
+        failsafe_->bytes = dc::write_frame(dc::MessageType::command, kFailSafeSequence, payload, dc::encode(disable, payload),
+                                           failsafe_->frame, sizeof failsafe_->frame);
+        failsafe_->host_failed.store(false);
+        failsafe_->writers.store(0);
+        failsafe_->fd.store(fd_);
+    }
     last_state_s_ = now_s();
     hold();  // at once: the device's watchdog runs from its hello
+    sigset_t previous;
+    block_stop_signals(previous);  // the I/O thread inherits the mask
     io_ = std::thread([this] { io_loop(); });
+    pthread_sigmask(SIG_SETMASK, &previous, nullptr);
 }
 
 void SerialWireDevice::hold() {
@@ -131,7 +236,12 @@ void SerialWireDevice::say_hello() {
 SerialWireDevice::~SerialWireDevice() {
     stop_ = true;
     if (io_.joinable()) io_.join();
-    if (fd_ >= 0) ::close(fd_);
+    hold();  // the last word to the device, whatever ended the run
+    // The slot back: no signal handler is using the descriptor once it is closed.
+    failsafe_->fd.store(-1);
+    while (failsafe_->handlers.load() > 0) sched_yield();
+    failsafe_->claimed.store(false);
+    ::close(fd_);
 }
 
 void SerialWireDevice::do_handshake(double timeout_s) {
@@ -175,41 +285,13 @@ void SerialWireDevice::do_handshake(double timeout_s) {
     }
 }
 
-void SerialWireDevice::take_state(const device_core::State& s, double t) {
-    Sample& out = latest_.write_slot();
-    out.readings = previous_;
-    out.readings.time_s = t;
-    bool rejected = s.wires != handshake_.wires;
-    // The time since the last accepted reading by the device's clock, which a host held up (its
-    // states arriving late, then in a burst) cannot stretch; unsigned, so a wrap is a short step.
-    const double since_previous_s =
-        std::max(static_cast<std::uint32_t>(s.device_time_us - previous_device_us_) * 1e-6, config_.control_period_s());
-    for (int w = 0; w < handshake_.wires && !rejected; ++w) {
-        const double tension = s.tension_counts[w] * static_cast<double>(handshake_.tension_n_per_count);
-        const double free_length = s.encoder_counts[w] / static_cast<double>(handshake_.counts_per_mm);
-        const double length = config_.stretch_compensation ? free_length * (1.0 + tension / config_.cable.axial_stiffness_n)
-                                                           : free_length;
-        const double max_step = kMaxWireSpeedMmS * (have_previous_ ? since_previous_s : 1e9);
-        if (std::fabs(tension) > handshake_.tension_sensor_max_n ||
-            (have_previous_ && std::fabs(length - previous_.length_mm[w]) > max_step))
-            rejected = true;
-        out.readings.length_mm[w] = length;
-        out.readings.tension_n[w] = tension;
-    }
-    if (rejected) {  // the previous reading stays
-        rejected_.fetch_add(1, std::memory_order_relaxed);
-        out.readings = previous_;
-        out.readings.time_s = t;
-    } else {
-        previous_ = out.readings;
-        previous_device_us_ = s.device_time_us;
-        have_previous_ = true;
-    }
-    out.status = s.status;
-    out.received_s = t;
-    latest_.publish();
+bool SerialWireDevice::take_state(const device_core::State& s, double t) {
     states_.fetch_add(1, std::memory_order_relaxed);
+    // The flags count whatever the reading: the frame passed its CRC.
     if (s.status & dc::kEmergencyStop) estop_ = true;
+    if (const auto unsafe = static_cast<std::uint16_t>(s.status & (dc::kUnsafeHardwareFlags | ~dc::kDefinedStatusFlags));
+        unsafe != 0 && fault_flags_.load(std::memory_order_relaxed) == 0)
+        fault_flags_.store(unsafe);
     // Round trip: the first state that echoes a command, from that command's sending.
     if (!have_echo_ || s.last_command_sequence != last_echo_) {
         const double sent = sent_s_[s.last_command_sequence % kSentSlots].exchange(-1.0);
@@ -224,6 +306,47 @@ void SerialWireDevice::take_state(const device_core::State& s, double t) {
         last_echo_ = s.last_command_sequence;
         have_echo_ = true;
     }
+    // The reading: usable only whole.
+    bool usable = s.wires == handshake_.wires;
+    // The time since the last accepted reading by the device's clock, which a host held up (its
+    // states arriving late, then in a burst) cannot stretch; unsigned, so a wrap is a short step.
+    const double since_previous_s =
+        std::max(static_cast<std::uint32_t>(s.device_time_us - previous_device_us_) * 1e-6, config_.control_period_s());
+    const double lowest_tension = -(kTensionNoiseMarginN + 5.0 * config_.tension_sensor.noise_n);
+    DeviceReadings r = previous_;
+    for (int w = 0; w < handshake_.wires && usable; ++w) {
+        const double tension = s.tension_counts[w] * static_cast<double>(handshake_.tension_n_per_count);
+        const double free_length = s.encoder_counts[w] / static_cast<double>(handshake_.counts_per_mm);
+        const double length = config_.stretch_compensation ? free_length * (1.0 + tension / config_.cable.axial_stiffness_n)
+                                                           : free_length;
+        const double max_step = kMaxWireSpeedMmS * (have_previous_ ? since_previous_s : 1e9);
+        usable = std::isfinite(tension) && std::isfinite(length) && tension <= handshake_.tension_sensor_max_n &&
+                 tension >= lowest_tension && !(have_previous_ && std::fabs(length - previous_.length_mm[w]) > max_step);
+        r.length_mm[w] = length;
+        r.tension_n[w] = tension;
+    }
+    if (!usable) {  // the previous reading stays, and the device's silence goes on
+        rejected_.fetch_add(1, std::memory_order_relaxed);
+        return false;
+    }
+    r.time_s = t;
+    previous_ = r;
+    previous_device_us_ = s.device_time_us;
+    have_previous_ = true;
+    Sample& out = latest_.write_slot();
+    out.readings = r;
+    out.status = s.status;
+    out.received_s = t;
+    latest_.publish();
+    return true;
+}
+
+bool SerialWireDevice::must_disable() const {
+    return lost_.load() || estop_.load() || fault_flags_.load() != 0 || failsafe_->host_failed.load();
+}
+
+void SerialWireDevice::wait_for_writers() const {
+    while (failsafe_->writers.load() > 0) sched_yield();
 }
 
 void SerialWireDevice::io_loop() {
@@ -233,8 +356,9 @@ void SerialWireDevice::io_loop() {
     }
     std::uint8_t bytes[512];
     std::int64_t bad_messages = 0;
-    bool watchdog_tripped = false;
+    bool watchdog_tripped = false, disabled = false;
     double last_hello_s = 0.0;
+    std::int64_t usable_states = 0;
     while (!stop_.load()) {
         pollfd p{fd_, POLLIN, 0};
         ::poll(&p, 1, 1);
@@ -250,10 +374,11 @@ void SerialWireDevice::io_loop() {
                     ++bad_messages;
                     continue;
                 }
-                take_state(s, t);
                 watchdog_tripped = watchdog_tripped || (s.status & dc::kWatchdogTripped) != 0;
-                if (states_.load(std::memory_order_relaxed) > 1 && (t - last_state_s_) * 1e3 > longest_gap_ms_.load())
+                if (!take_state(s, t)) continue;  // a refused state is no word from the device
+                if (usable_states > 0 && (t - last_state_s_) * 1e3 > longest_gap_ms_.load())
                     longest_gap_ms_.store((t - last_state_s_) * 1e3);
+                ++usable_states;
                 last_state_s_ = t;
             } else if (f.type == device_core::MessageType::fault) {
                 faults_.fetch_add(1, std::memory_order_relaxed);
@@ -279,6 +404,13 @@ void SerialWireDevice::io_loop() {
         if (!lost_.load(std::memory_order_relaxed) && t - last_state_s_ > options_.lost_after_s) {
             silence_ms_.store((t - last_state_s_) * 1e3);
             lost_ = true;
+        }
+        // Lost, stopped or faulted (latched): a disable at once, after the command being
+        // written, if any — every later one is a disable too (send_command).
+        if (!disabled && must_disable()) {
+            wait_for_writers();
+            hold();
+            disabled = true;
         }
     }
 }
@@ -306,9 +438,8 @@ void SerialWireDevice::read(DeviceReadings& out) {
 void SerialWireDevice::write_torques(std::span<const double> torque_nm) {
     device_core::Command c;
     c.wires = static_cast<std::uint8_t>(handshake_.wires);
-    c.enable = !estop_.load(std::memory_order_relaxed) && !lost();
     for (int w = 0; w < handshake_.wires; ++w) {
-        const double v = w < static_cast<int>(torque_nm.size()) && c.enable ? torque_nm[w] : 0.0;
+        const double v = w < static_cast<int>(torque_nm.size()) ? torque_nm[w] : 0.0;
         c.value[w] = std::isfinite(v) ? static_cast<float>(std::clamp(v, -config_.motor.torque_limit_nm,
                                                                           config_.motor.torque_limit_nm))
                                           : 0.0f;
@@ -320,16 +451,24 @@ void SerialWireDevice::write_tensions(std::span<const double> tension_n) {
     device_core::Command c;
     c.wires = static_cast<std::uint8_t>(handshake_.wires);
     c.tension_setpoints = true;
-    c.enable = !estop_.load(std::memory_order_relaxed) && !lost();
     for (int w = 0; w < handshake_.wires; ++w) {
-        const double v = w < static_cast<int>(tension_n.size()) && c.enable ? tension_n[w] : config_.tension_min_n;
+        const double v = w < static_cast<int>(tension_n.size()) ? tension_n[w] : config_.tension_min_n;
         c.value[w] = static_cast<float>(std::isfinite(v) ? std::clamp(v, config_.tension_min_n, config_.tension_max_n)
                                                          : config_.tension_min_n);
     }
     send_command(c);
 }
 
-void SerialWireDevice::send_command(const device_core::Command& c) {
+// The writers' count and the flags are sequentially consistent: a thread that latches a flag and
+// then waits for no writer (wait_for_writers, disable_open_serial_devices) knows that every
+// command written after its wait saw the flag.
+void SerialWireDevice::send_command(device_core::Command c) {
+    failsafe_->writers.fetch_add(1);
+    if (c.enable && must_disable()) {  // "disable, zero torque"
+        c.enable = false;
+        c.tension_setpoints = false;
+        for (float& v : c.value) v = 0.0f;
+    }
     std::uint8_t payload[device_core::kMaxPayloadBytes], frame[device_core::kMaxFrameBytes];
     const std::uint16_t sequence = sequence_.fetch_add(1, std::memory_order_relaxed);
     const std::size_t n = device_core::write_frame(device_core::MessageType::command, sequence, payload,
@@ -337,10 +476,23 @@ void SerialWireDevice::send_command(const device_core::Command& c) {
     const double t = now_s();
     sent_s_[sequence % kSentSlots].store(t, std::memory_order_relaxed);
     last_command_s_.store(t, std::memory_order_relaxed);
-    if (::write(fd_, frame, n) == static_cast<ssize_t>(n))
-        sent_.fetch_add(1, std::memory_order_relaxed);
-    else
-        not_sent_.fetch_add(1, std::memory_order_relaxed);
+    const bool sent = ::write(fd_, frame, n) == static_cast<ssize_t>(n);
+    failsafe_->writers.fetch_sub(1);
+    (sent ? sent_ : not_sent_).fetch_add(1, std::memory_order_relaxed);
+}
+
+std::string SerialWireDevice::fault() const {
+    const std::uint16_t flags = fault_flags_.load();
+    std::string text;
+    for (int bit = 0; bit < 16; ++bit) {
+        if (!(flags & (1u << bit))) continue;
+        if (!text.empty()) text += ", ";
+        text += (1u << bit) == dc::kOverCurrent
+                    ? "over-current (status bit 0)"
+                    : "status bit " + std::to_string(bit) + ", which protocol " + std::to_string(dc::kProtocolVersion) +
+                          " does not define";
+    }
+    return text;
 }
 
 SerialLinkStatistics SerialWireDevice::statistics() const {
@@ -361,6 +513,7 @@ SerialLinkStatistics SerialWireDevice::statistics() const {
     s.round_trip_ms_max = rt_max_.load();
     s.lost = lost();
     s.emergency_stop = emergency_stopped();
+    s.fault_flags = fault_flags_.load();
     s.silence_ms_when_lost = silence_ms_.load();
     s.longest_gap_ms = longest_gap_ms_.load();
     return s;

@@ -13,12 +13,21 @@
 // held up that long), the I/O thread says hello again, which starts a new session.
 // Encoders give the free wire length; with the device's stretch_compensation the driver corrects
 // it for the cable's stretch under the measured tension, as the simulated device does.
-// Host-side safety: every frame the device numbered that did not arrive intact (a gap in its
-// sequence numbers: dropped on the line or corrupt) is a missed state; a read whose newest state
-// is older than 2 control periods is stale (counted); after 10 ms without a state the device is lost (lost(): the run must end); a state flagged emergency stop
-// latches emergency_stopped() and every later command says "disable, zero torque". A reading out
-// of range (a tension beyond the sensor's range, an encoder jump no wire can make in a period)
-// is refused, counted, and the previous reading kept.
+// Host-side safety — the link fails safe (docs/device-protocol.md, "Failing safe"):
+// - A state is usable when its wire count is the handshake's and its reading passes the checks:
+//   tensions finite, within the sensor's range and not below −kTensionNoiseMarginN (a wire cannot
+//   push), encoders finite and not moved more than kMaxWireSpeedMmS allows since the last usable
+//   state (by the device's clock, at least one period). A refused state is counted
+//   (rejected_readings), its reading dropped (the previous one stays), and it does not count as
+//   word from the device: after lost_after_s without a usable state the device is lost.
+// - Lost, an emergency stop, a fault flag that says the hardware is not safe
+//   (device_core::kUnsafeHardwareFlags, or a flag protocol 1 does not define: faulted()), or the
+//   host failing (disable_open_serial_devices) each latch, and from then on every command is
+//   "disable" (the device holds its minimum tension): the I/O thread sends one at once, after
+//   any command being written at that moment, so that no enabled command follows it.
+// - Every frame the device numbered that did not arrive intact (a gap in its sequence numbers:
+//   dropped on the line or corrupt) is a missed state; a read whose newest state is older than 2
+//   control periods is stale (counted).
 #include <atomic>
 #include <cstdint>
 #include <span>
@@ -52,7 +61,8 @@ struct SerialLinkStatistics {
     std::int64_t commands_sent = 0, commands_not_sent = 0;  // the line would have blocked
     double round_trip_ms_p50 = 0.0, round_trip_ms_p99 = 0.0, round_trip_ms_max = 0.0;
     bool lost = false, emergency_stop = false;
-    double silence_ms_when_lost = 0.0;  // from the last state to being declared lost
+    std::uint16_t fault_flags = 0;      // the status flags that faulted the device (0: none)
+    double silence_ms_when_lost = 0.0;  // from the last usable state to being declared lost
     double longest_gap_ms = 0.0;        // the longest time between two states received
 };
 
@@ -61,6 +71,32 @@ inline constexpr double kDeviceLostAfterS = 0.010;
 // The fastest a wire can run in or out, mm/s: an encoder reading that moved more since the last
 // accepted one (by the device's clock, at least one period) is refused.
 inline constexpr double kMaxWireSpeedMmS = 5000.0;
+// How far below 0 a tension reading may be and still be the sensor's noise (a wire cannot push),
+// N: this, plus 5 standard deviations of the sensor's noise (the device description's
+// tension_sensor.noise_n). Below that, the reading is refused.
+inline constexpr double kTensionNoiseMarginN = 0.25;
+
+// The physical ranges a handshake's values must lie in (docs/device-protocol.md, "Handshake
+// ranges"); a handshake outside them is refused, naming the field and its value.
+struct HandshakeRange {
+    double lo, hi;
+};
+inline constexpr HandshakeRange kCountsPerMmRange{1.0, 1e5};          // 1 mm … 10 nm per count
+inline constexpr HandshakeRange kTensionNPerCountRange{1e-7, 0.1};    // a 24-bit ADC … a coarse 8-bit one
+inline constexpr double kTensionSensorMaxN = 1000.0;                  // the sensor's range: t_max … this
+inline constexpr double kTensionMaxN = 200.0;                         // t_max (as a device file's range)
+inline constexpr double kTorqueMaxNm = 10.0;                          // the largest motor torque
+inline constexpr HandshakeRange kDrumRadiusMmRange{1.0, 50.0};        // as a device file's range
+inline constexpr double kAnchorMaxAbsMm = 2000.0;                     // each anchor coordinate, |x| ≤ this
+
+// Writes a "disable" command to every serial device open in this process, and makes every later
+// command of theirs a disable: the host's last word when it fails (a signal, std::terminate).
+// Async-signal-safe (lock-free atomics, clock_gettime and write(2) only): each device's frame is
+// made when it opens. It waits (at most 5 ms) for a command being written at that moment, so that
+// the disable comes after it.
+void disable_open_serial_devices() noexcept;
+
+struct SerialFailSafeSlot;  // a device's disable frame, for disable_open_serial_devices
 
 class SerialWireDevice final : public WireDevice {
 public:
@@ -81,6 +117,8 @@ public:
     const device_core::Handshake& handshake() const { return handshake_; }
     bool lost() const override { return lost_.load(std::memory_order_relaxed); }
     bool emergency_stopped() const override { return estop_.load(std::memory_order_relaxed); }
+    bool faulted() const override { return fault_flags_.load(std::memory_order_relaxed) != 0; }
+    std::string fault() const override;
     SerialLinkStatistics statistics() const;
 
 private:
@@ -91,8 +129,12 @@ private:
     };
     void do_handshake(double timeout_s);
     void io_loop();
-    void take_state(const device_core::State& s, double now_s);
-    void send_command(const device_core::Command& c);
+    bool take_state(const device_core::State& s, double now_s);  // whether it was usable
+    // Writes one command; a command that says enable becomes a disable once the link must
+    // disable (must_disable()), decided inside the window the I/O thread waits for.
+    void send_command(device_core::Command c);
+    bool must_disable() const;
+    void wait_for_writers() const;  // until no command is being written
     void hold();       // a "disable" command: the device holds at minimum tension
     void say_hello();  // (again): starts the device's session
 
@@ -123,6 +165,8 @@ private:
     mutable std::atomic<std::int64_t> frames_{0}, crc_errors_{0}, bad_frames_{0};
     std::atomic<double> rt_p50_{0.0}, rt_p99_{0.0}, rt_max_{0.0}, silence_ms_{0.0}, longest_gap_ms_{0.0};
     std::atomic<bool> lost_{false}, estop_{false}, stop_{false};
+    std::atomic<std::uint16_t> fault_flags_{0};
+    SerialFailSafeSlot* failsafe_ = nullptr;  // this device's disable frame for disable_open_serial_devices
     std::thread io_;
 };
 

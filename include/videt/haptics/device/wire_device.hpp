@@ -5,6 +5,7 @@
 // direction sensor is fitted — and write motor torques (N·m). Nothing in it knows about
 // contact, surfaces or the simulation; the simulated device is one implementation.
 #include <span>
+#include <string>
 
 #include "videt/haptics/common.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
@@ -37,10 +38,13 @@ public:
     // (N, one per wire, within [t_min, t_max]) instead of torques. Real-time: never allocates.
     virtual bool closes_tension_loop() const { return false; }
     virtual void write_tensions(std::span<const double> tension_n) { (void)tension_n; }
-    // A real device's link (any thread): lost (no word from it for too long: the run must end),
-    // or stopped by its emergency stop. A simulated device is never either.
+    // A real device's link (any thread): lost (no usable word from it for too long), stopped by
+    // its emergency stop, or faulted (it said its hardware is not safe: fault() names what). Each
+    // ends the run. A simulated device is never any of them.
     virtual bool lost() const { return false; }
     virtual bool emergency_stopped() const { return false; }
+    virtual bool faulted() const { return false; }
+    virtual std::string fault() const { return ""; }
 };
 
 }  // namespace videt::haptics
