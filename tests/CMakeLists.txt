@@ -233,6 +233,7 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
 # VIDET_REQUIRE_TEST_TOOLS, else skips).
 videt_test(test_device_core)
 videt_test(test_serial_wire_device CPU_SLOTS 1)  # the host driver over a real pseudo-terminal
+videt_test(test_hostile_device CPU_SLOTS 1)  # the host driver against a hostile device: it fails safe
 # `videt device-emulator` and `videt run --device serial:` together: two real-time programs that
 # need both cores, never beside a test holding a slot (another real-time loop, the browser).
 videt_test(test_device_emulator CPU_SLOTS 2)
