@@ -262,11 +262,18 @@ constexpr int kTicksAfter = 200;  // the host's loop goes on writing torques thi
 // The hostile part begins after good states; the host's loop writes enabled torques until the
 // driver says `trouble()`, then kTicksAfter more: every one of them, and whatever the I/O thread
 // sent, must reach the device as a disable.
+// The driver must say so within kTroubleTicks of the hostile part's start: a lost device's
+// timeout (kLostAfterS) 20 times over, which a thread held up on a loaded machine does not reach,
+// and a link that never ends does not either.
+// (VIDET_HOSTILE_LOST_AFTER_MS sets another, to measure at the driver's default 10 ms.)
+const double kLostAfterS = std::getenv("VIDET_HOSTILE_LOST_AFTER_MS") ? std::atof(std::getenv("VIDET_HOSTILE_LOST_AFTER_MS")) * 1e-3 : 0.05;
+const int kTroubleTicks = 300 + static_cast<int>(20 * std::max(kLostAfterS, 0.05) * 1e3);  // the good states, then 20 timeouts
+
 template <typename Trouble>
 void expect_only_disables_after(HostileDevice& fake, SerialWireDevice& device, Trouble trouble, const char* what) {
     DeviceReadings r;
-    const Clock::time_point seen = run_host(device, 5000, r, [&] { return fake.hostile() && trouble(); });
-    ASSERT_NE(seen, Clock::time_point{}) << "the driver never said " << what << " in 5 s of hostile states";
+    const Clock::time_point seen = run_host(device, kTroubleTicks, r, [&] { return fake.hostile() && trouble(); });
+    ASSERT_NE(seen, Clock::time_point{}) << "the driver did not say " << what << " in 20 timeouts of hostile states";
     run_host(device, kTicksAfter, r, [] { return false; });
     fake.wait_for_commands(device.statistics().commands_sent);  // every command written so far
     const Ending e = ending_of(fake.commands());
@@ -289,11 +296,11 @@ TEST(HostileDevice, OnlyRefusedStatesMakeItLostAndEveryLaterCommandADisable) {
     Script s;
     s.then = Then::wrong_wire_count;
     HostileDevice fake(s);
-    SerialWireDevice device(options_for(fake.path(), kDeviceLostAfterS));
+    SerialWireDevice device(options_for(fake.path(), kLostAfterS));
     expect_only_disables_after(fake, device, [&] { return device.lost(); }, "lost (refused states)");
     const SerialLinkStatistics st = device.statistics();
     EXPECT_TRUE(st.lost);
-    EXPECT_GE(st.silence_ms_when_lost, 1e3 * kDeviceLostAfterS) << "from the last usable state";
+    EXPECT_GE(st.silence_ms_when_lost, 1e3 * kLostAfterS) << "from the last usable state";
     EXPECT_GT(st.rejected_readings, 5) << "each refused state counted";
     EXPECT_EQ(st.fault_flags, 0);
 }
@@ -303,7 +310,7 @@ TEST(HostileDevice, SilenceMakesItLostAndEveryLaterCommandADisable) {
     Script s;
     s.then = Then::silence;
     HostileDevice fake(s);
-    SerialWireDevice device(options_for(fake.path(), kDeviceLostAfterS));
+    SerialWireDevice device(options_for(fake.path(), kLostAfterS));
     expect_only_disables_after(fake, device, [&] { return device.lost(); }, "lost (silence)");
     EXPECT_TRUE(device.lost());
     EXPECT_FALSE(device.faulted());
@@ -348,8 +355,10 @@ TEST(HostileDevice, ANegativeTensionBeyondTheSensorsNoiseIsRefused) {
         next += std::chrono::microseconds(1000);
         std::this_thread::sleep_until(next);
         device.read(r);
-        lowest_wire1 = std::min(lowest_wire1, r.tension_n[0]);
-        lowest_wire2 = std::min(lowest_wire2, r.tension_n[1]);
+        if (r.time_s > 0.0) {  // a state has come
+            lowest_wire1 = std::min(lowest_wire1, r.tension_n[0]);
+            lowest_wire2 = std::min(lowest_wire2, r.tension_n[1]);
+        }
         device.write_torques(std::vector<double>{0.02, 0.02, 0.02});
     }
     fake.quiet();

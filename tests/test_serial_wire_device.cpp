@@ -446,7 +446,11 @@ TEST(SerialRun, ARunEndsWhenItsDeviceIsLostOrStoppedWithItsRecordingWhole) {
         test::Child run(dir.path(), {"run", "--source", "synthetic:person", "--device", "serial:" + firmware.path(),
                                      "--seconds", "60", "--json", "--record", dir / "rec", "--no-realtime-priority",
                                      "--device-timeout-ms", timeout_ms});
-        EXPECT_TRUE(test::wait_until(run, [&] { return test::whole_rows(dir / "rec/frames.csv") > 0; })) << run.err();
+        // (and the trace 1000 rows long: the firmware counts its states from the hello, and a run
+        // set up slowly beside other tests may start its haptic loop late)
+        EXPECT_TRUE(test::wait_until(run, [&] {
+            return test::whole_rows(dir / "rec/frames.csv") > 0 && test::whole_rows(dir / "rec/trace.csv") > 1000;
+        })) << run.err();
         firmware.cue();
         EXPECT_EQ(run.wait(), 1) << run.err();
         const std::string err = run.err();
