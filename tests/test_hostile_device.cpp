@@ -80,6 +80,7 @@ public:
     struct Received {
         Clock::time_point at;
         bool enable = false;
+        std::uint16_t sequence = 0;
     };
 
     explicit HostileDevice(Script script) : script_(script) {
@@ -160,7 +161,7 @@ private:
                             continue;
                         }
                         std::lock_guard<std::mutex> lock(mutex_);
-                        commands_.push_back({Clock::now(), c.enable});
+                        commands_.push_back({Clock::now(), c.enable, f.sequence});
                         if (c.enable) ++enabled_;
                     }
                 }
@@ -432,12 +433,18 @@ TEST(HostileDevice, ARunKilledBySignalSendsADisableLast) {
         const std::vector<HostileDevice::Received> commands = fake.commands();
         ASSERT_GT(commands.size(), before);
         EXPECT_FALSE(commands.back().enable) << "the last command the device read drives its motors";
+        // The handler's own disable (its fixed sequence number; the run's own count is far from
+        // it), and after it nothing that drives the motors: it waited for a command being written.
+        std::size_t handler = commands.size();
+        for (std::size_t i = before; i < commands.size() && handler == commands.size(); ++i)
+            if (commands[i].sequence == 0xFFFF && !commands[i].enable) handler = i;
+        ASSERT_LT(handler, commands.size()) << "no disable from the signal's handler";
         int enabled_after = 0;
-        for (std::size_t i = before; i < commands.size(); ++i) enabled_after += commands[i].enable;
-        const Ending e = ending_of(commands);
-        std::printf("[ measured ] %s: %zu commands after the signal, %d of them enabled (in flight), the last %zu "
-                    "disables, exit %d\n",
-                    strsignal(sig), commands.size() - before, enabled_after, e.disables_after, code);
+        for (std::size_t i = handler; i < commands.size(); ++i) enabled_after += commands[i].enable;
+        EXPECT_EQ(enabled_after, 0) << "enabled commands after the handler's disable";
+        std::printf("[ measured ] %s: %zu commands after the signal, the handler's disable the %zu-th of them, %zu "
+                    "commands after it (all disables), exit %d\n",
+                    strsignal(sig), commands.size() - before, handler - before + 1, commands.size() - handler - 1, code);
         if (sig == SIGABRT) {
             EXPECT_EQ(code, 1000 + SIGABRT) << "SIGABRT's default action, after the disable";
         } else {
