@@ -233,7 +233,9 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
 # VIDET_REQUIRE_TEST_TOOLS, else skips).
 videt_test(test_device_core)
 videt_test(test_serial_wire_device CPU_SLOTS 1)  # the host driver over a real pseudo-terminal
-videt_test(test_hostile_device CPU_SLOTS 1)  # the host driver against a hostile device: it fails safe
+# The host driver against a hostile device: it fails safe (with the CLI's host-failure handlers).
+videt_test(test_hostile_device ${PROJECT_SOURCE_DIR}/apps/stop_signals.cpp CPU_SLOTS 1)
+target_include_directories(test_hostile_device PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 # `videt device-emulator` and `videt run --device serial:` together: two real-time programs that
 # need both cores, never beside a test holding a slot (another real-time loop, the browser).
 videt_test(test_device_emulator CPU_SLOTS 2)

@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstring>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,6 +28,7 @@
 
 #include "child_process.hpp"
 #include "scratch_dir.hpp"
+#include "stop_signals.hpp"
 #include "videt/device_core/protocol.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/device/serial_wire_device.hpp"
@@ -452,6 +454,33 @@ TEST(HostileDevice, ARunKilledBySignalSendsADisableLast) {
             EXPECT_EQ(nlohmann::json::parse(run.out())["end_reason"], "interrupted");
         }
     }
+}
+
+// An exception that escapes a thread of the host (std::terminate): the terminate handler of
+// `videt` (install_host_failure_disable) writes the disable before the process aborts. In a
+// child process of this test (a death test), the device driven first.
+TEST(HostileDevice, AnExceptionEscapingAThreadSendsADisableFirst) {
+#if defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "ThreadSanitizer does not start threads in a child forked from a threaded process";
+#endif
+    HostileDevice fake(Script{});
+    EXPECT_EXIT(
+        {
+            cli::install_host_failure_disable();
+            SerialWireDevice device(options_for(fake.path(), 0.5));
+            DeviceReadings r;
+            run_host(device, 300, r, [] { return false; });
+            std::thread([] { throw std::runtime_error("escaped from a thread"); }).join();
+        },
+        ::testing::KilledBySignal(SIGABRT), "escaped from a thread");
+    fake.drain();
+    const std::vector<HostileDevice::Received> commands = fake.commands();
+    std::size_t handler = commands.size();
+    for (std::size_t i = 0; i < commands.size() && handler == commands.size(); ++i)
+        if (commands[i].sequence == 0xFFFF && !commands[i].enable) handler = i;
+    ASSERT_LT(handler, commands.size()) << "no disable from the terminate handler";
+    EXPECT_GT(fake.enabled_commands(), 100) << "the motors were driven before";
+    for (std::size_t i = handler; i < commands.size(); ++i) EXPECT_FALSE(commands[i].enable) << "after the handler's disable";
 }
 
 // `videt run`: over-current ends the run with device_fault, refused states with device_lost —
