@@ -265,12 +265,14 @@ constexpr int kTicksAfter = 200;  // the host's loop goes on writing torques thi
 // The hostile part begins after good states; the host's loop writes enabled torques until the
 // driver says `trouble()`, then kTicksAfter more: every one of them, and whatever the I/O thread
 // sent, must reach the device as a disable.
-// The driver must say so within kTroubleTicks of the hostile part's start: a lost device's
-// timeout (kLostAfterS) 20 times over, which a thread held up on a loaded machine does not reach,
-// and a link that never ends does not either.
-// (VIDET_HOSTILE_LOST_AFTER_MS sets another, to measure at the driver's default 10 ms.)
-const double kLostAfterS = std::getenv("VIDET_HOSTILE_LOST_AFTER_MS") ? std::atof(std::getenv("VIDET_HOSTILE_LOST_AFTER_MS")) * 1e-3 : 0.05;
-const int kTroubleTicks = 300 + static_cast<int>(20 * std::max(kLostAfterS, 0.05) * 1e3);  // the good states, then 20 timeouts
+// The lost tests' device timeout: 100 ms, so that a thread held up on a loaded machine does not
+// make the device lost before the hostile part begins (at the driver's 10 ms, beside other
+// builds on a 2-core machine, 3 runs in 5 were); VIDET_HOSTILE_LOST_AFTER_MS sets another, to
+// measure at 10 ms. The driver must say so within 20 timeouts of the hostile part's start (a
+// link that never ends does not), after the 300 good states.
+const double kLostAfterS =
+    std::getenv("VIDET_HOSTILE_LOST_AFTER_MS") ? std::atof(std::getenv("VIDET_HOSTILE_LOST_AFTER_MS")) * 1e-3 : 0.1;
+const int kTroubleTicks = 300 + static_cast<int>(20 * std::max(kLostAfterS, 0.05) * 1e3);
 
 template <typename Trouble>
 void expect_only_disables_after(HostileDevice& fake, SerialWireDevice& device, Trouble trouble, const char* what) {
