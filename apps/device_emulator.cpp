@@ -29,7 +29,7 @@ struct EmulatorOptions {
     std::uint32_t seed = 1;
     int corrupt_every = 0, drop_every = 0;
     double latency_us = 0.0;
-    double stop_after_s = -1.0, estop_at_s = -1.0;
+    double stop_after_s = -1.0, estop_at_s = -1.0, over_current_at_s = -1.0;
     std::string handshake_fault = "none";
     double seconds = 0.0;
     bool json = false;
@@ -55,6 +55,7 @@ nlohmann::json to_json(const haptics::EmulatorStatistics& s) {
             {"frames_not_written", s.frames_not_written},
             {"emergency_stop", s.emergency_stop},
             {"went_silent", s.went_silent},
+            {"over_current", s.over_current},
             {"largest_commanded_torque_nm", s.largest_commanded_torque_nm},
             {"largest_applied_torque_nm", s.largest_applied_torque_nm},
             {"torque_limit_nm", s.torque_limit_nm},
@@ -70,7 +71,8 @@ haptics::HandshakeFault handshake_fault(const std::string& name) {
     if (name == "zero-wires") return haptics::HandshakeFault::zero_wires;
     if (name == "tension-limits") return haptics::HandshakeFault::tension_limits;
     if (name == "nan-calibration") return haptics::HandshakeFault::nan_calibration;
-    throw Error("--handshake-fault " + name + ": expected none, zero-wires, tension-limits or nan-calibration");
+    if (name == "far-anchor") return haptics::HandshakeFault::far_anchor;
+    throw Error("--handshake-fault " + name + ": expected none, zero-wires, tension-limits, nan-calibration or far-anchor");
 }
 
 int emulate(const EmulatorOptions& o) {
@@ -84,6 +86,8 @@ int emulate(const EmulatorOptions& o) {
         throw Error("--stop-after: must be a number of seconds (< 0: never)");
     if (std::isnan(o.estop_at_s) || o.estop_at_s > haptics::kMaxSessionSeconds)
         throw Error("--estop-at: must be a number of seconds (< 0: never)");
+    if (std::isnan(o.over_current_at_s) || o.over_current_at_s > haptics::kMaxSessionSeconds)
+        throw Error("--over-current-at: must be a number of seconds (< 0: never)");
     // The virtual user's path over the relief of the host's source, as `videt run` lays it.
     pipeline::PipelineOptions po;
     po.device = haptics::resolve_device_config(o.device, "--device");
@@ -105,6 +109,7 @@ int emulate(const EmulatorOptions& o) {
     eo.faults.latency_s = o.latency_us * 1e-6;
     eo.faults.silent_after_s = o.stop_after_s;
     eo.faults.estop_at_s = o.estop_at_s;
+    eo.faults.over_current_at_s = o.over_current_at_s;
     eo.faults.handshake = handshake_fault(o.handshake_fault);
     eo.realtime_priority = !o.no_realtime_priority;
     haptics::DeviceEmulator emulator(eo, path);
@@ -119,7 +124,7 @@ int emulate(const EmulatorOptions& o) {
         std::printf(
             "videt device-emulator: %.1f s, %lld periods (%lld late), %lld sessions, %lld commands\n"
             "  states: %lld sent, %lld corrupted, %lld dropped; %lld frames the line did not take\n"
-            "  host frames: %lld CRC errors, %lld refused; %lld watchdog trips%s%s\n"
+            "  host frames: %lld CRC errors, %lld refused; %lld watchdog trips%s%s%s\n"
             "  torque: largest commanded %.4f N*m, largest applied %.4f N*m (limit %.4f); largest tension set-point "
             "%.3f N (limits %.3f..%.3f)\n",
             s.seconds, static_cast<long long>(s.periods), static_cast<long long>(s.late_periods),
@@ -128,6 +133,7 @@ int emulate(const EmulatorOptions& o) {
             static_cast<long long>(s.frames_not_written), static_cast<long long>(s.host_crc_errors),
             static_cast<long long>(s.rejected_messages), static_cast<long long>(s.watchdog_trips),
             s.emergency_stop ? ", emergency stop" : "", s.went_silent ? ", went silent" : "",
+            s.over_current ? ", over-current flagged" : "",
             s.largest_commanded_torque_nm, s.largest_applied_torque_nm, s.torque_limit_nm, s.largest_commanded_tension_n,
             s.tension_min_n, s.tension_max_n);
     }
@@ -160,8 +166,11 @@ void add_device_emulator_command(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_option("--estop-at", o->estop_at_s, "Press the emergency stop this long after the first hello, s (< 0: never)")
         ->capture_default_str();
+    cmd->add_option("--over-current-at", o->over_current_at_s,
+                    "Flag over-current in every state from this long after the first hello, s (< 0: never)")
+        ->capture_default_str();
     cmd->add_option("--handshake-fault", o->handshake_fault,
-                    "Send an impossible handshake: none, zero-wires, tension-limits or nan-calibration")
+                    "Send an impossible handshake: none, zero-wires, tension-limits, nan-calibration or far-anchor")
         ->capture_default_str();
     cmd->add_option("--seconds", o->seconds, "Run this long, s (0: until interrupted)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print what it saw and did as JSON at the end");

@@ -2,7 +2,8 @@
 // pseudo-terminal, each a process of its own as on a lab's PC: a run through the emulated device
 // renders the live synthetic scene as the in-process simulated device does (within the stated
 // tolerances); injected corrupt and dropped frames are counted exactly as injected while the run
-// goes on; silence ends the run with device_lost and an emergency stop with emergency_stop, the
+// goes on; silence ends the run with device_lost, an emergency stop with emergency_stop and an
+// over-current with device_fault, the
 // recording whole; added latency shows in the round trip; impossible and silent handshakes, and
 // bad emulator options, are one clear line each with nothing written. Under every fault the
 // device side never applied a torque, nor took a tension set-point, outside its limits.
@@ -194,6 +195,25 @@ TEST(DeviceEmulator, AnEmergencyStopEndsTheRunAndIsReported) {
     expect_within_limits(e);
 }
 
+// Over-current flagged from 2 s after the hello: the run ends with device_fault (one line naming
+// the flag, exit 1, JSON printed).
+TEST(DeviceEmulator, AnOverCurrentEndsTheRunAsADeviceFault) {
+    const ScratchDir dir;
+    Emulator emulator(dir, {"--over-current-at", "2"});
+    ASSERT_TRUE(emulator.ready());
+    const LiveRun r = live_run(dir, "host", {"--device", emulator.device(), "--device-timeout-ms", "300"}, 20.0);
+    const json e = emulator.stop();
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(one_line(r.err), "");
+    EXPECT_NE(r.err.find(emulator.device() + ": device fault: over-current (status bit 0), disabled"), std::string::npos)
+        << r.err;
+    ASSERT_TRUE(r.metrics.is_object());
+    EXPECT_EQ(r.metrics["end_reason"], "device_fault");
+    EXPECT_LT(r.metrics["seconds"].get<double>(), 3.0);
+    EXPECT_TRUE(e["over_current"].get<bool>());
+    expect_within_limits(e);
+}
+
 // 3 ms more on every frame from the device: the round trip shows it, the run goes on.
 TEST(DeviceEmulator, LatencyShowsInTheRoundTrip) {
     const ScratchDir dir;
@@ -215,6 +235,8 @@ TEST(DeviceEmulator, ImpossibleOrMissingHandshakesAreOneClearLineAndNothingWritt
         {{"--handshake-fault", "zero-wires"}, "impossible handshake"},
         {{"--handshake-fault", "tension-limits"}, "impossible handshake (firmware 1.0.0): tension limits"},
         {{"--handshake-fault", "nan-calibration"}, "impossible handshake (firmware 1.0.0): anchor 1 is not finite"},
+        {{"--handshake-fault", "far-anchor"},
+         "impossible handshake (firmware 1.0.0): anchor 1 x 1e+30 is outside [-2000, 2000] mm"},
         {{"--stop-after", "0"}, "no handshake from the device in 1.00 s"},
     };
     for (const auto& [faults, problem] : cases) {

@@ -82,6 +82,7 @@ dc::Handshake stated_handshake(const WireDeviceConfig& c, HandshakeFault fault) 
         case HandshakeFault::zero_wires: h.wires = 0; break;
         case HandshakeFault::tension_limits: std::swap(h.tension_min_n, h.tension_max_n); break;
         case HandshakeFault::nan_calibration: h.anchors_mm[0][0] = NAN; break;
+        case HandshakeFault::far_anchor: h.anchors_mm[0][0] = 1e30f; break;  // finite, 10^27 m away
     }
     return h;
 }
@@ -243,7 +244,11 @@ void DeviceEmulator::send_state(double now_s, const std::int32_t* encoder, const
         if (!silent) send(out, n, now_s);
     // States while a session is commanded or about to be (after the hello, before the watchdog).
     if (!session_ || !core_.in_session() || (core_.status() & dc::kWatchdogTripped) || silent) return;
-    const std::size_t n = core_.state_frame(device_us(now_s), encoder, tension, 0, out, sizeof out);
+    const bool over_current =
+        f.over_current_at_s >= 0.0 && first_hello_s_ >= 0.0 && now_s - first_hello_s_ >= f.over_current_at_s;
+    stats_.over_current = stats_.over_current || over_current;
+    const std::size_t n = core_.state_frame(device_us(now_s), encoder, tension, over_current ? dc::kOverCurrent : 0, out,
+                                            sizeof out);
     ++stats_.states_sent;
     ++state_index_;
     if (f.drop_every > 0 && state_index_ % f.drop_every == 0) {

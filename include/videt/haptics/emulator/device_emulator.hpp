@@ -27,7 +27,7 @@
 namespace videt::haptics {
 
 // A handshake that states impossible values (the host must refuse it).
-enum class HandshakeFault { none, zero_wires, tension_limits, nan_calibration };
+enum class HandshakeFault { none, zero_wires, tension_limits, nan_calibration, far_anchor };
 
 struct EmulatorFaults {
     int corrupt_every = 0;           // flip one bit in every N-th state frame (its CRC fails); 0: none
@@ -35,6 +35,9 @@ struct EmulatorFaults {
     double latency_s = 0.0;          // every frame leaves this much later, s (at most kMaxEmulatorLatencyS)
     double silent_after_s = -1.0;    // send nothing this long after the first hello, s (0: never answer); < 0: never
     double estop_at_s = -1.0;        // the emergency stop is pressed this long after the first hello, s; < 0: never
+    // From this long after the first hello, every state flags over-current (the motors as
+    // commanded: what is tested is the host's answer), s; < 0: never.
+    double over_current_at_s = -1.0;
     HandshakeFault handshake = HandshakeFault::none;
 };
 
@@ -69,7 +72,7 @@ struct EmulatorStatistics {
     // Of those, the ones after the last whole state: no later frame shows the host their gap.
     std::int64_t states_faulty_at_end = 0;
     std::int64_t frames_not_written = 0;    // the line would not take them
-    bool emergency_stop = false, went_silent = false;
+    bool emergency_stop = false, went_silent = false, over_current = false;
     // The largest |torque| a command asked for, the largest applied to a motor, and the limit, N·m.
     double largest_commanded_torque_nm = 0.0, largest_applied_torque_nm = 0.0, torque_limit_nm = 0.0;
     // The largest tension set-point a command asked for, and the limits it is held within, N.
