@@ -14,7 +14,8 @@
 // drum) and never above; a new hello starts a session again. An emergency stop sets every torque
 // to 0 at once and holds it until release_emergency_stop(). Whatever the host sends, no applied
 // torque exceeds torque_max_nm, and a non-finite one is the holding torque (a non-finite
-// set-point: t_min).
+// set-point: t_min). A command is taken whatever its sequence number (only echoed in the state):
+// a host failing sends its last disable from a frame made beforehand (docs/device-protocol.md).
 #include <stddef.h>
 #include <stdint.h>
 

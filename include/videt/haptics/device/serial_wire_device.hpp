@@ -15,9 +15,10 @@
 // it for the cable's stretch under the measured tension, as the simulated device does.
 // Host-side safety — the link fails safe (docs/device-protocol.md, "Failing safe"):
 // - A state is usable when its wire count is the handshake's and its reading passes the checks:
-//   tensions finite, within the sensor's range and not below −kTensionNoiseMarginN (a wire cannot
-//   push), encoders finite and not moved more than kMaxWireSpeedMmS allows since the last usable
-//   state (by the device's clock, at least one period). A refused state is counted
+//   tensions finite, within the sensor's range and not below −(kTensionNoiseMarginN + 5 σ of the
+//   sensor's noise) (a wire cannot push), encoders finite and not moved more than
+//   kMaxWireSpeedMmS allows since the last usable state (by the device's clock, at least one
+//   period). A refused state is counted
 //   (rejected_readings), its reading dropped (the previous one stays), and it does not count as
 //   word from the device: after lost_after_s without a usable state the device is lost.
 // - Lost, an emergency stop, a fault flag that says the hardware is not safe
@@ -25,6 +26,7 @@
 //   host failing (disable_open_serial_devices) each latch, and from then on every command is
 //   "disable" (the device holds its minimum tension): the I/O thread sends one at once, after
 //   any command being written at that moment, so that no enabled command follows it.
+// - Closing it (however the run ended) sends a disable last.
 // - Every frame the device numbered that did not arrive intact (a gap in its sequence numbers:
 //   dropped on the line or corrupt) is a missed state; a read whose newest state is older than 2
 //   control periods is stale (counted).
