@@ -227,7 +227,7 @@ void add_run_command(CLI::App& app, Action& action) {
     cmd->add_option("--device-config", o->device_config,
                     "With serial:PATH: the device's JSON file (for a device that sends only a calibration id)");
     cmd->add_option("--device-timeout-ms", o->device_timeout_ms,
-                    "With serial:PATH: the device is lost after this long without a state, ms")
+                    "With serial:PATH: the device is lost after this long without a usable state, ms")
         ->capture_default_str();
     cmd->add_option("--seconds", o->seconds, "Run length, s")->capture_default_str();
     cmd->add_option("--record", o->record_dir, "Record disparity frames, frames.csv, trace.csv and metrics.json here");

@@ -295,6 +295,35 @@ TEST(DeviceCore, TheWatchdogRampsToTheHoldingTorqueNeverPastItAndWaitsForAHello)
     EXPECT_FLOAT_EQ(s.torque[0], 0.1f) << "a new session";
 }
 
+// A failing host's last disable is a frame made beforehand with the fixed sequence number 0xFFFF
+// (docs/device-protocol.md): the device takes it whatever the numbers before it, and holds.
+// And the device core never sets a flag the host takes for a fault: its own are defined, and
+// none says the hardware is unsafe (that is the firmware's, kOverCurrent in extra_status).
+TEST(DeviceCore, TakesADisableWhateverItsSequenceNumberAndSetsNoFaultFlagOfItsOwn) {
+    Session s;
+    s.command(0.1f, 0.1f, 0.1f);
+    s.tick();
+    EXPECT_TRUE(s.core.driven());
+    s.send(message_frame(MessageType::command, Command{false, 3, {}}, 0xFFFF));
+    s.tick();
+    EXPECT_FALSE(s.core.driven()) << "the disable was taken";
+    EXPECT_EQ(s.core.commands(), 2u);
+    const auto own_flags_are_safe = [](uint16_t status) {
+        return (status & ~kDefinedStatusFlags) == 0 && (status & kUnsafeHardwareFlags) == 0;
+    };
+    EXPECT_TRUE(own_flags_are_safe(s.core.status()));
+    s.command(1e6f, 0.1f, 0.1f);  // clamped
+    s.tick();
+    EXPECT_TRUE(s.core.status() & kCommandClamped);
+    EXPECT_TRUE(own_flags_are_safe(s.core.status()));
+    for (int k = 0; k < 25; ++k) s.tick();  // the watchdog
+    EXPECT_TRUE(s.core.status() & kWatchdogTripped);
+    EXPECT_TRUE(own_flags_are_safe(s.core.status()));
+    s.core.emergency_stop();
+    EXPECT_TRUE(s.core.status() & kEmergencyStop);
+    EXPECT_TRUE(own_flags_are_safe(s.core.status()));
+}
+
 TEST(DeviceCore, EmergencyStopZeroesEveryTorqueAtOnceAndLatches) {
     Session s;
     s.command(0.1f, 0.1f, 0.1f);
