@@ -215,7 +215,16 @@ SerialWireDevice::SerialWireDevice(const SerialDeviceOptions& options) : options
     hold();  // at once: the device's watchdog runs from its hello
     sigset_t previous;
     block_stop_signals(previous);  // the I/O thread inherits the mask
-    io_ = std::thread([this] { io_loop(); });
+    try {
+        io_ = std::thread([this] { io_loop(); });
+    } catch (...) {  // no thread: the slot and the line back
+        pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+        failsafe_->fd.store(-1);
+        while (failsafe_->handlers.load() > 0) sched_yield();
+        failsafe_->claimed.store(false);
+        ::close(fd_);
+        throw;
+    }
     pthread_sigmask(SIG_SETMASK, &previous, nullptr);
 }
 
