@@ -53,6 +53,7 @@ if(NOT VIDET_LINKER STREQUAL "default")
 endif()
 
 find_package(PNG REQUIRED)
+find_package(TurboJPEG REQUIRED)  # cmake/FindTurboJPEG.cmake (Debian libturbojpeg0-dev)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -23,10 +23,12 @@ if(VIDET_SANITIZE)
   target_link_options(videt INTERFACE "$<INSTALL_INTERFACE:-fsanitize=address,undefined>")
 endif()
 
-# The core library. It is static: its private dependencies (PNG::PNG, nlohmann_json) go into the
-# export as $<LINK_ONLY:...>, so videtConfig.cmake finds them too.
+# The core library. It is static: its private dependencies (PNG::PNG, TurboJPEG::TurboJPEG,
+# nlohmann_json) go into the export as $<LINK_ONLY:...>, so videtConfig.cmake finds them too
+# (TurboJPEG with this project's FindTurboJPEG.cmake, installed beside it).
 install(TARGETS videt EXPORT videtTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/cmake/FindTurboJPEG.cmake DESTINATION ${VIDET_INSTALL_CMAKEDIR}/modules)
 install(EXPORT videtTargets NAMESPACE videt:: DESTINATION ${VIDET_INSTALL_CMAKEDIR})
 
 # The `videt` command (the same program as build/videt).

@@ -68,7 +68,7 @@ run(STEP "1 (cmake --install; every installed target must be built first: cmake 
 set(videt_cmd "${prefix}/${INSTALL_BINDIR}/videt")
 require_file(1 "${videt_cmd}")
 require_file(1 "${prefix}/${INSTALL_LIBDIR}/libvidet.a")
-foreach(f videtConfig.cmake videtConfigVersion.cmake videtTargets.cmake)
+foreach(f videtConfig.cmake videtConfigVersion.cmake videtTargets.cmake modules/FindTurboJPEG.cmake)
   require_file(1 "${prefix}/${INSTALL_CMAKEDIR}/${f}")
 endforeach()
 if(WITH_OPENCV)
