@@ -36,6 +36,7 @@ struct EvalOptions {
 int run_eval_file(const EvalOptions& o) {
     if (!(o.gt_scale > 0)) throw Error("--disparity-scale: must be a number > 0");
     const eval::GroundTruth gt = eval::load_ground_truth(o.ground_truth, o.gt_scale, o.masks);
+    check_not_depth_map(o.disparity);  // a depth map (videt stereo --depth) is no estimate of disparity
     const ImageF32 estimate = read_pfm(o.disparity);
     const auto metrics = eval::evaluate_disparity(estimate, gt, o.disparity);
     if (o.json) {

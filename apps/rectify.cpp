@@ -73,7 +73,7 @@ int run_rectify(const RectifyOptions& o) {
 void add_rectify_command(CLI::App& app, Action& action) {
     auto o = std::make_shared<RectifyOptions>();
     CLI::App* cmd = app.add_subcommand("rectify", "Undistort and rectify a raw pair with a calibration (videt calibrate)");
-    cmd->add_option("LEFT", o->left, "Raw left view (gray or RGB PNG/PGM/PPM)")->required();
+    cmd->add_option("LEFT", o->left, "Raw left view (gray or RGB PNG, JPEG, PGM/PPM)")->required();
     cmd->add_option("RIGHT", o->right, "Raw right view, same size")->required();
     cmd->add_option("--calibration", o->calibration, "CALIB.json written by videt calibrate")->required();
     cmd->add_option("--out-left", o->out_left, "Rectified left view, PNG")->required();

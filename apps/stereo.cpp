@@ -45,7 +45,10 @@ void declare_files(const StereoOptions& o, OutputSet& files) {
     files.input(o.right, "RIGHT");
     files.output(o.output, "-o");
     if (!o.calibration.empty()) files.input(o.calibration, "--calibration");
-    if (!o.depth.empty()) files.output(o.depth, "--depth");
+    if (!o.depth.empty()) {  // the PFM and its tag (PFM.json), which says it is depth in mm
+        files.output(o.depth, "--depth");
+        files.output(depth_tag_path(o.depth), "--depth");
+    }
     const std::pair<const std::string&, const char*> optional[] = {
         {o.semi_dense, "--semi-dense"}, {o.preview, "--preview"}, {o.preview_color, "--preview-color"}, {o.reasons, "--reasons"}};
     for (const auto& [path, option] : optional)
@@ -62,7 +65,7 @@ void write_outputs(const StereoOptions& o, const stereo::StereoResult& result, c
     if (!o.depth.empty()) {
         ImageF32 depth_mm;
         calibration::depth_from_disparity(result.disparity, *calib, depth_mm);
-        write_pfm(files.stage(o.depth), depth_mm);
+        write_depth_pfm(files.stage(o.depth), depth_mm);  // its tag lands beside it, staged too
     }
     if (!o.semi_dense.empty()) write_pfm(files.stage(o.semi_dense), result.semi_dense);
     if (!o.preview.empty()) write_png(files.stage(o.preview), stereo::disparity_preview(result.disparity, lo, hi));
@@ -152,7 +155,7 @@ int run_stereo(const StereoOptions& o) {
 void add_stereo_command(CLI::App& app, Action& action) {
     auto o = std::make_shared<StereoOptions>();
     CLI::App* cmd = app.add_subcommand("stereo", "Dense disparity from a rectified pair, or a raw one with --calibration (Videt Stereo Algorithm)");
-    cmd->add_option("LEFT", o->left, "Left image (gray or RGB PNG/PGM/PPM)")->required();
+    cmd->add_option("LEFT", o->left, "Left image (gray or RGB PNG, JPEG, PGM/PPM)")->required();
     cmd->add_option("RIGHT", o->right, "Right image, same size")->required();
     cmd->add_option("-o,--output", o->output, "Final dense disparity, PFM (px, +inf = invalid)")->required();
     cmd->add_option("--semi-dense", o->semi_dense, "Semi-dense map after validation and sub-pixel, PFM");
@@ -162,7 +165,7 @@ void add_stereo_command(CLI::App& app, Action& action) {
     cmd->add_option("--relief", o->relief, "Bas-relief model of the final map: .wrl, .glb, .ply, .obj or .stl");
     cmd->add_option("--calibration", o->calibration,
                     "CALIB.json (videt calibrate): LEFT and RIGHT are raw views, rectified before matching");
-    cmd->add_option("--depth", o->depth, "With --calibration: depth Z = f*B/d, PFM (mm, +inf = unknown)");
+    cmd->add_option("--depth", o->depth, "With --calibration: depth Z = f*B/d, PFM (mm, +inf = unknown), tagged a depth map by DEPTH.json beside it");
     add_stereo_params(*cmd, o->params);
     cmd->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "Match the loaded pair N times (timing)")->capture_default_str();

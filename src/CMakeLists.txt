@@ -51,6 +51,9 @@ add_library(videt STATIC
   device_core/protocol.cpp
   device_core/device_core.cpp
   relief/relief_input.cpp
+  relief/import_glb.cpp
+  relief/import_grid.cpp
+  relief/import_obj.cpp
   relief/import_ply.cpp
   plot/trace_plot.cpp
   relief/height_mapping.cpp
@@ -89,7 +92,7 @@ set_source_files_properties(stereo/kernels/kernels_avx512.cpp PROPERTIES COMPILE
 # (cmake/VidetInstall.cmake); src/ stays private to the build.
 target_include_directories(videt PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
+target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG TurboJPEG::TurboJPEG nlohmann_json::nlohmann_json)
 target_compile_features(videt PUBLIC cxx_std_20)
 
 # The OpenCV adapter: video files and cameras as stereo sources, and stereo calibration (only

@@ -1,6 +1,10 @@
 #include "videt/image_io.hpp"
 
 #include <png.h>
+#include <sys/stat.h>
+#include <turbojpeg.h>
+
+#include <nlohmann/json.hpp>
 
 #include <bit>
 #include <cctype>
@@ -232,6 +236,74 @@ void write_png_bytes(const std::string& path, int width, int height, int channel
     file.commit();
 }
 
+// ---------------------------------------------------------------- JPEG
+// TurboJPEG (libjpeg-turbo) decodes as cv::imread does through libjpeg's defaults: the accurate
+// integer IDCT (JDCT_ISLOW) and fancy (smooth) chroma upsampling. Any libjpeg warning — data
+// ending early, a corrupt segment — is an error (TJFLAG_STOPONWARNING): libjpeg would otherwise
+// fill the missing part with gray and say nothing. A progressive file may have at most 500
+// scans (TJFLAG_LIMITSCANS), so that a crafted one cannot run for minutes.
+constexpr int kJpegDecodeFlags = TJFLAG_ACCURATEDCT | TJFLAG_STOPONWARNING | TJFLAG_LIMITSCANS;
+
+// The largest JPEG file read: four bytes a pixel of the largest image (a JPEG of noise at
+// quality 100 holds less than three).
+constexpr std::int64_t kMaxJpegFileBytes = 4 * kMaxImagePixels;
+
+class JpegDecoder {
+public:
+    JpegDecoder(const std::string& path, std::FILE* f) : path_(path), handle_(tjInitDecompress()) {
+        if (!handle_) throw Error(path + ": cannot start the JPEG decoder: " + tjGetErrorStr2(nullptr));
+        const std::int64_t size = detail::regular_file_size(f, path);
+        if (size > kMaxJpegFileBytes)
+            throw Error(path + ": " + std::to_string(size) + " bytes is more than a JPEG file may hold (" +
+                        std::to_string(kMaxJpegFileBytes) + " bytes)");
+        bytes_.resize(static_cast<std::size_t>(size));
+        if (std::fread(bytes_.data(), 1, bytes_.size(), f) != bytes_.size()) throw Error(path + ": cannot read: truncated file");
+        int subsampling = 0;
+        if (tjDecompressHeader3(handle_, bytes_.data(), bytes_.size(), &width_, &height_, &subsampling, &colorspace_) != 0)
+            throw Error(path + ": corrupt JPEG: " + tjGetErrorStr2(handle_));
+        check_size(path, width_, height_);
+        if (colorspace_ == TJCS_CMYK || colorspace_ == TJCS_YCCK)
+            throw Error(path + ": a CMYK JPEG is not read (save it as RGB or gray)");
+    }
+    ~JpegDecoder() { tjDestroy(handle_); }
+    JpegDecoder(const JpegDecoder&) = delete;
+    JpegDecoder& operator=(const JpegDecoder&) = delete;
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    // A gray JPEG decodes to 1 channel, any other (YCbCr, RGB) to RGB.
+    int channels() const { return colorspace_ == TJCS_GRAY ? 1 : 3; }
+
+    ImageU8 decode() {
+        ImageU8 out(width_, height_, channels());
+        const int format = channels() == 1 ? TJPF_GRAY : TJPF_RGB;
+        if (tjDecompress2(handle_, bytes_.data(), bytes_.size(), out.data(), width_, 0, height_, format, kJpegDecodeFlags) != 0)
+            throw Error(path_ + ": corrupt or truncated JPEG: " + tjGetErrorStr2(handle_));
+        return out;
+    }
+
+private:
+    const std::string& path_;
+    tjhandle handle_;
+    std::vector<unsigned char> bytes_;
+    int width_ = 0, height_ = 0, colorspace_ = 0;
+};
+
+template <typename T>
+Decoded<T> read_jpeg(const std::string& path, std::FILE* f) {
+    JpegDecoder decoder(path, f);
+    Decoded<T> out;
+    out.bit_depth = 8;
+    if constexpr (sizeof(T) == 1) {
+        out.samples = decoder.decode();
+    } else {
+        const ImageU8 bytes = decoder.decode();
+        out.samples.resize(bytes.width(), bytes.height(), bytes.channels());
+        std::copy(bytes.data(), bytes.data() + bytes.size(), out.samples.data());
+    }
+    return out;
+}
+
 // ---------------------------------------------------------------- PNM
 class PnmParser {
 public:
@@ -361,8 +433,8 @@ void write_pnm_samples(const std::string& path, const Image<T>& image, int maxva
     file.commit();
 }
 
-// What the file's signature (not its name) says it is; throws for anything but PNG or PNM.
-enum class ImageFormat { png, pnm };
+// What the file's signature (not its name) says it is; throws for anything but PNG, JPEG or PNM.
+enum class ImageFormat { png, jpeg, pnm };
 
 ImageFormat sniff_format(const std::string& path, std::FILE* f) {
     unsigned char sig[8] = {};
@@ -371,16 +443,22 @@ ImageFormat sniff_format(const std::string& path, std::FILE* f) {
     if (got == 0) throw Error(path + ": empty file");
     std::rewind(f);
     if (got == 8 && png_sig_cmp(sig, 0, 8) == 0) return ImageFormat::png;
+    if (got >= 3 && sig[0] == 0xFF && sig[1] == 0xD8 && sig[2] == 0xFF) return ImageFormat::jpeg;  // SOI, then a marker
     if (got >= 2 && sig[0] == 'P' && (sig[1] == '2' || sig[1] == '3' || sig[1] == '5' || sig[1] == '6'))
         return ImageFormat::pnm;
-    throw Error(path + ": not a PNG, PGM or PPM file (unrecognised signature)");
+    throw Error(path + ": not a PNG, JPEG, PGM or PPM file (unrecognised signature)");
 }
 
-// PNG or PNM as samples of type T.
+// PNG, JPEG or PNM as samples of type T.
 template <typename T>
 Decoded<T> read_any_image(const std::string& path) {
     FilePtr f = open_for_reading(path);
-    return sniff_format(path, f.get()) == ImageFormat::png ? read_png<T>(path, f.get()) : read_pnm<T>(path, f.get());
+    switch (sniff_format(path, f.get())) {
+        case ImageFormat::png: return read_png<T>(path, f.get());
+        case ImageFormat::jpeg: return read_jpeg<T>(path, f.get());
+        case ImageFormat::pnm: break;
+    }
+    return read_pnm<T>(path, f.get());
 }
 
 }  // namespace
@@ -394,7 +472,12 @@ ImageU8 read_image8(const std::string& path) { return std::move(read_any_image<s
 
 ImageInfo read_image_info(const std::string& path) {
     FilePtr f = open_for_reading(path);
-    if (sniff_format(path, f.get()) == ImageFormat::pnm) {
+    const ImageFormat format = sniff_format(path, f.get());
+    if (format == ImageFormat::jpeg) {
+        const JpegDecoder decoder(path, f.get());
+        return {decoder.width(), decoder.height(), decoder.channels(), 8};
+    }
+    if (format == ImageFormat::pnm) {
         PnmParser parser(path, f.get());
         const PnmHeader h = read_pnm_header(path, f.get(), parser);
         return {static_cast<int>(h.width), static_cast<int>(h.height), h.channels(), h.maxval > 255 ? 16 : 8};
@@ -482,18 +565,93 @@ void write_pfm(const std::string& path, const ImageF32& image) {
     file.commit();
 }
 
+namespace {
+
+constexpr const char* kDepthTagKind = "depth";
+
+// FNV-1a, 64 bit, of a file's bytes as 16 hex digits: what a tag is checked against.
+std::string file_fnv1a64(const std::string& path) {
+    const FilePtr f = open_for_reading(path);
+    std::uint64_t h = 14695981039346656037ull;
+    std::vector<unsigned char> chunk(1 << 16);
+    for (;;) {
+        const std::size_t got = std::fread(chunk.data(), 1, chunk.size(), f.get());
+        for (std::size_t k = 0; k < got; ++k) h = (h ^ chunk[k]) * 1099511628211ull;
+        if (got < chunk.size()) break;
+    }
+    if (std::ferror(f.get())) throw Error(path + ": cannot read: " + std::strerror(errno));
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+    return text;
+}
+
+}  // namespace
+
+std::string depth_tag_path(const std::string& pfm_path) { return pfm_path + ".json"; }
+
+void write_depth_pfm(const std::string& path, const ImageF32& depth_mm) {
+    if (depth_mm.channels() != 1)
+        throw Error(path + ": a depth map has 1 channel (has " + std::to_string(depth_mm.channels()) + ")");
+    write_pfm(path, depth_mm);
+    const nlohmann::json tag = {{"videt_map", kDepthTagKind},
+                                {"unit", "mm"},
+                                {"written_by", "videt stereo --depth"},
+                                {"meaning", "Z = f*B/d along the rectified optical axis; +inf = unknown"},
+                                {"width", depth_mm.width()},
+                                {"height", depth_mm.height()},
+                                {"pfm_bytes", detail::regular_file_size(path)},
+                                {"pfm_fnv1a64", file_fnv1a64(path)}};
+    AtomicFile file(depth_tag_path(path));
+    file.write(tag.dump(2) + "\n");
+    file.commit();
+}
+
+bool is_tagged_depth_map(const std::string& path) {
+    const std::string tag_path = depth_tag_path(path);
+    struct stat st {};
+    if (::stat(tag_path.c_str(), &st) != 0) return false;  // no tag: a disparity map (Middlebury's have none)
+    const std::int64_t size = detail::input_file_size(tag_path, 1 << 16, "depth tag");
+    std::string text(static_cast<std::size_t>(size), '\0');
+    {
+        const FilePtr f = open_for_reading(tag_path);
+        if (std::fread(text.data(), 1, text.size(), f.get()) != text.size()) throw Error(tag_path + ": cannot read");
+    }
+    const nlohmann::json tag = nlohmann::json::parse(text, nullptr, false);
+    if (!tag.is_object() || !tag.contains("videt_map")) return false;  // another program's file, not a videt tag
+    if (tag["videt_map"] != kDepthTagKind) throw Error(tag_path + ": unknown videt_map (expected \"depth\")");
+    // The tag holds for the very bytes it was written with; a PFM replaced since is not guessed at.
+    const auto bytes = tag.find("pfm_bytes");
+    const auto hash = tag.find("pfm_fnv1a64");
+    if (bytes == tag.end() || hash == tag.end() || !bytes->is_number_integer() || !hash->is_string() ||
+        *bytes != detail::regular_file_size(path) || *hash != file_fnv1a64(path))
+        throw Error(path + ": its tag " + tag_path +
+                    " (videt stereo --depth) marks a depth map, but not this file's data; remove the tag if " + path +
+                    " is a disparity map");
+    return true;
+}
+
+void check_not_depth_map(const std::string& path) {
+    if (is_tagged_depth_map(path))
+        throw Error(path + ": is a depth map (mm), written by videt stereo --depth (tag " + depth_tag_path(path) +
+                    "); give the disparity map (videt stereo -o)");
+}
+
 ImageF32 read_disparity(const std::string& path, double disparity_scale) {
-    char magic[2] = {0, 0};
+    char magic[3] = {0, 0, 0};
     {
         const FilePtr f = open_for_reading(path);
-        if (std::fread(magic, 1, 2, f.get()) < 2) throw Error(path + ": empty or truncated file");
+        if (std::fread(magic, 1, 3, f.get()) < 2) throw Error(path + ": empty or truncated file");
     }
     if (magic[0] == 'P' && (magic[1] == 'f' || magic[1] == 'F')) {
+        check_not_depth_map(path);
         ImageF32 map = read_pfm(path);
         if (map.channels() != 1)
             throw Error(path + ": the disparity map must have 1 channel (has " + std::to_string(map.channels()) + ")");
         return map;
     }
+    if (static_cast<unsigned char>(magic[0]) == 0xFF && static_cast<unsigned char>(magic[1]) == 0xD8 &&
+        static_cast<unsigned char>(magic[2]) == 0xFF)
+        throw Error(path + ": a JPEG is not read as a disparity map (its lossy coding changes the values): give a PFM, PNG or PNM");
     if (!(disparity_scale > 0.0) || !std::isfinite(disparity_scale))
         throw ParameterError("disparity_scale",
                              path + ": not a PFM; a PNG/PNM disparity map needs a scale > 0 (disparity = value / scale)");
