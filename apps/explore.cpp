@@ -67,15 +67,15 @@ void write_plot(const std::string& path, const std::string& input, const std::st
 }
 
 // The path over the relief, refused (videt::Error) where the device cannot measure the thimble.
-// A relief that does not fit the device is the fault of its file (a PLY model) or of the flag
+// A relief that does not fit the device is the fault of its file (a model) or of the flag
 // that sized it; a path of the user's own that leaves the workspace is --path's.
 haptics::ExplorationPath path_in_workspace(const ExploreCliOptions& o, const haptics::WireDeviceConfig& device,
                                            const relief::ReliefModel& model) {
     const double ex = model.extent_x_mm(), ey = model.extent_y_mm();
     if (2.0 * o.margin_mm >= ex || 2.0 * o.margin_mm >= ey)
         throw Error("--margin-mm: " + std::to_string(o.margin_mm) + " mm leaves nothing of the relief to explore");
-    const bool ply = relief::is_ply_model(o.input);
-    const std::string raster_blame = ply ? o.input : "--width-mm";
+    const bool model_file = relief::is_relief_model(o.input);
+    const std::string raster_blame = model_file ? o.input : "--width-mm";
     const haptics::Vec3& lo = device.workspace_min_mm;
     const haptics::Vec3& hi = device.workspace_max_mm;
     const auto outside = [&](const haptics::Vec2& p) {
@@ -96,7 +96,7 @@ haptics::ExplorationPath path_in_workspace(const ExploreCliOptions& o, const hap
     for (const haptics::Vec2& p : path.points())
         if (outside(p)) refuse(o.path == "raster" ? raster_blame : "--path", p);
     if (model.bounds().max_mm.z() + 5.0 > hi.z())
-        throw Error((ply ? o.input : "--height-mm") + ": the relief (" + std::to_string(model.bounds().max_mm.z()) +
+        throw Error((model_file ? o.input : "--height-mm") + ": the relief (" + std::to_string(model.bounds().max_mm.z()) +
                     " mm high) rises too close to the top of the device workspace (" + std::to_string(hi.z()) + " mm)");
     return path;
 }
@@ -174,7 +174,7 @@ void add_explore_command(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand(
         "explore", "Simulate a person exploring a bas-relief through a wire-actuated haptic device (trace, metrics, plot)");
     cmd->add_option("model_or_disparity", o->input,
-                    "Disparity map (PFM; PNG/PNM with --disparity-scale) or a relief model saved as PLY by videt")
+                    "Disparity map (PFM; PNG/PNM with --disparity-scale) or a relief model saved by videt relief as PLY, OBJ or GLB")
         ->required();
     cmd->add_option("--width-mm", o->relief.params.width_mm, "Relief width in mm (disparity input)")->capture_default_str();
     cmd->add_option("--height-mm", o->relief.params.height_mm, "Relief height range in mm (disparity input)")

@@ -1,4 +1,5 @@
-// Reading back a relief model saved as PLY by this project's writer (export_ply.cpp).
+// Reading back a relief model saved as PLY by this project's writer (export_ply.cpp): the
+// vertices' x, y, z from the binary little-endian vertex element, the rest ignored.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include "core/input_file.hpp"
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
+#include "import_grid.hpp"
 #include "videt/relief/import.hpp"
 
 namespace videt::relief {
@@ -87,19 +89,15 @@ PlyVertexLayout read_header(const std::string& path, std::ifstream& in) {
     return layout;
 }
 
-struct Vertices {
-    std::vector<float> x, y, z;
-};
-
 // The vertex data, its size checked against the file's before anything is allocated.
-Vertices read_vertices(const std::string& path, std::ifstream& in, const PlyVertexLayout& layout, std::int64_t file_bytes) {
+GridVertices read_vertices(const std::string& path, std::ifstream& in, const PlyVertexLayout& layout, std::int64_t file_bytes) {
     std::int64_t bytes = 0;
     if (!detail::checked_mul(layout.count, layout.stride, bytes) || !detail::span_fits(layout.data_offset, bytes, file_bytes))
         throw Error(path + ": PLY vertex data is truncated (the header declares " + std::to_string(layout.count) +
                     " vertices of " + std::to_string(layout.stride) + " bytes; the file holds " +
                     std::to_string(std::max<std::int64_t>(file_bytes - layout.data_offset, 0)) + " bytes after it)");
     const auto n = static_cast<std::size_t>(layout.count);
-    Vertices v{std::vector<float>(n), std::vector<float>(n), std::vector<float>(n)};
+    GridVertices v{std::vector<float>(n), std::vector<float>(n), std::vector<float>(n)};
     const auto stride = static_cast<std::size_t>(layout.stride);
     const std::size_t chunk = std::max<std::size_t>(1, (std::size_t{1} << 20) / stride);  // vertices read at once
     std::vector<unsigned char> raw(std::min(n, chunk) * stride);
@@ -112,83 +110,19 @@ Vertices read_vertices(const std::string& path, std::ifstream& in, const PlyVert
             std::memcpy(&v.x[k], row + layout.ox, 4);
             std::memcpy(&v.y[k], row + layout.oy, 4);
             std::memcpy(&v.z[k], row + layout.oz, 4);
-            if (!std::isfinite(v.x[k]) || !std::isfinite(v.y[k]) || !std::isfinite(v.z[k]) || v.x[k] < -1e-3f ||
-                v.y[k] < -1e-3f)
-                throw Error(path + ": PLY vertex " + std::to_string(k) + " is not a relief grid point");
         }
     }
     return v;
 }
 
-// The grid the vertices lie on: spacing s (mm) and size, each checked before it is used.
-struct Grid {
-    double s = 0.0;
-    std::int64_t cols = 0, rows = 0;
-};
-
-Grid fit_grid(const std::string& path, const Vertices& v) {
-    // Spacing: the smallest gap between distinct x (or y) values.
-    auto smallest_gap = [](std::vector<float> values) {
-        std::sort(values.begin(), values.end());
-        double gap = std::numeric_limits<double>::infinity();
-        for (std::size_t k = 1; k < values.size(); ++k)
-            if (values[k] - values[k - 1] > 1e-4) gap = std::min(gap, static_cast<double>(values[k] - values[k - 1]));
-        return gap;
-    };
-    const double gap = std::min(smallest_gap(v.x), smallest_gap(v.y));
-    if (!std::isfinite(gap) || !(gap > 0.0)) throw Error(path + ": PLY vertices do not form a relief grid");
-    const double max_x = *std::max_element(v.x.begin(), v.x.end()), max_y = *std::max_element(v.y.begin(), v.y.end());
-    std::int64_t cells_x = 0, cells_y = 0;  // in range before anything is converted to an integer
-    if (!detail::rounded_within(max_x / gap, -kMaxImageSide, kMaxImageSide, cells_x) ||
-        !detail::rounded_within(max_y / gap, -kMaxImageSide, kMaxImageSide, cells_y))
-        throw Error(path + ": PLY vertices span more than " + std::to_string(kMaxImageSide) +
-                    " grid cells a side (spacing " + std::to_string(gap) + " mm)");
-    Grid g;
-    // Refined over the whole width (a float gap alone drifts by a fraction of a cell across it).
-    g.s = max_x > gap ? max_x / static_cast<double>(cells_x) : gap;
-    if (!detail::rounded_within(max_x / g.s, 0, kMaxImageSide - 1, g.cols) ||
-        !detail::rounded_within(max_y / g.s, 0, kMaxImageSide - 1, g.rows))
-        throw Error(path + ": PLY vertices do not form a relief grid");
-    ++g.cols;
-    ++g.rows;
-    if (g.cols < 2 || g.rows < 2) throw Error(path + ": PLY vertices do not form a relief grid");
-    if (g.cols * g.rows > kMaxReliefGridPoints)
-        throw Error(path + ": PLY vertices span a " + std::to_string(g.cols) + "x" + std::to_string(g.rows) +
-                    " grid, more than the limit of " + std::to_string(kMaxReliefGridPoints) + " points");
-    return g;
-}
-
 }  // namespace
 
-// A binary little-endian PLY whose vertices lie on a regular grid (x = i·s, y = j·s): back to
-// the height grid, then through the model builder with an identity height curve.
 ReliefModel read_ply_relief(const std::string& path) {
     const std::int64_t file_bytes = detail::input_file_size(path, std::numeric_limits<std::int64_t>::max(), "PLY file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path + ": cannot open");
     const PlyVertexLayout layout = read_header(path, in);
-    const Vertices v = read_vertices(path, in, layout, file_bytes);
-    const Grid g = fit_grid(path, v);
-    ImageF32 heights(static_cast<int>(g.cols), static_cast<int>(g.rows), 1, std::numeric_limits<float>::infinity());
-    float top = 0.0f;
-    for (std::size_t k = 0; k < v.x.size(); ++k) {
-        const double fi = v.x[k] / g.s, fj = v.y[k] / g.s;
-        const long long i = std::llround(fi), j = std::llround(fj);  // |fi|, |fj| <= the grid's side + 1
-        if (std::abs(fi - i) > 0.01 || std::abs(fj - j) > 0.01 || i < 0 || j < 0 || i >= g.cols || j >= g.rows)
-            throw Error(path + ": PLY vertex " + std::to_string(k) + " is off the relief grid");
-        heights(static_cast<int>(i), static_cast<int>(g.rows - 1 - j)) = std::max(v.z[k], 0.0f);
-        top = std::max(top, v.z[k]);
-    }
-    ReliefParams p;
-    p.step_px = 1;
-    p.width_mm = g.s * static_cast<double>(g.cols - 1);
-    p.height_mm = top > 0.0f ? top : 1.0;
-    p.mapping.kind = HeightMapKind::linear;
-    p.mapping.fixed_range = true;
-    p.mapping.disparity_min_px = 0.0;
-    p.mapping.disparity_max_px = p.height_mm;  // height = disparity: the identity
-    p.invalid = InvalidSamples::drop_cells;
-    return ReliefModel::build(heights, p);
+    return relief_from_grid_vertices(path, "PLY", read_vertices(path, in, layout, file_bytes));
 }
 
 }  // namespace videt::relief

@@ -1,9 +1,12 @@
-// Loading the relief to explore: a disparity map (PFM, PNG/PNM) or a saved PLY model.
+// Loading the relief to explore: a disparity map (PFM, PNG/PNM) or a saved model (PLY, OBJ, GLB).
 #include "videt/relief/relief_input.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -29,15 +32,60 @@ ImageF32 crop(const ImageF32& map, const std::array<int, 4>& r, const std::strin
     return out;
 }
 
-}  // namespace
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
 
-bool is_ply_model(const std::string& path) {
+// The first bytes of the file (fewer where it is shorter).
+std::string file_head(const std::string& path) {
     detail::regular_file_size(path);  // before opening: a FIFO would wait for a writer
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path + ": cannot open");
-    char magic[4] = {0, 0, 0, 0};
-    in.read(magic, 4);
-    return std::memcmp(magic, "ply\n", 4) == 0 || std::memcmp(magic, "ply\r", 4) == 0;
+    std::string head(8, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    return head;
+}
+
+bool starts_with(const std::string& text, const char* prefix) { return text.rfind(prefix, 0) == 0; }
+
+// Whether the head is that of a map read_disparity reads: PFM, PNG, PNM (a JPEG too, which it
+// refuses with its own line).
+bool looks_like_map(const std::string& head) {
+    if (head.size() >= 2 && head[0] == 'P' && std::strchr("fF2356", head[1]) != nullptr && head[1] != '\0') return true;
+    if (starts_with(head, "\x89PNG")) return true;
+    return head.size() >= 3 && static_cast<unsigned char>(head[0]) == 0xFF && static_cast<unsigned char>(head[1]) == 0xD8 &&
+           static_cast<unsigned char>(head[2]) == 0xFF;
+}
+
+constexpr const char* kReadsWhat = "give a disparity map (PFM, or PNG/PNM with a disparity scale) or a relief model "
+                                   "written by videt relief as PLY, OBJ or GLB";
+
+}  // namespace
+
+ReliefInputKind relief_input_kind(const std::string& path) {
+    const std::string head = file_head(path), ext = lower_extension(path);
+    if (starts_with(head, "ply\n") || starts_with(head, "ply\r")) return ReliefInputKind::ply;
+    if (starts_with(head, "glTF")) return ReliefInputKind::glb;
+    if (looks_like_map(head)) return ReliefInputKind::disparity;
+    if (ext == ".obj") return ReliefInputKind::obj;
+    if (ext == ".stl" || starts_with(head, "solid"))
+        throw Error(path + ": an STL model is not read (STL keeps no relief grid: dropped cells lie flat, a base under "
+                           "them); " + kReadsWhat + " (videt relief -o MODEL.ply)");
+    if (ext == ".wrl" || starts_with(head, "#VRML"))
+        throw Error(path + ": a VRML model is not read; " + std::string(kReadsWhat) + " (videt relief -o MODEL.ply)");
+    if (ext == ".gltf")
+        throw Error(path + ": a text glTF is not read; " + std::string(kReadsWhat) + " (videt relief -o MODEL.glb)");
+    throw Error(path + ": unrecognised signature; " + std::string(kReadsWhat));
+}
+
+bool is_relief_model(const std::string& path) { return relief_input_kind(path) != ReliefInputKind::disparity; }
+
+bool is_ply_model(const std::string& path) {
+    const std::string head = file_head(path);
+    return starts_with(head, "ply\n") || starts_with(head, "ply\r");
 }
 
 std::array<int, 4> parse_crop(const std::string& text, const std::string& parameter) {
@@ -68,10 +116,16 @@ ReliefModel build_from_disparity(const ImageF32& map, const ReliefParams& params
 }
 
 std::shared_ptr<const ReliefModel> load_relief_input(const std::string& path, const ReliefInputOptions& options) {
-    if (is_ply_model(path)) {
+    const ReliefInputKind kind = relief_input_kind(path);
+    if (kind != ReliefInputKind::disparity) {
         if (options.crop)
-            throw ParameterError("ReliefInputOptions::crop_px", "applies to disparity maps, not to a PLY model (" + path + ")");
-        return std::make_shared<const ReliefModel>(read_ply_relief(path));
+            throw ParameterError("ReliefInputOptions::crop_px", "applies to disparity maps, not to a relief model (" + path + ")");
+        switch (kind) {
+            case ReliefInputKind::ply: return std::make_shared<const ReliefModel>(read_ply_relief(path));
+            case ReliefInputKind::obj: return std::make_shared<const ReliefModel>(read_obj_relief(path));
+            case ReliefInputKind::glb: return std::make_shared<const ReliefModel>(read_glb_relief(path));
+            case ReliefInputKind::disparity: break;
+        }
     }
     options.params.validate();
     ImageF32 map = read_disparity(path, options.disparity_scale);
