@@ -88,6 +88,7 @@ function(videt_test name)
 endfunction()
 
 videt_test(test_image_io)
+target_compile_definitions(test_image_io PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the JPEG seeds in fuzz/seeds/image
 videt_test(test_output_set)
 videt_test(test_output_safety CPU_SLOTS 1)  # every command's outputs: never an input, never a device, all or none; signals
 videt_test(test_disparity_io)
@@ -189,6 +190,11 @@ if(VIDET_HAVE_OPENCV)
   target_include_directories(test_opencv_sources SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   # Calibration and rectification (docs/cameras.md): the core's maps against OpenCV's, `videt
   # calibrate` on OpenCV's sample and on exact synthetic views, bad input.
+  # The core's JPEG decoding against cv::imread, byte for byte.
+  videt_test(test_image_io_opencv)
+  target_link_libraries(test_image_io_opencv PRIVATE opencv_imgcodecs opencv_core)
+  target_include_directories(test_image_io_opencv SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(test_image_io_opencv PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   videt_test(test_rectify)
   target_link_libraries(test_rectify PRIVATE videt_opencv ${OpenCV_LIBS})
   target_include_directories(test_rectify SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -542,3 +542,104 @@ TEST(ImageIo, FailedWriteLeavesNoFile) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- JPEG
+// (Pixel for pixel against cv::imread: test_image_io_opencv.cpp.) The seeds in fuzz/seeds/image
+// were made by TurboJPEG's tjCompress2 at quality 90 from a 61x45 gradient and checker picture,
+// one per chroma subsampling, one progressive, one CMYK; gray.jpg from a 61x45 sine pattern;
+// gray_bad_huffman.jpg is that pattern compressed by a handle that had just written a
+// progressive colour file (TurboJPEG 2.1 kept its scan script): a scan libjpeg warns about.
+namespace jpeg {
+
+const std::string kSample = std::string(VIDET_DATA_DIR) + "/calibration/opencv-stereo-sample/left01.jpg";
+const std::string kSeeds = std::string(VIDET_SOURCE_DIR) + "/fuzz/seeds/image";
+
+TEST(ImageIoJpeg, ToldBySignatureNotByName) {
+    ScratchDir dir;
+    const auto bytes = read_bytes(kSample);
+    for (const char* name : {"no_extension", "named.png", "named.pgm"}) {
+        write_bytes(dir.file(name), bytes);
+        const ImageU8 image = videt::read_image8(dir.file(name));
+        EXPECT_EQ(image.width(), 640) << name;
+        EXPECT_EQ(image.height(), 480) << name;
+        EXPECT_EQ(image.channels(), 1) << name;
+    }
+    EXPECT_EQ(videt::read_image8(dir.file("no_extension")), videt::read_image8(kSample));
+}
+
+TEST(ImageIoJpeg, HeaderDepthAndChannelsAsEveryReaderGivesThem) {
+    for (const std::string& path : {kSample, kSeeds + "/gray.jpg", kSeeds + "/rgb420.jpg", kSeeds + "/rgb444.jpg"}) {
+        const videt::ImageInfo info = videt::read_image_info(path);
+        const ImageU8 image = videt::read_image8(path);
+        EXPECT_EQ(info.width, image.width()) << path;
+        EXPECT_EQ(info.height, image.height()) << path;
+        EXPECT_EQ(info.channels, image.channels()) << path;
+        EXPECT_EQ(info.bit_depth, 8) << path;
+        const videt::DecodedImage deep = videt::read_image(path);  // 8-bit samples, widened
+        EXPECT_EQ(deep.bit_depth, 8);
+        ASSERT_EQ(deep.samples.width(), image.width());
+        ASSERT_EQ(deep.samples.height(), image.height());
+        ASSERT_EQ(deep.samples.channels(), image.channels());
+        for (std::size_t k = 0; k < image.size(); ++k) ASSERT_EQ(deep.samples.data()[k], image.data()[k]) << path << " " << k;
+        // Gray: a colour JPEG through to_gray, as a PNG of the same pixels would be.
+        EXPECT_EQ(videt::read_gray8(path), videt::to_gray(image)) << path;
+    }
+    EXPECT_EQ(videt::read_image_info(kSeeds + "/rgb420.jpg").channels, 3);
+    EXPECT_EQ(videt::read_image_info(kSeeds + "/gray.jpg").channels, 1);
+    EXPECT_EQ(videt::read_image_info(kSeeds + "/rgb420.jpg").width, 61);
+}
+
+TEST(ImageIoJpeg, TruncatedFileIsAnErrorNotAGrayFilledPicture) {
+    ScratchDir dir;
+    const auto bytes = read_bytes(kSample);
+    ASSERT_GT(bytes.size(), 10000u);
+    // Cut in the entropy-coded data, at its end (EOI lost) and within the header.
+    for (const std::size_t keep : {bytes.size() / 2, bytes.size() * 9 / 10, bytes.size() - 2, std::size_t{300}, std::size_t{3}}) {
+        const std::string path = dir.file("cut_" + std::to_string(keep) + ".jpg");
+        write_bytes(path, std::vector<unsigned char>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(keep)));
+        expect_error_naming([&] { videt::read_image8(path); }, path, "JPEG");
+        expect_error_naming([&] { videt::read_gray8(path); }, path, "JPEG");
+    }
+}
+
+TEST(ImageIoJpeg, CorruptDataIsAnError) {
+    ScratchDir dir;
+    const auto original = read_bytes(kSample);
+    // Bytes of the entropy-coded data replaced by a marker that does not belong there.
+    auto marker = original;
+    marker[original.size() / 2] = 0xFF;
+    marker[original.size() / 2 + 1] = 0xC4;  // DHT in the middle of the scan
+    const std::string marker_path = dir.file("marker.jpg");
+    write_bytes(marker_path, marker);
+    expect_error_naming([&] { videt::read_image8(marker_path); }, marker_path, "JPEG");
+    // A frame header whose size is zero.
+    auto no_size = original;
+    for (std::size_t k = 2; k + 8 < no_size.size(); ++k)
+        if (no_size[k] == 0xFF && no_size[k + 1] == 0xC0) {
+            no_size[k + 5] = no_size[k + 6] = 0;  // height
+            break;
+        }
+    const std::string size_path = dir.file("no_size.jpg");
+    write_bytes(size_path, no_size);
+    expect_error_naming([&] { videt::read_image8(size_path); }, size_path, "JPEG");
+    expect_error_naming([&] { videt::read_image_info(size_path); }, size_path, "JPEG");
+    // The signature, then text.
+    const std::string junk = dir.file("junk.jpg");
+    write_text(junk, "\xFF\xD8\xFFnot a JPEG at all, only its first three bytes");
+    expect_error_naming([&] { videt::read_image8(junk); }, junk, "JPEG");
+    // A scan libjpeg decodes with a warning only (a picture of garbage): refused.
+    const std::string bad_huffman = kSeeds + "/gray_bad_huffman.jpg";
+    expect_error_naming([&] { videt::read_image8(bad_huffman); }, bad_huffman, "Corrupt JPEG data");
+}
+
+TEST(ImageIoJpeg, CmykIsRefusedClearly) {
+    const std::string path = kSeeds + "/cmyk.jpg";
+    expect_error_naming([&] { videt::read_image8(path); }, path, "CMYK");
+    expect_error_naming([&] { videt::read_image_info(path); }, path, "CMYK");
+}
+
+TEST(ImageIoJpeg, ADisparityMapIsNeverReadFromAJpeg) {
+    expect_error_naming([&] { videt::read_disparity(kSample, 4.0); }, kSample, "lossy");
+}
+
+}  // namespace jpeg

@@ -261,6 +261,7 @@ public:
         int subsampling = 0;
         if (tjDecompressHeader3(handle_, bytes_.data(), bytes_.size(), &width_, &height_, &subsampling, &colorspace_) != 0)
             throw Error(path + ": corrupt JPEG: " + tjGetErrorStr2(handle_));
+        if (width_ <= 0 || height_ <= 0) throw Error(path + ": corrupt JPEG: no frame header (image size) before its end");
         check_size(path, width_, height_);
         if (colorspace_ == TJCS_CMYK || colorspace_ == TJCS_YCCK)
             throw Error(path + ": a CMYK JPEG is not read (save it as RGB or gray)");
