@@ -1,10 +1,13 @@
 // read_disparity, the one disparity reader of every command: a PFM as it is; a gray 8/16-bit
 // PNG/PNM as value / scale with 0 = unknown (+inf); a PNG/PNM without a scale refused naming the
-// parameter and the file; RGB, missing and empty files refused naming the file.
+// parameter and the file; RGB, missing and empty files refused naming the file; a depth map
+// (tagged by its side file, as videt stereo --depth writes it) and a JPEG refused naming the file.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -75,6 +78,78 @@ TEST(ReadDisparity, BadFilesNameTheFile) {
             EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
         }
     }
+}
+
+std::string message_of(const std::function<void()>& fn) {
+    try {
+        fn();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+std::string read_all(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+ImageF32 depth_map() {
+    ImageF32 depth(4, 3, 1);
+    for (std::size_t k = 0; k < depth.size(); ++k) depth.data()[k] = 800.0f + 10.0f * static_cast<float>(k);
+    depth.data()[5] = kInf;
+    return depth;
+}
+
+TEST(DepthTag, ADepthMapIsRefusedAsADisparityNamingTheFile) {
+    const ScratchDir dir;
+    const std::string path = dir.file("depth.pfm");
+    write_depth_pfm(path, depth_map());
+    ASSERT_TRUE(std::ifstream(depth_tag_path(path)).good());
+    EXPECT_EQ(depth_tag_path(path), path + ".json");
+    EXPECT_TRUE(is_tagged_depth_map(path));
+    const std::string what = message_of([&] { read_disparity(path, 0.0); });
+    EXPECT_EQ(what, path + ": is a depth map (mm), written by videt stereo --depth (tag " + path +
+                        ".json); give the disparity map (videt stereo -o)");
+    EXPECT_EQ(message_of([&] { check_not_depth_map(path); }), what);
+    // The PFM itself is the plain PFM write_pfm writes (the tag lives beside it), and reads as such.
+    write_pfm(dir.file("plain.pfm"), depth_map());
+    EXPECT_EQ(read_all(path), read_all(dir.file("plain.pfm")));
+    EXPECT_EQ(read_pfm(path), depth_map());
+    // The tag says what it is.
+    const std::string tag = read_all(depth_tag_path(path));
+    for (const char* field : {"\"videt_map\": \"depth\"", "\"unit\": \"mm\"", "\"pfm_fnv1a64\"", "\"pfm_bytes\""})
+        EXPECT_NE(tag.find(field), std::string::npos) << field << " in " << tag;
+}
+
+TEST(DepthTag, UntaggedPfmsAndOtherProgramsJsonStayDisparities) {
+    const ScratchDir dir;
+    const std::string path = dir.file("disp.pfm");
+    write_pfm(path, depth_map());  // Middlebury's PFMs have no tag
+    EXPECT_FALSE(is_tagged_depth_map(path));
+    EXPECT_EQ(read_disparity(path, 0.0), depth_map());
+    std::ofstream(path + ".json") << "{\"camera\": \"left\"}\n";  // someone else's side file
+    EXPECT_FALSE(is_tagged_depth_map(path));
+    EXPECT_EQ(read_disparity(path, 0.0), depth_map());
+}
+
+TEST(DepthTag, ATagWrittenForOtherDataIsNotGuessedAt) {
+    const ScratchDir dir;
+    const std::string path = dir.file("map.pfm");
+    write_depth_pfm(path, depth_map());
+    ImageF32 other = depth_map();
+    other.data()[0] = 1.0f;
+    write_pfm(path, other);  // same size, other values: the tag is stale
+    const std::string what = message_of([&] { read_disparity(path, 0.0); });
+    EXPECT_EQ(what.rfind(path + ": its tag " + path + ".json", 0), 0u) << what;
+    EXPECT_NE(what.find("not this file's data"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+}
+
+TEST(ReadDisparity, AJpegIsRefusedNamingTheFile) {
+    const std::string jpeg = std::string(VIDET_DATA_DIR) + "/calibration/opencv-stereo-sample/left01.jpg";
+    const std::string what = message_of([&] { read_disparity(jpeg, 4.0); });
+    EXPECT_EQ(what.rfind(jpeg + ": a JPEG is not read as a disparity map", 0), 0u) << what;
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // `videt explore` end to end: a short run writes the trace, picture and relief; the PLY it
-// exports explores like the disparity it came from; bad input gives one line on stderr naming
-// the option or file, a non-zero exit and no output file.
+// exports explores like the disparity it came from; the models `videt relief` writes as PLY, OBJ
+// and GLB load as one and the same model and explore alike, tick for tick; STL, VRML, a depth
+// map and unknown files are refused with one line saying what is read; bad input gives one line
+// on stderr naming the option or file, a non-zero exit and no output file.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -17,6 +19,9 @@
 
 #include "cli_runner.hpp"
 #include "scratch_dir.hpp"
+#include "videt/image_io.hpp"
+#include "videt/relief/export.hpp"
+#include "videt/relief/relief_input.hpp"
 
 namespace {
 
@@ -110,6 +115,92 @@ TEST(ExploreCli, BadInputIsOneLineAndNoOutput) {
     expect_refused(dir, base + " --device " + device, "collinear.json", trace);
     expect_refused(dir, "explore " + kTeddy + " --gt-scale 4 --seconds 1 --trace /nonexistent-dir/t.csv", "/nonexistent-dir",
                    "/nonexistent-dir/t.csv");
+}
+
+// Two models are the same: grid, spacing, every vertex's validity and height, every cell.
+void expect_same_model(const videt::relief::ReliefModel& a, const videt::relief::ReliefModel& b, const std::string& what) {
+    ASSERT_EQ(a.columns(), b.columns()) << what;
+    ASSERT_EQ(a.rows(), b.rows()) << what;
+    EXPECT_EQ(a.spacing_mm(), b.spacing_mm()) << what;
+    EXPECT_EQ(a.stats().triangles, b.stats().triangles) << what;
+    int differing = 0;
+    for (int j = 0; j < a.rows(); ++j)
+        for (int i = 0; i < a.columns(); ++i) {
+            differing += a.vertex_valid(i, j) != b.vertex_valid(i, j);
+            if (a.vertex_valid(i, j)) differing += a.vertex_height_mm(i, j) != b.vertex_height_mm(i, j);
+            if (i + 1 < a.columns() && j + 1 < a.rows()) differing += a.cell_valid(i, j) != b.cell_valid(i, j);
+        }
+    EXPECT_EQ(differing, 0) << what;
+}
+
+TEST(ExploreInput, PlyObjAndGlbOfOneReliefLoadAsTheSameModel) {
+    const ScratchDir dir;
+    const videt::ImageF32 map = videt::read_disparity(kTeddy, 4.0);
+    videt::relief::ReliefParams params;
+    params.step_px = 3;
+    params.invalid = videt::relief::InvalidSamples::drop_cells;  // dropped cells must survive the trip
+    const videt::relief::ReliefModel model = videt::relief::ReliefModel::build(map, params);
+    ASSERT_GT(model.stats().dropped_cells, 0);
+    const videt::ImageU8 left = videt::read_image8(std::string(VIDET_DATA_DIR) + "/stereo/teddy/left.png");
+    videt::relief::write_relief(dir.file("m.ply"), model, videt::ImageU8{});
+    const auto from_ply = videt::relief::load_relief_input(dir.file("m.ply"), {});
+    for (const char* name : {"m.obj", "m.glb", "textured.obj", "textured.glb"}) {
+        const bool textured = std::string(name).rfind("textured", 0) == 0;
+        videt::relief::write_relief(dir.file(name), model, textured ? left : videt::ImageU8{});
+        const auto loaded = videt::relief::load_relief_input(dir.file(name), {});
+        expect_same_model(*loaded, *from_ply, name);
+    }
+    EXPECT_EQ(videt::relief::relief_input_kind(dir.file("m.obj")), videt::relief::ReliefInputKind::obj);
+    EXPECT_EQ(videt::relief::relief_input_kind(dir.file("m.glb")), videt::relief::ReliefInputKind::glb);
+    // The kind is told by signature where there is one: a GLB named .obj is still a GLB.
+    fs::copy_file(dir.file("m.glb"), dir.file("glb_named.obj"));
+    EXPECT_EQ(videt::relief::relief_input_kind(dir.file("glb_named.obj")), videt::relief::ReliefInputKind::glb);
+}
+
+TEST(ExploreCli, ReliefsWrittenAsPlyObjAndGlbExploreAlikeTickForTick) {
+    const ScratchDir dir;
+    for (const char* ext : {"ply", "obj", "glb"}) {
+        const CliResult made = videt("relief " + kTeddy + " --gt-scale 4 --step 3 --invalid drop -o " + dir.file(std::string("m.") + ext), dir);
+        ASSERT_EQ(made.exit_code, 0) << made.err;
+        const CliResult r = videt("explore " + dir.file(std::string("m.") + ext) + " --seconds 1 --seed 4 --trace " +
+                                      dir.file(std::string("t_") + ext + ".csv"),
+                                  dir);
+        ASSERT_EQ(r.exit_code, 0) << ext << ": " << r.err;
+    }
+    const std::string ply = read_text(dir.file("t_ply.csv"));
+    EXPECT_EQ(std::count(ply.begin(), ply.end(), '\n'), 1001);
+    EXPECT_EQ(read_text(dir.file("t_obj.csv")), ply);
+    EXPECT_EQ(read_text(dir.file("t_glb.csv")), ply);
+}
+
+TEST(ExploreCli, ModelsWithoutAGridDepthMapsAndUnknownFilesSayWhatIsRead) {
+    const ScratchDir dir;
+    const std::string trace = dir.file("t.csv");
+    for (const char* ext : {"stl", "wrl"})
+        ASSERT_EQ(videt("relief " + kTeddy + " --gt-scale 4 --step 4 -o " + dir.file(std::string("m.") + ext), dir).exit_code, 0);
+    const std::string reads = "give a disparity map (PFM, or PNG/PNM with a disparity scale) or a relief model written by "
+                              "videt relief as PLY, OBJ or GLB";
+    expect_refused(dir, "explore " + dir.file("m.stl") + " --seconds 1 --trace " + trace,
+                   dir.file("m.stl") + ": an STL model is not read", trace);
+    expect_refused(dir, "explore " + dir.file("m.stl") + " --seconds 1 --trace " + trace, reads, trace);
+    expect_refused(dir, "explore " + dir.file("m.wrl") + " --seconds 1 --trace " + trace,
+                   dir.file("m.wrl") + ": a VRML model is not read; " + reads, trace);
+    std::ofstream(dir.file("notes.txt")) << "hello\n";
+    expect_refused(dir, "explore " + dir.file("notes.txt") + " --seconds 1 --trace " + trace,
+                   dir.file("notes.txt") + ": unrecognised signature; " + reads, trace);
+    // A GLB cut short, an OBJ with a bad vertex line: one line naming the file.
+    ASSERT_EQ(videt("relief " + kTeddy + " --gt-scale 4 --step 4 -o " + dir.file("m.glb"), dir).exit_code, 0);
+    const std::string glb = read_text(dir.file("m.glb"));
+    std::ofstream(dir.file("cut.glb"), std::ios::binary) << glb.substr(0, glb.size() / 2);
+    expect_refused(dir, "explore " + dir.file("cut.glb") + " --seconds 1 --trace " + trace, dir.file("cut.glb") + ": ", trace);
+    std::ofstream(dir.file("bad.obj")) << "v 1 2 3\nv 1 x 3\n";
+    expect_refused(dir, "explore " + dir.file("bad.obj") + " --seconds 1 --trace " + trace,
+                   dir.file("bad.obj") + ": OBJ line 2 is not a vertex", trace);
+    // A depth map (videt stereo --depth) where a disparity is expected.
+    videt::ImageF32 depth(40, 30, 1, 900.0f);
+    videt::write_depth_pfm(dir.file("depth.pfm"), depth);
+    expect_refused(dir, "explore " + dir.file("depth.pfm") + " --seconds 1 --trace " + trace,
+                   dir.file("depth.pfm") + ": is a depth map (mm), written by videt stereo --depth", trace);
 }
 
 }  // namespace
