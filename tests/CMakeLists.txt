@@ -103,6 +103,7 @@ videt_test(test_fill)
 videt_test(test_smooth)
 videt_test(test_matcher allocation_count.cpp)
 videt_test(test_stereo_cli)
+target_compile_definitions(test_stereo_cli PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the sample's calibration (fuzz/seeds)
 # Twice: with the kernels' gathers, and with the scalar loads that replace them where the Gather
 # Data Sampling microcode slows gathers (videt::gathers_slow()), whatever this CPU does. The
 # second time only the tests that reach those kernels (AVX2's sub-pixel neighbours: the winner
@@ -197,6 +198,7 @@ if(VIDET_HAVE_OPENCV)
   target_compile_definitions(test_image_io_opencv PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   videt_test(test_rectify)
   target_link_libraries(test_rectify PRIVATE videt_opencv ${OpenCV_LIBS})
+  target_compile_definitions(test_rectify PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(test_rectify SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   videt_test(test_calibrate_cli COST 25)
   target_link_libraries(test_calibrate_cli PRIVATE ${OpenCV_LIBS})

@@ -12,10 +12,12 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cli_runner.hpp"
 #include "scratch_dir.hpp"
 #include "videt/calibration/calibration.hpp"
 #include "videt/calibration/rectify.hpp"
 #include "videt/error.hpp"
+#include "videt/image_io.hpp"
 
 using namespace videt;
 using namespace videt::calibration;
@@ -221,3 +223,29 @@ TEST(Rectify, DepthIsFocalLengthTimesBaselineOverDisparity) {
     EXPECT_TRUE(std::isinf(z(2, 0)));
     EXPECT_TRUE(std::isinf(z(3, 0)));
 }
+
+// `videt rectify` on the bundled sample's JPEGs as they are: the same rectified views, byte for
+// byte, as from PNGs of the pixels the core decodes (which equal cv::imread's:
+// test_image_io_opencv.cpp).
+TEST(Rectify, TheCommandRectifiesTheSamplesJpegsAsThePngsOfTheirPixels) {
+    const ScratchDir dir;
+    const std::string sample = std::string(VIDET_DATA_DIR) + "/calibration/opencv-stereo-sample";
+    const std::string calibration = std::string(VIDET_SOURCE_DIR) + "/fuzz/seeds/calibration/opencv-sample.json";
+    write_png(dir / "left.png", read_image8(sample + "/left03.jpg"));
+    write_png(dir / "right.png", read_image8(sample + "/right03.jpg"));
+    const auto rectify = [&](const std::string& left, const std::string& right, const std::string& tag) {
+        return videt::test::run_cli("rectify " + left + " " + right + " --calibration " + calibration + " --out-left " +
+                                        (dir / (tag + "_l.png")) + " --out-right " + (dir / (tag + "_r.png")),
+                                    dir.path());
+    };
+    const auto from_jpeg = rectify(sample + "/left03.jpg", sample + "/right03.jpg", "jpeg");
+    ASSERT_EQ(from_jpeg.exit_code, 0) << from_jpeg.err;
+    const auto from_png = rectify(dir / "left.png", dir / "right.png", "png");
+    ASSERT_EQ(from_png.exit_code, 0) << from_png.err;
+    for (const char* side : {"_l.png", "_r.png"}) {
+        const ImageU8 a = read_image8(dir / (std::string("jpeg") + side)), b = read_image8(dir / (std::string("png") + side));
+        EXPECT_EQ(a.width(), 640) << side;
+        EXPECT_EQ(a, b) << side;
+    }
+}
+

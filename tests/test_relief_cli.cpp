@@ -109,3 +109,19 @@ TEST(ReliefCli, BadInputFailsWithOneLineAndNoOutput) {
     std::sort(names.begin(), names.end());
     EXPECT_EQ(names, (std::vector<std::string>{"cmd.err", "cmd.out", "d.pfm", "junk.pfm", "small.png"}));
 }
+
+TEST(ReliefCli, ADepthMapIsRefusedNamingTheFileAndNoModelIsWritten) {
+    relief_test::ScratchDir dir;
+    const ImageF32 d = relief_test::load_gt_disparity("teddy");
+    ImageF32 depth(d.width(), d.height(), 1);
+    for (std::size_t k = 0; k < d.size(); ++k) depth.data()[k] = 3740.0f * 160.0f / d.data()[k];  // f·B / d
+    write_depth_pfm(dir / "depth.pfm", depth);
+    const auto r = relief_test::run_command(cli() + " relief " + q(dir / "depth.pfm") + " -o " + q(dir / "m.stl"), dir);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(dir / "depth.pfm" + ": is a depth map (mm), written by videt stereo --depth"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "m.stl"));
+    // The same map without its tag is a (nonsensical) disparity map, read as such: the tag is what tells.
+    std::filesystem::remove(dir / "depth.pfm.json");
+    EXPECT_EQ(relief_test::run_command(cli() + " relief " + q(dir / "depth.pfm") + " -o " + q(dir / "m.stl"), dir).exit_code, 0);
+}

@@ -126,3 +126,57 @@ TEST(StereoCli, WritesTheReliefModelOfThePairAndRefusesAnUnknownFormat) {
     EXPECT_NE(r.err.find("m.xyz"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "e.pfm"));
 }
+
+// ---------------------------------------------------------------- JPEG views, tagged depth
+namespace {
+const std::string kSampleDir = data_path("calibration/opencv-stereo-sample");
+const std::string kSampleCalibration = std::string(VIDET_SOURCE_DIR) + "/fuzz/seeds/calibration/opencv-sample.json";
+}  // namespace
+
+TEST(StereoCli, AJpegPairMatchesAsThePngsOfItsPixels) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const std::string left = kSampleDir + "/left01.jpg", right = kSampleDir + "/right01.jpg";
+    write_png((dir / "left.png").string(), read_image8(left));
+    write_png((dir / "right.png").string(), read_image8(right));
+    const std::string params = " --max-disparity 48 --threads 2 -o ";
+    CliResult r = run_cli("stereo " + left + " " + right + params + (dir / "jpeg.pfm").string(), dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = run_cli("stereo " + (dir / "left.png").string() + " " + (dir / "right.png").string() + params + (dir / "png.pfm").string(), dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_text(dir / "jpeg.pfm"), read_text(dir / "png.pfm"));
+    EXPECT_EQ(read_pfm((dir / "jpeg.pfm").string()).width(), 640);
+}
+
+TEST(StereoCli, DepthIsTaggedAndRefusedWhereADisparityIsRead) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const std::string pair = kSampleDir + "/left01.jpg " + kSampleDir + "/right01.jpg --calibration " + kSampleCalibration;
+    const fs::path depth = dir / "depth.pfm", disparity = dir / "disp.pfm";
+    CliResult r = run_cli("stereo " + pair + " --max-disparity 48 -o " + disparity.string() + " --depth " + depth.string(), dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ASSERT_TRUE(fs::exists(depth.string() + ".json"));
+    EXPECT_TRUE(is_tagged_depth_map(depth.string()));
+    EXPECT_FALSE(is_tagged_depth_map(disparity.string()));
+    const auto tag = nlohmann::json::parse(read_text(depth.string() + ".json"));
+    EXPECT_EQ(tag["videt_map"], "depth");
+    EXPECT_EQ(tag["unit"], "mm");
+    EXPECT_EQ(tag["pfm_bytes"], fs::file_size(depth));
+
+    // `videt relief DEPTH.pfm`: one line naming the file, no model; the disparity map works.
+    r = run_cli("relief " + depth.string() + " -o " + (dir / "m.ply").string(), dir);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find(depth.string() + ": is a depth map (mm), written by videt stereo --depth"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("give the disparity map (videt stereo -o)"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "m.ply"));
+    r = run_cli("relief " + disparity.string() + " -o " + (dir / "m.ply").string(), dir);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+
+    // A refused run writes neither the depth map nor its tag.
+    const fs::path depth2 = dir / "depth2.pfm";
+    r = run_cli("stereo " + pair + " --max-disparity 999 -o " + (dir / "d2.pfm").string() + " --depth " + depth2.string(), dir);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_FALSE(fs::exists(depth2));
+    EXPECT_FALSE(fs::exists(depth2.string() + ".json"));
+}
