@@ -1,4 +1,4 @@
-# Fuzz targets, one per loader (README "Fuzzing"): image (PNG/PNM), pfm, ply (relief), device
+# Fuzz targets, one per loader (README "Fuzzing"): image (PNG/JPEG/PNM), pfm (and the depth tag), ply (relief models: PLY, OBJ, GLB), device
 # (device JSON), path (path file), scene (scene.json), calibration (CALIB.json); fuzz_NAME.cpp holds each one's entry.
 #  - fuzz_replay_NAME (every build): the entry with replay_main.cpp. CTest replays its seeds
 #    (fuzz/seeds/NAME/ and the repository files fuzz/seeds/NAME.list names) and every reproducer

@@ -1,6 +1,7 @@
-// Fuzz target: the PNG and PNM readers (8/16-bit gray and RGB, P2/P3/P5/P6), told apart by the
-// file's signature: the header alone (read_image_info), the decoder at native depth
-// (read_image), the 8-bit conversions, and the same file read as a disparity map.
+// Fuzz target: the PNG, JPEG and PNM readers (8/16-bit gray and RGB, 8-bit JPEG, P2/P3/P5/P6),
+// told apart by the file's signature: the header alone (read_image_info), the decoder at native
+// depth (read_image), the 8-bit conversions, and the same file read as a disparity map (which a
+// JPEG is refused as).
 #include <cstddef>
 #include <cstdint>
 

@@ -1,5 +1,6 @@
-// Fuzz target: the PLY relief reader (binary little-endian vertices on a regular grid), and the
-// relief input loader that sends a .ply there.
+// Fuzz target: the relief model readers — PLY (binary little-endian vertices on a regular grid),
+// OBJ (`v X Y Z` lines) and glTF binary (the POSITION accessor) — each given the same input, and
+// the relief input loader, which tells them apart by signature (and .obj by name).
 #include <cstddef>
 #include <cstdint>
 
@@ -10,13 +11,17 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string path = videt::fuzz::write_input("input.ply", data, size);
-    try {
-        videt::relief::read_ply_relief(path);
-    } catch (const videt::Error&) {
+    for (auto reader : {videt::relief::read_ply_relief, videt::relief::read_obj_relief, videt::relief::read_glb_relief}) {
+        try {
+            reader(path);
+        } catch (const videt::Error&) {
+        }
     }
-    try {
-        videt::relief::load_relief_input(path, videt::relief::ReliefInputOptions{});
-    } catch (const videt::Error&) {
+    for (const char* name : {"input.ply", "input.obj"}) {
+        try {
+            videt::relief::load_relief_input(videt::fuzz::write_input(name, data, size), videt::relief::ReliefInputOptions{});
+        } catch (const videt::Error&) {
+        }
     }
     return 0;
 }
