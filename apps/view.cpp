@@ -43,7 +43,7 @@ void add_view_command(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand("view", "Play a recording (or an exploration trace) back in the live viewer");
     cmd->add_option("recording", o->input, "A folder from videt run --record or videt demo, or a trace CSV from videt explore")
         ->required();
-    cmd->add_option("--model", o->model, "With a trace CSV: the relief it explored (PLY or disparity map)");
+    cmd->add_option("--model", o->model, "With a trace CSV: the relief it explored (PLY, OBJ or GLB model, or disparity map)");
     cmd->add_option("--device", o->device, "The device (a built-in name or JSON file; default: by the trace's wire count)");
     cmd->add_option("--serve", o->serve, "[ADDR:]PORT to serve at (ADDR defaults to 127.0.0.1; port 0: any free port)")
         ->capture_default_str();

@@ -239,14 +239,18 @@ void write_png_bytes(const std::string& path, int width, int height, int channel
 // ---------------------------------------------------------------- JPEG
 // TurboJPEG (libjpeg-turbo) decodes as cv::imread does through libjpeg's defaults: the accurate
 // integer IDCT (JDCT_ISLOW) and fancy (smooth) chroma upsampling. Any libjpeg warning — data
-// ending early, a corrupt segment — is an error (TJFLAG_STOPONWARNING): libjpeg would otherwise
-// fill the missing part with gray and say nothing. A progressive file may have at most 500
+// ending early, a corrupt scan — is an error (TJFLAG_STOPONWARNING): libjpeg itself only warns,
+// and fills what is missing with gray. A progressive file may have at most 500
 // scans (TJFLAG_LIMITSCANS), so that a crafted one cannot run for minutes.
 constexpr int kJpegDecodeFlags = TJFLAG_ACCURATEDCT | TJFLAG_STOPONWARNING | TJFLAG_LIMITSCANS;
 
 // The largest JPEG file read: four bytes a pixel of the largest image (a JPEG of noise at
 // quality 100 holds less than three).
 constexpr std::int64_t kMaxJpegFileBytes = 4 * kMaxImagePixels;
+
+struct TjDestroyer {
+    void operator()(void* handle) const { tjDestroy(handle); }
+};
 
 class JpegDecoder {
 public:
@@ -259,17 +263,13 @@ public:
         bytes_.resize(static_cast<std::size_t>(size));
         if (std::fread(bytes_.data(), 1, bytes_.size(), f) != bytes_.size()) throw Error(path + ": cannot read: truncated file");
         int subsampling = 0;
-        if (tjDecompressHeader3(handle_, bytes_.data(), bytes_.size(), &width_, &height_, &subsampling, &colorspace_) != 0)
-            throw Error(path + ": corrupt JPEG: " + tjGetErrorStr2(handle_));
+        if (tjDecompressHeader3(handle_.get(), bytes_.data(), bytes_.size(), &width_, &height_, &subsampling, &colorspace_) != 0)
+            throw Error(path + ": corrupt JPEG: " + tjGetErrorStr2(handle_.get()));
         if (width_ <= 0 || height_ <= 0) throw Error(path + ": corrupt JPEG: no frame header (image size) before its end");
         check_size(path, width_, height_);
         if (colorspace_ == TJCS_CMYK || colorspace_ == TJCS_YCCK)
             throw Error(path + ": a CMYK JPEG is not read (save it as RGB or gray)");
     }
-    ~JpegDecoder() { tjDestroy(handle_); }
-    JpegDecoder(const JpegDecoder&) = delete;
-    JpegDecoder& operator=(const JpegDecoder&) = delete;
-
     int width() const { return width_; }
     int height() const { return height_; }
     // A gray JPEG decodes to 1 channel, any other (YCbCr, RGB) to RGB.
@@ -278,14 +278,15 @@ public:
     ImageU8 decode() {
         ImageU8 out(width_, height_, channels());
         const int format = channels() == 1 ? TJPF_GRAY : TJPF_RGB;
-        if (tjDecompress2(handle_, bytes_.data(), bytes_.size(), out.data(), width_, 0, height_, format, kJpegDecodeFlags) != 0)
-            throw Error(path_ + ": corrupt or truncated JPEG: " + tjGetErrorStr2(handle_));
+        if (tjDecompress2(handle_.get(), bytes_.data(), bytes_.size(), out.data(), width_, 0, height_, format,
+                          kJpegDecodeFlags) != 0)
+            throw Error(path_ + ": corrupt or truncated JPEG: " + tjGetErrorStr2(handle_.get()));
         return out;
     }
 
 private:
     const std::string& path_;
-    tjhandle handle_;
+    std::unique_ptr<void, TjDestroyer> handle_;  // destroyed whether or not the constructor finished
     std::vector<unsigned char> bytes_;
     int width_ = 0, height_ = 0, colorspace_ = 0;
 };

@@ -83,11 +83,6 @@ ReliefInputKind relief_input_kind(const std::string& path) {
 
 bool is_relief_model(const std::string& path) { return relief_input_kind(path) != ReliefInputKind::disparity; }
 
-bool is_ply_model(const std::string& path) {
-    const std::string head = file_head(path);
-    return starts_with(head, "ply\n") || starts_with(head, "ply\r");
-}
-
 std::array<int, 4> parse_crop(const std::string& text, const std::string& parameter) {
     std::array<int, 4> r{};
     const char* p = text.c_str();

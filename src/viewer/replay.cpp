@@ -131,7 +131,7 @@ Recording Recording::load(const std::string& path, const std::string& model_path
         if (r.frames.empty()) throw Error(path + ": a recording with no disparity frames (recorded with --record-every 0?)");
     } else {
         if (!fs::exists(path, ec)) throw Error(path + ": no such file or folder");
-        if (model_path.empty()) throw Error(path + ": a trace needs --model, the relief it explored (PLY or disparity map)");
+        if (model_path.empty()) throw Error(path + ": a trace needs --model, the relief it explored (PLY, OBJ or GLB model, or disparity map)");
         r.model = relief::load_relief_input(model_path, relief::ReliefInputOptions{});
     }
     r.trace = read_trace_csv(trace_path, r.wires);

@@ -31,10 +31,6 @@ ReliefInputKind relief_input_kind(const std::string& path);
 // Whether relief_input_kind is a model (PLY, OBJ, GLB), not a map.
 bool is_relief_model(const std::string& path);
 
-// Whether the file is a PLY model (by its signature, "ply" and a line end); throws videt::Error
-// naming it when it cannot be opened.
-bool is_ply_model(const std::string& path);
-
 // ReliefModel::build of a map read from `path`: a map the builder cannot use (too small for
 // the step, more than one channel) is blamed on the file; a bad parameter stays a
 // videt::ParameterError naming the ReliefParams field.
