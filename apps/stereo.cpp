@@ -165,7 +165,9 @@ void add_stereo_command(CLI::App& app, Action& action) {
     cmd->add_option("--relief", o->relief, "Bas-relief model of the final map: .wrl, .glb, .ply, .obj or .stl");
     cmd->add_option("--calibration", o->calibration,
                     "CALIB.json (videt calibrate): LEFT and RIGHT are raw views, rectified before matching");
-    cmd->add_option("--depth", o->depth, "With --calibration: depth Z = f*B/d, PFM (mm, +inf = unknown), tagged a depth map by DEPTH.json beside it");
+    cmd->add_option("--depth", o->depth,
+                    "With --calibration: depth Z = f*B/d, PFM (mm, +inf = unknown), and beside it its tag as a depth "
+                    "map (the name + .json)");
     add_stereo_params(*cmd, o->params);
     cmd->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "Match the loaded pair N times (timing)")->capture_default_str();
