@@ -88,6 +88,7 @@ function(videt_test name)
 endfunction()
 
 videt_test(test_image_io)
+target_compile_definitions(test_image_io PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the JPEG seeds in fuzz/seeds/image
 videt_test(test_output_set)
 videt_test(test_output_safety CPU_SLOTS 1)  # every command's outputs: never an input, never a device, all or none; signals
 videt_test(test_disparity_io)
@@ -102,6 +103,7 @@ videt_test(test_fill)
 videt_test(test_smooth)
 videt_test(test_matcher allocation_count.cpp)
 videt_test(test_stereo_cli)
+target_compile_definitions(test_stereo_cli PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the sample's calibration (fuzz/seeds)
 # Twice: with the kernels' gathers, and with the scalar loads that replace them where the Gather
 # Data Sampling microcode slows gathers (videt::gathers_slow()), whatever this CPU does. The
 # second time only the tests that reach those kernels (AVX2's sub-pixel neighbours: the winner
@@ -189,8 +191,14 @@ if(VIDET_HAVE_OPENCV)
   target_include_directories(test_opencv_sources SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   # Calibration and rectification (docs/cameras.md): the core's maps against OpenCV's, `videt
   # calibrate` on OpenCV's sample and on exact synthetic views, bad input.
+  # The core's JPEG decoding against cv::imread, byte for byte.
+  videt_test(test_image_io_opencv)
+  target_link_libraries(test_image_io_opencv PRIVATE opencv_imgcodecs opencv_core)
+  target_include_directories(test_image_io_opencv SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(test_image_io_opencv PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   videt_test(test_rectify)
   target_link_libraries(test_rectify PRIVATE videt_opencv ${OpenCV_LIBS})
+  target_compile_definitions(test_rectify PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(test_rectify SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   videt_test(test_calibrate_cli COST 25)
   target_link_libraries(test_calibrate_cli PRIVATE ${OpenCV_LIBS})
