@@ -28,6 +28,8 @@ struct StereoOptions {
     std::string left, right, output, semi_dense, preview, preview_color, reasons, relief;
     std::string calibration, depth;  // a raw pair rectified first; its metric depth (mm)
     stereo::StereoParams params;
+    double nearest_mm = 0.0;             // with --calibration: sets params.max_disparity (0: not given)
+    bool max_disparity_given = false;    // --max-disparity on the command line
     int threads = 0;
     int repeat = 1;
     bool json = false;
@@ -54,10 +56,10 @@ void declare_files(const StereoOptions& o, OutputSet& files) {
         for (const std::string& file : relief::relief_files(o.relief, true)) files.output(file, "--relief");
 }
 
-void write_outputs(const StereoOptions& o, const stereo::StereoResult& result, const ImageU8& left_image,
-                   const calibration::StereoCalibration* calib, OutputSet& files) {
-    const auto lo = static_cast<float>(o.params.min_disparity);
-    const auto hi = static_cast<float>(o.params.max_disparity);
+void write_outputs(const StereoOptions& o, const stereo::StereoParams& params, const stereo::StereoResult& result,
+                   const ImageU8& left_image, const calibration::StereoCalibration* calib, OutputSet& files) {
+    const auto lo = static_cast<float>(params.min_disparity);
+    const auto hi = static_cast<float>(params.max_disparity);
     write_pfm(files.stage(o.output), result.disparity);
     if (!o.depth.empty()) {
         ImageF32 depth_mm;
@@ -80,11 +82,19 @@ int run_stereo(const StereoOptions& o) {
     if (o.repeat < 1) throw Error("--repeat: must be at least 1");
     if (o.threads < 0) throw Error("--threads: must be >= 0 (0 = all cores)");
     if (!o.depth.empty() && o.calibration.empty()) throw Error("--depth: needs --calibration (the focal length and baseline)");
+    check_nearest_option(o.nearest_mm, o.calibration, o.max_disparity_given);
     OutputSet files;
     declare_files(o, files);
     // Sizes from the headers first: a mismatch or a view too large fails before anything is decoded.
     const ImageInfo info = check_stereo_pair_files(o.left, o.right, stereo::kMaxStereoPixels);
-    o.params.validate(info.width, info.height);
+    std::unique_ptr<calibration::StereoCalibration> calib;
+    stereo::StereoParams params = o.params;
+    if (!o.calibration.empty()) {
+        calib = std::make_unique<calibration::StereoCalibration>(calibration::read_calibration(o.calibration));
+        calibration::check_image_size(*calib, info.width, info.height, o.calibration);
+        if (o.nearest_mm != 0.0) params.max_disparity = max_disparity_for_nearest(*calib, o.nearest_mm, params, info.width);
+    }
+    params.validate(info.width, info.height);
     if (!o.relief.empty() && std::int64_t{info.width} * info.height > relief::kMaxReliefGridPoints)
         throw Error("--relief: a " + std::to_string(info.width) + "x" + std::to_string(info.height) +
                     " map is more than a relief's " + std::to_string(relief::kMaxReliefGridPoints) +
@@ -92,10 +102,7 @@ int run_stereo(const StereoOptions& o) {
     ImageU8 left_image = read_image8(o.left);  // kept in colour as the relief's texture
     ImageU8 left = to_gray(left_image);
     ImageU8 right = read_gray8(o.right);
-    std::unique_ptr<calibration::StereoCalibration> calib;
-    if (!o.calibration.empty()) {  // a raw pair: gray, then undistorted and rectified, as `videt run` does
-        calib = std::make_unique<calibration::StereoCalibration>(calibration::read_calibration(o.calibration));
-        calibration::check_image_size(*calib, info.width, info.height, o.calibration);
+    if (calib) {  // a raw pair: gray, then undistorted and rectified, as `videt run` does
         const calibration::StereoRectifier rectifier(*calib, o.calibration);
         const ImageU8 raw_left = std::move(left), raw_right = std::move(right), raw_texture = std::move(left_image);
         rectifier.rectify(raw_left, raw_right, left, right);
@@ -103,7 +110,7 @@ int run_stereo(const StereoOptions& o) {
     }
     if (!left.same_size(right)) throw Error(o.right + ": size differs from the left image " + o.left);
     ThreadPool pool(o.threads);
-    stereo::StereoMatcher matcher(o.params, left.width(), left.height(), pool);
+    stereo::StereoMatcher matcher(params, left.width(), left.height(), pool);
     stereo::StereoResult result;
     std::vector<double> total_ms;
     std::array<std::vector<double>, static_cast<int>(stereo::Stage::count)> stage_ms;
@@ -117,16 +124,16 @@ int run_stereo(const StereoOptions& o) {
     }
     progress.finish();
 
-    write_outputs(o, result, left_image, calib.get(), files);
+    write_outputs(o, params, result, left_image, calib.get(), files);
 
     const double median_ms = median_of(total_ms);
     if (o.json) {
         nlohmann::json j;
         j["width"] = left.width();
         j["height"] = left.height();
-        j["min_disparity"] = o.params.min_disparity;
-        j["max_disparity"] = o.params.max_disparity;
-        j["window"] = o.params.window;
+        j["min_disparity"] = params.min_disparity;
+        j["max_disparity"] = params.max_disparity;
+        j["window"] = params.window;
         j["threads"] = pool.size();
         j["repeat"] = o.repeat;
         j["compute_ms_median"] = median_ms;
@@ -137,13 +144,20 @@ int run_stereo(const StereoOptions& o) {
         j["stage_ms"] = stages;
         j["density_semi_dense"] = density(result.semi_dense);
         j["density"] = density(result.disparity);
-        if (calib) j["focal_baseline_px_mm"] = calib->focal_baseline_px_mm();
+        j["matched_pixels"] = result.matched_pixels;
+        j["at_last_disparity_pixels"] = result.at_last_disparity_pixels;
+        j["at_last_disparity_share"] = result.at_last_disparity_share();
+        if (calib) {
+            j["focal_baseline_px_mm"] = calib->focal_baseline_px_mm();
+            j["nearest_depth_mm"] = calib->depth_at_disparity_mm(params.max_disparity);
+        }
         std::cout << j.dump(2) << "\n";
     } else {
         std::printf("%dx%d, disparities %d..%d, %d thread(s): %.2f ms median over %d run(s); density %.1f%% semi-dense, %.1f%% final\n",
-                    left.width(), left.height(), o.params.min_disparity, o.params.max_disparity, pool.size(), median_ms,
+                    left.width(), left.height(), params.min_disparity, params.max_disparity, pool.size(), median_ms,
                     o.repeat, 100 * density(result.semi_dense), 100 * density(result.disparity));
     }
+    warn_if_saturated("videt stereo", result.at_last_disparity_share(), params.max_disparity, calib.get());
     return 0;
 }
 
@@ -164,10 +178,14 @@ void add_stereo_command(CLI::App& app, Action& action) {
                     "CALIB.json (videt calibrate): LEFT and RIGHT are raw views, rectified before matching");
     cmd->add_option("--depth", o->depth, "With --calibration: depth Z = f*B/d, PFM (mm, +inf = unknown)");
     add_stereo_params(*cmd, o->params);
+    add_nearest_option(*cmd, o->nearest_mm);
     cmd->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "Match the loaded pair N times (timing)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
-    cmd->callback([o, &action] { action = [o] { return run_stereo(*o); }; });
+    cmd->callback([o, cmd, &action] {
+        o->max_disparity_given = cmd->count("--max-disparity") > 0;
+        action = [o] { return run_stereo(*o); };
+    });
 }
 
 }  // namespace videt::cli

@@ -3,6 +3,13 @@
 // by every subcommand that runs the matcher.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "videt/calibration/calibration.hpp"
+#include "videt/error.hpp"
+#include "videt/stereo/matcher.hpp"
 #include "videt/stereo/params.hpp"
 
 namespace videt::cli {
@@ -35,6 +42,61 @@ inline void add_stereo_params(CLI::App& cmd, stereo::StereoParams& p, bool with_
            },
            "Kernels: scalar, sse2, avx2, avx512 or best (all give identical maps)")
         ->default_str("best");
+}
+
+// --nearest-mm: the search range from a calibration and the nearest depth wanted (`videt stereo`
+// and `videt run`, with --calibration).
+inline void add_nearest_option(CLI::App& cmd, double& nearest_mm) {
+    cmd.add_option("--nearest-mm", nearest_mm,
+                   "With --calibration: the nearest depth to match, mm; sets --max-disparity to its disparity f*B/Z, "
+                   "rounded up, plus 1");
+}
+
+// Refuses --nearest-mm without a calibration or with an explicit --max-disparity.
+inline void check_nearest_option(double nearest_mm, const std::string& calibration, bool max_disparity_given) {
+    if (nearest_mm == 0.0) return;
+    if (calibration.empty()) throw Error("--nearest-mm: needs --calibration (the focal length and baseline)");
+    if (max_disparity_given) throw Error("--nearest-mm: not with --max-disparity (it sets the search range itself)");
+}
+
+// The max_disparity --nearest-mm gives with a calibration, checked against what the matcher
+// searches on `width` px wide views (StereoParams::validate: below the width, at most 4000, not
+// below --min-disparity); videt::Error naming the option otherwise.
+inline int max_disparity_for_nearest(const calibration::StereoCalibration& c, double nearest_mm,
+                                     const stereo::StereoParams& params, int width) {
+    const long long levels = c.max_disparity_for_depth(nearest_mm, "--nearest-mm");
+    const int most = std::min(width - 1, 4000);
+    char text[256];
+    if (levels > most) {
+        std::snprintf(text, sizeof text,
+                      "--nearest-mm: %g mm is at %.1f px of disparity (f*B %.0f px*mm): more than the matcher searches in "
+                      "%d px wide views (%d px, down to %.0f mm)",
+                      nearest_mm, c.disparity_at_depth_px(nearest_mm), c.focal_baseline_px_mm(), width, most,
+                      c.depth_at_disparity_mm(most - 1));
+        throw Error(text);
+    }
+    if (levels < params.min_disparity) {
+        std::snprintf(text, sizeof text, "--nearest-mm: %g mm is at %.1f px of disparity, below --min-disparity %d", nearest_mm,
+                      c.disparity_at_depth_px(nearest_mm), params.min_disparity);
+        throw Error(text);
+    }
+    return static_cast<int>(levels);
+}
+
+// One warning line on stderr when more than kSaturatedShare of the matched pixels sit at the
+// range's last disparity (stereo::StereoResult): the scene comes nearer than the range reaches,
+// and what lies nearer is matched at the wrong disparity (too far). `counted` says over what.
+inline void warn_if_saturated(const char* command, double share, int max_disparity,
+                              const calibration::StereoCalibration* c, const std::string& counted = "") {
+    if (!(share > stereo::kSaturatedShare)) return;
+    char reach[96] = "";
+    if (c) std::snprintf(reach, sizeof reach, " (%.0f mm with the calibration)", c->depth_at_disparity_mm(max_disparity));
+    std::fprintf(stderr,
+                 "%s: warning: %.1f%% of the matched pixels%s are at the search range's last disparity (%d px): the "
+                 "scene is nearer than the range reaches%s and is matched too far; search further with %s\n",
+                 command, 100.0 * share, counted.c_str(), max_disparity, reach,
+                 c ? "--nearest-mm (the nearest depth, mm) or a larger --max-disparity"
+                   : "a larger --max-disparity (or --calibration C --nearest-mm Z)");
 }
 
 }  // namespace videt::cli

@@ -319,7 +319,8 @@ TEST(OpenCvAdapter, LoadsOnlyForCalibrationVideosAndCameras) {
     EXPECT_NE(loaded.find("videt-opencv.so"), std::string::npos) << loaded;
     EXPECT_NE(loaded.find("libopencv_videoio"), std::string::npos) << loaded;
 
-    loaded = libraries_loaded(calibrate_args(kSample + "/left0[1-6].jpg", kSample + "/right0[1-6].jpg", dir / "c.json"), dir, r);
+    // 7 pairs: with the first 6 the left lens's fit folds back in the image's corner (refused).
+    loaded = libraries_loaded(calibrate_args(kSample + "/left0[1-7].jpg", kSample + "/right0[1-7].jpg", dir / "c.json"), dir, r);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(loaded.find("libopencv_calib3d"), std::string::npos) << loaded;
 }

@@ -2,7 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
+#include <tuple>
 
 #include "core/json_file.hpp"
 #include "image/atomic_file.hpp"
@@ -93,31 +97,271 @@ bool all_finite(const double* v, std::size_t n) {
     return true;
 }
 
+constexpr double kPi = 3.14159265358979323846;
+
+// A number as the messages show it: 6 significant digits.
+std::string num(double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", x);
+    return text;
+}
+
+double field_of_view_deg(double side_px, double focal_px) { return 2.0 * std::atan(side_px / (2.0 * focal_px)) * 180.0 / kPi; }
+
+Mat3 product(const Mat3& a, const Mat3& b) {
+    Mat3 c{};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            for (int k = 0; k < 3; ++k) c[i * 3 + j] += a[i * 3 + k] * b[k * 3 + j];
+    return c;
+}
+
+Mat3 transposed(const Mat3& a) {
+    Mat3 t{};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) t[i * 3 + j] = a[j * 3 + i];
+    return t;
+}
+
+double determinant(const Mat3& m) {
+    return m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) + m[2] * (m[3] * m[7] - m[4] * m[6]);
+}
+
+double largest_difference(const double* a, const double* b, std::size_t n) {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+    return worst;
+}
+
+using Fail = std::function<void(const std::string& key, const std::string& problem)>;
+
+void check_rotation(const Mat3& r, const std::string& key, const Fail& fail) {
+    const double off = largest_difference(product(transposed(r), r).data(), kIdentity3.data(), 9);
+    if (!(off <= kRotationTolerance))
+        fail(key, "not a rotation: R^T R differs from the identity by " + num(off) + " (at most " + num(kRotationTolerance) + ")");
+    const double det = determinant(r);
+    if (!(std::abs(det - 1.0) <= kRotationTolerance))
+        fail(key, "not a rotation: its determinant is " + num(det) + " (1 within " + num(kRotationTolerance) + ")");
+}
+
+// (x, y) → distorted (x', y') by the rational model with tangential terms (calibration.hpp).
+void distort(const std::array<double, 8>& k, double x, double y, double& xd, double& yd, double& radial) {
+    const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
+    radial = (1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6) / (1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6);
+    xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x);
+    yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y;
+}
+
+// The distortion over the image: along kRays rays from the principal point, in steps of 1/1024 of
+// the distance to the farthest image corner (normalised coordinates), the distorted point must
+// move outward (its distance from the axis strictly growing), keep the map's orientation (the
+// Jacobian's determinant, from the step and a turn of the ray, positive) and stay on its side of
+// the centre, until it leaves the image; where it leaves, the distorted radius over the
+// undistorted one must be within kMaxDistortionScale either way. A ray that is still inside at
+// kMaxDistortionScale times the corner's distance fails too (that lens squeezes more).
+void check_distortion(const CameraModel& cam, int width, int height, const std::string& key, const Fail& fail) {
+    const Mat3& k = cam.camera_matrix;
+    const double fx = k[0], s = k[1], cx = k[2], fy = k[4], cy = k[5];
+    auto to_pixel = [&](double xd, double yd, double& u, double& v) {
+        u = fx * xd + s * yd + cx;
+        v = fy * yd + cy;
+    };
+    auto inside = [&](double u, double v) { return u >= -0.5 && v >= -0.5 && u <= width - 0.5 && v <= height - 0.5; };
+    double corner = 0.0;  // the farthest image corner from the axis, normalised (as if undistorted)
+    for (const double u : {-0.5, width - 0.5})
+        for (const double v : {-0.5, height - 0.5}) {
+            const double yd = (v - cy) / fy, xd = (u - cx - s * yd) / fx;
+            corner = std::max(corner, std::hypot(xd, yd));
+        }
+    constexpr int kRays = 128, kSteps = 1024;
+    constexpr double kTurn = 1e-4;  // rad: the ray's neighbour for the Jacobian
+    const double step = corner / kSteps, limit = kMaxDistortionScale * corner;
+    for (int ray = 0; ray < kRays; ++ray) {
+        const double a = 2.0 * kPi * (ray + 0.5) / kRays;
+        const double dx = std::cos(a), dy = std::sin(a), tx = std::cos(a + kTurn), ty = std::sin(a + kTurn);
+        double px = 0.0, py = 0.0, radius = 0.0, r_in = 0.0;
+        bool left_image = false;
+        for (int i = 1; !left_image; ++i) {
+            const double r = i * step;
+            if (r > limit)
+                fail(key, "the lens squeezes the image: a ray " + num(std::atan(limit) * 180.0 / kPi) +
+                              "° off axis still falls inside it (more than " + num(kMaxDistortionScale) + " times)");
+            double xd, yd, radial, qx, qy, unused;
+            distort(cam.distortion, r * dx, r * dy, xd, yd, radial);
+            distort(cam.distortion, r * tx, r * ty, qx, qy, unused);
+            double u, v;
+            to_pixel(xd, yd, u, v);
+            if (!inside(u, v)) {
+                // Where the ray leaves the image, to 1e-12 of the corner's distance.
+                double lo = r_in, hi = r;
+                for (int it = 0; it < 60 && hi - lo > 1e-12 * corner; ++it) {
+                    const double mid = 0.5 * (lo + hi);
+                    double mx, my, mr;
+                    distort(cam.distortion, mid * dx, mid * dy, mx, my, mr);
+                    to_pixel(mx, my, u, v);
+                    (inside(u, v) ? lo : hi) = mid;
+                }
+                double ex, ey, er;
+                distort(cam.distortion, hi * dx, hi * dy, ex, ey, er);
+                const double scale = std::hypot(ex, ey) / hi;
+                if (!(scale <= kMaxDistortionScale && scale >= 1.0 / kMaxDistortionScale))
+                    fail(key, "the distortion scales the image's border by " + num(scale) + " (at most " +
+                                  num(kMaxDistortionScale) + " either way)");
+                left_image = true;
+                continue;
+            }
+            const double next_radius = std::hypot(xd, yd);
+            const double jacobian = (xd - px) * (qy - yd) - (yd - py) * (qx - xd);  // step x turn
+            if (!(radial > 0.0 && next_radius > radius && jacobian > 0.0 && xd * dx + yd * dy > 0.0))
+                fail(key, "not invertible over the image: the distortion folds back at " + num(std::hypot(u - cx, v - cy)) +
+                              " px from the principal point (" + num(std::atan(r) * 180.0 / kPi) + "° off axis)");
+            px = xd, py = yd, radius = next_radius, r_in = r;
+        }
+    }
+}
+
+// The share of a grid over the rectified view whose rays fall inside the raw image (the map
+// rectify.hpp builds, sampled).
+double rectified_coverage(const CameraModel& cam, const Mat3& rectify, const Mat34& p, int width, int height) {
+    // P's 3 x 3 is [f 0 cx; 0 f cy; 0 0 1] (checked before): its inverse in closed form.
+    const double f = p[0], cx = p[2], cy = p[6];
+    const Mat3 back = transposed(rectify);
+    const Mat3& k = cam.camera_matrix;
+    constexpr int kGrid = 32;
+    int seen = 0;
+    for (int j = 0; j < kGrid; ++j)
+        for (int i = 0; i < kGrid; ++i) {
+            const double u = (i + 0.5) * width / kGrid - 0.5, v = (j + 0.5) * height / kGrid - 0.5;
+            const double rx = (u - cx) / f, ry = (v - cy) / f;
+            const double x = back[0] * rx + back[1] * ry + back[2], y = back[3] * rx + back[4] * ry + back[5],
+                         z = back[6] * rx + back[7] * ry + back[8];
+            if (!(z > 0.0)) continue;
+            double xd, yd, radial;
+            distort(cam.distortion, x / z, y / z, xd, yd, radial);
+            const double su = k[0] * xd + k[1] * yd + k[2], sv = k[4] * yd + k[5];
+            seen += su >= 0.0 && sv >= 0.0 && su <= width - 1.0 && sv <= height - 1.0;
+        }
+    return double(seen) / (kGrid * kGrid);
+}
+
+void check_camera(const CameraModel& cam, int width, int height, const std::string& name, const Fail& fail) {
+    const std::string key = name + ".camera_matrix";
+    const Mat3& k = cam.camera_matrix;
+    if (!(k[0] > 0.0 && k[4] > 0.0)) fail(key, "focal lengths must be positive");
+    if (k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0)
+        fail(key, "not a camera matrix [fx s cx; 0 fy cy; 0 0 1] (its lower rows are [" + num(k[3]) + " " + num(k[4]) + " " +
+                      num(k[5]) + "; " + num(k[6]) + " " + num(k[7]) + " " + num(k[8]) + "])");
+    const double across = field_of_view_deg(width, k[0]), down = field_of_view_deg(height, k[4]);
+    for (const auto& [fov, what, value] : {std::tuple{across, "fx", k[0]}, std::tuple{down, "fy", k[4]}})
+        if (!(fov >= kMinFieldOfViewDeg && fov <= kMaxFieldOfViewDeg))
+            fail(key, std::string(what) + " " + num(value) + " px gives a field of view of " + num(fov) + "° (" +
+                          num(kMinFieldOfViewDeg) + "° to " + num(kMaxFieldOfViewDeg) + "°)");
+    const double aspect = k[4] / k[0];
+    if (!(aspect >= 0.5 && aspect <= 2.0)) fail(key, "pixels' aspect fy/fx " + num(aspect) + " (1/2 to 2)");
+    if (!(std::abs(k[1]) <= 0.1 * k[0])) fail(key, "skew " + num(k[1]) + " px (at most a tenth of fx)");
+    if (!(k[2] >= -0.5 && k[2] <= width - 0.5 && k[5] >= -0.5 && k[5] <= height - 0.5))
+        fail(key, "principal point (" + num(k[2]) + ", " + num(k[5]) + ") px outside the " + std::to_string(width) + "x" +
+                      std::to_string(height) + " image");
+    check_distortion(cam, width, height, name + ".distortion", fail);
+}
+
+// P1 or P2: [f 0 cx t; 0 f cy 0; 0 0 1 0] with t = 0 for P1.
+void check_projection(const Mat34& p, int width, int height, const std::string& key, const Fail& fail) {
+    const double f = p[0];
+    if (!(f > 0.0) || !(p[5] > 0.0)) fail(key, "focal length must be positive");
+    const double tolerance = 1e-9 * f;
+    if (std::abs(p[5] - f) > tolerance || std::abs(p[1]) > tolerance || std::abs(p[4]) > tolerance ||
+        std::abs(p[8]) > 1e-9 || std::abs(p[9]) > 1e-9 || std::abs(p[10] - 1.0) > 1e-9 || std::abs(p[11]) > 1e-9)
+        fail(key, "not a rectified camera [f 0 cx Tx*f; 0 f cy 0; 0 0 1 0]");
+    const double fov = field_of_view_deg(width, f);
+    if (!(fov >= kMinFieldOfViewDeg && fov <= kMaxFieldOfViewDeg))
+        fail(key, "focal length " + num(f) + " px gives a field of view of " + num(fov) + "° (" + num(kMinFieldOfViewDeg) +
+                      "° to " + num(kMaxFieldOfViewDeg) + "°)");
+    // A rectified principal point may leave the image (a wide --alpha, turned cameras), but by
+    // no more than half its size.
+    if (!(p[2] >= -0.5 * width && p[2] <= 1.5 * width && p[6] >= -0.5 * height && p[6] <= 1.5 * height))
+        fail(key, "principal point (" + num(p[2]) + ", " + num(p[6]) + ") px more than half the image outside it");
+}
+
 }  // namespace
 
+double StereoCalibration::depth_at_disparity_mm(double d_px) const {
+    const double d = d_px - disparity_offset_px();
+    return d > 0.0 ? focal_baseline_px_mm() / d : INFINITY;
+}
+
+long long StereoCalibration::max_disparity_for_depth(double nearest_mm, const std::string& option) const {
+    if (!(nearest_mm > 0.0) || !std::isfinite(nearest_mm))
+        throw Error(option + ": must be a positive depth in mm (got " + num(nearest_mm) + ")");
+    const double levels = std::ceil(disparity_at_depth_px(nearest_mm)) + 1.0;
+    return levels > 1e9 ? 1000000000LL : static_cast<long long>(std::max(levels, 1.0));
+}
+
 void StereoCalibration::validate(const std::string& what) const {
-    auto fail = [&](const std::string& key, const std::string& problem) { throw Error(what + ": " + key + ": " + problem); };
+    const Fail fail = [&](const std::string& key, const std::string& problem) { throw Error(what + ": " + key + ": " + problem); };
     if (image_width < 2 || image_height < 2 || image_width > kMaxCalibrationSide || image_height > kMaxCalibrationSide)
         fail("image_width", "an image size of " + std::to_string(image_width) + "x" + std::to_string(image_height) + " px");
     if (std::int64_t{image_width} * image_height > stereo::kMaxStereoPixels)  // the maps it would need: 16 bytes a pixel
         fail("image_width", std::to_string(image_width) + "x" + std::to_string(image_height) +
                                 " px is more than the stereo matcher takes (" + std::to_string(stereo::kMaxStereoPixels) +
                                 " pixels a view)");
+    const int w = image_width, h = image_height;
     const std::pair<const char*, const CameraModel*> cams[] = {{"left", &left}, {"right", &right}};
     for (const auto& [name, cam] : cams) {
         if (!all_finite(cam->camera_matrix.data(), 9) || !all_finite(cam->distortion.data(), 8))
             fail(name, "not a finite number");
-        if (!(cam->camera_matrix[0] > 0.0 && cam->camera_matrix[4] > 0.0))
-            fail(std::string(name) + ".camera_matrix", "focal lengths must be positive");
+        check_camera(*cam, w, h, name, fail);
     }
     if (!all_finite(rotation.data(), 9) || !all_finite(translation_mm.data(), 3) || !all_finite(rectify_left.data(), 9) ||
         !all_finite(rectify_right.data(), 9) || !all_finite(projection_left.data(), 12) ||
         !all_finite(projection_right.data(), 12) || !all_finite(disparity_to_depth.data(), 16))
         fail("rectification", "not a finite number");
-    if (!(focal_px() > 0.0) || !(projection_left[5] > 0.0)) fail("rectification.P1", "focal length must be positive");
-    if (!(projection_right[0] > 0.0)) fail("rectification.P2", "focal length must be positive");
-    if (!(baseline_mm() > 0.0)) fail("rectification.P2", "the right camera must be to the right of the left one (P2[0][3] < 0)");
+    check_rotation(rotation, "R", fail);
+    const double t = std::hypot(translation_mm[0], translation_mm[1], translation_mm[2]);
+    if (!(t >= kMinBaselineMm && t <= kMaxBaselineMm))
+        fail("T", "|T| " + num(t) + " mm is not a baseline (" + num(kMinBaselineMm) + " mm to " + num(kMaxBaselineMm) +
+                      " mm; lengths are in mm: is --square-mm?)");
+    check_rotation(rectify_left, "rectification.R1", fail);
+    check_rotation(rectify_right, "rectification.R2", fail);
+    const double pose = largest_difference(product(rectify_right, rotation).data(), rectify_left.data(), 9);
+    if (!(pose <= kPoseTolerance))
+        fail("rectification.R2", "R2 R differs from R1 by " + num(pose) + " (at most " + num(kPoseTolerance) +
+                                     "): the rectification is not of this R");
+    check_projection(projection_left, w, h, "rectification.P1", fail);
+    check_projection(projection_right, w, h, "rectification.P2", fail);
+    if (std::abs(projection_left[3]) > 1e-9 * focal_px()) fail("rectification.P1", "P1[0][3] must be 0 (the left camera at the origin)");
     if (projection_right[7] != 0.0) fail("rectification.P2", "vertical rectification (cameras one above the other) is not supported");
+    if (std::abs(projection_right[0] - focal_px()) > 1e-9 * focal_px() ||
+        std::abs(projection_right[6] - projection_left[6]) > 1e-6 * focal_px())
+        fail("rectification.P2", "its focal length or cy differs from P1's: the rectified rows do not correspond");
+    if (!(baseline_mm() > 0.0)) fail("rectification.P2", "the right camera must be to the right of the left one (P2[0][3] < 0)");
+    if (!(std::abs(baseline_mm() - t) <= 1e-3 * t))
+        fail("rectification.P2", "its baseline " + num(baseline_mm()) + " mm is not |T| = " + num(t) + " mm");
+    Mat3 rt{};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) rt[i] += rectify_right[i * 3 + j] * translation_mm[j];
+    const double off_axis = std::hypot(rt[1], rt[2]) / t;
+    if (!(rt[0] < 0.0 && off_axis <= kPoseTolerance))
+        fail("rectification.R2", "R2 T (" + num(rt[0]) + ", " + num(rt[1]) + ", " + num(rt[2]) +
+                                     ") mm is not along the rectified -x axis: the rectification is not of this T");
+    // Q as OpenCV's stereoRectify makes it from P1 and P2 (Tx = P2[0][3] / f = -B).
+    const double f = focal_px(), tx = -baseline_mm();
+    const Mat4 q = {1, 0, 0, -projection_left[2], 0, 1, 0, -projection_left[6], 0, 0, 0, f,
+                    0, 0, -1.0 / tx, (projection_left[2] - projection_right[2]) / tx};
+    for (int i = 0; i < 16; ++i) {
+        const double scale = i >= 12 ? 1.0 / baseline_mm() : std::max(1.0, f);
+        if (!(std::abs(disparity_to_depth[i] - q[i]) <= 1e-6 * std::max(scale, std::abs(q[i]))))
+            fail("rectification.Q", "Q[" + std::to_string(i / 4) + "][" + std::to_string(i % 4) + "] is " +
+                                        num(disparity_to_depth[i]) + ", not " + num(q[i]) + " as P1 and P2 give");
+    }
+    const std::tuple<const char*, const CameraModel*, const Mat3*, const Mat34*> views[] = {
+        {"rectification.R1", &left, &rectify_left, &projection_left}, {"rectification.R2", &right, &rectify_right, &projection_right}};
+    for (const auto& [key, cam, rectify, projection] : views) {
+        const double share = rectified_coverage(*cam, *rectify, *projection, w, h);
+        if (!(share >= kMinRectifiedCoverage))
+            fail(key, "the rectified view sees the raw image in " + num(100.0 * share) + "% of its area (at least " +
+                          num(100.0 * kMinRectifiedCoverage) + "%)");
+    }
 }
 
 StereoCalibration read_calibration(const std::string& path) {

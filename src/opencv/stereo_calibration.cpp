@@ -240,7 +240,14 @@ CalibrationRun calibrate_stereo(const std::vector<std::string>& left_files, cons
     const FoundViews found = find_boards(left_files, right_files, options.board, c);
     if (c.views.size() < static_cast<std::size_t>(options.min_views)) too_few_views(c, left_files.size(), options);
     calibrate_pair(found, options, c);
-    c.validate("calibration");
+    try {
+        c.validate("calibration");
+    } catch (const Error& e) {
+        // A lens model that folds inside the image is the fit extrapolated where no corner was.
+        const std::string what = e.what();
+        if (what.find(".distortion: ") == std::string::npos) throw;
+        throw Error(what + "; the views leave the distortion there guessed: add views with the board near the image's edges and corners");
+    }
     run.quality = judge(found, c);
     const ObjectPoints object = board_points(options.board, found.left.size());
     run.quality.rms_left_alone_px = rms_alone(object, found.left, found.size);

@@ -50,6 +50,7 @@ struct Band {
     std::vector<std::int16_t> median_scratch;
     double match_ms = 0, validate_ms = 0, subpixel_ms = 0, median_ms = 0, fill_ms = 0, smooth_ms = 0;
     double rows_per_ms = 0;  // matching speed, smoothed over frames (0: not measured yet)
+    std::int64_t matched = 0, at_last = 0;  // StereoResult's counts over the band's rows, last call
 };
 
 struct StereoMatcher::Impl {
@@ -104,6 +105,7 @@ struct StereoMatcher::Impl {
 
     void match_band(Band& band, StereoResult& result) {
         band.match_ms = band.validate_ms = band.subpixel_ms = 0;
+        band.matched = band.at_last = 0;
         const StereoParams& p = params;
         WinnerRow winners;
         winners.left_d = band.left_d.data();
@@ -142,8 +144,22 @@ struct StereoMatcher::Impl {
             band.validate_ms += elapsed_ms();
 
             write_semi_dense_row(band, reason, semi.row(y), result.semi_dense.row(y));
+            count_matched(semi.row(y), band);
             band.subpixel_ms += elapsed_ms();
         }
+    }
+
+    // The row's matched pixels, and those above max_disparity − 0.5 px (in quarters: a winner at
+    // max_disparity − 1 refines to at most 4·max − 2, one at max stays at 4·max).
+    void count_matched(const std::int16_t* q, Band& band) const {
+        const int last = 4 * params.max_disparity - 2;
+        std::int64_t matched = 0, at_last = 0;
+        for (int x = 0; x < width; ++x) {
+            matched += q[x] != kInvalidDisparity;
+            at_last += q[x] > last;
+        }
+        band.matched += matched;
+        band.at_last += at_last;
     }
 
     // Quarter-pixel disparities of the accepted pixels (integer winner + sub-pixel offset),
@@ -188,6 +204,11 @@ struct StereoMatcher::Impl {
         stage(Stage::match) = slowest_band_ms(&Band::match_ms);
         stage(Stage::validate) = slowest_band_ms(&Band::validate_ms);
         stage(Stage::subpixel) = slowest_band_ms(&Band::subpixel_ms);
+        result.matched_pixels = result.at_last_disparity_pixels = 0;
+        for (const Band& band : bands) {
+            result.matched_pixels += band.matched;
+            result.at_last_disparity_pixels += band.at_last;
+        }
 
         // Regularisation in two passes over the bands: median and fill of each band's rows, then
         // (after the rows no band could fill are taken from their neighbours) both smoothing

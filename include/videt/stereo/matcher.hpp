@@ -24,7 +24,19 @@ struct StereoResult {
     ImageF32 semi_dense;      // after validation and sub-pixel, px; +inf where rejected
     ImageU8 rejection;        // Rejection per pixel of semi_dense
     std::array<double, static_cast<int>(Stage::count)> stage_ms{};  // time of each stage, last call
+    // Pixels of semi_dense matched (finite), and of them those at the range's last disparity:
+    // above max_disparity − 0.5 px, i.e. whose best match was the last level searched, where a
+    // scene nearer than the range reaches piles up (more than kSaturatedShare of them: the range
+    // is too short).
+    std::int64_t matched_pixels = 0, at_last_disparity_pixels = 0;
+    double at_last_disparity_share() const {
+        return matched_pixels ? static_cast<double>(at_last_disparity_pixels) / static_cast<double>(matched_pixels) : 0.0;
+    }
 };
+
+// The share of matched pixels at the range's last disparity above which `videt stereo` and
+// `videt run` warn that the search range ends before the nearest of the scene.
+inline constexpr double kSaturatedShare = 0.01;
 
 class StereoMatcher {
 public:
