@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <iterator>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -18,6 +19,7 @@
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
 #include "videt/opencv/stereo_calibration.hpp"
+#include "videt/stereo/params.hpp"
 
 namespace videt::cli {
 namespace {
@@ -54,6 +56,39 @@ calibration::Board parse_board(const std::string& text, double square_mm) {
 
 std::string base_name(const std::string& path) { return path.substr(path.find_last_of('/') + 1); }
 
+// The nearest depths the report gives the disparity of (mm), and the matcher's default range.
+constexpr double kReportedDepthsMm[] = {300.0, 500.0, 1000.0};
+constexpr int kDefaultMaxDisparity = stereo::StereoParams{}.max_disparity;
+
+// The largest max_disparity the matcher takes on views of this width (StereoParams::validate).
+int widest_search(const calibration::StereoCalibration& c) { return std::min(c.image_width - 1, 4000); }
+
+// "300 mm: 142.1 px, --max-disparity 144" for each reported depth, and how near the default reaches.
+void print_disparity_range(const calibration::StereoCalibration& c) {
+    std::printf("  disparity of the nearest depth (--nearest-mm Z sets --max-disparity):");
+    for (std::size_t i = 0; i < std::size(kReportedDepthsMm); ++i) {
+        const double z = kReportedDepthsMm[i];
+        const long long levels = c.max_disparity_for_depth(z, "depth");
+        std::printf("%s %g mm %.1f px (", i ? "," : "", z, c.disparity_at_depth_px(z));
+        if (levels <= widest_search(c)) std::printf("--max-disparity %lld)", levels);
+        else std::printf("beyond the %d px the matcher searches)", widest_search(c));
+    }
+    std::printf("\n  the default --max-disparity %d reaches down to %.0f mm\n", kDefaultMaxDisparity,
+                c.depth_at_disparity_mm(kDefaultMaxDisparity));
+}
+
+nlohmann::json disparity_range_json(const calibration::StereoCalibration& c) {
+    nlohmann::json range = nlohmann::json::array();
+    for (const double z : kReportedDepthsMm) {
+        const long long levels = c.max_disparity_for_depth(z, "depth");
+        range.push_back({{"nearest_mm", z},
+                         {"disparity_px", c.disparity_at_depth_px(z)},
+                         {"max_disparity", levels},
+                         {"searchable", levels <= widest_search(c)}});
+    }
+    return range;
+}
+
 void print_report(const opencv::CalibrationRun& run, std::size_t pairs) {
     const calibration::StereoCalibration& c = run.calibration;
     std::printf("videt calibrate: %zu of %zu pairs used (%dx%d board, %g mm squares), %dx%d px\n", c.views.size(), pairs,
@@ -69,7 +104,9 @@ void print_report(const opencv::CalibrationRun& run, std::size_t pairs) {
     for (std::size_t i = 0; i < worst.size() && i < 3; ++i)
         std::printf("%s %s|%s %.3f px", i ? "," : "", base_name(worst[i].left).c_str(), base_name(worst[i].right).c_str(),
                     worst[i].error_px);
-    std::printf("\n  board coverage: %.0f%% of the left image, %.0f%% of the right (8x6 cells)\n",
+    std::printf("\n");
+    print_disparity_range(c);
+    std::printf("  board coverage: %.0f%% of the left image, %.0f%% of the right (8x6 cells)\n",
                 100 * run.quality.coverage_left, 100 * run.quality.coverage_right);
     for (const calibration::RejectedView& r : c.rejected)
         std::printf("  rejected: %s|%s: %s\n", base_name(r.left).c_str(), base_name(r.right).c_str(), r.reason.c_str());
@@ -91,6 +128,8 @@ nlohmann::json summary_json(const opencv::CalibrationRun& run, const CalibrateOp
             {"baseline_mm", c.baseline_mm()},
             {"focal_baseline_px_mm", c.focal_baseline_px_mm()},
             {"rectified_row_offset_px", c.rectified_row_offset_px},
+            {"disparity_range", disparity_range_json(c)},
+            {"default_max_disparity_reaches_mm", c.depth_at_disparity_mm(kDefaultMaxDisparity)},
             {"coverage_left", run.quality.coverage_left},
             {"coverage_right", run.quality.coverage_right},
             {"warnings", run.quality.warnings},

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 
@@ -15,6 +16,7 @@
 #include "commands.hpp"
 #include "serve.hpp"
 #include "image/output_set.hpp"
+#include "stereo_options.hpp"
 #include "stop_signals.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/device/serial_wire_device.hpp"
@@ -45,6 +47,8 @@ struct RunOptions {
     std::uint32_t seed = 1;
     int stereo_threads = 1;
     int max_disparity = 63;  // inclusive, as StereoParams::max_disparity
+    double nearest_mm = 0.0;           // with --calibration: sets max_disparity (0: not given)
+    bool max_disparity_given = false;  // --max-disparity on the command line
     std::string path = "row:0.42";
     std::string synthetic_size = "640x480";
     bool no_pin = false;
@@ -125,18 +129,25 @@ void declare_files(const RunOptions& o, OutputSet& files) {
 }
 
 int run(const RunOptions& o) {
+    check_nearest_option(o.nearest_mm, o.calibration, o.max_disparity_given);
     OutputSet files;
     declare_files(o, files);
+    // The calibration, read once: the range --nearest-mm gives, then the source's rectification.
+    std::optional<calibration::StereoCalibration> calib;
+    if (!o.calibration.empty()) calib = calibration::read_calibration(o.calibration);
+    int max_disparity = o.max_disparity;
+    if (o.nearest_mm != 0.0)
+        max_disparity = max_disparity_for_nearest(*calib, o.nearest_mm, stereo::StereoParams{}, calib->image_width);
     pipeline::SourceOptions so;
     so.frame_rate_hz = o.fps;
     so.loop = o.loop;
     so.seed = o.seed;
-    so.max_disparity = o.max_disparity;
+    so.max_disparity = max_disparity;
     std::tie(so.width, so.height) = parse_image_size(o.synthetic_size, "--synthetic-size");
     pipeline::PipelineOptions po;
     po.clock = o.simulated ? pipeline::ClockMode::simulated : pipeline::ClockMode::real_time;
     po.seconds = o.seconds;
-    po.stereo.max_disparity = o.max_disparity;
+    po.stereo.max_disparity = max_disparity;
     po.stereo_threads = o.stereo_threads;
     // A device on a serial line: its driver, and its configuration from the handshake.
     std::unique_ptr<haptics::SerialWireDevice> serial;
@@ -166,8 +177,7 @@ int run(const RunOptions& o) {
     po.haptic_spin_s = o.spin_us * 1e-6;
     po.status = !o.simulated && ::isatty(2) ? stderr : nullptr;
     std::unique_ptr<pipeline::StereoSource> source = pipeline::open_source(o.source, so);
-    if (!o.calibration.empty())
-        source = pipeline::rectified_source(std::move(source), calibration::read_calibration(o.calibration), o.calibration);
+    if (calib) source = pipeline::rectified_source(std::move(source), *calib, o.calibration);
     ServedViewer viewer(o.serve, "run");
     viewer.attach(po);
 
@@ -182,6 +192,12 @@ int run(const RunOptions& o) {
         std::printf("%s\n", m.to_json().c_str());
     else
         print_summary(m);
+    if (m.saturated_frames > 0)  // once, over the run
+        warn_saturated("videt run",
+                       m.matched_pixels ? static_cast<double>(m.at_last_disparity_pixels) / static_cast<double>(m.matched_pixels) : 0.0,
+                       max_disparity, calib ? &*calib : nullptr,
+                       " (over the run; in " + std::to_string(m.saturated_frames) + " of " + std::to_string(m.frames) +
+                           " frames more than 1%)");
     if (m.end_reason == "error") {
         std::fprintf(stderr, "videt: error: %s (stopped after %lld frames%s)\n", m.error.c_str(),
                      static_cast<long long>(m.frames), o.record_dir.empty() ? "" : "; the recording is complete up to there");
@@ -235,6 +251,7 @@ void add_run_command(CLI::App& app, Action& action) {
     cmd->add_option("--stereo-threads", o->stereo_threads, "VSA threads (1 leaves a core to the haptic loop)")
         ->capture_default_str();
     cmd->add_option("--max-disparity", o->max_disparity, "Largest disparity searched, px")->capture_default_str();
+    add_nearest_option(*cmd, o->nearest_mm);
     cmd->add_option("--synthetic-size", o->synthetic_size, "Size of the synthetic scene, WIDTHxHEIGHT")
         ->capture_default_str();
     cmd->add_option("--path", o->path, "The virtual user's path: row:F, raster, line:X0,Y0,X1,Y1 (mm) or a file")
@@ -245,7 +262,10 @@ void add_run_command(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_flag("--no-realtime-priority", o->no_realtime_priority, "Do not ask for SCHED_FIFO");
     add_serve_options(cmd, o->serve);
-    cmd->callback([o, &action] { action = [o] { return run(*o); }; });
+    cmd->callback([o, cmd, &action] {
+        o->max_disparity_given = cmd->count("--max-disparity") > 0;
+        action = [o] { return run(*o); };
+    });
 }
 
 }  // namespace videt::cli

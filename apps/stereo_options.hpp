@@ -83,12 +83,11 @@ inline int max_disparity_for_nearest(const calibration::StereoCalibration& c, do
     return static_cast<int>(levels);
 }
 
-// One warning line on stderr when more than kSaturatedShare of the matched pixels sit at the
-// range's last disparity (stereo::StereoResult): the scene comes nearer than the range reaches,
-// and what lies nearer is matched at the wrong disparity (too far). `counted` says over what.
-inline void warn_if_saturated(const char* command, double share, int max_disparity,
-                              const calibration::StereoCalibration* c, const std::string& counted = "") {
-    if (!(share > stereo::kSaturatedShare)) return;
+// The warning line (stderr) for a search range that ends before the scene's nearest: `share` of
+// the matched pixels at its last disparity (stereo::StereoResult), what lies nearer matched at
+// the wrong disparity (too far). `counted` says over what, when not one pair.
+inline void warn_saturated(const char* command, double share, int max_disparity, const calibration::StereoCalibration* c,
+                           const std::string& counted = "") {
     char reach[96] = "";
     if (c) std::snprintf(reach, sizeof reach, " (%.0f mm with the calibration)", c->depth_at_disparity_mm(max_disparity));
     std::fprintf(stderr,

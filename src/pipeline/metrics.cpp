@@ -85,6 +85,9 @@ std::string PipelineMetrics::to_json(int indent) const {
         {"tension_limits_n", {tension_limit_min_n, tension_limit_max_n}},
         {"trace_rows", trace_rows},
         {"trace_rows_dropped", trace_rows_dropped},
+        {"matched_pixels", matched_pixels},
+        {"at_last_disparity_pixels", at_last_disparity_pixels},
+        {"saturated_frames", saturated_frames},
         {"frames_scored", frames_scored},
         {"bad_1px_share_mean", bad_1px_share_mean},
     };

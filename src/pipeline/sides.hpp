@@ -63,6 +63,7 @@ private:
     LiveView* view_;
     int max_disparity_px_;
     std::int64_t frames_ = 0, reliefs_unused_ = 0, scored_ = 0;
+    std::int64_t matched_pixels_ = 0, at_last_disparity_pixels_ = 0, saturated_frames_ = 0;
     std::vector<double> stereo_ms_;
     double relief_ms_sum_ = 0.0, relief_ms_max_ = 0.0, bad_sum_ = 0.0;
     double after_relief_ms_sum_ = 0.0, after_relief_ms_max_ = 0.0;

@@ -91,6 +91,9 @@ void VideoSide::process(const FrameSlot& f) {
     if (stereo_ms_.size() < stereo_ms_.capacity()) stereo_ms_.push_back(stereo_ms);
     relief_ms_sum_ += relief_ms;
     relief_ms_max_ = std::max(relief_ms_max_, relief_ms);
+    matched_pixels_ += result_.matched_pixels;
+    at_last_disparity_pixels_ += result_.at_last_disparity_pixels;
+    saturated_frames_ += result_.at_last_disparity_share() > stereo::kSaturatedShare;
     const double bad = bad_share(result_.disparity, f.frame.ground_truth_px);
     if (std::isfinite(bad)) {
         bad_sum_ += bad;
@@ -125,6 +128,9 @@ void VideoSide::fill(PipelineMetrics& m) const {
     m.relief_ms_max = relief_ms_max_;
     m.after_relief_ms_mean = frames_ ? after_relief_ms_sum_ / frames_ : 0.0;
     m.after_relief_ms_max = after_relief_ms_max_;
+    m.matched_pixels = matched_pixels_;
+    m.at_last_disparity_pixels = at_last_disparity_pixels_;
+    m.saturated_frames = saturated_frames_;
     m.frames_scored = scored_;
     m.bad_1px_share_mean = scored_ ? bad_sum_ / scored_ : 0.0;
 }

@@ -100,6 +100,11 @@ struct PipelineMetrics {
     std::int64_t trace_rows = 0;
     std::int64_t trace_rows_dropped = 0;  // real time: rows the writer could not keep up with
 
+    // The search range's end (stereo::StereoResult): matched pixels of the semi-dense maps, those
+    // at the range's last disparity, summed over the frames, and the frames where more than
+    // stereo::kSaturatedShare of the matched pixels were (the scene nearer than the range reaches).
+    std::int64_t matched_pixels = 0, at_last_disparity_pixels = 0, saturated_frames = 0;
+
     // Ground truth (synthetic sources): bad > 1 px of the dense map, mean over the frames scored.
     std::int64_t frames_scored = 0;
     double bad_1px_share_mean = 0.0;
