@@ -99,10 +99,10 @@ bool all_finite(const double* v, std::size_t n) {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A number as the messages show it: 6 significant digits.
+// A number as the messages show it: 4 significant digits.
 std::string num(double x) {
     char text[32];
-    std::snprintf(text, sizeof text, "%.6g", x);
+    std::snprintf(text, sizeof text, "%.4g", x);
     return text;
 }
 
@@ -152,7 +152,7 @@ void distort(const std::array<double, 8>& k, double x, double y, double& xd, dou
     yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y;
 }
 
-// The distortion over the image: along kRays rays from the principal point, in steps of 1/1024 of
+// The distortion over the image: along kRays rays from the principal point, in steps of 1/512 of
 // the distance to the farthest image corner (normalised coordinates), the distorted point must
 // move outward (its distance from the axis strictly growing), keep the map's orientation (the
 // Jacobian's determinant, from the step and a turn of the ray, positive) and stay on its side of
@@ -173,7 +173,7 @@ void check_distortion(const CameraModel& cam, int width, int height, const std::
             const double yd = (v - cy) / fy, xd = (u - cx - s * yd) / fx;
             corner = std::max(corner, std::hypot(xd, yd));
         }
-    constexpr int kRays = 128, kSteps = 1024;
+    constexpr int kRays = 128, kSteps = 512;
     constexpr double kTurn = 1e-4;  // rad: the ray's neighbour for the Jacobian
     const double step = corner / kSteps, limit = kMaxDistortionScale * corner;
     for (int ray = 0; ray < kRays; ++ray) {
@@ -191,18 +191,23 @@ void check_distortion(const CameraModel& cam, int width, int height, const std::
             distort(cam.distortion, r * tx, r * ty, qx, qy, unused);
             double u, v;
             to_pixel(xd, yd, u, v);
-            if (!inside(u, v)) {
-                // Where the ray leaves the image, to 1e-12 of the corner's distance.
+            if (!(inside(u, v) && radial > 0.0)) {
+                // Where the ray leaves the image or turns over (the radial factor through 0), to
+                // 1e-12 of the corner's distance: leaving the image is the end of the check.
                 double lo = r_in, hi = r;
                 for (int it = 0; it < 60 && hi - lo > 1e-12 * corner; ++it) {
                     const double mid = 0.5 * (lo + hi);
                     double mx, my, mr;
                     distort(cam.distortion, mid * dx, mid * dy, mx, my, mr);
                     to_pixel(mx, my, u, v);
-                    (inside(u, v) ? lo : hi) = mid;
+                    (inside(u, v) && mr > 0.0 ? lo : hi) = mid;
                 }
                 double ex, ey, er;
                 distort(cam.distortion, hi * dx, hi * dy, ex, ey, er);
+                to_pixel(ex, ey, u, v);
+                if (!(er > 0.0))
+                    fail(key, "not invertible over the image: the distortion turns rays over through the centre at " +
+                                  num(std::atan(hi) * 180.0 / kPi) + "° off axis, inside the image");
                 const double scale = std::hypot(ex, ey) / hi;
                 if (!(scale <= kMaxDistortionScale && scale >= 1.0 / kMaxDistortionScale))
                     fail(key, "the distortion scales the image's border by " + num(scale) + " (at most " +
@@ -210,9 +215,9 @@ void check_distortion(const CameraModel& cam, int width, int height, const std::
                 left_image = true;
                 continue;
             }
-            const double next_radius = std::hypot(xd, yd);
+            const double next_radius = std::sqrt(xd * xd + yd * yd);  // inside the image: bounded
             const double jacobian = (xd - px) * (qy - yd) - (yd - py) * (qx - xd);  // step x turn
-            if (!(radial > 0.0 && next_radius > radius && jacobian > 0.0 && xd * dx + yd * dy > 0.0))
+            if (!(next_radius > radius && jacobian > 0.0 && xd * dx + yd * dy > 0.0))
                 fail(key, "not invertible over the image: the distortion folds back at " + num(std::hypot(u - cx, v - cy)) +
                               " px from the principal point (" + num(std::atan(r) * 180.0 / kPi) + "° off axis)");
             px = xd, py = yd, radius = next_radius, r_in = r;
@@ -319,8 +324,8 @@ void StereoCalibration::validate(const std::string& what) const {
     check_rotation(rotation, "R", fail);
     const double t = std::hypot(translation_mm[0], translation_mm[1], translation_mm[2]);
     if (!(t >= kMinBaselineMm && t <= kMaxBaselineMm))
-        fail("T", "|T| " + num(t) + " mm is not a baseline (" + num(kMinBaselineMm) + " mm to " + num(kMaxBaselineMm) +
-                      " mm; lengths are in mm: is --square-mm?)");
+        fail("T", "|T| " + num(t) + " mm is not a baseline: " + num(kMinBaselineMm) + " mm to " + num(kMaxBaselineMm / 1000) +
+                      " m (lengths are in mm: was --square-mm?)");
     check_rotation(rectify_left, "rectification.R1", fail);
     check_rotation(rectify_right, "rectification.R2", fail);
     const double pose = largest_difference(product(rectify_right, rotation).data(), rectify_left.data(), 9);
