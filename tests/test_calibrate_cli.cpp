@@ -4,12 +4,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -99,6 +104,17 @@ TEST(CalibrateCli, OpenCvsSampleFindsEveryPairWithItsRmsAndRectifiedRowsAgreeWit
     EXPECT_LT(j["rms_right_alone_px"].get<double>(), 1.0);
     EXPECT_GT(j["focal_px"].get<double>(), 300.0);
     EXPECT_NEAR(j["baseline_mm"].get<double>(), 3.34 * 25, 0.05 * 25);  // 3.34 squares
+    // The disparity of the nearest depths and the --max-disparity each needs: ⌈f·B / Z⌉ + 1.
+    const double fb = j["focal_baseline_px_mm"].get<double>();
+    ASSERT_EQ(j["disparity_range"].size(), 3u);
+    for (const nlohmann::json& range : j["disparity_range"]) {
+        const double z = range["nearest_mm"].get<double>();
+        EXPECT_NEAR(range["disparity_px"].get<double>(), fb / z, 1e-9 * fb / z) << z;
+        EXPECT_EQ(range["max_disparity"].get<int>(), static_cast<int>(std::ceil(fb / z)) + 1) << z;
+        EXPECT_TRUE(range["searchable"].get<bool>()) << z;
+    }
+    EXPECT_EQ(j["disparity_range"][0]["nearest_mm"], 300.0);
+    EXPECT_NEAR(j["default_max_disparity_reaches_mm"].get<double>(), fb / 63, 1e-6);
     EXPECT_EQ(read_image8((dir / "coverage.png").string()).width(), 2 * 640);
     const nlohmann::json file = nlohmann::json::parse(read_text(dir / "calib.json"));
     for (const char* key : {"image_width", "left", "right", "R", "T", "rectification", "focal_px", "baseline_mm", "rms_px",
@@ -172,6 +188,26 @@ TEST(CalibrateCli, ABadCalibrationFileIsNamedByStereoRectifyAndRun) {
     nonfinite.replace(nonfinite.find("\"baseline_mm\""), 0, "\"x\": 0, ");
     nonfinite.replace(nonfinite.find("\"T\": [") + 6, 0, "1e999, ");
     write_text(dir / "nonfinite.json", nonfinite);
+    // Issue 29's useless rectifications (they ran with exit 0 and wrote outputs), from the
+    // sample's own file with one value changed.
+    const nlohmann::json good = nlohmann::json::parse(read_text(calib));
+    auto variant = [&](const std::string& name, const std::function<void(nlohmann::json&)>& change) {
+        nlohmann::json j = good;
+        change(j);
+        write_text(dir / name, j.dump(2));
+        return (dir / name).string();
+    };
+    const nlohmann::json zero3 = nlohmann::json::array({{0, 0, 0}, {0, 0, 0}, {0, 0, 0}});
+    const std::string r1_zero = variant("r1-zero.json", [&](nlohmann::json& j) { j["rectification"]["R1"] = zero3; });
+    const std::string q_zero = variant("q-zero.json", [&](nlohmann::json& j) {
+        j["rectification"]["Q"] = nlohmann::json::array({{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}});
+    });
+    const std::string t_zero = variant("t-zero.json", [&](nlohmann::json& j) { j["T"] = nlohmann::json::array({0, 0, 0}); });
+    const std::string k1_huge = variant("k1-huge.json", [&](nlohmann::json& j) { j["left"]["distortion"][0] = 1e300; });
+    const std::string f_huge = variant("f-huge.json", [&](nlohmann::json& j) {
+        j["right"]["camera_matrix"][0][0] = 1e300;
+        j["right"]["camera_matrix"][1][1] = 1e300;
+    });
     const fs::path d = dir / "d.pfm", z = dir / "z.pfm", a = dir / "a.png", b = dir / "b.png";
     const std::string pair = (dir / "l.png").string() + " " + (dir / "r.png").string();
     const struct {
@@ -181,6 +217,11 @@ TEST(CalibrateCli, ABadCalibrationFileIsNamedByStereoRectifyAndRun) {
         {pair, (dir / "nonfinite.json").string(), "nonfinite.json: T[0]: number overflow"},
         {pair, (dir / "missing.json").string(), "missing.json"},
         {tsukuba, calib, "calib.json: a calibration for 640x480 images, not 384x288"},
+        {pair, r1_zero, "r1-zero.json: rectification.R1: not a rotation"},
+        {pair, q_zero, "q-zero.json: rectification.Q: Q[0][0] is 0, not 1"},
+        {pair, t_zero, "t-zero.json: T: |T| 0 mm is not a baseline"},
+        {pair, k1_huge, "k1-huge.json: left.distortion: the distortion scales the image's border by"},
+        {pair, f_huge, "f-huge.json: right.camera_matrix: fx 1e+300 px gives a field of view of"},
     };
     for (const auto& c : cases) {
         SCOPED_TRACE(c.needle);
@@ -196,6 +237,13 @@ TEST(CalibrateCli, ABadCalibrationFileIsNamedByStereoRectifyAndRun) {
                                (dir / "tr_%d.png").string() + " --calibration " + calib + " --record " + (dir / "rec").string(),
                            dir),
                    {"calib.json: a calibration for 640x480 images, not 384x288"}, {dir / "rec"});
+    fs::copy_file(dir / "l.png", dir / "l_0.png");
+    fs::copy_file(dir / "r.png", dir / "r_0.png");
+    for (const std::string& bad : {r1_zero, q_zero, k1_huge})
+        expect_refused(run_cli("run --simulated --seconds 1 --source pairs:" + (dir / "l_%d.png").string() + "," +
+                                   (dir / "r_%d.png").string() + " --calibration " + bad + " --record " + (dir / "rec").string(),
+                               dir),
+                       {bad + ": "}, {dir / "rec"});
     expect_refused(run_cli("stereo " + pair + " -o " + d.string() + " --depth " + z.string(), dir), {"--depth: needs --calibration"}, {d, z});
 }
 
@@ -226,6 +274,156 @@ TEST(CalibrateCli, StereoWithACalibrationMatchesTheRectifiedPairAndWritesMetricD
         ASSERT_NEAR(depth.data()[i], fb / dd, 1e-4 * fb / dd) << i;
     }
     EXPECT_GT(finite, depth.size() / 2);
+}
+
+namespace {
+
+// Median over the board's corners (found in the rectified left view) of the depth map's value
+// over the corner's true depth, from solvePnP with the rectified camera and 25 mm squares.
+double board_depth_ratio(const fs::path& rectified_left, const nlohmann::json& calib, const ImageF32& depth) {
+    const std::vector<cv::Point2f> corners = corners_in(rectified_left);
+    if (corners.empty()) return NAN;
+    const nlohmann::json& p1 = calib["rectification"]["P1"];
+    const cv::Mat k = (cv::Mat_<double>(3, 3) << p1[0][0].get<double>(), 0, p1[0][2].get<double>(), 0,
+                       p1[1][1].get<double>(), p1[1][2].get<double>(), 0, 0, 1);
+    std::vector<cv::Point3f> board;
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 9; ++j) board.emplace_back(25.0f * j, 25.0f * i, 0.0f);
+    cv::Mat rvec, tvec, r;
+    cv::solvePnP(board, corners, k, cv::Mat(), rvec, tvec);
+    cv::Rodrigues(rvec, r);
+    std::vector<double> ratios;
+    for (std::size_t i = 0; i < board.size(); ++i) {
+        const cv::Mat x = r * (cv::Mat_<double>(3, 1) << board[i].x, board[i].y, board[i].z) + tvec;
+        const float z = depth(static_cast<int>(std::lround(corners[i].x)), static_cast<int>(std::lround(corners[i].y)));
+        if (std::isfinite(z)) ratios.push_back(z / x.at<double>(2));
+    }
+    std::sort(ratios.begin(), ratios.end());
+    return ratios.empty() ? NAN : ratios[ratios.size() / 2];
+}
+
+// Pixels of a semi-dense map: matched (finite), and above `max_disparity` − 0.5 px.
+std::pair<std::int64_t, std::int64_t> matched_and_at_last(const ImageF32& semi_dense, int max_disparity) {
+    std::int64_t matched = 0, at_last = 0;
+    for (std::size_t i = 0; i < semi_dense.size(); ++i) {
+        const float d = semi_dense.data()[i];
+        matched += std::isfinite(d);
+        at_last += std::isfinite(d) && d > max_disparity - 0.5f;
+    }
+    return {matched, at_last};
+}
+
+}  // namespace
+
+// Issue 29, point 11: the sample's board sits nearer than the default range (63 px) reaches, its
+// depth came out several times too far, and nothing warned. Now the warning names the share at
+// the range's end, and --nearest-mm sets a range from the calibration that fits the board.
+TEST(CalibrateCli, ARangeTooShortIsWarnedAndNearestMmSetsOneFromTheCalibration) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const CliResult cal = run_cli(calibrate_args(kSample + "/left*.jpg", kSample + "/right*.jpg", dir / "calib.json"), dir);
+    ASSERT_EQ(cal.exit_code, 0) << cal.err;
+    EXPECT_NE(cal.out.find("300 mm 142.1 px (--max-disparity 144), 500 mm 85.3 px (--max-disparity 87), 1000 mm 42.6 px "
+                           "(--max-disparity 44)"),
+              std::string::npos)
+        << cal.out;
+    EXPECT_NE(cal.out.find("the default --max-disparity 63 reaches down to 677 mm"), std::string::npos) << cal.out;
+    const std::string calib = (dir / "calib.json").string();
+    const nlohmann::json file = nlohmann::json::parse(read_text(calib));
+    // f and B by hand from the file's P1 and P2; the board's corners are 210..428 mm away.
+    const double f = file["rectification"]["P1"][0][0].get<double>();
+    const double fb = -file["rectification"]["P2"][0][3].get<double>() * f / file["rectification"]["P2"][0][0].get<double>();
+    const int expected_max = static_cast<int>(std::ceil(fb / 200.0)) + 1;
+    EXPECT_EQ(expected_max, 215);
+
+    write_png_pair(1, dir / "l.png", dir / "r.png");
+    const std::string pair = (dir / "l.png").string() + " " + (dir / "r.png").string() + " --calibration " + calib;
+    ASSERT_EQ(run_cli("rectify " + pair + " --out-left " + (dir / "rl.png").string() + " --out-right " + (dir / "rr.png").string(), dir)
+                  .exit_code,
+              0);
+    const std::string outputs = " -o " + (dir / "d.pfm").string() + " --semi-dense " + (dir / "s.pfm").string() + " --depth " +
+                                (dir / "z.pfm").string() + " --json";
+    // The default range: warned, counted in --json as the semi-dense map has it.
+    CliResult r = run_cli("stereo " + pair + outputs, dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["max_disparity"], 63);
+    auto [matched, at_last] = matched_and_at_last(read_pfm((dir / "s.pfm").string()), 63);
+    EXPECT_EQ(j["matched_pixels"].get<std::int64_t>(), matched);
+    EXPECT_EQ(j["at_last_disparity_pixels"].get<std::int64_t>(), at_last);
+    EXPECT_GT(j["at_last_disparity_share"].get<double>(), 0.01);  // 2.5%
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("videt stereo: warning: 2.5% of the matched pixels are at the search range's last disparity (63 px)"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("(677 mm with the calibration)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--nearest-mm"), std::string::npos) << r.err;
+    const double ratio_63 = board_depth_ratio(dir / "rl.png", file, read_pfm((dir / "z.pfm").string()));
+    // --nearest-mm 200: the range from f·B, no warning, the board's depth right.
+    r = run_cli("stereo " + pair + " --nearest-mm 200" + outputs, dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["max_disparity"].get<int>(), expected_max);
+    EXPECT_NEAR(j["nearest_depth_mm"].get<double>(), fb / expected_max, 1e-6);
+    std::tie(matched, at_last) = matched_and_at_last(read_pfm((dir / "s.pfm").string()), expected_max);
+    EXPECT_EQ(j["at_last_disparity_pixels"].get<std::int64_t>(), at_last);
+    EXPECT_LT(j["at_last_disparity_share"].get<double>(), 0.01);
+    EXPECT_EQ(r.err, "");
+    const double ratio_200 = board_depth_ratio(dir / "rl.png", file, read_pfm((dir / "z.pfm").string()));
+    std::printf("board depth measured / true (median over its corners): %.3f at --max-disparity 63, %.3f at --nearest-mm 200\n",
+                ratio_63, ratio_200);
+    EXPECT_GT(ratio_63, 2.0);  // 2.9: matched too far
+    EXPECT_NEAR(ratio_200, 1.0, 0.02);
+
+    // videt run: counted per frame in its metrics, warned once.
+    fs::copy_file(dir / "l.png", dir / "l_0.png");
+    fs::copy_file(dir / "r.png", dir / "r_0.png");
+    write_png_pair(3, dir / "l_1.png", dir / "r_1.png");
+    const std::string run = "run --simulated --seconds 5 --json --source pairs:" + (dir / "l_%d.png").string() + "," +
+                            (dir / "r_%d.png").string() + " --calibration " + calib;
+    r = run_cli(run, dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["saturated_frames"], 2);
+    EXPECT_GT(j["at_last_disparity_pixels"].get<double>(), 0.01 * j["matched_pixels"].get<double>());
+    EXPECT_NE(r.err.find("videt run: warning: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("(over the run; in 2 of 2 frames more than 1%) are at the search range's last disparity (63 px)"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("warning", r.err.find("warning") + 1), std::string::npos) << "warned more than once: " << r.err;
+    r = run_cli(run + " --nearest-mm 200", dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["max_disparity"].get<int>(), expected_max);
+    EXPECT_EQ(j["saturated_frames"], 0);
+    EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
+TEST(CalibrateCli, NearestMmIsRefusedWithoutACalibrationWithMaxDisparityOrBeyondTheMatcher) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const std::string calib = sample_calibration(dir);
+    write_png_pair(1, dir / "l.png", dir / "r.png");
+    const std::string pair = (dir / "l.png").string() + " " + (dir / "r.png").string();
+    const fs::path d = dir / "d.pfm";
+    expect_refused(run_cli("stereo " + pair + " --nearest-mm 300 -o " + d.string(), dir),
+                   {"--nearest-mm: needs --calibration"}, {d});
+    expect_refused(run_cli("stereo " + pair + " --calibration " + calib + " --nearest-mm 300 --max-disparity 100 -o " + d.string(), dir),
+                   {"--nearest-mm: not with --max-disparity"}, {d});
+    expect_refused(run_cli("stereo " + pair + " --calibration " + calib + " --nearest-mm 60 -o " + d.string(), dir),
+                   {"--nearest-mm: 60 mm is at 710.5 px of disparity", "more than the matcher searches in 640 px wide views (639 px, down to 67 mm)"},
+                   {d});
+    expect_refused(run_cli("stereo " + pair + " --calibration " + calib + " --nearest-mm -3 -o " + d.string(), dir),
+                   {"--nearest-mm: must be a positive depth in mm (got -3)"}, {d});
+    fs::copy_file(dir / "l.png", dir / "l_0.png");
+    fs::copy_file(dir / "r.png", dir / "r_0.png");
+    const std::string run = "run --simulated --seconds 1 --source pairs:" + (dir / "l_%d.png").string() + "," +
+                            (dir / "r_%d.png").string() + " --record " + (dir / "rec").string();
+    expect_refused(run_cli(run + " --nearest-mm 300", dir), {"--nearest-mm: needs --calibration"}, {dir / "rec"});
+    expect_refused(run_cli(run + " --calibration " + calib + " --nearest-mm 300 --max-disparity 31", dir),
+                   {"--nearest-mm: not with --max-disparity"}, {dir / "rec"});
+    expect_refused(run_cli(run + " --calibration " + calib + " --nearest-mm 60", dir), {"--nearest-mm: 60 mm is at 710.5 px"},
+                   {dir / "rec"});
 }
 
 TEST(CalibrateCli, RunRectifiesAPairsSourceLikeStereo) {

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
@@ -97,6 +99,45 @@ TEST(StereoCli, BadInputGetsOneClearLineAndNoOutput) {
     expect_refused(kLeft + " " + kRight + " --cost-truncation 0", "--cost-truncation", dir);
     expect_refused(kLeft + " " + kRight + " --cost-truncation 256", "--cost-truncation", dir);
     expect_refused(kLeft + " " + kRight + " --threads -2", "--threads", dir);
+    expect_refused(kLeft + " " + kRight + " --nearest-mm 500", "--nearest-mm: needs --calibration", dir);
+}
+
+// A range that ends before the scene's nearest: Tsukuba's lamp and head are at 10..14 px. At
+// --max-disparity 7, 10% of the matched pixels pile up at the last level: one warning line;
+// at 15 (0.1% there) none. --json counts them always, as the --semi-dense map has them.
+TEST(StereoCli, MoreThanOnePercentOfTheMatchedPixelsAtTheRangesLastDisparityIsWarned) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    for (const int max : {7, 15}) {
+        SCOPED_TRACE(max);
+        const CliResult r = run_cli("stereo " + kLeft + " " + kRight + " --max-disparity " + std::to_string(max) + " --json -o " +
+                                        (dir / "d.pfm").string() + " --semi-dense " + (dir / "s.pfm").string(),
+                                    dir);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const auto j = nlohmann::json::parse(r.out);
+        const ImageF32 semi = read_pfm((dir / "s.pfm").string());
+        std::int64_t matched = 0, at_last = 0;
+        for (std::size_t i = 0; i < semi.size(); ++i) {
+            matched += std::isfinite(semi.data()[i]);
+            at_last += std::isfinite(semi.data()[i]) && semi.data()[i] > max - 0.5f;
+        }
+        EXPECT_EQ(j["matched_pixels"].get<std::int64_t>(), matched);
+        EXPECT_EQ(j["at_last_disparity_pixels"].get<std::int64_t>(), at_last);
+        EXPECT_DOUBLE_EQ(j["at_last_disparity_share"].get<double>(), double(at_last) / double(matched));
+        if (max == 7) {
+            EXPECT_GT(at_last, matched / 20);
+            EXPECT_EQ(r.err_lines(), 1) << r.err;
+            EXPECT_NE(r.err.find("videt stereo: warning: 10.0% of the matched pixels are at the search range's last "
+                                 "disparity (7 px)"),
+                      std::string::npos)
+                << r.err;
+            EXPECT_NE(r.err.find("a larger --max-disparity (or --calibration C --nearest-mm Z)"), std::string::npos) << r.err;
+        } else {
+            EXPECT_GT(at_last, 0);
+            EXPECT_LT(at_last, matched / 100);
+            EXPECT_EQ(r.err, "");
+        }
+    }
 }
 
 TEST(StereoCli, UnwritableOutputIsAnErrorWithNoPartialFile) {
