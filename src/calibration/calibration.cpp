@@ -325,7 +325,7 @@ void StereoCalibration::validate(const std::string& what) const {
     const double t = std::hypot(translation_mm[0], translation_mm[1], translation_mm[2]);
     if (!(t >= kMinBaselineMm && t <= kMaxBaselineMm))
         fail("T", "|T| " + num(t) + " mm is not a baseline: " + num(kMinBaselineMm) + " mm to " + num(kMaxBaselineMm / 1000) +
-                      " m (lengths are in mm: was --square-mm?)");
+                      " m (lengths are in mm: was --square-mm given in mm?)");
     check_rotation(rectify_left, "rectification.R1", fail);
     check_rotation(rectify_right, "rectification.R2", fail);
     const double pose = largest_difference(product(rectify_right, rotation).data(), rectify_left.data(), 9);
