@@ -159,6 +159,20 @@ TEST(CalibrateCli, TooFewViewsWithABoardNamesTheImagesThatHadNone) {
     EXPECT_EQ(r.err.find("l5.png"), std::string::npos) << r.err;  // its left view had the board
 }
 
+// The sample's first 6 pairs leave no corner near the left border: the left lens's fit folds back
+// 14 px before the image's corner. Refused, with what to do, and nothing written.
+TEST(CalibrateCli, AFitWhoseDistortionFoldsInsideTheImageIsRefusedWithWhatToDo) {
+    const ScratchDir scratch;
+    const fs::path& dir = scratch.path();
+    const CliResult r = run_cli(calibrate_args(kSample + "/left0[1-6].jpg", kSample + "/right0[1-6].jpg", dir / "c.json") +
+                                    " --coverage " + (dir / "cov.png").string(),
+                                dir);
+    expect_refused(r,
+                   {"calibration: left.distortion: not invertible over the image: the distortion folds back at",
+                    "add views with the board near the image's edges and corners"},
+                   {dir / "c.json", dir / "cov.png"});
+}
+
 TEST(CalibrateCli, LeftAndRightCountsOrSizesThatDifferAreRefused) {
     const ScratchDir scratch;
     const fs::path& dir = scratch.path();

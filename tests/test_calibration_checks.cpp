@@ -129,11 +129,14 @@ TEST(CalibrationChecks, EveryOtherSenseCheckNamesItsKey) {
                    "the distortion scales the image's border by 0.2061 (at most 4 either way)");
     expect_refused(changed([](StereoCalibration& c) { c.left.distortion = {9, 0, 0, 0, 0, 50, 0, 0}; }), "left.distortion",
                    "the lens squeezes the image: a ray");
-    // Tangential terms alone can fold the map (its orientation turns over).
-    expect_refused(changed([](StereoCalibration& c) { c.left.distortion = {0, 0, 0.6, 0, 0, 0, 0, 0}; }), "left.distortion",
-                   "not invertible over the image");
+    // A tangential term alone folds the map sideways, the distorted radius still growing.
+    expect_refused(changed([](StereoCalibration& c) { c.left.distortion = {0, 0, 0.2, 0, 0, 0, 0, 0}; }), "left.distortion",
+                   "not invertible over the image: the distortion folds back at");
     // P1, P2: not rectified, rows that do not correspond, a baseline other than |T|.
     expect_refused(changed([](StereoCalibration& c) { c.projection_left[1] = 3; }), "rectification.P1", "not a rectified camera");
+    expect_refused(changed([](StereoCalibration& c) { c.projection_right[10] = 2; }), "rectification.P2", "not a rectified camera");
+    expect_refused(changed([](StereoCalibration& c) { c.projection_left[3] = -100; }), "rectification.P1",
+                   "P1[0][3] must be 0 (the left camera at the origin)");
     expect_refused(changed([](StereoCalibration& c) { c.projection_right[6] += 4; }), "rectification.P2",
                    "the rectified rows do not correspond");
     expect_refused(changed([](StereoCalibration& c) { c.projection_right[3] *= 1.1; }), "rectification.P2",

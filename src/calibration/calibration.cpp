@@ -153,12 +153,12 @@ void distort(const std::array<double, 8>& k, double x, double y, double& xd, dou
 }
 
 // The distortion over the image: along kRays rays from the principal point, in steps of 1/512 of
-// the distance to the farthest image corner (normalised coordinates), the distorted point must
-// move outward (its distance from the axis strictly growing), keep the map's orientation (the
-// Jacobian's determinant, from the step and a turn of the ray, positive) and stay on its side of
-// the centre, until it leaves the image; where it leaves, the distorted radius over the
-// undistorted one must be within kMaxDistortionScale either way. A ray that is still inside at
-// kMaxDistortionScale times the corner's distance fails too (that lens squeezes more).
+// the distance to the farthest image corner (normalised coordinates), the map must keep its
+// orientation (the Jacobian's determinant positive: no fold) and the radial factor stay positive
+// (no ray turned over through the centre) until the distorted point leaves the image; where it
+// leaves, the distorted radius over the undistorted one must be within kMaxDistortionScale either
+// way. A ray still inside at kMaxDistortionScale times the corner's distance fails too (that lens
+// squeezes more).
 void check_distortion(const CameraModel& cam, int width, int height, const std::string& key, const Fail& fail) {
     const Mat3& k = cam.camera_matrix;
     const double fx = k[0], s = k[1], cx = k[2], fy = k[4], cy = k[5];
@@ -179,7 +179,7 @@ void check_distortion(const CameraModel& cam, int width, int height, const std::
     for (int ray = 0; ray < kRays; ++ray) {
         const double a = 2.0 * kPi * (ray + 0.5) / kRays;
         const double dx = std::cos(a), dy = std::sin(a), tx = std::cos(a + kTurn), ty = std::sin(a + kTurn);
-        double px = 0.0, py = 0.0, radius = 0.0, r_in = 0.0;
+        double px = 0.0, py = 0.0, r_in = 0.0;
         bool left_image = false;
         for (int i = 1; !left_image; ++i) {
             const double r = i * step;
@@ -215,12 +215,14 @@ void check_distortion(const CameraModel& cam, int width, int height, const std::
                 left_image = true;
                 continue;
             }
-            const double next_radius = std::sqrt(xd * xd + yd * yd);  // inside the image: bounded
-            const double jacobian = (xd - px) * (qy - yd) - (yd - py) * (qx - xd);  // step x turn
-            if (!(next_radius > radius && jacobian > 0.0 && xd * dx + yd * dy > 0.0))
+            // The Jacobian's determinant, from the step along the ray and a turn of it. For a
+            // radial lens, positive is the distorted radius growing; the rational model's
+            // tangential terms can fold the map sideways while the radius still grows.
+            const double jacobian = (xd - px) * (qy - yd) - (yd - py) * (qx - xd);
+            if (!(jacobian > 0.0))
                 fail(key, "not invertible over the image: the distortion folds back at " + num(std::hypot(u - cx, v - cy)) +
                               " px from the principal point (" + num(std::atan(r) * 180.0 / kPi) + "° off axis)");
-            px = xd, py = yd, radius = next_radius, r_in = r;
+            px = xd, py = yd, r_in = r;
         }
     }
 }

@@ -17,10 +17,11 @@
 //  - a camera matrix that is not [fx s cx; 0 fy cy; 0 0 1], whose field of view 2·atan(side / 2f)
 //    is outside [kMinFieldOfViewDeg, kMaxFieldOfViewDeg] across or down the image, whose pixels'
 //    aspect fy / fx is outside [1/2, 2], or whose principal point is outside the image;
-//  - a lens distortion that is not one-to-one over the image (the distorted radius must grow
-//    strictly, and the local map keep its orientation, along rays from the principal point out
-//    to the image's border), or that changes the scale at the border more than kMaxDistortionScale
-//    times either way (an 80° equidistant fisheye is 1/4);
+//  - a lens distortion that is not one-to-one over the image (along rays from the principal point
+//    out to the image's border the map must keep its orientation, its Jacobian's determinant
+//    positive — for a radial lens, the distorted radius growing strictly), or that changes the
+//    scale at the border more than kMaxDistortionScale times either way (an 80° equidistant
+//    fisheye is 1/4);
 //  - R, R1 or R2 not a rotation: |RᵀR − I| and |det R − 1| within kRotationTolerance entrywise;
 //    R2·R ≠ R1 (the rectification is not of this pair) or R2·T not along the rectified x axis;
 //  - |T| outside [kMinBaselineMm, kMaxBaselineMm], or the rectified baseline not |T|;
