@@ -8,6 +8,7 @@
 #include <functional>
 #include <tuple>
 
+#include "calibration/distortion.hpp"
 #include "core/json_file.hpp"
 #include "image/atomic_file.hpp"
 #include "videt/error.hpp"
@@ -144,13 +145,7 @@ void check_rotation(const Mat3& r, const std::string& key, const Fail& fail) {
         fail(key, "not a rotation: its determinant is " + num(det) + " (1 within " + num(kRotationTolerance) + ")");
 }
 
-// (x, y) → distorted (x', y') by the rational model with tangential terms (calibration.hpp).
-void distort(const std::array<double, 8>& k, double x, double y, double& xd, double& yd, double& radial) {
-    const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
-    radial = (1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6) / (1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6);
-    xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x);
-    yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y;
-}
+using lens::distort;
 
 // The distortion over the image: along kRays rays from the principal point, in steps of 1/512 of
 // the distance to the farthest image corner (normalised coordinates), the map must keep its

@@ -5,18 +5,11 @@
 #include <cmath>
 #include <type_traits>
 
+#include "calibration/distortion.hpp"
 #include "videt/error.hpp"
 
 namespace videt::calibration {
 namespace {
-
-// (x, y) → distorted (x', y') by the rational model with tangential terms (calibration.hpp).
-inline void distort(const std::array<double, 8>& k, double x, double y, double& xd, double& yd) {
-    const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
-    const double radial = (1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6) / (1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6);
-    xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x);
-    yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y;
-}
 
 std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
 
@@ -45,8 +38,8 @@ RectifyMap undistort_rectify_map(const CameraModel& camera, const Mat3& rectify,
                 map.source_x[i] = map.source_y[i] = -1.0f;
                 continue;
             }
-            double xd, yd;
-            distort(camera.distortion, ray.x() / ray.z(), ray.y() / ray.z(), xd, yd);
+            double xd, yd, radial;
+            lens::distort(camera.distortion, ray.x() / ray.z(), ray.y() / ray.z(), xd, yd, radial);
             map.source_x[i] = static_cast<float>(k[0] * xd + k[1] * yd + k[2]);
             map.source_y[i] = static_cast<float>(k[4] * yd + k[5]);
         }
