@@ -5,15 +5,23 @@
 // safety_hold column was added at the end of every row (the rows with that column removed are
 // still those bytes). A change that alters the haptic behaviour on purpose updates the checksums
 // and says why here. The simulated run's pin was updated when the matching cost became truncated
-// (StereoParams::cost_truncation): its relief, and so its trace, comes from the matcher.
+// (StereoParams::cost_truncation): its relief, and so its trace, comes from the matcher. All four
+// pins were updated when the steered column was added at the end of every row (who had the
+// finger: a page of the live viewer or the virtual user): the rows with that column removed are
+// still the bytes of the pins before, and in these runs, where no page steers, the column is 0.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdint>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "cli_runner.hpp"
 #include "scratch_dir.hpp"
+#include "videt/haptics/user/steering.hpp"
+#include "videt/pipeline/pipeline.hpp"
+#include "videt/pipeline/source.hpp"
 
 namespace {
 
@@ -35,7 +43,7 @@ TEST(PinnedTrace, ExploreWritesTheSameTraceAsBefore) {
     const struct {
         const char* device;
         std::uint64_t fnv;
-    } cases[] = {{"one-wire", 0x06837f359d912ab1ull}, {"three-wire", 0x3c091f7661b24b18ull}, {"four-wire", 0xd9d63d32d53c3b5aull}};
+    } cases[] = {{"one-wire", 0x6b6f894528a1becdull}, {"three-wire", 0x89b7fa491824e78cull}, {"four-wire", 0x1bc172866b281cd6ull}};
     for (const auto& c : cases) {
         SCOPED_TRACE(c.device);
         const std::string trace = dir.file(std::string(c.device) + ".csv");
@@ -55,7 +63,42 @@ TEST(PinnedTrace, SimulatedRunWritesTheSameTraceAsBefore) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string text = read_text(dir.path() / "rec" / "trace.csv");
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3001);
-    EXPECT_EQ(fnv1a64(text), 0x83d52715700cb790ull) << std::hex << fnv1a64(text);
+    EXPECT_EQ(fnv1a64(text), 0x963207c53cf1eb14ull) << std::hex << fnv1a64(text);
+}
+
+// The steered column, last in every row, is 1 at each tick a page has the finger (the pipeline's
+// SteeringInput, as the live viewer drives it) and 0 otherwise: a simulated run steered from its
+// first tick records 1 on every row, the same run unsteered 0 on every row.
+TEST(TraceSteeredColumn, RecordsEachTickWhetherAPageHadTheFinger) {
+    const ScratchDir dir;
+    const auto last_column = [&](bool steer) {
+        videt::pipeline::SourceOptions so;
+        const auto source = videt::pipeline::open_source("synthetic:person", so);
+        videt::pipeline::PipelineOptions o;
+        o.clock = videt::pipeline::ClockMode::simulated;
+        o.seconds = 0.5;
+        o.record_dir = dir.file(steer ? "steered" : "unsteered");
+        o.record_every = 0;
+        o.device = videt::haptics::default_device_config("three-wire");
+        videt::haptics::SteeringInput steering;
+        if (steer) steering.steer_to(90.0, 70.0);
+        o.steering = &steering;
+        const videt::pipeline::PipelineResult r = videt::pipeline::run_pipeline(*source, o);
+        EXPECT_EQ(r.metrics.end_reason, "time") << r.metrics.error;
+        std::ifstream in(o.record_dir + "/trace.csv");
+        std::string line;
+        std::getline(in, line);
+        EXPECT_EQ(line.substr(line.rfind(',') + 1), "steered");
+        long ones = 0, zeros = 0;
+        while (std::getline(in, line)) {
+            const std::string cell = line.substr(line.rfind(',') + 1);
+            ones += cell == "1";
+            zeros += cell == "0";
+        }
+        return std::pair{ones, zeros};
+    };
+    EXPECT_EQ(last_column(true), std::pair(500L, 0L));
+    EXPECT_EQ(last_column(false), std::pair(0L, 500L));
 }
 
 }  // namespace

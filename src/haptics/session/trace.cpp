@@ -11,7 +11,7 @@ std::string trace_csv_header(int wires) {
         "ideal_fx_n,ideal_fy_n,ideal_fz_n,fx_n,fy_n,fz_n";
     for (int k = 1; k <= wires; ++k) h += ",tension_" + std::to_string(k) + "_n";
     for (int k = 1; k <= wires; ++k) h += ",torque_" + std::to_string(k) + "_nm";
-    return h + ",safety_hold";
+    return h + ",safety_hold,steered";
 }
 
 int format_trace_row(const TraceRow& row, int wires, char* buffer, int capacity) {
@@ -32,6 +32,7 @@ int format_trace_row(const TraceRow& row, int wires, char* buffer, int capacity)
     for (int w = 0; w < wires; ++w) add(row.tension_n[w]);
     for (int w = 0; w < wires; ++w) add(row.torque_nm[w]);
     add(row.safety_hold ? 1 : 0, true);
+    add(row.steered ? 1 : 0, true);
     buffer[used++] = '\n';
     buffer[used] = '\0';
     return used;

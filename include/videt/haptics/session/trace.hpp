@@ -6,10 +6,11 @@
 // CSV columns (one row per tick; x, y, z: the thimble as the device measures it; surface_z: the
 // relief height under it, NaN before the first relief; f: the force the wires are told to make,
 // Σ set-point · direction; tension: the tension sensors; torque: the motor commands;
-// safety_hold: 1 while the over-tension cut-out holds the wires at minimum tension):
+// safety_hold: 1 while the over-tension cut-out holds the wires at minimum tension; steered: 1
+// while a page of the live viewer has the finger, the virtual user's hand going where it points):
 //   t_s,x_mm,y_mm,z_mm,proxy_x_mm,proxy_y_mm,proxy_z_mm,surface_z_mm,contact,
 //   ideal_fx_n,ideal_fy_n,ideal_fz_n,fx_n,fy_n,fz_n,tension_1_n,…,tension_K_n,torque_1_nm,…,torque_K_nm,
-//   safety_hold
+//   safety_hold,steered
 #include <cstdint>
 #include <cstdio>
 #include <span>
@@ -32,7 +33,7 @@ struct TraceRow {
     double tension_n[kMaxWires] = {};
     double torque_nm[kMaxWires] = {};
     bool safety_hold = false;
-    bool steered = false;  // the virtual user's hand was steered from the live viewer (not in the CSV)
+    bool steered = false;  // a page of the live viewer had the finger (SteeringInput) at this tick
 };
 
 // The CSV header line (without newline) for a device of `wires` wires.
