@@ -27,6 +27,12 @@ int run_view(const ViewOptions& o) {
     viewer::LiveViewerOptions vo;
     vo.server.listen = o.serve;
     vo.replay = true;
+    vo.steered_recorded = recording.steered_recorded;
+    if (!recording.steered_recorded)
+        std::fprintf(stderr,
+                     "videt view: %s: the trace has no steered column (recorded before it existed): who had the finger "
+                     "is not known, shown as not recorded\n",
+                     o.input.c_str());
     viewer::LiveViewer live(vo, nullptr);
     std::fprintf(stderr, "videt view: viewer at %s (%s: %zu frames, %.1f s; Ctrl-C ends)\n", live.url().c_str(),
                  o.input.c_str(), recording.model ? std::size_t{1} : recording.frames.size(), recording.duration_s);

@@ -249,6 +249,10 @@ endif()
 if(VIDET_HAVE_VIEWER)
   videt_test(test_viewer_messages)
   target_link_libraries(test_viewer_messages PRIVATE videt_viewer ZLIB::ZLIB)
+  # What pages send, handled as the server hands it over (a server on loopback, no client).
+  videt_test(test_live_viewer)
+  target_link_libraries(test_live_viewer PRIVATE videt_viewer)
+  target_compile_definitions(test_live_viewer PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer")
   # A whole `videt run --serve` holds both slots: its haptic loop spins on one core, and its
   # vision thread and the viewer's encoder (at nice 10) need the other. Beside another real-time
   # loop, a ThreadSanitizer run once sent its page no frame in 6 s.

@@ -108,6 +108,8 @@ std::string PipelineMetrics::to_json(int indent) const {
         j["viewer_bytes_sent"] = viewer_bytes_sent;
         j["viewer_control_accepted"] = viewer_control_accepted;
         j["viewer_control_rejected"] = viewer_control_rejected;
+        j["viewer_control_errors"] = viewer_control_errors;
+        j["viewer_api_errors"] = viewer_api_errors;
         j["viewer_encode_ms_mean"] = viewer_encode_ms_mean;
         j["viewer_encode_cpu_ms_mean"] = viewer_encode_cpu_ms_mean;
     }

@@ -2,11 +2,12 @@
 // thread; /api/state and /api/relief; control messages checked (live_viewer.hpp).
 #include "videt/viewer/live_viewer.hpp"
 
-#include <civetweb.h>
 #include <time.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <exception>
 #include <nlohmann/json.hpp>
 
 namespace videt::viewer {
@@ -25,13 +26,61 @@ double wall_now_ms() {
 // faster than real time; a page shows the newest).
 constexpr std::size_t kMaxPendingRows = 256;
 
+// How long a viewer whose run has ended waits, at most, for its last message to go out to the
+// pages before its server closes them; and how long the server must have sent nothing more.
+constexpr auto kEndLinger = std::chrono::milliseconds(1000);
+constexpr auto kEndQuiet = std::chrono::milliseconds(50);
+
+int hex_digit(char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
+// The value of `name` in a query string (a=1&b=2, %XX and + decoded); empty when it is not there
+// or longer than 63 characters.
+std::optional<std::string> query_value(std::string_view query, std::string_view name) {
+    while (!query.empty()) {
+        const std::size_t amp = query.find('&');
+        const std::string_view pair = query.substr(0, amp);
+        query = amp == std::string_view::npos ? std::string_view{} : query.substr(amp + 1);
+        const std::size_t eq = pair.find('=');
+        if (pair.substr(0, eq) != name || eq == std::string_view::npos) continue;
+        std::string value;
+        for (std::size_t i = eq + 1; i < pair.size(); ++i) {
+            char c = pair[i];
+            if (c == '+') c = ' ';
+            else if (c == '%' && i + 2 < pair.size() && hex_digit(pair[i + 1]) >= 0 && hex_digit(pair[i + 2]) >= 0) {
+                c = static_cast<char>(hex_digit(pair[i + 1]) * 16 + hex_digit(pair[i + 2]));
+                i += 2;
+            }
+            value += c;
+            if (value.size() > 63) return std::nullopt;
+        }
+        return value;
+    }
+    return std::nullopt;
+}
+
 std::optional<double> query_number(const std::string& query, const char* name) {
-    char value[64];
-    if (mg_get_var(query.c_str(), query.size(), name, value, sizeof value) <= 0) return std::nullopt;
+    const std::optional<std::string> value = query_value(query, name);
+    if (!value || value->empty()) return std::nullopt;
     char* end = nullptr;
-    const double v = std::strtod(value, &end);
-    if (end == value || *end != '\0' || !std::isfinite(v)) return std::nullopt;
+    const double v = std::strtod(value->c_str(), &end);
+    if (end != value->c_str() + value->size() || !std::isfinite(v)) return std::nullopt;
     return v;
+}
+
+// What an exception says, for a rejected message.
+std::string what_of(const std::exception_ptr& e) {
+    try {
+        std::rethrow_exception(e);
+    } catch (const std::exception& x) {
+        return x.what();
+    } catch (...) {
+        return "an exception that is not a std::exception";
+    }
 }
 
 }  // namespace
@@ -46,13 +95,46 @@ LiveViewer::LiveViewer(const LiveViewerOptions& options, haptics::SteeringInput*
 }
 
 LiveViewer::~LiveViewer() {
+    stop_encoder();
+    if (end_offered_) wait_for_end_delivery();
+    server_.reset();  // its page threads call back into this object: it goes first
+}
+
+void LiveViewer::stop_encoder() {
     {
         const std::lock_guard lock(pending_mutex_);
         stop_ = true;
     }
     pending_wake_.notify_one();
-    encoder_.join();
-    server_.reset();  // its page threads call back into this object: it goes first
+    if (encoder_.joinable()) encoder_.join();
+}
+
+void LiveViewer::offer_end(MessageKind kind, const Message& message) {
+    const ServerCounters before = server_->counters();
+    end_sent_mark_ = before.messages_sent;
+    end_pages_ = before.clients_now;
+    server_->broadcast(kind, message);
+    end_offered_ = true;
+}
+
+// Until the server has sent, since the end message was offered, at least one message for each page
+// then connected and then nothing for kEndQuiet (each page's queue emptied: the end message, the
+// last of them, has gone), or kEndLinger at most (a page that does not read).
+void LiveViewer::wait_for_end_delivery() {
+    using clock = std::chrono::steady_clock;
+    const auto deadline = clock::now() + kEndLinger;
+    std::int64_t last = -1;
+    auto last_change = clock::now();
+    while (clock::now() < deadline) {
+        const std::int64_t sent = server_->counters().messages_sent;
+        if (sent != last) {
+            last = sent;
+            last_change = clock::now();
+        } else if (sent - end_sent_mark_ >= end_pages_ && clock::now() - last_change >= kEndQuiet) {
+            return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
 }
 
 void LiveViewer::begin(const pipeline::LiveRunInfo& run) {
@@ -61,7 +143,7 @@ void LiveViewer::begin(const pipeline::LiveRunInfo& run) {
     haptic_rate_hz_ = device_.control_rate_hz;
     simulated_user_ = run.simulated_user;
     const std::string hello = hello_json(run, options_.replay, options_.allow_control && steering_ != nullptr,
-                                         device_.control_rate_hz);
+                                         device_.control_rate_hz, !options_.replay || options_.steered_recorded);
     server_->set_hello(std::make_shared<const std::vector<std::uint8_t>>(
         encode_json(MessageKind::hello, hello, sequence_[static_cast<int>(MessageKind::hello)]++)));
 }
@@ -109,6 +191,8 @@ std::string live_metrics_json(const pipeline::PipelineMetrics& m) {
                               {"viewer_bytes_sent", m.viewer_bytes_sent},
                               {"viewer_control_accepted", m.viewer_control_accepted},
                               {"viewer_control_rejected", m.viewer_control_rejected},
+                              {"viewer_control_errors", m.viewer_control_errors},
+                              {"viewer_api_errors", m.viewer_api_errors},
                               {"viewer_encode_ms_mean", m.viewer_encode_ms_mean},
                               {"viewer_encode_cpu_ms_mean", m.viewer_encode_cpu_ms_mean}};
     return j.dump();
@@ -130,10 +214,25 @@ void LiveViewer::metrics(const pipeline::PipelineMetrics& live) {
     post_metrics(live_metrics_json(m));
 }
 
+// The run's end: the encoder stopped (its last messages are with the server), the haptic rows it
+// had not sent yet, then the final metrics — the pages' sign that the run has ended — offered
+// directly, the last message of all; the destructor gives them time to go out.
 void LiveViewer::end(const pipeline::PipelineMetrics& final_metrics) {
+    stop_encoder();
+    std::vector<haptics::TraceRow> rows;
+    {
+        const std::lock_guard lock(pending_mutex_);
+        rows.swap(pending_haptic_);
+        pending_metrics_.clear();
+    }
+    if (!rows.empty())
+        server_->broadcast(MessageKind::haptic, std::make_shared<const std::vector<std::uint8_t>>(encode_haptic(
+                                                    rows, wires_, sequence_[static_cast<int>(MessageKind::haptic)]++)));
     pipeline::PipelineMetrics m = final_metrics;
     fill(m);
-    post_metrics(m.to_json(-1));
+    if (m.end_reason.empty() || m.end_reason == "running") m.end_reason = "ended";  // a page shows the run as ended
+    offer_end(MessageKind::metrics, std::make_shared<const std::vector<std::uint8_t>>(encode_json(
+                                        MessageKind::metrics, m.to_json(-1), sequence_[static_cast<int>(MessageKind::metrics)]++)));
 }
 
 void LiveViewer::encode_frame_now() {
@@ -203,6 +302,13 @@ void LiveViewer::replay_status(double t_s, double duration_s, bool playing) {
                                                 MessageKind::replay, j.dump(), sequence_[static_cast<int>(MessageKind::replay)]++)));
 }
 
+void LiveViewer::replay_ended(double t_s, double duration_s) {
+    stop_encoder();
+    const nlohmann::json j = {{"t_s", t_s}, {"duration_s", duration_s}, {"playing", false}, {"ended", true}};
+    offer_end(MessageKind::replay, std::make_shared<const std::vector<std::uint8_t>>(encode_json(
+                                       MessageKind::replay, j.dump(), sequence_[static_cast<int>(MessageKind::replay)]++)));
+}
+
 void LiveViewer::recorded_metrics(const std::string& json) { post_metrics(json); }
 
 void LiveViewer::fill(pipeline::PipelineMetrics& m) const {
@@ -214,6 +320,8 @@ void LiveViewer::fill(pipeline::PipelineMetrics& m) const {
     m.viewer_bytes_sent = c.bytes_sent;
     m.viewer_control_accepted = control_accepted_.load();
     m.viewer_control_rejected = control_rejected_.load();
+    m.viewer_control_errors = control_errors_.load();
+    m.viewer_api_errors = api_errors_.load();
     const std::lock_guard lock(kept_mutex_);
     m.viewer_encode_ms_mean = frames_encoded_ ? encode_ms_sum_ / frames_encoded_ : 0.0;
     m.viewer_encode_cpu_ms_mean = frames_encoded_ ? encode_cpu_ms_sum_ / frames_encoded_ : 0.0;
@@ -229,7 +337,9 @@ std::string LiveViewer::state_json() {
                         {"messages_dropped", c.messages_dropped},
                         {"bytes_sent", c.bytes_sent},
                         {"control_accepted", control_accepted_.load()},
-                        {"control_rejected", control_rejected_.load()}};
+                        {"control_rejected", control_rejected_.load()},
+                        {"control_errors", control_errors_.load()},
+                        {"api_errors", api_errors_.load()}};
     {
         const std::lock_guard lock(kept_mutex_);
         j["frame"] = kept_.empty() ? -1 : kept_.back()->index;
@@ -246,7 +356,24 @@ std::string LiveViewer::state_json() {
     return j.dump();
 }
 
-std::optional<std::string> LiveViewer::api(const std::string& path, const std::string& query) {
+std::optional<std::string> LiveViewer::api(const std::string& path, const std::string& query) noexcept {
+    try {
+        return answer_api(path, query);
+    } catch (...) {
+        const bool first = api_errors_.fetch_add(1) == 0;
+        try {
+            if (first)
+                std::fprintf(stderr,
+                             "videt: viewer: GET %s failed: %s (answered 404; the run goes on; any more are counted in "
+                             "viewer_api_errors)\n",
+                             utf8_prefix(path, 80).c_str(), what_of(std::current_exception()).c_str());
+        } catch (...) {
+        }
+        return std::nullopt;
+    }
+}
+
+std::optional<std::string> LiveViewer::answer_api(const std::string& path, const std::string& query) {
     if (path == "/api/state") return state_json();
     if (path != "/api/relief") return std::nullopt;
     const auto frame = query_number(query, "frame"), x = query_number(query, "x_mm"), y = query_number(query, "y_mm");
@@ -265,13 +392,34 @@ std::optional<std::string> LiveViewer::api(const std::string& path, const std::s
 
 void LiveViewer::reject(std::uint64_t client, const std::string& reason) {
     control_rejected_.fetch_add(1);
-    const std::string json = nlohmann::json({{"reason", reason}}).dump();
+    // (a reason may quote the page's text: anything but UTF-8 in it is replaced, never thrown on)
+    const std::string json =
+        nlohmann::json({{"reason", reason}}).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     server_->send_to(client, MessageKind::rejected,
                      std::make_shared<const std::vector<std::uint8_t>>(encode_json(
                          MessageKind::rejected, json, sequence_[static_cast<int>(MessageKind::rejected)]++)));
 }
 
-void LiveViewer::on_text(std::uint64_t client, std::string_view text) {
+void LiveViewer::on_text(std::uint64_t client, std::string_view text) noexcept {
+    try {
+        handle_control(client, text);
+    } catch (...) {
+        // Nothing a page sends ends the run: counted, answered when it can be, the first one said.
+        const bool first = control_errors_.fetch_add(1) == 0;
+        try {
+            const std::string what = utf8_prefix(what_of(std::current_exception()), 200);
+            if (first)
+                std::fprintf(stderr,
+                             "videt: viewer: a page's control message failed: %s (refused; the run goes on; any more are "
+                             "counted in viewer_control_errors)\n",
+                             what.c_str());
+            reject(client, "the message could not be handled: " + what);
+        } catch (...) {
+        }
+    }
+}
+
+void LiveViewer::handle_control(std::uint64_t client, std::string_view text) {
     const ControlParse parsed = parse_control(text);
     if (!parsed.message) return reject(client, parsed.error);
     const ControlMessage& m = *parsed.message;

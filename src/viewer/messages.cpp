@@ -81,7 +81,47 @@ void snapshot_relief(const relief::ReliefModel* model, FrameSnapshot& out) {
     }
 }
 
+// The length of the well-formed UTF-8 sequence at the start of s (RFC 3629: no overlong forms,
+// no surrogates, nothing above U+10FFFF); 0 when it is not one.
+std::size_t utf8_sequence_length(std::string_view s) {
+    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(s[i]); };
+    const unsigned char b0 = byte(0);
+    if (b0 < 0x80) return 1;
+    std::size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the second byte's range
+    if (b0 >= 0xC2 && b0 <= 0xDF) n = 2;
+    else if (b0 >= 0xE0 && b0 <= 0xEF) {
+        n = 3;
+        if (b0 == 0xE0) lo = 0xA0;
+        if (b0 == 0xED) hi = 0x9F;
+    } else if (b0 >= 0xF0 && b0 <= 0xF4) {
+        n = 4;
+        if (b0 == 0xF0) lo = 0x90;
+        if (b0 == 0xF4) hi = 0x8F;
+    } else {
+        return 0;
+    }
+    if (s.size() < n || byte(1) < lo || byte(1) > hi) return 0;
+    for (std::size_t i = 2; i < n; ++i)
+        if (byte(i) < 0x80 || byte(i) > 0xBF) return 0;
+    return n;
+}
+
 }  // namespace
+
+std::string utf8_prefix(std::string_view text, std::size_t max_bytes) {
+    constexpr std::string_view kReplacement = "\xEF\xBF\xBD";  // U+FFFD
+    std::string out;
+    out.reserve(std::min(text.size(), max_bytes));
+    for (std::size_t at = 0; at < text.size();) {
+        const std::size_t n = utf8_sequence_length(text.substr(at));
+        const std::string_view piece = n > 0 ? text.substr(at, n) : kReplacement;
+        if (out.size() + piece.size() > max_bytes) break;
+        out += piece;
+        at += n > 0 ? n : 1;
+    }
+    return out;
+}
 
 std::optional<double> FrameSnapshot::height_at_mm(double x_mm, double y_mm) const {
     if (relief_columns == 0 || !(relief_spacing_mm > 0.0f) || !std::isfinite(x_mm) || !std::isfinite(y_mm))
@@ -167,7 +207,8 @@ std::vector<std::uint8_t> encode_json(MessageKind kind, std::string_view json, s
     return out;
 }
 
-std::string hello_json(const pipeline::LiveRunInfo& run, bool replay, bool control_allowed, double haptic_rate_hz) {
+std::string hello_json(const pipeline::LiveRunInfo& run, bool replay, bool control_allowed, double haptic_rate_hz,
+                       bool steered_recorded) {
     const haptics::WireDeviceConfig& d = *run.device;
     const auto xyz = [](const haptics::Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
     nlohmann::json anchors = nlohmann::json::array();
@@ -187,6 +228,7 @@ std::string hello_json(const pipeline::LiveRunInfo& run, bool replay, bool contr
         {"relief", {{"width_mm", run.relief_width_mm}, {"height_mm", run.relief_height_mm}}},
         {"haptic_rate_hz", haptic_rate_hz},
         {"duration_s", replay ? run.duration_s : 0.0},
+        {"steered_recorded", steered_recorded},
     };
     return j.dump();
 }
@@ -224,7 +266,7 @@ ControlParse parse_control(std::string_view text) {
         m.type = Type::seek;
         m.t_s = *s;
     } else {
-        return {std::nullopt, "unknown type \"" + t.substr(0, 40) + "\""};
+        return {std::nullopt, "unknown type \"" + utf8_prefix(t, 40) + "\""};
     }
     return {m, ""};
 }

@@ -71,7 +71,7 @@ std::vector<Recording::Frame> read_frames(const fs::path& dir) {
 
 }  // namespace
 
-std::vector<haptics::TraceRow> read_trace_csv(const std::string& path, int& wires) {
+std::vector<haptics::TraceRow> read_trace_csv(const std::string& path, int& wires, bool* steered_recorded) {
     std::ifstream in(path);
     if (!in) throw Error(path + ": cannot open");
     std::string line;
@@ -86,6 +86,9 @@ std::vector<haptics::TraceRow> read_trace_csv(const std::string& path, int& wire
         if (!column.count(name)) throw Error(path + ": not a videt trace (no column " + name + " in its header)");
     if (wires < 1 || wires > haptics::kMaxWires) throw Error(path + ": not a videt trace (no tension_K_n columns)");
     const auto at = [&](const char* name) { return column.at(name); };
+    // (traces written before the column existed: never steered, as far as they tell)
+    const auto steered = column.find("steered");
+    if (steered_recorded) *steered_recorded = steered != column.end();
     std::vector<haptics::TraceRow> rows;
     for (int number = 2; std::getline(in, line); ++number) {
         const auto cells = split_csv(line);
@@ -106,6 +109,7 @@ std::vector<haptics::TraceRow> read_trace_csv(const std::string& path, int& wire
         r.surface_z_mm = get(at("surface_z_mm"));
         r.contact = get(at("contact")) != 0.0;
         r.safety_hold = get(at("safety_hold")) != 0.0;
+        r.steered = steered != column.end() && get(steered->second) != 0.0;
         for (int w = 0; w < wires; ++w) r.tension_n[w] = get(column.at("tension_" + std::to_string(w + 1) + "_n"));
         if (!rows.empty() && !(r.t_s >= rows.back().t_s)) throw Error(where + ": t_s goes back in time");
         rows.push_back(r);
@@ -134,7 +138,7 @@ Recording Recording::load(const std::string& path, const std::string& model_path
         if (model_path.empty()) throw Error(path + ": a trace needs --model, the relief it explored (PLY or disparity map)");
         r.model = relief::load_relief_input(model_path, relief::ReliefInputOptions{});
     }
-    r.trace = read_trace_csv(trace_path, r.wires);
+    r.trace = read_trace_csv(trace_path, r.wires, &r.steered_recorded);
     if (r.trace.empty()) throw Error(trace_path + ": no rows");
     const char* builtin[] = {"", "one-wire", "", "three-wire", "four-wire"};
     const std::string name = !device.empty() ? device : r.wires < 5 ? builtin[r.wires] : "";
@@ -223,6 +227,7 @@ void play_recording(const Recording& recording, LiveViewer& viewer, const std::a
     if (!recording.metrics_json.empty()) viewer.recorded_metrics(recording.metrics_json);
 
     Timeline timeline;
+    // (the handler runs on a page's thread, inside the viewer's on_text, which catches what it throws)
     viewer.set_replay_handler([&timeline, &recording](const ControlMessage& c) {
         const std::lock_guard lock(timeline.mutex);
         if (c.type == ControlMessage::Type::seek) {
@@ -275,6 +280,12 @@ void play_recording(const Recording& recording, LiveViewer& viewer, const std::a
         throw;
     }
     viewer.set_replay_handler(nullptr);
+    double t_end = 0.0;
+    {
+        const std::lock_guard lock(timeline.mutex);
+        t_end = timeline.t_s;
+    }
+    viewer.replay_ended(t_end, recording.duration_s);
 }
 
 }  // namespace videt::viewer

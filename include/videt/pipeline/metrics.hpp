@@ -105,11 +105,13 @@ struct PipelineMetrics {
     double bad_1px_share_mean = 0.0;
     // The live viewer (`--serve`; in the JSON only with one): its URL; the most pages at once;
     // frame messages sent, summed over the pages, and those a page never got (replaced by newer
-    // ones while it was slow); bytes sent (every kind); control messages taken and refused; the
-    // time and the CPU time the encoder spent per stereo frame, ms.
+    // ones while it was slow); bytes sent (every kind); control messages taken and refused, and
+    // the exceptions caught while handling a page's message or API request (refused, the run
+    // goes on); the time and the CPU time the encoder spent per stereo frame, ms.
     std::string viewer_url;
     std::int64_t viewer_clients_max = 0, viewer_frames_sent = 0, viewer_frames_dropped = 0, viewer_bytes_sent = 0;
     std::int64_t viewer_control_accepted = 0, viewer_control_rejected = 0;
+    std::int64_t viewer_control_errors = 0, viewer_api_errors = 0;
     double viewer_encode_ms_mean = 0.0, viewer_encode_cpu_ms_mean = 0.0;
     // A device on a serial line (`--device serial:PATH`; in the JSON only with one): valid frames
     // received, CRC failures, frames the device sent that never arrived intact (missed: gaps in

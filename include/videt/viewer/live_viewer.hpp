@@ -5,7 +5,10 @@
 // viewer's own encodes them and offers them to every page (ViewerServer: a slow page drops
 // messages, it never holds anyone up). Control messages from the pages are checked here: they
 // steer the virtual user's hand (SteeringInput, read by the haptic loop) only with
-// allow_control, or drive a replay's timeline.
+// allow_control, or drive a replay's timeline. Nothing a page sends or asks ends the run: every
+// exception in the handlers of its messages and requests is caught, counted
+// (viewer_control_errors, viewer_api_errors) and answered. When the run ends, its final metrics
+// (end_reason set) are the last message the pages get.
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -28,6 +31,7 @@ struct LiveViewerOptions {
     ServerOptions server;
     bool allow_control = false;  // pages may take the finger (--allow-control)
     bool replay = false;         // a recording played back (ReplayPlayer drives it)
+    bool steered_recorded = true;  // replay: its trace says who had the finger (false: an older trace)
     int deflate_level = 1;       // zlib level of frame messages (0: none)
 };
 
@@ -44,6 +48,8 @@ public:
     void frame(const pipeline::LiveFrame& frame) override;
     void haptic(const haptics::TraceRow& row) override;
     void metrics(const pipeline::PipelineMetrics& live) override;
+    // The final metrics go to every page as the last message (end_reason: the page shows the run
+    // as ended); the destructor then waits up to a second for them to go out.
     void end(const pipeline::PipelineMetrics& final_metrics) override;
 
     // Replay: seek / play / pause from a page go to `handler` (on that page's thread), and the
@@ -52,6 +58,13 @@ public:
     void replay_status(double t_s, double duration_s, bool playing);
     // Replay: the recording's metrics.json (compact JSON), sent to the pages as metrics.
     void recorded_metrics(const std::string& json);
+    // Replay: the player has stopped (videt view ends); a last replay status with "ended": true
+    // goes to every page, as end() does for a run.
+    void replay_ended(double t_s, double duration_s);
+
+    // A page's text message (the server's TextHandler; any thread, never waits for long): a control
+    // message checked and applied, or answered with a rejected message. Never throws.
+    void on_text(std::uint64_t client, std::string_view text) noexcept;
 
     // The viewer's counters into m (viewer_url and the viewer_* fields).
     void fill(pipeline::PipelineMetrics& m) const;
@@ -59,9 +72,13 @@ public:
 private:
     void encode_loop();
     void encode_frame_now();
-    std::optional<std::string> api(const std::string& path, const std::string& query);
-    void on_text(std::uint64_t client, std::string_view text);
+    std::optional<std::string> api(const std::string& path, const std::string& query) noexcept;
+    std::optional<std::string> answer_api(const std::string& path, const std::string& query);
+    void handle_control(std::uint64_t client, std::string_view text);
     void reject(std::uint64_t client, const std::string& reason);
+    void stop_encoder();
+    void offer_end(MessageKind kind, const Message& message);
+    void wait_for_end_delivery();
     void post_metrics(std::string json);  // the metrics message the encoder sends next
     std::string state_json();
 
@@ -89,6 +106,10 @@ private:
     double encode_ms_sum_ = 0.0, encode_cpu_ms_sum_ = 0.0;
     std::atomic<std::uint32_t> sequence_[kMessageKinds] = {};  // per kind (any thread)
     std::atomic<std::int64_t> control_accepted_{0}, control_rejected_{0};
+    std::atomic<std::int64_t> control_errors_{0}, api_errors_{0};  // exceptions caught in on_text, api
+    // The end message (end(), replay_ended()): offered, the server's messages_sent then, its pages.
+    bool end_offered_ = false;
+    std::int64_t end_sent_mark_ = 0, end_pages_ = 0;
     std::function<void(const ControlMessage&)> replay_handler_;
     std::mutex replay_mutex_;
 

@@ -56,8 +56,10 @@ std::vector<std::uint8_t> encode_frame(const FrameSnapshot& frame, std::uint32_t
 std::vector<std::uint8_t> encode_haptic(std::span<const haptics::TraceRow> rows, int wires, std::uint32_t sequence);
 std::vector<std::uint8_t> encode_json(MessageKind kind, std::string_view json, std::uint32_t sequence);
 
-// The hello message's JSON (docs/viewer.md): the device, the relief's size, the mode.
-std::string hello_json(const pipeline::LiveRunInfo& run, bool replay, bool control_allowed, double haptic_rate_hz);
+// The hello message's JSON (docs/viewer.md): the device, the relief's size, the mode, whether the
+// haptic samples' steered flag is known (false: a replay of a trace without the steered column).
+std::string hello_json(const pipeline::LiveRunInfo& run, bool replay, bool control_allowed, double haptic_rate_hz,
+                       bool steered_recorded);
 
 // A control message from a page, checked.
 struct ControlMessage {
@@ -70,7 +72,13 @@ struct ControlParse {
     std::string error;  // why it was refused, when message is empty
 };
 // Parses one text message: JSON of at most kMaxControlBytes, a known "type", finite numbers
-// where the type needs them. Never throws.
+// where the type needs them. The error is valid UTF-8 whatever the text (it may quote it).
+// Never throws.
 ControlParse parse_control(std::string_view text);
+
+// The longest start of `text` that is at most `max_bytes` of well-formed UTF-8, each byte that
+// begins no well-formed sequence replaced by U+FFFD: never cut inside a character, so that a
+// string from a page can go into JSON (which refuses anything but UTF-8).
+std::string utf8_prefix(std::string_view text, std::size_t max_bytes);
 
 }  // namespace videt::viewer

@@ -23,6 +23,7 @@ struct Recording {
     };
     std::vector<Frame> frames;
     std::vector<haptics::TraceRow> trace;
+    bool steered_recorded = true;  // the trace has the steered column (older ones do not: never steered)
     int wires = 0;
     double duration_s = 0.0;
     int max_disparity_px = 63;
@@ -37,11 +38,13 @@ struct Recording {
 };
 
 // Reads a trace CSV written by TraceCsvWriter (haptics/session/trace.hpp); throws videt::Error
-// naming the file and line on anything else.
-std::vector<haptics::TraceRow> read_trace_csv(const std::string& path, int& wires);
+// naming the file and line on anything else. A trace without the steered column (written before
+// it existed) reads as never steered; *steered_recorded says whether it had the column.
+std::vector<haptics::TraceRow> read_trace_csv(const std::string& path, int& wires, bool* steered_recorded = nullptr);
 
 // Plays `recording` to `viewer` until `stop` is set or `seconds` of wall time pass (0: no limit);
-// starts playing from the beginning, pauses at the end.
+// starts playing from the beginning, pauses at the end; when it stops, tells the pages
+// (LiveViewer::replay_ended).
 void play_recording(const Recording& recording, LiveViewer& viewer, const std::atomic<bool>* stop, double seconds);
 
 }  // namespace videt::viewer
