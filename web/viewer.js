@@ -33,6 +33,18 @@
   const RENDER_MIN_INTERVAL_MS = 1000 / 30, SOFTWARE_RENDER_MIN_INTERVAL_MS = 1000 / 15;
   const CHART_MIN_INTERVAL_MS = 1000 / 20, SOFTWARE_CHART_MIN_INTERVAL_MS = 1000 / 10;
   const RECONNECT_FIRST_MS = 500, RECONNECT_MAX_MS = 8000;
+  const STEERED_BAND = 'rgba(230, 180, 80, 0.16)';  // charts: the spans where a page had the finger
+  // What the run's end_reason (the final metrics, docs/viewer.md) means, for the connection status.
+  const END_REASONS = {
+    time: 'its time ran out', interrupted: 'interrupted', source_ended: 'its source ended', error: 'an error',
+    device_lost: 'the device was lost', emergency_stop: 'the emergency stop', ended: 'ended',
+  };
+  // The token the page was loaded with (the URL videt printed: /?token=…), passed on to the
+  // WebSocket and the API; the server's cookie carries it too (docs/viewer.md).
+  const TOKEN_QUERY = (() => {
+    const token = new URLSearchParams(location.search).get('token');
+    return token ? `?token=${encodeURIComponent(token)}` : '';
+  })();
   const LITTLE_ENDIAN = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
 
   // Test hook (tests/browser/viewer_test.mjs reads it; nothing on the page depends on it):
@@ -46,6 +58,8 @@
   //   paused          the view is frozen (Pause)
   //   steerTarget     [x, y] mm of the last move message this page sent (null before)
   //   steered         the newest haptic sample says a page has the finger
+  //   ended           {reason, text} once the server said the run (or the replay) has ended; null before
+  //   refused         true when the server refused this page (403: no valid token)
   //   errors          what went wrong on this page (bad messages, decoding failures), as text
   //   replay          the newest replay status {t_s, duration_s, playing} (null before; replay only)
   //   grid            {frame, columns, rows, spacing_mm} of the frame the page holds (null before)
@@ -56,6 +70,7 @@
   const hook = {
     ready: false, hello: null, framesReceived: 0, lastFrameIndex: null, hapticReceived: 0,
     thimble: null, thimbleT_s: null, paused: false, steerTarget: null, steered: false, replay: null, grid: null, errors: [], reliefHeightAt,
+    ended: null, refused: false,
   };
   window.videtViewer = hook;
 
@@ -64,7 +79,7 @@
     connection: $('connection'), mode: $('mode'), deviceName: $('device-name'),
     framesReceived: $('frames-received'), framesMissed: $('frames-missed'), pause: $('pause'),
     texture: $('texture'), steering: $('steering'), take: $('take'), release: $('release'),
-    steerHint: $('steer-hint'), scene: $('scene'), leftImage: $('left-image'),
+    steerHint: $('steer-hint'), steeredBadge: $('steered-badge'), scene: $('scene'), leftImage: $('left-image'),
     disparityImage: $('disparity-image'), frameInfo: $('frame-info'), metrics: $('metrics'),
     finger: $('finger'), tensionLegend: $('tension-legend'), tensionLimits: $('tension-limits'), chartTension: $('chart-tension'),
     chartForce: $('chart-force'), chartZ: $('chart-z'), replay: $('replay'), play: $('play'),
@@ -116,14 +131,25 @@
   let steerTarget = null, lastMoveSent_ms = -Infinity, moveTimer = null;
   let seekTimer = null, lastSeekSent_ms = -Infinity, timelineDragging = false;
   let replayPlaying = false;
+  let runEnded = null;                      // {reason, text} once the run (or replay) has ended
+  let everOpened = false;                   // some connection of this page was accepted
 
   // --- Connection ---------------------------------------------------------------------------------
+  // A connection that closes while the run goes on is tried again; one that closes after the
+  // server said the run has ended is not (the page shows the run as ended); one the server refused
+  // outright (403: the page was not opened from the URL with the token) says so and stops.
   function connect() {
     setConnection('connecting', 'connecting');
-    const ws = new WebSocket(`ws://${location.host}/ws`);
+    const scheme = location.protocol === 'https:' ? 'wss' : 'ws';
+    const ws = new WebSocket(`${scheme}://${location.host}/ws${TOKEN_QUERY}`);
     ws.binaryType = 'arraybuffer';
     socket = ws;
-    ws.onopen = () => setConnection('open', 'connected');
+    let opened = false;
+    ws.onopen = () => {
+      opened = true;
+      everOpened = true;
+      setConnection('open', 'connected');
+    };
     ws.onmessage = (event) => {
       const data = event.data;
       messageChain = messageChain.then(() => handleMessage(data)).catch(reportError);
@@ -132,11 +158,49 @@
       if (socket !== ws) return;
       socket = null;
       setSteering(false);
-      const delay_ms = reconnectDelay_ms;
-      reconnectDelay_ms = Math.min(RECONNECT_MAX_MS, reconnectDelay_ms * 2);
-      setConnection('closed', `closed, retrying in ${(delay_ms / 1000).toFixed(1)} s`);
-      setTimeout(connect, delay_ms);
+      // The messages already received are handled first: the last may be the run's end.
+      messageChain = messageChain.then(() => afterClose(opened)).catch(reportError);
     };
+  }
+
+  async function afterClose(opened) {
+    if (runEnded) {
+      setConnection('ended', `${runEnded.text}; the server has closed`);
+      return;
+    }
+    if (!opened && await refusedByServer()) {
+      hook.refused = true;
+      setConnection('refused', 'refused (403)');
+      showLog('the viewer refused this page: open it from the URL videt printed, with its ?token=…', true);
+      return;
+    }
+    const delay_ms = reconnectDelay_ms;
+    reconnectDelay_ms = Math.min(RECONNECT_MAX_MS, reconnectDelay_ms * 2);
+    setConnection('closed', `closed, retrying in ${(delay_ms / 1000).toFixed(1)} s`);
+    setTimeout(connect, delay_ms);
+  }
+
+  // A WebSocket refused at its handshake shows the page nothing but a close: the same request
+  // made over HTTP says whether the server refuses this page (403) or is just not there.
+  async function refusedByServer() {
+    try {
+      const response = await fetch(`/api/state${TOKEN_QUERY}`, { cache: 'no-store' });
+      return response.status === 403;
+    } catch {
+      return false;  // no answer: the server is gone or unreachable, not refusing
+    }
+  }
+
+  // The server said the run has ended (live: the final metrics; replay: the player stopped).
+  function markEnded(reason, text) {
+    if (runEnded) return;
+    runEnded = { reason, text };
+    hook.ended = { reason, text };
+    setSteering(false);
+    ui.play.disabled = true;
+    ui.timeline.disabled = true;
+    setConnection('ended', text);
+    showLog(`${text}: nothing more will come`, false);
   }
 
   function setConnection(state, text) {
@@ -177,6 +241,7 @@
     for (let i = 0; i < 4; ++i) if (bytes[i] !== MAGIC[i]) throw new Error('message without the VDT1 magic');
     const view = new DataView(data);
     const kind = view.getUint8(4), flags = view.getUint8(5);
+    if (runEnded) return;  // (after the end nothing changes what the page shows)
     const length = view.getUint32(8, true), sequence = view.getUint32(12, true);
     if (length !== data.byteLength - HEADER_BYTES)
       throw new Error(`kind ${kind}: header says ${length} payload bytes, ${data.byteLength - HEADER_BYTES} came`);
@@ -278,6 +343,7 @@
       updateReplayTime(Number(ui.timeline.value) || 0, Number(message.duration_s) || 0);
     }
     ui.steering.hidden = !(message.control_allowed && !replay);
+    ui.steeredBadge.textContent = replay ? 'a page had the finger' : 'a page has the finger';
     setSteering(false);
     history.reset(Number(device.wires) || 0);
     buildLegend(device);
@@ -322,6 +388,12 @@
   function onMetrics(message) {
     latestMetrics = message;
     metricsDirty = true;
+    // A run's last metrics carry its end_reason (the live ones say "running"); a replay's are
+    // the recording's own, whose run ended long ago.
+    const reason = message.end_reason;
+    if (hello && hello.mode !== 'replay' && typeof reason === 'string' && reason !== '' && reason !== 'running') {
+      markEnded(reason, `run ended: ${END_REASONS[reason] || reason}`);
+    }
   }
 
   function onReplay(message) {
@@ -332,6 +404,7 @@
     if (Number.isFinite(duration_s) && String(duration_s) !== ui.timeline.max) ui.timeline.max = String(duration_s);
     if (!timelineDragging && Number.isFinite(t_s)) ui.timeline.value = String(t_s);
     updateReplayTime(timelineDragging ? Number(ui.timeline.value) : t_s, duration_s);
+    if (message.ended) markEnded('replay_stopped', 'replay ended: videt view has stopped');
   }
 
   function updateReplayTime(t_s, duration_s) {
@@ -716,6 +789,7 @@
     let wires = 0, start = 0, size = 0;
     let t_s = new Float64Array(HISTORY_CAPACITY), force_n = new Float32Array(HISTORY_CAPACITY);
     let z_mm = new Float32Array(HISTORY_CAPACITY), surfaceZ_mm = new Float32Array(HISTORY_CAPACITY);
+    const steered = new Uint8Array(HISTORY_CAPACITY);
     let tensions_n = new Float32Array(0);
     return {
       get wires() { return wires; },
@@ -738,6 +812,7 @@
         force_n[k] = Math.hypot(f[0], f[1], f[2]);
         z_mm[k] = sample.thimble_mm[2];
         surfaceZ_mm[k] = sample.surfaceZ_mm;
+        steered[k] = sample.steered ? 1 : 0;
         for (let w = 0; w < wires; ++w) tensions_n[k * wires + w] = sample.tensions_n[w];
       },
       // Sample n (0 = oldest kept) of a series.
@@ -745,6 +820,7 @@
       force(n) { return force_n[(start + n) % HISTORY_CAPACITY]; },
       z(n) { return z_mm[(start + n) % HISTORY_CAPACITY]; },
       surfaceZ(n) { return surfaceZ_mm[(start + n) % HISTORY_CAPACITY]; },
+      steered(n) { return steered[(start + n) % HISTORY_CAPACITY] === 1; },
       tension(n, w) { return tensions_n[((start + n) % HISTORY_CAPACITY) * wires + w]; },
     };
   })();
@@ -782,6 +858,16 @@
     const tEnd_s = n > 0 ? history.t(n - 1) : 0, tStart_s = tEnd_s - CHART_WINDOW_S;
     const x = (t) => left + (t - tStart_s) / CHART_WINDOW_S * (w - left - right);
     const y = (value) => top + (1 - (value - lo) / (hi - lo)) * (h - top - bottom);
+    // Who had the finger: a band behind the spans where a page steered it.
+    ctx.fillStyle = STEERED_BAND;
+    for (let k = 0; k < n; ++k) {
+      if (!history.steered(k)) continue;
+      let end = k;
+      while (end + 1 < n && history.steered(end + 1)) ++end;
+      const t0 = Math.max(tStart_s, history.t(k)), t1 = end + 1 < n ? history.t(end + 1) : tEnd_s;
+      if (t1 >= tStart_s) ctx.fillRect(x(t0), top, Math.max(1, x(t1) - x(t0)), h - top - bottom);
+      k = end;
+    }
     ctx.font = '10px system-ui, sans-serif';
     ctx.fillStyle = '#8a93a3';
     ctx.strokeStyle = '#262b34';
@@ -912,6 +998,14 @@
     fillList(ui.metrics, rows);
   }
 
+  function whoHasTheFinger(sample) {
+    const replay = hello && hello.mode === 'replay';
+    if (replay && hello.steered_recorded === false) return 'not recorded (a trace without the steered column)';
+    if (sample.steered) return replay ? 'a page steered it' : 'a page (steering)';
+    if (hello && hello.simulated_user === false) return 'the person at the device';
+    return 'the virtual user (its path)';
+  }
+
   function showFingerText(sample) {
     const mm = (value) => (Number.isFinite(value) ? `${value.toFixed(1)} mm` : '–');
     const f = sample.force_n;
@@ -922,7 +1016,7 @@
       ['tensions', sample.tensions_n.map((value) => value.toFixed(2)).join(', ') + ' N'],
       ['contact', sample.contact ? 'yes' : 'no'],
       ['safety hold', sample.safetyHold ? 'yes' : 'no'],
-      ['steered by a page', sample.steered ? 'yes' : 'no'],
+      ['who has the finger', whoHasTheFinger(sample)],
     ];
     fillList(ui.finger, rows);
   }
@@ -956,6 +1050,7 @@
       hook.thimble = latestSample.thimble_mm.slice();
       hook.thimbleT_s = latestSample.t_s;
       hook.steered = latestSample.steered;
+      ui.steeredBadge.hidden = !latestSample.steered;
       hapticDirty = false;
       chartsDirty = true;
     }
@@ -995,12 +1090,12 @@
   ui.texture.addEventListener('change', () => scene3d.setTextured(ui.texture.checked));
 
   function setSteering(on) {
-    steering = on;
-    ui.take.disabled = on;
-    ui.release.disabled = !on;
-    ui.steerHint.hidden = !on;
-    ui.scene.classList.toggle('steering-on', on);
-    scene3d.setSteeringControls(on);
+    steering = on && !runEnded;
+    ui.take.disabled = steering || runEnded !== null;
+    ui.release.disabled = !steering;
+    ui.steerHint.hidden = !steering;
+    ui.scene.classList.toggle('steering-on', steering);
+    scene3d.setSteeringControls(steering);
     steerTarget = null;
     if (moveTimer !== null) { clearTimeout(moveTimer); moveTimer = null; }
   }

@@ -229,6 +229,7 @@ std::string hello_json(const pipeline::LiveRunInfo& run, bool replay, bool contr
         {"haptic_rate_hz", haptic_rate_hz},
         {"duration_s", replay ? run.duration_s : 0.0},
         {"steered_recorded", steered_recorded},
+        {"simulated_user", run.simulated_user},
     };
     return j.dump();
 }

@@ -5,6 +5,10 @@
 //   node tests/browser/viewer_test.mjs --videt build/videt --data data --scratch /tmp/viewer \
 //        [--screenshot docs/images/viewer.png]
 //
+// The viewer's URL is the one videt prints (http://127.0.0.1:PORT/?token=T): the test's own
+// requests carry its token; the pages get the server's cookie from loading it. A page from a
+// second loopback origin (a server of the test's own) must get nothing.
+//
 // Each check prints "ok - NAME: what it measured" or "FAIL - NAME: why"; the last line is
 // "N passed, N failed" and the exit status is 1 when any check failed (2: the test could not run).
 import { chromium } from 'playwright-core';
@@ -23,7 +27,7 @@ const CHROMIUM = '/usr/bin/chromium';
 const CHROMIUM_ARGS = ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-gpu-compositing', '--no-sandbox'];
 const VIEWPORT = { width: 1600, height: 1000 };        // page A (the screenshot) and the replay page
 const SMALL_VIEWPORT = { width: 1000, height: 700 };   // pages B and C: less to draw for a software renderer
-const LIVE_SECONDS = 150;          // the live run's length at most: it is stopped (SIGINT) once its checks are done
+const LIVE_SECONDS = 220;          // the live run's length at most: it is stopped (SIGINT) once its checks are done
 const RECORD_SECONDS = 6;          // the recording that `videt view` plays back
 const STEER_TOLERANCE_MM = 6;      // the thimble's (x, y) this near a steering target counts as there
 const STEER_WAIT_S = 8;            // how long the hand gets to get there (60 mm/s, shown by a page that may lag)
@@ -31,6 +35,8 @@ const HEIGHT_TOLERANCE_MM = 1e-3;
 const OVERRUNS_SANE = 50;          // haptic_overruns_over_1ms at most this in the live run
 const MIN_FRAMES_IN_4_S = 3;       // a page that updates gets at least this many frames in 4 s (a stalled one none;
                                    // the server sends fewer than the 30 a second made when the CPU is short)
+const LIVE_RECORD_EVERY = 300;     // the live run's recording: one disparity frame in 300 (its trace whole)
+const FOREIGN_WAIT_MS = 4000;      // how long the second origin's page gets to open the viewer's socket
 
 // --- Arguments ------------------------------------------------------------------------------------
 function parseArguments(argv) {
@@ -74,7 +80,8 @@ async function waitFor(fn, timeout_ms) {
 }
 
 // --- videt processes -----------------------------------------------------------------------------
-// Starts videt with args; resolves the viewer URL from its stderr line "<prefix>: viewer at URL".
+// Starts videt with args; resolves the viewer URL from its stderr line "<prefix>: viewer at URL"
+// (the whole URL, its ?token=… included).
 const children = new Set();  // videt processes still running: killed if the test ends first
 process.on('exit', () => { for (const child of children) child.kill('SIGKILL'); });
 for (const signal of ['SIGINT', 'SIGTERM']) process.on(signal, () => process.exit(2));
@@ -89,7 +96,7 @@ function startVidet(videt, args, prefix) {
   run.url = new Promise((resolve, reject) => {
     child.stderr.on('data', (d) => {
       run.stderr += d;
-      const match = new RegExp(`^${prefix}: viewer at (http://[^\\s/]+/)`, 'm').exec(run.stderr);
+      const match = new RegExp(`^${prefix}: viewer at (http://[^\\s/]+/\\S*)`, 'm').exec(run.stderr);
       if (match) resolve(match[1]);
     });
     run.exit.then(() => reject(new Error(`${prefix} exited (${JSON.stringify(run.exited)}) before printing its URL; stderr:\n${run.stderr}`)));
@@ -108,6 +115,19 @@ async function stopVidet(run, signal, timeout_ms) {
 }
 
 // --- HTTP and raw TCP ----------------------------------------------------------------------------
+// The viewer's URL for a path relative to its root ('api/state', 'api/relief?frame=1'), with the
+// token of the URL videt printed (none: none).
+function at(base, relative) {
+  const printed = new URL(base), url = new URL(relative, `${printed.origin}/`);
+  const token = printed.searchParams.get('token');
+  if (token) url.searchParams.set('token', token);
+  return url.href;
+}
+// The printed URL's token as a query to append to a raw request target ('' when it has none).
+const tokenQuery = (base) => {
+  const token = new URL(base).searchParams.get('token');
+  return token ? `?token=${encodeURIComponent(token)}` : '';
+};
 // One request on a connection of its own (agent: false), so that no request goes out on a kept-alive
 // connection the server is closing at that moment.
 function httpGet(url) {
@@ -146,10 +166,10 @@ function rawGetStatus(host, port, target) {
 }
 
 // A WebSocket client that does the handshake and then never reads again.
-function stalledClient(host, port) {
+function stalledClient(host, port, query) {
   return new Promise((resolve, reject) => {
     const socket = net.connect(port, host, () => {
-      socket.write(`GET /ws HTTP/1.1\r\nHost: ${host}:${port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n` +
+      socket.write(`GET /ws${query} HTTP/1.1\r\nHost: ${host}:${port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n` +
         'Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n');
     });
     let head = '';
@@ -246,7 +266,8 @@ const viewerState = (entry) => entry.page.evaluate(() => {
   const v = window.videtViewer;
   return v && { ready: v.ready, mode: v.hello && v.hello.mode, framesReceived: v.framesReceived,
     lastFrameIndex: v.lastFrameIndex, hapticReceived: v.hapticReceived, thimble: v.thimble,
-    thimbleT_s: v.thimbleT_s, steered: v.steered, steerTarget: v.steerTarget, errors: v.errors.slice() };
+    thimbleT_s: v.thimbleT_s, steered: v.steered, steerTarget: v.steerTarget, errors: v.errors.slice(),
+    ended: v.ended, refused: v.refused };
 });
 async function closePage(entry) {
   await entry.context.close();
@@ -286,13 +307,13 @@ async function liveChecks(browser, options, base) {
 
   // Path traversal: raw request lines, so that nothing normalises the path.
   for (const target of ['/../../etc/passwd', '/%2e%2e/%2e%2e/etc/passwd']) {
-    const answer = await rawGetStatus(host, Number(port), target);
+    const answer = await rawGetStatus(host, Number(port), target + tokenQuery(base));
     check(`GET ${target} is 404`, answer.status === 404 && !answer.body.includes('root:'), `status ${answer.status}`);
   }
 
   // A client that does the handshake and never reads again: its buffers fill during what follows.
-  const droppedBefore = findKey((await getJson(`${base}api/state`)).json, 'frames_dropped');
-  const stalled = await stalledClient(host, Number(port));
+  const droppedBefore = findKey((await getJson(at(base, `api/state`))).json, 'frames_dropped');
+  const stalled = await stalledClient(host, Number(port), tokenQuery(base));
   check('stalled client: handshake', stalled.status === '101', `status ${stalled.status}; viewer frames dropped so far ${droppedBefore}`);
 
   const a = await openPage(browser, base, 'page A', VIEWPORT);
@@ -332,19 +353,20 @@ async function liveChecks(browser, options, base) {
 
   await steeringChecks(a, base);
   await controlRejectionChecks(a, base);
+  await foreignOriginChecks(browser, a, base);
 
   // Pages B and C beside A; by now the stalled client's buffers are full and the server drops
   // its frames, and the three pages still update.
   const [b, c] = await Promise.all([openPage(browser, base, 'page B', SMALL_VIEWPORT), openPage(browser, base, 'page C', SMALL_VIEWPORT)]);
   await waitFor(async () => (await viewerState(b))?.ready && (await viewerState(c))?.ready, 20000);
   const dropped = await waitFor(async () => {
-    const value = findKey((await getJson(`${base}api/state`)).json, 'frames_dropped');
+    const value = findKey((await getJson(at(base, `api/state`))).json, 'frames_dropped');
     return value > (droppedBefore ?? 0) ? value : 0;
   }, 10000);
   check('stalled client: the server drops its frames', dropped > (droppedBefore ?? 0),
     `viewer frames dropped ${droppedBefore} -> ${dropped || 'no rise'} since it connected`);
   const three = await framesRise([a, b, c], 4000);
-  const clientsNow = findKey((await getJson(`${base}api/state`)).json, 'clients');
+  const clientsNow = findKey((await getJson(at(base, `api/state`))).json, 'clients');
   check('three pages at once all update, a client stalled', three.every((r) => r.after >= r.before + MIN_FRAMES_IN_4_S),
     `frames in 4 s after the stalled client's frames were dropped: ${risesText(three)}; the server counts ${clientsNow} clients now`);
 
@@ -352,7 +374,7 @@ async function liveChecks(browser, options, base) {
   for (const entry of [b, c]) checkConsole(entry);
   await closePage(c);
   const afterClose = await framesRise([a, b], 2000);
-  const state = await getJson(`${base}api/state`);
+  const state = await getJson(at(base, `api/state`));
   check('closing a page leaves the server running', afterClose.every((r) => r.after > r.before) && state.status === 200 && state.json,
     `${risesText(afterClose)}; /api/state ${state.status}`);
 
@@ -360,8 +382,25 @@ async function liveChecks(browser, options, base) {
   checkConsole(a);
   const aErrors = (await viewerState(a)).errors;
   check('page A: videtViewer.errors is empty', aErrors.length === 0, aErrors.length ? aErrors.slice(0, 3).join(' | ') : 'none');
-  await closePage(a);
-  return stalled;
+  return { stalled, page: a };  // page A stays open to see the run end
+}
+
+// After the run has ended (SIGINT): the page that stayed open shows it as ended, with the run's
+// end_reason, its "Take the finger" disabled, and it does not try to connect again.
+async function runEndedChecks(entry, expectedReason) {
+  const ended = await waitFor(async () => (await viewerState(entry)).ended, 5000);
+  await sleep(1500);  // long enough for a page that retries to have tried (its first retry: 0.5 s)
+  const shown = await entry.page.evaluate(() => ({
+    connection: document.getElementById('connection').textContent,
+    takeDisabled: document.getElementById('take').disabled,
+    releaseDisabled: document.getElementById('release').disabled,
+    ended: window.videtViewer.ended,
+  }));
+  check(`${entry.name}: shows the run as ended`, ended && shown.ended && shown.ended.reason === expectedReason &&
+    /ended/.test(shown.connection) && !/retrying/.test(shown.connection),
+    `videtViewer.ended ${JSON.stringify(shown.ended)}; connection shows "${shown.connection}"`);
+  check(`${entry.name}: "Take the finger" is disabled once the run has ended`, shown.takeDisabled && shown.releaseDisabled,
+    `take disabled ${shown.takeDisabled}, hand back disabled ${shown.releaseDisabled}`);
 }
 
 const lastLines = (text, count) => text.trimEnd().split('\n').slice(-count).map((line) => `     ${line}`).join('\n');
@@ -382,7 +421,7 @@ async function reliefProbe(entry, base) {
     for (let attempt = 0; attempt < 10; ++attempt) {  // the server keeps the last 32 frames: a page far behind tries again
       page = await entry.page.evaluate(([x, y]) => window.videtViewer.reliefHeightAt(x, y), [x_mm, y_mm]);
       if (!page) break;
-      server = await getJson(`${base}api/relief?frame=${page.frame}&x_mm=${x_mm}&y_mm=${y_mm}`);
+      server = await getJson(at(base, `api/relief?frame=${page.frame}&x_mm=${x_mm}&y_mm=${y_mm}`));
       if (server.status !== 404 || page.height_mm === null) break;
       await sleep(200);
     }
@@ -419,26 +458,39 @@ async function steeringChecks(entry, base) {
       await sleep(100);
     }
     const waited_s = (Date.now() - start) / 1000;
-    const server = (await getJson(`${base}api/state`)).json;
+    const server = (await getJson(at(base, `api/state`))).json;
     const lag_s = server && server.haptic && state && state.thimbleT_s !== null ? server.haptic.t_s - state.thimbleT_s : NaN;
     check(`steering: the thimble follows to ${fmt3(target)} mm`, distance_mm <= STEER_TOLERANCE_MM,
       `thimble ${fmt3(state && state.thimble)} mm, ${distance_mm.toFixed(1)} mm from the target after ${waited_s.toFixed(1)} s ` +
       `(the page shows the haptic state ${lag_s.toFixed(2)} s late)`);
   }
   check('steering: haptic samples say the page has the finger', steeredSeen, `steered flag ${steeredSeen ? 'seen' : 'never seen'}`);
+  const whoShown = () => page.evaluate(() => {
+    const list = document.getElementById('finger'), labels = [...list.querySelectorAll('dt')].map((dt) => dt.textContent);
+    const k = labels.indexOf('who has the finger');
+    return { badge: !document.getElementById('steered-badge').hidden, who: k < 0 ? '' : list.querySelectorAll('dd')[k].textContent };
+  });
+  const shown = await waitFor(async () => { const w = await whoShown(); return w.badge && /a page/.test(w.who) && w; }, 3000) || await whoShown();
+  check('steering: the page shows who has the finger', shown.badge && /a page/.test(shown.who),
+    `badge ${shown.badge ? 'shown' : 'hidden'}, finger panel "${shown.who}"`);
   await page.mouse.move(box.x + 2, box.y + 2);
   await page.click('#release');
   const released = await waitFor(async () => !(await viewerState(entry)).steered, 3000);
   check('steering: hand back', released, released ? 'steered flag clear after release' : 'still steered 3 s after release');
+  const after = await waitFor(async () => { const w = await whoShown(); return !w.badge && /virtual user/.test(w.who) && w; }, 3000) || await whoShown();
+  check('steering: after hand back the page shows the virtual user has the finger', !after.badge && /virtual user/.test(after.who),
+    `badge ${after.badge ? 'shown' : 'hidden'}, finger panel "${after.who}"`);
 }
 
 // Malformed and oversized control messages from the page's own WebSocket are refused and counted.
 async function controlRejectionChecks(entry, base) {
-  const rejectedBefore = findKey((await getJson(`${base}api/state`)).json, 'control_rejected');
+  const rejectedBefore = findKey((await getJson(at(base, `api/state`))).json, 'control_rejected');
   const bad = await entry.page.evaluate(async () => {
-    const messages = ['not json', '{"type":"fly"}', '{"type":"move","x_mm":"left","y_mm":1}', '{"type":"move","x_mm":1e999,"y_mm":1}',
-      '{"type":"move","x_mm":100000,"y_mm":0}', '[1,2,3]', `{"type":"move","x_mm":1,"y_mm":1,"pad":"${'x'.repeat(2000)}"}`];
-    const ws = new WebSocket(`ws://${location.host}/ws`);
+    // (the fourth: the 52-byte frame that aborted the run, its unknown type cut inside a character)
+    const messages = ['not json', '{"type":"fly"}', '{"type":"move","x_mm":"left","y_mm":1}', `{"type":"a${'\u00e9'.repeat(20)}"}`,
+      '{"type":"move","x_mm":1e999,"y_mm":1}', '{"type":"move","x_mm":100000,"y_mm":0}', '[1,2,3]',
+      `{"type":"move","x_mm":1,"y_mm":1,"pad":"${'x'.repeat(2000)}"}`];
+    const ws = new WebSocket(`ws://${location.host}/ws${location.search}`);
     ws.binaryType = 'arraybuffer';
     let rejected = 0;
     ws.onmessage = (event) => {
@@ -446,27 +498,88 @@ async function controlRejectionChecks(entry, base) {
       if (bytes.length >= 16 && bytes[4] === 6) ++rejected;
     };
     await new Promise((resolve, reject) => { ws.onopen = resolve; ws.onerror = () => reject(new Error('socket error')); });
-    for (const m of messages) ws.send(m);
-    ws.send(new Uint8Array([1, 2, 3]).buffer);
-    const sent = messages.length + 1;
-    const start = performance.now();
-    while (rejected < sent && performance.now() - start < 3000) await new Promise((r) => setTimeout(r, 50));
+    // One at a time, each answered before the next goes (the server keeps a few answers waiting
+    // for a page, not a burst's worth).
+    let sent = 0;
+    for (const m of [...messages, new Uint8Array([1, 2, 3]).buffer]) {
+      ws.send(m);
+      ++sent;
+      const start = performance.now();
+      while (rejected < sent && ws.readyState === WebSocket.OPEN && performance.now() - start < 3000) await new Promise((r) => setTimeout(r, 20));
+    }
     const closed = ws.readyState !== WebSocket.OPEN;
     ws.close();
     return { sent, rejected, closed };
   });
   const rejectedAfter = await waitFor(async () => {
-    const value = findKey((await getJson(`${base}api/state`)).json, 'control_rejected');
+    const value = findKey((await getJson(at(base, `api/state`))).json, 'control_rejected');
     return value >= (rejectedBefore ?? 0) + bad.sent ? value : 0;
-  }, 3000) || findKey((await getJson(`${base}api/state`)).json, 'control_rejected');
+  }, 3000) || findKey((await getJson(at(base, `api/state`))).json, 'control_rejected');
   check('bad control messages are counted', rejectedBefore !== undefined && rejectedAfter >= rejectedBefore + bad.sent,
     `${bad.sent} sent, control_rejected ${rejectedBefore} -> ${rejectedAfter}`);
   check('bad control messages are answered with rejected', bad.rejected === bad.sent,
     `${bad.rejected} of ${bad.sent} answered${bad.closed ? ' (the server closed the socket)' : ''}`);
-  const state = await getJson(`${base}api/state`);
+  const state = await getJson(at(base, `api/state`));
   const [rise] = await framesRise([entry], 1500);
   check('the server still serves after bad control messages', state.status === 200 && rise.after > rise.before,
     `/api/state ${state.status}; page A frames ${rise.before} -> ${rise.after}`);
+}
+
+// A page from a second loopback origin (a server of the test's own, on another port) opens the
+// viewer's WebSocket and asks for /api/state, as any web page the experimenter opens could: the
+// socket must be refused (closed without opening) and no message reach it. Twice: from a context
+// of its own (no cookie), and from page A's context, which holds the viewer's cookie — browsers
+// send a host's cookies whatever the port, so only the server's Origin check can refuse that one.
+async function foreignOriginChecks(browser, entryA, base) {
+  const viewer = new URL(base);
+  const foreignPage = `<!DOCTYPE html><meta charset="utf-8"><title>another origin</title><script>
+    window.result = { opened: false, errored: false, closed: false, code: null, messages: 0, fetch: null };
+    const ws = new WebSocket('ws://${viewer.host}/ws');
+    ws.binaryType = 'arraybuffer';
+    ws.onopen = () => { result.opened = true; };
+    ws.onerror = () => { result.errored = true; };
+    ws.onclose = (event) => { result.closed = true; result.code = event.code; };
+    ws.onmessage = () => { ++result.messages; };
+    fetch('http://${viewer.host}/api/state').then((r) => r.text().then((t) => { result.fetch = 'read ' + r.status + ': ' + t.slice(0, 60); }),
+      (e) => { result.fetch = 'not readable (' + e.message + ')'; });
+  </script>`;
+  const server = http.createServer((request, response) => {
+    response.writeHead(200, { 'Content-Type': 'text/html; charset=utf-8' });
+    response.end(foreignPage);
+  });
+  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+  const foreignUrl = `http://127.0.0.1:${server.address().port}/`;
+  try {
+    for (const [name, context] of [['its own context', null], ["page A's context (the viewer's cookie)", entryA.context]]) {
+      const ownContext = context || await browser.newContext();
+      const page = await ownContext.newPage();
+      try {
+        await page.goto(foreignUrl);
+        const result = await waitFor(() => page.evaluate(() => (window.result.closed || window.result.opened) && window.result.fetch && window.result), FOREIGN_WAIT_MS)
+          || await page.evaluate(() => window.result);
+        if (result.opened) await sleep(1000);  // (what an accepted socket gets in a second)
+        const final = await page.evaluate(() => window.result);
+        check(`a page from a second origin (${foreignUrl}, ${name}) cannot open the viewer's socket`,
+          final.closed && !final.opened && final.messages === 0,
+          `opened ${final.opened}, error ${final.errored}, closed ${final.closed} (code ${final.code}), ${final.messages} messages; its fetch of /api/state: ${final.fetch}`);
+      } finally {
+        await page.close();
+        if (!context) await ownContext.close();
+      }
+    }
+    // The request that page's fetch makes, with its Origin and the token: the server refuses it.
+    const answer = await new Promise((resolve, reject) => {
+      const request = http.get(at(base, 'api/state'), { agent: false, headers: { Origin: foreignUrl.slice(0, -1) } }, (response) => {
+        response.resume();
+        response.on('end', () => resolve(response.statusCode));
+      });
+      request.setTimeout(5000, () => request.destroy(new Error('no answer in 5 s')));
+      request.on('error', reject);
+    });
+    check('/api/state asked with a second origin\'s Origin (and the token) is refused', answer === 403, `status ${answer}`);
+  } finally {
+    server.close();
+  }
 }
 
 // --- Replay checks ----------------------------------------------------------------------------------
@@ -520,7 +633,66 @@ async function replayChecks(browser, base) {
   checkConsole(r);
   const errors = (await viewerState(r)).errors;
   check('replay page: videtViewer.errors is empty', errors.length === 0, errors.length ? errors.slice(0, 3).join(' | ') : 'none');
-  await closePage(r);
+  return r;  // open until videt view stops
+}
+
+// The live run's recording played back: at a moment when page A had the finger (its trace's
+// steered column says when), the replay page shows a page had it; at a moment it did not, the
+// virtual user.
+async function steeredReplayChecks(browser, base, spans) {
+  const r = await openPage(browser, base, 'steered replay page', SMALL_VIEWPORT);
+  try {
+    await waitFor(async () => (await viewerState(r))?.ready, 20000);
+    const status = await waitFor(() => r.page.evaluate(() => window.videtViewer.replay), 5000);
+    if (status && status.playing) await r.page.click('#play');
+    const shownAt = async (t_s) => {
+      await r.page.evaluate((t) => {
+        const slider = document.getElementById('timeline');
+        slider.value = String(t);
+        slider.dispatchEvent(new Event('change'));
+      }, t_s);
+      // Settled: the sample at t shown, and the finger panel (redrawn a little later) saying the same.
+      let last = null;
+      return await waitFor(() => r.page.evaluate((t) => {
+        const v = window.videtViewer, list = document.getElementById('finger');
+        const labels = [...list.querySelectorAll('dt')].map((dt) => dt.textContent), k = labels.indexOf('who has the finger');
+        const who = k < 0 ? '' : list.querySelectorAll('dd')[k].textContent;
+        const shown = { t_s: v.thimbleT_s, steered: v.steered, who, badge: !document.getElementById('steered-badge').hidden };
+        const there = v.replay && Math.abs(v.replay.t_s - t) < 0.1 && v.thimbleT_s !== null && Math.abs(v.thimbleT_s - t) < 0.1;
+        return [there && /a page/.test(who) === v.steered && shown, shown];
+      }, t_s).then(([settled, shown]) => { last = shown; return settled; }), 6000) || last;
+    };
+    const steeredAt_s = (spans.steered[0] + spans.steered[1]) / 2, freeAt_s = spans.free;
+    const during = await shownAt(steeredAt_s), before = await shownAt(freeAt_s);
+    check('replay of a steered run: the page shows who had the finger at each moment',
+      during && during.steered && during.badge && /a page/.test(during.who) && before && !before.steered && /virtual user/.test(before.who),
+      `at ${steeredAt_s.toFixed(2)} s ${JSON.stringify(during)}; at ${freeAt_s.toFixed(2)} s ${JSON.stringify(before)}`);
+    checkConsole(r);
+  } finally {
+    await closePage(r);
+  }
+}
+
+// The trace's steered column: the longest span of rows at 1 ([t0, t1] s) and a time at 0 before it.
+function steeredSpans(tracePath) {
+  const lines = fs.readFileSync(tracePath, 'utf8').trimEnd().split('\n');
+  const header = lines[0].split(','), tColumn = header.indexOf('t_s'), steeredColumn = header.indexOf('steered');
+  const result = { header: header.slice(-2).join(','), rows: lines.length - 1, steeredRows: 0, steered: null, free: null };
+  if (steeredColumn !== header.length - 1) return result;
+  let start = null, best = null, firstFree = null;
+  for (let k = 1; k < lines.length; ++k) {
+    const cells = lines[k].split(','), t = Number(cells[tColumn]), steered = cells[steeredColumn] === '1';
+    if (steered) ++result.steeredRows;
+    if (steered && start === null) start = t;
+    if (!steered && firstFree === null && t > 1) firstFree = t;
+    if ((!steered || k === lines.length - 1) && start !== null) {
+      if (!best || t - start > best[1] - best[0]) best = [start, t];
+      start = null;
+    }
+  }
+  result.steered = best;
+  result.free = firstFree;
+  return result;
 }
 
 // --- Main ------------------------------------------------------------------------------------------
@@ -538,13 +710,14 @@ async function main() {
 
   const browser = await chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS });
   try {
+    const liveRecording = path.join(options.scratch, 'live');
     const live = startVidet(options.videt, ['run', '--source', 'synthetic:person', '--seconds', String(LIVE_SECONDS),
-      '--serve', '127.0.0.1:0', '--allow-control', '--json'], 'videt run');
+      '--serve', '127.0.0.1:0', '--allow-control', '--json', '--record', liveRecording, '--record-every', String(LIVE_RECORD_EVERY)], 'videt run');
     const base = await live.url;
     console.log(`   live viewer at ${base} ${elapsed()}`);
-    let stalled = null;
+    let stalled = null, pageA = null;
     try {
-      stalled = await liveChecks(browser, options, base);
+      ({ stalled, page: pageA } = await liveChecks(browser, options, base));
     } catch (error) {
       check('live checks ran to the end', false, error.stack || String(error));
     }
@@ -555,20 +728,47 @@ async function main() {
     check('videt run stops on SIGINT, a client stalled', runningAtEnd && ended.code === 130,
       runningAtEnd ? `exit ${ended.code}${ended.signal ? ` (${ended.signal})` : ''}` : `it had ended by itself before the checks were done (exit ${ended.code})`);
     if (stalled) stalled.socket.destroy();
+    if (pageA) {
+      await runEndedChecks(pageA, 'interrupted');
+      checkConsole(pageA);
+      await closePage(pageA);
+    }
     finalMetricsChecks(live, base);
     if (results.some((r) => !r.passed)) console.log(`   videt run's stderr, last lines:\n${lastLines(live.stderr, 15)}`);
 
+    // Who had the finger, in the live run's trace: page A took it for the steering checks.
+    const spans = steeredSpans(path.join(liveRecording, 'trace.csv'));
+    check("the live run's trace.csv records who had the finger (steered, its last column)",
+      spans.header === 'safety_hold,steered' && spans.steered && spans.steered[1] - spans.steered[0] > 1 && spans.free !== null,
+      `header ends ${spans.header}; ${spans.steeredRows} of ${spans.rows} rows steered; longest span ${JSON.stringify(spans.steered)} s`);
+
     if (recorded && recorded.code === 0) {
       const view = startVidet(options.videt, ['view', recording, '--serve', '127.0.0.1:0'], 'videt view');
+      let replayPage = null;
       try {
         const viewBase = await view.url;
         console.log(`   replay viewer at ${viewBase}`);
-        await replayChecks(browser, viewBase);
+        replayPage = await replayChecks(browser, viewBase);
       } catch (error) {
         check('replay checks ran to the end', false, error.stack || String(error));
       }
       const stopped = await stopVidet(view, 'SIGINT', 10000);
       check('videt view stops on SIGINT', stopped.code === 0 || stopped.code === 130, `exit ${stopped.code}${stopped.signal ? ` (${stopped.signal})` : ''}`);
+      if (replayPage) {
+        await runEndedChecks(replayPage, 'replay_stopped');
+        await closePage(replayPage);
+      }
+    }
+    if (spans.steered && spans.free !== null) {
+      const view = startVidet(options.videt, ['view', liveRecording, '--serve', '127.0.0.1:0'], 'videt view');
+      try {
+        const viewBase = await view.url;
+        console.log(`   replay viewer of the live run at ${viewBase}`);
+        await steeredReplayChecks(browser, viewBase, spans);
+      } catch (error) {
+        check('steered replay checks ran to the end', false, error.stack || String(error));
+      }
+      await stopVidet(view, 'SIGINT', 10000);
     }
   } finally {
     await browser.close();
@@ -592,7 +792,9 @@ function finalMetricsChecks(live, base) {
   check('--json viewer_clients_max counts the pages', metrics.viewer_clients_max >= 3, `${metrics.viewer_clients_max} (three pages at once)`);
   check('--json viewer_frames_dropped > 0 (the stalled client)', metrics.viewer_frames_dropped > 0,
     `${metrics.viewer_frames_dropped} dropped of ${metrics.viewer_frames_sent} sent`);
-  check('--json viewer_control_rejected counts the bad messages', metrics.viewer_control_rejected >= 8, `${metrics.viewer_control_rejected}`);
+  check('--json viewer_control_rejected counts the bad messages', metrics.viewer_control_rejected >= 9, `${metrics.viewer_control_rejected}`);
+  check('--json viewer_control_errors: no exception while handling the pages', metrics.viewer_control_errors === 0 && metrics.viewer_api_errors === 0,
+    `viewer_control_errors ${metrics.viewer_control_errors}, viewer_api_errors ${metrics.viewer_api_errors}`);
   check('haptic metrics sane under the viewer', metrics.haptic_rate_hz > 990 && metrics.haptic_overruns_over_1ms <= OVERRUNS_SANE,
     `rate ${metrics.haptic_rate_hz} Hz, overruns > 1 ms ${metrics.haptic_overruns_over_1ms}, p99 period deviation ${metrics.haptic_period_p99_dev_ms} ms`);
 }
