@@ -73,28 +73,20 @@ if(NOT VIDET_OPENCV STREQUAL "OFF")
 endif()
 message(STATUS "videt: OpenCV adapter and tools: ${VIDET_HAVE_OPENCV}")
 
-# The live viewer (`--serve`, docs/viewer.md): civetweb for HTTP and WebSocket, zlib for the
-# frame messages, and Debian's three.js (libjs-three) that the page loads from the binary.
+# The live viewer (`--serve`, docs/viewer.md): Boost.Beast and Boost.Asio (header-only) for HTTP
+# and WebSocket, zlib for the frame messages, and Debian's three.js (libjs-three) that the page
+# loads from the binary.
 set(VIDET_VIEWER "AUTO" CACHE STRING "Build the live web viewer (videt run --serve, videt view): AUTO, ON or OFF")
 set(VIDET_HAVE_VIEWER OFF)
 if(NOT VIDET_VIEWER STREQUAL "OFF")
-  # (Debian's civetweb CMake package names /usr/bin/civetweb, which libcivetweb-dev does not
-  # install: the library and header are found directly.)
-  find_library(VIDET_CIVETWEB_LIBRARY civetweb)
-  find_path(VIDET_CIVETWEB_INCLUDE civetweb.h)
-  if(VIDET_CIVETWEB_LIBRARY AND VIDET_CIVETWEB_INCLUDE AND NOT TARGET videt_civetweb)
-    add_library(videt_civetweb UNKNOWN IMPORTED)
-    set_target_properties(videt_civetweb PROPERTIES IMPORTED_LOCATION ${VIDET_CIVETWEB_LIBRARY}
-                          INTERFACE_INCLUDE_DIRECTORIES ${VIDET_CIVETWEB_INCLUDE})
-    set(civetweb_FOUND ON)
-  endif()
+  find_package(Boost 1.74 QUIET CONFIG)  # (Boost::headers: Beast and Asio need no compiled Boost library)
   find_package(ZLIB QUIET)
   find_file(VIDET_THREE_JS three.min.js PATHS /usr/share/javascript/three/build NO_DEFAULT_PATH)
   find_file(VIDET_ORBIT_CONTROLS_JS OrbitControls.js PATHS /usr/share/javascript/three/examples/js/controls NO_DEFAULT_PATH)
-  if(civetweb_FOUND AND ZLIB_FOUND AND VIDET_THREE_JS AND VIDET_ORBIT_CONTROLS_JS)
+  if(Boost_FOUND AND ZLIB_FOUND AND VIDET_THREE_JS AND VIDET_ORBIT_CONTROLS_JS)
     set(VIDET_HAVE_VIEWER ON)
   elseif(VIDET_VIEWER STREQUAL "ON")
-    message(FATAL_ERROR "VIDET_VIEWER=ON needs libcivetweb-dev, zlib1g-dev and libjs-three (scripts/setup.sh installs them)")
+    message(FATAL_ERROR "VIDET_VIEWER=ON needs libboost-dev (1.74 or later), zlib1g-dev and libjs-three (scripts/setup.sh installs them)")
   endif()
 endif()
 message(STATUS "videt: live viewer: ${VIDET_HAVE_VIEWER}")

@@ -16,12 +16,12 @@ if (!videt) {
 }
 
 // A page that reads everything: the handshake, then WebSocket frames counted by kind.
-function reader(port) {
+function reader(port, token) {
   const counts = { bytes: 0, frames: 0, haptic: 0, metrics: 0 };
   const socket = net.connect(port, '127.0.0.1');
   let pending = Buffer.alloc(0), upgraded = false;
   socket.on('connect', () => socket.write(
-    'GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n' +
+    `GET /ws?token=${token} HTTP/1.1\r\nHost: 127.0.0.1:${port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n` +
     `Sec-WebSocket-Key: ${crypto.randomBytes(16).toString('base64')}\r\nSec-WebSocket-Version: 13\r\n\r\n`));
   socket.on('data', (chunk) => {
     counts.bytes += chunk.length;
@@ -67,8 +67,8 @@ function run(pages) {
     child.stdout.on('data', (d) => { out += d; });
     child.stderr.on('data', (d) => {
       err += d;
-      const m = /viewer at http:\/\/127\.0\.0\.1:(\d+)\//.exec(err);
-      if (m && readers.length === 0) for (let i = 0; i < pages; i++) readers.push(reader(Number(m[1])));
+      const m = /viewer at http:\/\/127\.0\.0\.1:(\d+)\/\?token=([0-9a-f]{32})/.exec(err);
+      if (m && readers.length === 0) for (let i = 0; i < pages; i++) readers.push(reader(Number(m[1]), m[2]));
     });
     child.on('exit', (code) => {
       clearInterval(sample);

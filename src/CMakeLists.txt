@@ -121,8 +121,9 @@ endif()
 # The live viewer (docs/viewer.md): its server and messages, and the page's files copied into
 # share/videt/viewer beside the `videt` program, where the server reads them (viewer_assets_dir).
 if(VIDET_HAVE_VIEWER)
-  add_library(videt_viewer STATIC viewer/messages.cpp viewer/server.cpp viewer/live_viewer.cpp viewer/replay.cpp)
-  target_link_libraries(videt_viewer PUBLIC videt PRIVATE videt_civetweb ZLIB::ZLIB nlohmann_json::nlohmann_json)
+  add_library(videt_viewer STATIC viewer/messages.cpp viewer/access.cpp viewer/server.cpp viewer/live_viewer.cpp
+              viewer/replay.cpp)
+  target_link_libraries(videt_viewer PUBLIC videt Threads::Threads PRIVATE Boost::headers ZLIB::ZLIB nlohmann_json::nlohmann_json)
   target_include_directories(videt_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set(viewer_files ${PROJECT_SOURCE_DIR}/web/index.html ${PROJECT_SOURCE_DIR}/web/viewer.js
       ${PROJECT_SOURCE_DIR}/web/viewer.css ${VIDET_THREE_JS} ${VIDET_ORBIT_CONTROLS_JS})

@@ -42,10 +42,15 @@ int connect_to(int port, int receive_buffer = 0) {
 
 void send_all(int fd, const std::string& s) { ASSERT_EQ(::send(fd, s.data(), s.size(), MSG_NOSIGNAL), static_cast<ssize_t>(s.size())); }
 
-// One HTTP request line as given (nothing normalises the path); the status code.
-int http_status(int port, const std::string& request_line, std::string* body = nullptr) {
+// The token in a viewer's URL (".../?token=T").
+std::string token_of(const std::string& url) { return url.substr(url.find("?token=") + 7); }
+
+// One HTTP request line as given (nothing normalises the path), with the token as a cookie; the
+// status code.
+int http_status(int port, const std::string& token, const std::string& request_line, std::string* body = nullptr) {
     const int fd = connect_to(port);
-    send_all(fd, request_line + "\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+    send_all(fd, request_line + "\r\nHost: 127.0.0.1:" + std::to_string(port) + "\r\nCookie: videt_token=" + token +
+                     "\r\nConnection: close\r\n\r\n");
     std::string reply;
     char buffer[65536];
     for (ssize_t n; (n = ::recv(fd, buffer, sizeof buffer, 0)) > 0;) reply.append(buffer, static_cast<std::size_t>(n));
@@ -59,9 +64,10 @@ int http_status(int port, const std::string& request_line, std::string* body = n
 struct WsClient {
     int fd = -1;
     std::string pending;
-    explicit WsClient(int port, int receive_buffer = 0) : fd(connect_to(port, receive_buffer)) {
-        send_all(fd, "GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-                     "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n");
+    WsClient(int port, const std::string& token, int receive_buffer = 0) : fd(connect_to(port, receive_buffer)) {
+        send_all(fd, "GET /ws?token=" + token + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                         "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                         "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n");
         while (pending.find("\r\n\r\n") == std::string::npos) EXPECT_TRUE(fill());
         EXPECT_EQ(pending.rfind("HTTP/1.1 101", 0), 0u) << pending;
         pending.erase(0, pending.find("\r\n\r\n") + 4);
@@ -126,18 +132,20 @@ TEST(ViewerServer, ServesThePagesOwnFilesAndNothingElse) {
                             return std::nullopt;
                         });
     ASSERT_GT(server.port(), 0);
-    EXPECT_EQ(server.url(), "http://127.0.0.1:" + std::to_string(server.port()) + "/");
+    EXPECT_EQ(server.token().size(), 32u);
+    EXPECT_EQ(server.url(), "http://127.0.0.1:" + std::to_string(server.port()) + "/?token=" + server.token());
+    const std::string& token = server.token();
     std::string body;
-    EXPECT_EQ(http_status(server.port(), "GET / HTTP/1.1", &body), 200);
+    EXPECT_EQ(http_status(server.port(), token, "GET / HTTP/1.1", &body), 200);
     EXPECT_EQ(body, test::read_text(std::string(VIDET_VIEWER_ASSETS) + "/index.html"));
     for (const char* file : {"/viewer.js", "/viewer.css", "/three.min.js", "/OrbitControls.js"})
-        EXPECT_EQ(http_status(server.port(), std::string("GET ") + file + " HTTP/1.1"), 200) << file;
-    EXPECT_EQ(http_status(server.port(), "GET /api/state HTTP/1.1", &body), 200);
+        EXPECT_EQ(http_status(server.port(), token, std::string("GET ") + file + " HTTP/1.1"), 200) << file;
+    EXPECT_EQ(http_status(server.port(), token, "GET /api/state HTTP/1.1", &body), 200);
     EXPECT_EQ(body, "{\"ok\":true}");
     for (const char* path : {"/../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/..%2f..%2fetc/passwd", "/etc/passwd",
                              "/index.html/../../../etc/passwd", "/api/nothing", "/CMakeLists.txt"})
-        EXPECT_EQ(http_status(server.port(), std::string("GET ") + path + " HTTP/1.1"), 404) << path;
-    EXPECT_EQ(http_status(server.port(), "POST / HTTP/1.1"), 405);
+        EXPECT_EQ(http_status(server.port(), token, std::string("GET ") + path + " HTTP/1.1"), 404) << path;
+    EXPECT_EQ(http_status(server.port(), token, "POST / HTTP/1.1"), 405);
 }
 
 TEST(ViewerServer, AMissingPageFileIsNamed) {
@@ -191,7 +199,7 @@ TEST(ServeOption, ABadAddressOrPortIsOneLine) {
 // is counted as dropped.
 TEST(ViewerServer, APageThatNeverReadsHoldsUpNoOne) {
     ViewerServer server(local_server(), [](std::uint64_t, std::string_view) {}, nullptr);
-    WsClient stalled(server.port(), 4096), reader(server.port());
+    WsClient stalled(server.port(), server.token(), 4096), reader(server.port(), server.token());
     for (int i = 0; i < 100 && server.counters().clients_now < 2; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     ASSERT_EQ(server.counters().clients_now, 2);
@@ -223,7 +231,7 @@ TEST(LiveViewer, BadControlMessagesAreAnsweredCountedAndGoNowhere) {
     pipeline::LiveRunInfo run;
     run.device = &device;
     viewer.begin(run);
-    WsClient page(std::stoi(viewer.url().substr(viewer.url().rfind(':') + 1)));
+    WsClient page(std::stoi(viewer.url().substr(viewer.url().rfind(':') + 1)), token_of(viewer.url()));
     const std::string hello = page.next();
     ASSERT_GT(hello.size(), kHeaderBytes);
     EXPECT_EQ(hello[4], static_cast<char>(MessageKind::hello));
@@ -256,14 +264,19 @@ TEST(ServeOption, ARunServesItsPagesWhileOneOfThemNeverReads) {
     const ScratchDir dir;
     test::Child run(dir.path(), {"run", "--source", "synthetic:person", "--seconds", "6", "--serve", "127.0.0.1:0", "--json"});
     int port = 0;
+    std::string url;
     ASSERT_TRUE(test::wait_until(run, [&] {
         const std::string err = run.err();
         const auto at = err.find("videt run: viewer at http://127.0.0.1:");
-        if (at == std::string::npos || err.find("/\n", at) == std::string::npos) return false;
-        port = std::stoi(err.substr(at + std::strlen("videt run: viewer at http://127.0.0.1:")));
+        if (at == std::string::npos || err.find("\n", at) == std::string::npos) return false;
+        url = err.substr(at + std::strlen("videt run: viewer at "));
+        url = url.substr(0, url.find('\n'));
+        port = std::stoi(url.substr(std::strlen("http://127.0.0.1:")));
         return true;
     })) << run.err();
-    WsClient stalled(port, 4096), page(port);
+    ASSERT_EQ(url, "http://127.0.0.1:" + std::to_string(port) + "/?token=" + token_of(url));
+    ASSERT_EQ(token_of(url).size(), 32u);
+    WsClient stalled(port, token_of(url), 4096), page(port, token_of(url));
     int frames = 0, haptic = 0, hello = 0;
     for (std::string m; !(m = page.next()).empty();) {
         ASSERT_GE(m.size(), kHeaderBytes);
@@ -278,7 +291,7 @@ TEST(ServeOption, ARunServesItsPagesWhileOneOfThemNeverReads) {
     EXPECT_GE(frames, VIDET_SANITIZED ? 1 : 20) << "(at nice 10, the encoder gets little of a sanitized run)";
     EXPECT_GE(haptic, 50) << "about 60 a second";
     const nlohmann::json m = nlohmann::json::parse(run.out());
-    EXPECT_EQ(m["viewer_url"], "http://127.0.0.1:" + std::to_string(port) + "/");
+    EXPECT_EQ(m["viewer_url"], url);
     EXPECT_EQ(m["viewer_clients_max"], 2);
     // ~75 KB a frame: 100 frames are more than the socket buffers of a page that never reads hold
     // (a sanitized build makes fewer).

@@ -2,7 +2,6 @@
 // thread; /api/state and /api/relief; control messages checked (live_viewer.hpp).
 #include "videt/viewer/live_viewer.hpp"
 
-#include <civetweb.h>
 #include <time.h>
 
 #include <chrono>
@@ -26,11 +25,11 @@ double wall_now_ms() {
 constexpr std::size_t kMaxPendingRows = 256;
 
 std::optional<double> query_number(const std::string& query, const char* name) {
-    char value[64];
-    if (mg_get_var(query.c_str(), query.size(), name, value, sizeof value) <= 0) return std::nullopt;
+    const std::optional<std::string> value = query_parameter(query, name);
+    if (!value || value->empty() || value->size() >= 64) return std::nullopt;
     char* end = nullptr;
-    const double v = std::strtod(value, &end);
-    if (end == value || *end != '\0' || !std::isfinite(v)) return std::nullopt;
+    const double v = std::strtod(value->c_str(), &end);
+    if (end == value->c_str() || *end != '\0' || !std::isfinite(v)) return std::nullopt;
     return v;
 }
 

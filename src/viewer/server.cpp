@@ -1,22 +1,37 @@
-// The live viewer's server: the page's files from memory, /api/ answered by the owner, the
-// WebSocket stream with one sender thread and latest-wins slots per page (server.hpp).
+// The live viewer's server on Boost.Beast (server.hpp): one I/O thread runs every connection
+// asynchronously — the page's files from memory, /api/ answered by the owner, the WebSocket
+// stream with latest-wins slots per page — under the access rules of access.hpp and the limits
+// below. All of the viewer's Beast code is in this one file (Beast is header-only and slow to
+// compile).
 #include "videt/viewer/server.hpp"
 
 #include <arpa/inet.h>
-#include <civetweb.h>
 #include <netinet/in.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+// (std::string_view in Beast's interfaces; this is the only file that includes Beast)
+#define BOOST_BEAST_USE_STD_STRING_VIEW
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+
 #include <array>
-#include <chrono>
 #include <cerrno>
-#include <condition_variable>
+#include <chrono>
 #include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <list>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -26,6 +41,13 @@ namespace videt::viewer {
 namespace {
 
 namespace fs = std::filesystem;
+namespace net = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = net::ip::tcp;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
 
 // The page's files: the URL path, the file under the assets folder, its content type.
 struct AssetFile {
@@ -50,6 +72,21 @@ constexpr std::size_t kMaxQueuedReplies = 8;
 // Frames a page that acknowledges them ({"type":"ack"}) may have unacknowledged in flight.
 constexpr int kMaxFramesInFlight = 2;
 constexpr std::string_view kAck = R"({"type":"ack"})";
+
+// What a client may make the server hold, each enforced before the bytes are buffered.
+constexpr std::size_t kMaxHeaderBytes = 8 * 1024;    // request line and fields
+constexpr std::size_t kReadBufferBytes = 16 * 1024;  // a connection's input buffer, at most
+constexpr std::size_t kMaxMessageBytes = 4 * 1024;   // a page's WebSocket message, fragments together
+// Connections that are not (yet) pages: when full, the oldest is closed for the new one, so that
+// idle sockets can never lock a real request out. Pages (WebSockets), beyond which upgrades get 503.
+constexpr std::size_t kMaxPendingConnections = 64;
+constexpr std::size_t kMaxPages = 32;
+constexpr auto kRequestTimeout = 5s;     // a whole request header, and a keep-alive's idle wait
+constexpr auto kWriteTimeout = 10s;      // a response or page message making no progress
+constexpr auto kHandshakeTimeout = 5s;   // the WebSocket handshake and closing handshake
+constexpr auto kPageIdleTimeout = 20s;   // a page silent for 10 s is pinged, for 20 s closed
+constexpr auto kLingerTimeout = 2s;      // reading what a refused client still sends, before closing
+constexpr std::string_view kCookieName = "videt_token";
 
 std::string read_whole(const fs::path& path, const std::string& option) {
     std::ifstream in(path, std::ios::binary);
@@ -80,6 +117,25 @@ std::string listen_problem(const std::string& address, int port) {
     }
     ::close(fd);
     return problem;
+}
+
+
+bool is_http_error(const beast::error_code& ec) { return ec.category() == http::make_error_code(http::error::bad_method).category(); }
+bool is_websocket_error(const beast::error_code& ec) {
+    return ec.category() == websocket::make_error_code(websocket::error::closed).category();
+}
+bool is_timeout(const beast::error_code& ec) { return ec == beast::error::timeout; }
+// The peer going away in an ordinary way, or the server closing the connection itself.
+bool is_ordinary_end(const beast::error_code& ec) {
+    return ec == http::error::end_of_stream || ec == websocket::error::closed || ec == net::error::operation_aborted ||
+           ec == net::error::eof || ec == net::error::bad_descriptor;
+}
+
+bool equals_ignoring_case(std::string_view a, std::string_view b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+    return true;
 }
 
 }  // namespace
@@ -119,293 +175,645 @@ std::string viewer_assets_dir() {
     return (exe.parent_path() / "share/videt/viewer").string();
 }
 
-// A connected page: its latest-wins slots, its queues and the thread that sends them.
-struct ViewerServer::Client {
+namespace {
+struct HttpSession;
+struct Page;
+}  // namespace
+
+// The server's state. The I/O thread alone touches the sockets, `pending` and `handshaking`;
+// `pages`, `newest` and `counters` are also read and written by the threads that broadcast,
+// under `mutex`. `io` comes first: the handlers it still holds when it goes hold sessions and
+// pages, whose sockets need it.
+struct ViewerServer::Impl {
+    net::io_context io{1};
+    net::executor_work_guard<net::io_context::executor_type> work{io.get_executor()};
+    tcp::acceptor acceptor{io};
+    net::steady_timer accept_retry{io};
+    net::steady_timer watchdog{io};
+    std::map<std::string, std::pair<std::string, std::string>, std::less<>> files;  // path → (content type, bytes)
+    TextHandler on_text;
+    ApiHandler on_api;
+    AccessRules rules;
+    std::thread thread;
+
+    std::list<std::weak_ptr<HttpSession>> pending;  // oldest first
+    std::size_t handshaking = 0;
+    bool stopping = false;
+
+    mutable std::mutex mutex;
+    std::map<std::uint64_t, std::shared_ptr<Page>> pages;
+    std::uint64_t next_page_id = 1;
+    std::array<Message, kMessageKinds> newest{};  // hello and the latest-wins kinds, for new pages
+    ServerCounters counters;
+
+    Impl(TextHandler text, ApiHandler api, AccessRules access)
+        : on_text(std::move(text)), on_api(std::move(api)), rules(std::move(access)) {}
+
+    void count(std::int64_t ServerCounters::*field, std::int64_t n = 1) {
+        const std::lock_guard lock(mutex);
+        counters.*field += n;
+    }
+    void count_sent(MessageKind kind, std::size_t bytes) {
+        const std::lock_guard lock(mutex);
+        ++counters.messages_sent;
+        if (kind == MessageKind::frame) ++counters.frames_sent;
+        counters.bytes_sent += static_cast<std::int64_t>(bytes);
+    }
+    std::size_t page_count() const {
+        const std::lock_guard lock(mutex);
+        return pages.size();
+    }
+    void accept_next();
+    void on_accept(const beast::error_code& ec, tcp::socket socket);
+    void check_pages();
+    void run_io();
+    void stop();
+};
+
+namespace {
+
+// A connected page: its latest-wins slots and queues (any thread, under `mutex`) and the
+// WebSocket that sends them, one message at a time (the I/O thread).
+struct Page : std::enable_shared_from_this<Page> {
+    ViewerServer::Impl& server;
+    websocket::stream<beast::tcp_stream> ws;
+    beast::flat_buffer incoming;
     std::uint64_t id = 0;
-    mg_connection* connection = nullptr;
-    ViewerServer* server = nullptr;
+    // I/O thread only.
+    bool open = false, finished = false, closing_handshake = false, writing = false;
+    Clock::time_point write_started;
+    Message in_flight;
+    MessageKind in_flight_kind = MessageKind::hello;
+
     std::mutex mutex;
-    std::condition_variable wake;
     std::array<Message, kMessageKinds> latest{};  // hello, frame, metrics, replay: the newest wins
-    std::deque<std::pair<std::chrono::steady_clock::time_point, Message>> haptic;
+    std::deque<std::pair<Clock::time_point, Message>> haptic;
     std::deque<Message> replies;
-    bool closing = false;
+    bool closing = false, pump_posted = false;
     // Flow control: once a page acknowledges frames, at most kMaxFramesInFlight go unacknowledged;
     // newer ones replace the one waiting (a page that draws slowly gets the newest, not a backlog).
     bool acknowledges = false;
     int frames_in_flight = 0;
     std::int64_t stale_haptic = 0;  // dropped unsent for their age
-    std::thread sender;
 
-    // Returns whether a message waiting in that slot was replaced (dropped).
+    Page(ViewerServer::Impl& s, beast::tcp_stream stream) : server(s), ws(std::move(stream)) {}
+
+    // Any thread. Returns whether a message waiting in that slot was replaced (dropped).
     bool offer(MessageKind kind, const Message& m) {
-        bool dropped = false;
+        bool dropped = false, post = false;
         {
             const std::lock_guard lock(mutex);
             if (closing) return false;
-            if (kind == MessageKind::haptic || kind == MessageKind::rejected) {
-                if (kind == MessageKind::haptic) {
-                    if (haptic.size() >= kMaxQueuedHaptic) {
-                        haptic.pop_front();
-                        dropped = true;
-                    }
-                    haptic.emplace_back(std::chrono::steady_clock::now(), m);
-                } else {
-                    if (replies.size() >= kMaxQueuedReplies) {
-                        replies.pop_front();
-                        dropped = true;
-                    }
-                    replies.push_back(m);
+            if (kind == MessageKind::haptic) {
+                if (haptic.size() >= kMaxQueuedHaptic) {
+                    haptic.pop_front();
+                    dropped = true;
                 }
+                haptic.emplace_back(Clock::now(), m);
+            } else if (kind == MessageKind::rejected) {
+                if (replies.size() >= kMaxQueuedReplies) {
+                    replies.pop_front();
+                    dropped = true;
+                }
+                replies.push_back(m);
             } else {
                 Message& slot = latest[static_cast<std::size_t>(kind)];
                 dropped = slot != nullptr;
                 slot = m;
             }
+            post = !std::exchange(pump_posted, true);
         }
-        wake.notify_one();
+        if (post) net::post(server.io, [self = shared_from_this()] { self->pump(); });
         return dropped;
     }
 
-    // The next message to send, hello first; empty when closing.
-    std::pair<MessageKind, Message> next() {
-        std::unique_lock lock(mutex);
-        for (;;) {
-            if (closing) return {MessageKind::hello, nullptr};
-            const auto take = [&](MessageKind k) {
-                return std::pair{k, std::exchange(latest[static_cast<std::size_t>(k)], nullptr)};
-            };
-            if (latest[static_cast<std::size_t>(MessageKind::hello)]) return take(MessageKind::hello);
-            if (!replies.empty()) {
-                Message m = replies.front();
-                replies.pop_front();
-                return {MessageKind::rejected, m};
-            }
-            const auto too_old = std::chrono::steady_clock::now() - kMaxHapticAge;
-            while (!haptic.empty() && haptic.front().first < too_old) {
-                haptic.pop_front();
-                ++stale_haptic;
-            }
-            if (!haptic.empty()) {
-                Message m = haptic.front().second;
-                haptic.pop_front();
-                return {MessageKind::haptic, m};
-            }
-            if (latest[static_cast<std::size_t>(MessageKind::frame)] && (!acknowledges || frames_in_flight < kMaxFramesInFlight)) {
-                ++frames_in_flight;
-                return take(MessageKind::frame);
-            }
-            for (MessageKind k : {MessageKind::metrics, MessageKind::replay})
-                if (latest[static_cast<std::size_t>(k)]) return take(k);
-            wake.wait(lock);
+    // The next message to send, hello first; nullopt when there is none (or none may go yet).
+    std::optional<std::pair<MessageKind, Message>> take_next() {
+        const std::lock_guard lock(mutex);
+        pump_posted = false;
+        if (closing) return std::nullopt;
+        const auto take = [&](MessageKind k) {
+            return std::pair{k, std::exchange(latest[static_cast<std::size_t>(k)], nullptr)};
+        };
+        if (latest[static_cast<std::size_t>(MessageKind::hello)]) return take(MessageKind::hello);
+        if (!replies.empty()) {
+            Message m = replies.front();
+            replies.pop_front();
+            return std::pair{MessageKind::rejected, m};
         }
-    }
-
-    void run() {
-        lower_thread_priority();
-        for (;;) {
-            const auto [kind, m] = next();
-            if (!m) return;
-            const int sent = mg_websocket_write(connection, MG_WEBSOCKET_OPCODE_BINARY,
-                                                reinterpret_cast<const char*>(m->data()), m->size());
-            if (sent <= 0) {  // the page went away; its connection thread closes it
-                const std::lock_guard lock(mutex);
-                closing = true;
-                return;
-            }
-            server->count_sent(kind, m->size());
+        const auto too_old = Clock::now() - kMaxHapticAge;
+        while (!haptic.empty() && haptic.front().first < too_old) {
+            haptic.pop_front();
+            ++stale_haptic;
         }
+        if (!haptic.empty()) {
+            Message m = haptic.front().second;
+            haptic.pop_front();
+            return std::pair{MessageKind::haptic, m};
+        }
+        if (latest[static_cast<std::size_t>(MessageKind::frame)] && (!acknowledges || frames_in_flight < kMaxFramesInFlight)) {
+            ++frames_in_flight;
+            return take(MessageKind::frame);
+        }
+        for (MessageKind k : {MessageKind::metrics, MessageKind::replay})
+            if (latest[static_cast<std::size_t>(k)]) return take(k);
+        return std::nullopt;
     }
 
     void acknowledge() {
-        {
-            const std::lock_guard lock(mutex);
-            acknowledges = true;
-            frames_in_flight = std::max(0, frames_in_flight - 1);
-        }
-        wake.notify_one();
+        const std::lock_guard lock(mutex);
+        acknowledges = true;
+        frames_in_flight = std::max(0, frames_in_flight - 1);
     }
 
-    void close() {
+    // The WebSocket handshake, the request already read and checked.
+    void accept(http::request<http::empty_body> request) {
+        ws.set_option(websocket::stream_base::timeout{kHandshakeTimeout, kPageIdleTimeout, true});
+        ws.set_option(websocket::stream_base::decorator(
+            [](websocket::response_type& r) { r.set(http::field::server, "videt"); }));
+        ws.read_message_max(kMaxMessageBytes);
+        ws.binary(true);
+        ws.auto_fragment(false);  // one frame a message (a frame message is ~75 KB)
+        beast::get_lowest_layer(ws).expires_never();  // the WebSocket's own timeouts take over
+        ws.async_accept(request, [self = shared_from_this()](const beast::error_code& ec) { self->on_accepted(ec); });
+    }
+
+    void on_accepted(const beast::error_code& ec) {
+        --server.handshaking;
+        if (ec || server.stopping) {
+            if (ec) server.count(is_timeout(ec) ? &ServerCounters::connections_timed_out : &ServerCounters::network_errors);
+            finish();
+            return;
+        }
+        {
+            const std::lock_guard lock(server.mutex);
+            id = server.next_page_id++;
+            {
+                const std::lock_guard page_lock(mutex);
+                latest = server.newest;
+            }
+            server.pages[id] = shared_from_this();
+            ServerCounters& c = server.counters;
+            ++c.clients_total;
+            c.clients_now = static_cast<std::int64_t>(server.pages.size());
+            c.clients_max = std::max(c.clients_max, c.clients_now);
+        }
+        open = true;
+        read();
+        pump();
+    }
+
+    void read() {
+        ws.async_read(incoming, [self = shared_from_this()](const beast::error_code& ec, std::size_t) { self->on_read(ec); });
+    }
+
+    void on_read(const beast::error_code& ec) {
+        if (ec) {
+            if (!finished && !is_ordinary_end(ec))
+                server.count(is_timeout(ec)           ? &ServerCounters::connections_timed_out
+                             : is_websocket_error(ec) ? &ServerCounters::pages_closed_for_protocol
+                                                      : &ServerCounters::network_errors);
+            finish();
+            return;
+        }
+        if (!ws.got_text()) {  // control messages are text: binary ones close the page (1003)
+            server.count(&ServerCounters::pages_closed_for_protocol);
+            close_with(websocket::close_code::unknown_data);
+            return;
+        }
+        const std::string text = beast::buffers_to_string(incoming.data());
+        incoming.consume(incoming.size());
+        if (text == kAck) {  // flow control, not a control message
+            acknowledge();
+            pump();
+        } else {
+            server.count(&ServerCounters::control_received);
+            try {
+                if (server.on_text) server.on_text(id, text);
+            } catch (...) {
+                server.count(&ServerCounters::handler_errors);
+                close_with(websocket::close_code::internal_error);
+                return;
+            }
+        }
+        read();
+    }
+
+    // Sends the next message, when none is being sent.
+    void pump() {
+        if (!open || finished || writing) return;
+        auto next = take_next();
+        if (!next) return;
+        writing = true;
+        write_started = Clock::now();
+        in_flight_kind = next->first;
+        in_flight = std::move(next->second);
+        ws.async_write(net::buffer(in_flight->data(), in_flight->size()),
+                       [self = shared_from_this()](const beast::error_code& ec, std::size_t) { self->on_written(ec); });
+    }
+
+    void on_written(const beast::error_code& ec) {
+        writing = false;
+        const std::size_t bytes = in_flight ? in_flight->size() : 0;
+        in_flight.reset();
+        if (ec) {
+            if (!finished && !is_ordinary_end(ec)) server.count(&ServerCounters::network_errors);
+            finish();
+            return;
+        }
+        server.count_sent(in_flight_kind, bytes);
+        pump();
+    }
+
+    // The closing handshake with that code, then the end.
+    void close_with(websocket::close_code code) {
+        if (closing_handshake || finished) return;
+        closing_handshake = true;
         {
             const std::lock_guard lock(mutex);
             closing = true;
         }
-        wake.notify_one();
-        if (sender.joinable()) sender.join();
+        ws.async_close(code, [self = shared_from_this()](const beast::error_code&) { self->finish(); });
+    }
+
+    // Out of the server's pages, the socket closed (what is still in flight fails and lets go).
+    void finish() {
+        if (finished) return;
+        finished = true;
+        open = false;
+        {
+            const std::lock_guard lock(server.mutex);
+            if (server.pages.erase(id) > 0) server.counters.clients_now = static_cast<std::int64_t>(server.pages.size());
+        }
+        {
+            const std::lock_guard lock(mutex);
+            closing = true;
+            latest = {};
+            haptic.clear();
+            replies.clear();
+        }
+        beast::error_code ignored;
+        beast::get_lowest_layer(ws).socket().shutdown(tcp::socket::shutdown_both, ignored);
+        beast::get_lowest_layer(ws).socket().close(ignored);
     }
 };
 
-ViewerServer::ViewerServer(const ServerOptions& options, TextHandler on_text, ApiHandler on_api)
-    : on_text_(std::move(on_text)), on_api_(std::move(on_api)) {
+// A connection that is not a page: requests read one at a time (keep-alive), each checked and
+// answered, or upgraded to a Page.
+struct HttpSession : std::enable_shared_from_this<HttpSession> {
+    ViewerServer::Impl& server;
+    beast::tcp_stream stream;
+    beast::flat_buffer buffer{kReadBufferBytes};
+    std::optional<http::request_parser<http::empty_body>> parser;
+    http::response<http::string_body> response;
+    std::list<std::weak_ptr<HttpSession>>::iterator in_pending;
+    bool pending = false, head = false, keep_alive = false, closed = false;
+    std::array<char, 4096> drain{};
+
+    HttpSession(ViewerServer::Impl& s, tcp::socket socket) : server(s), stream(std::move(socket)) {}
+
+    void leave_pending() {
+        if (!pending) return;
+        server.pending.erase(in_pending);
+        pending = false;
+    }
+
+    void close_now() {
+        leave_pending();
+        if (closed) return;
+        closed = true;
+        beast::error_code ignored;
+        stream.socket().shutdown(tcp::socket::shutdown_both, ignored);
+        stream.close();
+    }
+
+    void read_request() {
+        parser.emplace();
+        parser->header_limit(kMaxHeaderBytes);
+        parser->body_limit(0);
+        stream.expires_after(kRequestTimeout);
+        http::async_read_header(stream, buffer, *parser,
+                                [self = shared_from_this()](const beast::error_code& ec, std::size_t) { self->on_header(ec); });
+    }
+
+    void on_header(const beast::error_code& ec) {
+        if (ec) {
+            if (closed) return;
+            if (ec == http::error::header_limit || ec == http::error::buffer_overflow) {
+                server.count(&ServerCounters::refused_malformed);
+                return answer(http::status::request_header_fields_too_large, "the request header is over 8 KiB");
+            }
+            if (ec == http::error::body_limit) {
+                server.count(&ServerCounters::refused_malformed);
+                return answer(http::status::payload_too_large, "the viewer takes no request body");
+            }
+            if (is_http_error(ec) && ec != http::error::end_of_stream && ec != http::error::partial_message) {
+                server.count(&ServerCounters::refused_malformed);
+                return answer(http::status::bad_request, "malformed request");
+            }
+            if (is_timeout(ec)) server.count(&ServerCounters::connections_timed_out);
+            else if (!is_ordinary_end(ec) && ec != http::error::partial_message) server.count(&ServerCounters::network_errors);
+            close_now();
+            return;
+        }
+        try {
+            handle(parser->get());
+        } catch (...) {
+            server.count(&ServerCounters::handler_errors);
+            answer(http::status::internal_server_error, "internal error");
+        }
+    }
+
+    // Whether the request carries the token: ?token= (then `from_query`), the cookie, or
+    // Authorization: Bearer.
+    bool authorised(const http::request<http::empty_body>& request, std::string_view query, bool& from_query) const {
+        from_query = false;
+        if (const auto t = query_parameter(query, "token"); t && server.rules.token_matches(*t)) return from_query = true;
+        for (auto [it, end] = request.equal_range(http::field::cookie); it != end; ++it)
+            if (const auto t = cookie_value(it->value(), kCookieName); t && server.rules.token_matches(*t)) return true;
+        for (auto [it, end] = request.equal_range(http::field::authorization); it != end; ++it) {
+            const std::string_view v = it->value();
+            if (v.size() > 7 && equals_ignoring_case(v.substr(0, 7), "bearer ") && server.rules.token_matches(v.substr(7)))
+                return true;
+        }
+        return false;
+    }
+
+    void handle(const http::request<http::empty_body>& request) {
+        head = request.method() == http::verb::head;
+        keep_alive = request.keep_alive();
+        const auto refuse = [&](std::int64_t ServerCounters::*counter, http::status status, std::string_view why) {
+            server.count(counter);
+            keep_alive = false;
+            answer(status, std::string(why));
+        };
+        if (request.method() != http::verb::get && !head)
+            return refuse(&ServerCounters::refused_malformed, http::status::method_not_allowed, "only GET and HEAD");
+        if (request.count(http::field::content_length) > 1 || request.count(http::field::transfer_encoding) > 0)
+            return refuse(&ServerCounters::refused_malformed, http::status::bad_request, "the viewer takes no request body");
+        if (const auto length = parser->content_length(); length && *length != 0)
+            return refuse(&ServerCounters::refused_malformed, http::status::payload_too_large, "the viewer takes no request body");
+        if (request.count(http::field::host) != 1)
+            return refuse(&ServerCounters::refused_malformed, http::status::bad_request, "one Host field, please");
+        if (!server.rules.host_allowed(request[http::field::host]))
+            return refuse(&ServerCounters::refused_host_or_origin, http::status::forbidden, "Host is not the address served");
+        const std::size_t origins = request.count(http::field::origin);
+        if (origins > 1 || (origins == 1 && !server.rules.origin_allowed(request[http::field::origin])))
+            return refuse(&ServerCounters::refused_host_or_origin, http::status::forbidden, "Origin is not the address served");
+        const std::string_view target = request.target();
+        const std::size_t question = target.find('?');
+        const std::string_view path = target.substr(0, question);
+        const std::string_view query = question == std::string_view::npos ? std::string_view() : target.substr(question + 1);
+        bool from_query = false;
+        if (!authorised(request, query, from_query))
+            return refuse(&ServerCounters::refused_token, http::status::forbidden,
+                          "this viewer needs its token: open the URL videt printed");
+        if (path == "/ws") {
+            if (!websocket::is_upgrade(request))
+                return refuse(&ServerCounters::refused_malformed, http::status::bad_request, "/ws is a WebSocket");
+            if (server.page_count() + server.handshaking >= kMaxPages)
+                return refuse(&ServerCounters::refused_page_cap, http::status::service_unavailable,
+                              "too many pages open (32): close one");
+            return upgrade();
+        }
+        if (path.rfind("/api/", 0) == 0) {
+            std::optional<std::string> json;
+            try {
+                if (server.on_api) json = server.on_api(std::string(path), std::string(query));
+            } catch (...) {
+                server.count(&ServerCounters::handler_errors);
+                return answer(http::status::internal_server_error, R"({"error":"internal error"})", "application/json");
+            }
+            if (!json) return answer(http::status::not_found, R"({"error":"not found"})", "application/json");
+            return answer(http::status::ok, std::move(*json), "application/json");
+        }
+        const auto file = server.files.find(path);  // exact names only: nothing outside the page's files
+        if (file == server.files.end()) return answer(http::status::not_found, "not found");
+        const std::string cookie = from_query ? std::string(kCookieName) + "=" + server.rules.token() +
+                                                    "; Path=/; HttpOnly; SameSite=Strict"
+                                              : std::string();
+        answer(http::status::ok, file->second.second, file->second.first, cookie);
+    }
+
+    void upgrade() {
+        leave_pending();
+        ++server.handshaking;
+        stream.expires_never();
+        auto page = std::make_shared<Page>(server, std::move(stream));
+        closed = true;  // the socket is the page's now
+        page->accept(parser->release());
+    }
+
+    // One response; a text/plain body gets a newline. Refusals and errors close the connection
+    // after it (keep_alive false).
+    void answer(http::status status, std::string body, std::string_view type = "text/plain; charset=utf-8",
+                const std::string& cookie = {}) {
+        if (status != http::status::ok) {
+            if (status != http::status::not_found) keep_alive = false;
+            if (type.rfind("text/plain", 0) == 0) body = std::to_string(static_cast<int>(status)) + " " + body + "\n";
+        }
+        response = {};
+        response.version(11);
+        response.result(status);
+        response.set(http::field::server, "videt");
+        response.set(http::field::content_type, type);
+        response.set(http::field::cache_control, "no-store");
+        response.set("X-Content-Type-Options", "nosniff");
+        response.set("X-Frame-Options", "DENY");
+        response.set("Referrer-Policy", "no-referrer");
+        if (!cookie.empty()) response.set(http::field::set_cookie, cookie);
+        response.body() = std::move(body);
+        response.prepare_payload();
+        if (head) response.body().clear();  // the length GET would have, no body
+        response.keep_alive(keep_alive);
+        stream.expires_after(kWriteTimeout);
+        http::async_write(stream, response, [self = shared_from_this()](const beast::error_code& ec, std::size_t) {
+            self->on_written(ec);
+        });
+    }
+
+    void on_written(const beast::error_code& ec) {
+        if (ec) {
+            if (!closed && !is_ordinary_end(ec))
+                server.count(is_timeout(ec) ? &ServerCounters::connections_timed_out : &ServerCounters::network_errors);
+            close_now();
+            return;
+        }
+        if (keep_alive) return read_request();
+        // Closing at once with unread input would reset the connection and could lose the
+        // answer: the send side is shut, what still comes is read and dropped, for 2 s at most.
+        beast::error_code ignored;
+        stream.socket().shutdown(tcp::socket::shutdown_send, ignored);
+        stream.expires_after(kLingerTimeout);
+        linger();
+    }
+
+    void linger() {
+        stream.async_read_some(net::buffer(drain), [self = shared_from_this()](const beast::error_code& ec, std::size_t) {
+            if (ec) return self->close_now();
+            self->linger();
+        });
+    }
+};
+
+}  // namespace
+
+void ViewerServer::Impl::accept_next() {
+    acceptor.async_accept([this](const beast::error_code& ec, tcp::socket socket) { on_accept(ec, std::move(socket)); });
+}
+
+void ViewerServer::Impl::on_accept(const beast::error_code& ec, tcp::socket socket) {
+    if (stopping) return;
+    if (ec) {  // out of file descriptors, say: try again shortly rather than spin
+        count(&ServerCounters::network_errors);
+        accept_retry.expires_after(50ms);
+        accept_retry.async_wait([this](const beast::error_code& e) {
+            if (!e && !stopping) accept_next();
+        });
+        return;
+    }
+    pending.remove_if([](const std::weak_ptr<HttpSession>& w) { return w.expired(); });
+    while (pending.size() >= kMaxPendingConnections) {
+        const std::shared_ptr<HttpSession> oldest = pending.front().lock();
+        if (oldest) {
+            count(&ServerCounters::connections_evicted);
+            oldest->close_now();  // takes it off the list
+        } else {
+            pending.pop_front();
+        }
+    }
+    auto session = std::make_shared<HttpSession>(*this, std::move(socket));
+    session->in_pending = pending.insert(pending.end(), session);
+    session->pending = true;
+    session->read_request();
+    accept_next();
+}
+
+// Once a second: a page whose message has made no progress for 10 s is closed.
+void ViewerServer::Impl::check_pages() {
+    watchdog.expires_after(1s);
+    watchdog.async_wait([this](const beast::error_code& ec) {
+        if (ec || stopping) return;
+        std::vector<std::shared_ptr<Page>> all;
+        {
+            const std::lock_guard lock(mutex);
+            for (const auto& [id, page] : pages) all.push_back(page);
+        }
+        const auto now = Clock::now();
+        for (const auto& page : all)
+            if (page->writing && now - page->write_started > kWriteTimeout) {
+                count(&ServerCounters::connections_timed_out);
+                page->finish();
+            }
+        check_pages();
+    });
+}
+
+// The I/O thread: an exception that escapes a handler is counted and the loop goes on.
+void ViewerServer::Impl::run_io() {
+    lower_thread_priority();
+    for (;;) {
+        try {
+            io.run();
+            return;
+        } catch (...) {
+            count(&ServerCounters::handler_errors);
+        }
+    }
+}
+
+void ViewerServer::Impl::stop() {
+    net::post(io, [this] {
+        stopping = true;
+        beast::error_code ignored;
+        acceptor.close(ignored);
+        accept_retry.cancel();
+        watchdog.cancel();
+        for (const auto& w : std::list<std::weak_ptr<HttpSession>>(pending))
+            if (const auto session = w.lock()) session->close_now();
+        std::vector<std::shared_ptr<Page>> all;
+        {
+            const std::lock_guard lock(mutex);
+            for (const auto& [id, page] : pages) all.push_back(page);
+        }
+        for (const auto& page : all) page->finish();
+        io.stop();
+    });
+    work.reset();
+    if (thread.joinable()) thread.join();
+}
+
+ViewerServer::ViewerServer(const ServerOptions& options, TextHandler on_text, ApiHandler on_api) {
     const auto [address, port] = parse_listen_address(options.listen, options.option_name);
     const fs::path dir = options.assets_dir.empty() ? fs::path(viewer_assets_dir()) : fs::path(options.assets_dir);
-    for (const AssetFile& a : kAssets) files_[a.url] = {a.type, read_whole(dir / a.file, options.option_name)};
+    std::map<std::string, std::pair<std::string, std::string>, std::less<>> files;
+    for (const AssetFile& a : kAssets) files[a.url] = {a.type, read_whole(dir / a.file, options.option_name)};
     if (port != 0)
         if (const std::string problem = listen_problem(address, port); !problem.empty())
             throw Error(options.option_name + " " + options.listen + ": " + problem);
+    token_ = options.token.empty() ? random_token() : options.token;
 
-    mg_init_library(0);
-    const std::string listening = address + ":" + std::to_string(port);
-    // One thread per connection (pages and requests); a websocket stays open without traffic
-    // from the page (pings keep it alive); a send that makes no progress for 10 s ends that page.
-    const char* config[] = {"listening_ports", listening.c_str(), "num_threads", "16", "request_timeout_ms", "10000",
-                            "websocket_timeout_ms", "5000", "enable_websocket_ping_pong", "yes",
-                            "enable_keep_alive", "yes", nullptr};
-    mg_callbacks callbacks{};
-    mg_init_data init{};
-    init.callbacks = &callbacks;
-    init.user_data = this;
-    init.configuration_options = config;
-    char error_text[256] = "";
-    mg_error_data error{};
-    error.text = error_text;
-    error.text_buffer_size = sizeof error_text;
-    context_ = mg_start2(&init, &error);
-    if (!context_) {
+    auto impl = std::make_shared<Impl>(std::move(on_text), std::move(on_api), AccessRules(address, port, token_));
+    impl->files = std::move(files);
+    try {
+        const tcp::endpoint endpoint(net::ip::make_address_v4(address), static_cast<std::uint16_t>(port));
+        impl->acceptor.open(endpoint.protocol());
+        impl->acceptor.set_option(net::socket_base::reuse_address(true));
+        impl->acceptor.bind(endpoint);
+        impl->acceptor.listen(net::socket_base::max_listen_connections);
+        port_ = impl->acceptor.local_endpoint().port();
+    } catch (const boost::system::system_error& e) {
         const std::string problem = listen_problem(address, port);
-        throw Error(options.option_name + " " + options.listen + ": " + (problem.empty() ? error_text : problem));
+        throw Error(options.option_name + " " + options.listen + ": " + (problem.empty() ? e.code().message() : problem));
     }
-    mg_set_request_handler(context_, "/", &ViewerServer::on_request, this);
-    mg_set_websocket_handler(context_, "/ws", &ViewerServer::on_ws_connect, &ViewerServer::on_ws_ready,
-                             &ViewerServer::on_ws_data, &ViewerServer::on_ws_close, this);
-    mg_server_port ports[4];
-    const int n = mg_get_server_ports(context_, 4, ports);
-    port_ = n > 0 ? ports[0].port : port;
-    url_ = "http://" + address + ":" + std::to_string(port_) + "/";
+    impl->rules = AccessRules(address, port_, token_);
+    const std::string shown = address == "0.0.0.0" ? "127.0.0.1" : address;
+    url_ = "http://" + shown + ":" + std::to_string(port_) + "/?token=" + token_;
+    if (impl->rules.reachable_from_other_machines())
+        reach_warning_ = "the viewer listens on " + address + ":" + std::to_string(port_) +
+                         ": anyone who can reach this machine and has the URL with its token can watch the cameras" +
+                         " (and, with --allow-control, move the finger)";
+    impl->accept_next();
+    impl->check_pages();
+    Impl& started = *impl;
+    impl->thread = std::thread([&started] { started.run_io(); });
+    impl_ = std::move(impl);
 }
 
-ViewerServer::~ViewerServer() {
-    if (context_) mg_stop(context_);  // each page's close handler joins its sender
-    std::map<const mg_connection*, std::shared_ptr<Client>> left;
-    {
-        const std::lock_guard lock(mutex_);
-        left.swap(clients_);
-    }
-    for (auto& [connection, client] : left) client->close();
-}
-
-int ViewerServer::on_request(mg_connection* conn, void* self_ptr) {
-    auto* self = static_cast<ViewerServer*>(self_ptr);
-    const mg_request_info* info = mg_get_request_info(conn);
-    const std::string path = info->local_uri_raw ? info->local_uri_raw : "";
-    const std::string method = info->request_method ? info->request_method : "";
-    const auto reply = [&](int status, const char* type, const std::string& body) {
-        mg_printf(conn,
-                  "HTTP/1.1 %d %s\r\nContent-Type: %s\r\nContent-Length: %zu\r\nCache-Control: no-store\r\n"
-                  "X-Content-Type-Options: nosniff\r\n\r\n",
-                  status, mg_get_response_code_text(conn, status), type, body.size());
-        if (method != "HEAD") mg_write(conn, body.data(), body.size());
-        return status;
-    };
-    if (method != "GET" && method != "HEAD") return reply(405, "text/plain", "method not allowed\n");
-    if (path.rfind("/api/", 0) == 0) {
-        const std::optional<std::string> json = self->on_api_(path, info->query_string ? info->query_string : "");
-        return json ? reply(200, "application/json", *json) : reply(404, "application/json", "{\"error\":\"not found\"}\n");
-    }
-    const auto file = self->files_.find(path);  // exact names only: nothing outside the page's files
-    if (file == self->files_.end()) return reply(404, "text/plain", "not found\n");
-    return reply(200, file->second.first.c_str(), file->second.second);
-}
-
-int ViewerServer::on_ws_connect(const mg_connection*, void*) { return 0; }
-
-void ViewerServer::on_ws_ready(mg_connection* conn, void* self_ptr) {
-    auto* self = static_cast<ViewerServer*>(self_ptr);
-    auto client = std::make_shared<Client>();
-    client->connection = conn;
-    client->server = self;
-    {
-        const std::lock_guard lock(self->mutex_);
-        client->id = self->next_client_id_++;
-        client->latest = self->newest_;
-        self->clients_[conn] = client;
-        ServerCounters& c = self->counters_;
-        ++c.clients_total;
-        c.clients_now = static_cast<std::int64_t>(self->clients_.size());
-        c.clients_max = std::max(c.clients_max, c.clients_now);
-    }
-    client->sender = std::thread([client] { client->run(); });
-}
-
-int ViewerServer::on_ws_data(mg_connection* conn, int bits, char* data, std::size_t length, void* self_ptr) {
-    auto* self = static_cast<ViewerServer*>(self_ptr);
-    const int opcode = bits & 0x0f;
-    if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
-    if (opcode == MG_WEBSOCKET_OPCODE_PING || opcode == MG_WEBSOCKET_OPCODE_PONG) return 1;
-    // Binary frames and continuation fragments are not control messages: the handler refuses them.
-    const std::string_view text =
-        opcode == MG_WEBSOCKET_OPCODE_TEXT ? std::string_view(data, length) : std::string_view("\x01not a text frame");
-    const bool ack = opcode == MG_WEBSOCKET_OPCODE_TEXT && text == kAck;  // flow control, not a control message
-    std::shared_ptr<Client> client;
-    {
-        const std::lock_guard lock(self->mutex_);
-        const auto it = self->clients_.find(conn);
-        if (it != self->clients_.end()) client = it->second;
-        if (!ack) ++self->counters_.control_received;
-    }
-    if (ack) {
-        if (client) client->acknowledge();
-        return 1;
-    }
-    self->on_text_(client ? client->id : 0, text);
-    return 1;
-}
-
-void ViewerServer::on_ws_close(const mg_connection* conn, void* self_ptr) {
-    auto* self = static_cast<ViewerServer*>(self_ptr);
-    std::shared_ptr<Client> client;
-    {
-        const std::lock_guard lock(self->mutex_);
-        const auto it = self->clients_.find(conn);
-        if (it == self->clients_.end()) return;
-        client = it->second;
-        self->clients_.erase(it);
-        self->counters_.clients_now = static_cast<std::int64_t>(self->clients_.size());
-    }
-    client->close();
-}
+ViewerServer::~ViewerServer() { impl_->stop(); }
 
 void ViewerServer::set_hello(Message hello) {
     broadcast(MessageKind::hello, hello);  // pages that came before it get it now
 }
 
 void ViewerServer::broadcast(MessageKind kind, const Message& message) {
-    std::vector<std::shared_ptr<Client>> targets;
+    std::vector<std::shared_ptr<Page>> targets;
     {
-        const std::lock_guard lock(mutex_);
-        if (kind != MessageKind::haptic && kind != MessageKind::rejected) newest_[static_cast<std::size_t>(kind)] = message;
-        targets.reserve(clients_.size());
-        for (const auto& [connection, client] : clients_) targets.push_back(client);
+        const std::lock_guard lock(impl_->mutex);
+        if (kind != MessageKind::haptic && kind != MessageKind::rejected) impl_->newest[static_cast<std::size_t>(kind)] = message;
+        targets.reserve(impl_->pages.size());
+        for (const auto& [id, page] : impl_->pages) targets.push_back(page);
     }
     std::int64_t dropped = 0;
-    for (const auto& client : targets) dropped += client->offer(kind, message) ? 1 : 0;
+    for (const auto& page : targets) dropped += page->offer(kind, message) ? 1 : 0;
     if (dropped == 0) return;
-    const std::lock_guard lock(mutex_);
-    counters_.messages_dropped += dropped;
-    if (kind == MessageKind::frame) counters_.frames_dropped += dropped;
+    const std::lock_guard lock(impl_->mutex);
+    impl_->counters.messages_dropped += dropped;
+    if (kind == MessageKind::frame) impl_->counters.frames_dropped += dropped;
 }
 
 void ViewerServer::send_to(std::uint64_t id, MessageKind kind, const Message& message) {
-    std::shared_ptr<Client> target;
+    std::shared_ptr<Page> target;
     {
-        const std::lock_guard lock(mutex_);
-        for (const auto& [connection, client] : clients_)
-            if (client->id == id) target = client;
+        const std::lock_guard lock(impl_->mutex);
+        if (const auto it = impl_->pages.find(id); it != impl_->pages.end()) target = it->second;
     }
     if (target) target->offer(kind, message);
 }
 
-void ViewerServer::count_sent(MessageKind kind, std::size_t bytes) {
-    const std::lock_guard lock(mutex_);
-    ++counters_.messages_sent;
-    if (kind == MessageKind::frame) ++counters_.frames_sent;
-    counters_.bytes_sent += static_cast<std::int64_t>(bytes);
-}
-
 ServerCounters ViewerServer::counters() const {
-    const std::lock_guard lock(mutex_);
-    return counters_;
+    const std::lock_guard lock(impl_->mutex);
+    return impl_->counters;
 }
 
 }  // namespace videt::viewer
