@@ -31,44 +31,12 @@ constexpr std::size_t kMaxPendingRows = 256;
 constexpr auto kEndLinger = std::chrono::milliseconds(1000);
 constexpr auto kEndQuiet = std::chrono::milliseconds(50);
 
-int hex_digit(char c) {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-}
-
-// The value of `name` in a query string (a=1&b=2, %XX and + decoded); empty when it is not there
-// or longer than 63 characters.
-std::optional<std::string> query_value(std::string_view query, std::string_view name) {
-    while (!query.empty()) {
-        const std::size_t amp = query.find('&');
-        const std::string_view pair = query.substr(0, amp);
-        query = amp == std::string_view::npos ? std::string_view{} : query.substr(amp + 1);
-        const std::size_t eq = pair.find('=');
-        if (pair.substr(0, eq) != name || eq == std::string_view::npos) continue;
-        std::string value;
-        for (std::size_t i = eq + 1; i < pair.size(); ++i) {
-            char c = pair[i];
-            if (c == '+') c = ' ';
-            else if (c == '%' && i + 2 < pair.size() && hex_digit(pair[i + 1]) >= 0 && hex_digit(pair[i + 2]) >= 0) {
-                c = static_cast<char>(hex_digit(pair[i + 1]) * 16 + hex_digit(pair[i + 2]));
-                i += 2;
-            }
-            value += c;
-            if (value.size() > 63) return std::nullopt;
-        }
-        return value;
-    }
-    return std::nullopt;
-}
-
 std::optional<double> query_number(const std::string& query, const char* name) {
-    const std::optional<std::string> value = query_value(query, name);
-    if (!value || value->empty()) return std::nullopt;
+    const std::optional<std::string> value = query_parameter(query, name);
+    if (!value || value->empty() || value->size() >= 64) return std::nullopt;
     char* end = nullptr;
     const double v = std::strtod(value->c_str(), &end);
-    if (end != value->c_str() + value->size() || !std::isfinite(v)) return std::nullopt;
+    if (end == value->c_str() || *end != '\0' || !std::isfinite(v)) return std::nullopt;
     return v;
 }
 
