@@ -36,4 +36,4 @@ add_test(NAME Browser.Viewer
 # enough to lose an emulated device or to slow a real-time run beside it below its rate (seen once
 # with a `--serve` run holding the other slot). COST (its seconds, about): started first, beside
 # the tests that hold no slot.
-set_tests_properties(Browser.Viewer PROPERTIES LABELS browser TIMEOUT 420 RESOURCE_GROUPS cpus:2 COST 75)
+set_tests_properties(Browser.Viewer PROPERTIES LABELS browser TIMEOUT 600 RESOURCE_GROUPS cpus:2 COST 75)

@@ -27,7 +27,8 @@ const CHROMIUM = '/usr/bin/chromium';
 const CHROMIUM_ARGS = ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-gpu-compositing', '--no-sandbox'];
 const VIEWPORT = { width: 1600, height: 1000 };        // page A (the screenshot) and the replay page
 const SMALL_VIEWPORT = { width: 1000, height: 700 };   // pages B and C: less to draw for a software renderer
-const LIVE_SECONDS = 220;          // the live run's length at most: it is stopped (SIGINT) once its checks are done
+const LIVE_SECONDS = 300;          // the live run's length at most: it is stopped (SIGINT) once its checks are done
+                                   // (on a loaded 2-core machine they have taken 230 s)
 const RECORD_SECONDS = 6;          // the recording that `videt view` plays back
 const STEER_TOLERANCE_MM = 6;      // the thimble's (x, y) this near a steering target counts as there
 const STEER_WAIT_S = 8;            // how long the hand gets to get there (60 mm/s, shown by a page that may lag)
@@ -482,7 +483,8 @@ async function steeringChecks(entry, base) {
     `badge ${after.badge ? 'shown' : 'hidden'}, finger panel "${after.who}"`);
 }
 
-// Malformed and oversized control messages from the page's own WebSocket are refused and counted.
+// Malformed and oversized control messages from the page's own WebSocket are refused, counted and
+// answered; a binary message (a page sends only text) gets its socket closed by the server.
 async function controlRejectionChecks(entry, base) {
   const rejectedBefore = findKey((await getJson(at(base, `api/state`))).json, 'control_rejected');
   const bad = await entry.page.evaluate(async () => {
@@ -500,16 +502,22 @@ async function controlRejectionChecks(entry, base) {
     await new Promise((resolve, reject) => { ws.onopen = resolve; ws.onerror = () => reject(new Error('socket error')); });
     // One at a time, each answered before the next goes (the server keeps a few answers waiting
     // for a page, not a burst's worth).
+    const wait = async (done) => {
+      const start = performance.now();
+      while (!done() && performance.now() - start < 5000) await new Promise((r) => setTimeout(r, 20));
+    };
     let sent = 0;
-    for (const m of [...messages, new Uint8Array([1, 2, 3]).buffer]) {
+    for (const m of messages) {
       ws.send(m);
       ++sent;
-      const start = performance.now();
-      while (rejected < sent && ws.readyState === WebSocket.OPEN && performance.now() - start < 3000) await new Promise((r) => setTimeout(r, 20));
+      await wait(() => rejected >= sent || ws.readyState !== WebSocket.OPEN);
     }
-    const closed = ws.readyState !== WebSocket.OPEN;
+    const closedEarly = ws.readyState !== WebSocket.OPEN;
+    ws.send(new Uint8Array([1, 2, 3]).buffer);
+    await wait(() => ws.readyState === WebSocket.CLOSED);
+    const closedAfterBinary = ws.readyState === WebSocket.CLOSED;
     ws.close();
-    return { sent, rejected, closed };
+    return { sent, rejected, closed: closedEarly, closedAfterBinary };
   });
   const rejectedAfter = await waitFor(async () => {
     const value = findKey((await getJson(at(base, `api/state`))).json, 'control_rejected');
@@ -519,8 +527,11 @@ async function controlRejectionChecks(entry, base) {
     `${bad.sent} sent, control_rejected ${rejectedBefore} -> ${rejectedAfter}`);
   check('bad control messages are answered with rejected', bad.rejected === bad.sent,
     `${bad.rejected} of ${bad.sent} answered${bad.closed ? ' (the server closed the socket)' : ''}`);
+  check('a binary message gets its socket closed', bad.closedAfterBinary, bad.closedAfterBinary ? 'closed by the server' : 'still open 5 s later');
   const state = await getJson(at(base, `api/state`));
-  const [rise] = await framesRise([entry], 1500);
+  const framesBefore = (await viewerState(entry)).framesReceived;
+  const framesAfter = await waitFor(async () => { const n = (await viewerState(entry)).framesReceived; return n > framesBefore && n; }, 5000);
+  const rise = { before: framesBefore, after: framesAfter || framesBefore };
   check('the server still serves after bad control messages', state.status === 200 && rise.after > rise.before,
     `/api/state ${state.status}; page A frames ${rise.before} -> ${rise.after}`);
 }
@@ -792,7 +803,7 @@ function finalMetricsChecks(live, base) {
   check('--json viewer_clients_max counts the pages', metrics.viewer_clients_max >= 3, `${metrics.viewer_clients_max} (three pages at once)`);
   check('--json viewer_frames_dropped > 0 (the stalled client)', metrics.viewer_frames_dropped > 0,
     `${metrics.viewer_frames_dropped} dropped of ${metrics.viewer_frames_sent} sent`);
-  check('--json viewer_control_rejected counts the bad messages', metrics.viewer_control_rejected >= 9, `${metrics.viewer_control_rejected}`);
+  check('--json viewer_control_rejected counts the bad messages', metrics.viewer_control_rejected >= 8, `${metrics.viewer_control_rejected}`);
   check('--json viewer_control_errors: no exception while handling the pages', metrics.viewer_control_errors === 0 && metrics.viewer_api_errors === 0,
     `viewer_control_errors ${metrics.viewer_control_errors}, viewer_api_errors ${metrics.viewer_api_errors}`);
   check('haptic metrics sane under the viewer', metrics.haptic_rate_hz > 990 && metrics.haptic_overruns_over_1ms <= OVERRUNS_SANE,
