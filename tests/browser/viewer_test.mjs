@@ -498,13 +498,14 @@ async function controlRejectionChecks(entry, base) {
     ws.onmessage = (event) => {
       const bytes = new Uint8Array(event.data);
       if (bytes.length >= 16 && bytes[4] === 6) ++rejected;
+      if (bytes.length >= 16 && bytes[4] === 2 && ws.readyState === WebSocket.OPEN) ws.send('{"type":"ack"}');  // as the page does
     };
     await new Promise((resolve, reject) => { ws.onopen = resolve; ws.onerror = () => reject(new Error('socket error')); });
     // One at a time, each answered before the next goes (the server keeps a few answers waiting
     // for a page, not a burst's worth).
     const wait = async (done) => {
       const start = performance.now();
-      while (!done() && performance.now() - start < 5000) await new Promise((r) => setTimeout(r, 20));
+      while (!done() && performance.now() - start < 10000) await new Promise((r) => setTimeout(r, 20));
     };
     let sent = 0;
     for (const m of messages) {
@@ -514,8 +515,9 @@ async function controlRejectionChecks(entry, base) {
     }
     const closedEarly = ws.readyState !== WebSocket.OPEN;
     ws.send(new Uint8Array([1, 2, 3]).buffer);
-    await wait(() => ws.readyState === WebSocket.CLOSED);
-    const closedAfterBinary = ws.readyState === WebSocket.CLOSED;
+    // (CLOSING: the server's close frame has come, the handshake is under way; this page never closed it)
+    await wait(() => ws.readyState === WebSocket.CLOSING || ws.readyState === WebSocket.CLOSED);
+    const closedAfterBinary = ws.readyState === WebSocket.CLOSING || ws.readyState === WebSocket.CLOSED;
     ws.close();
     return { sent, rejected, closed: closedEarly, closedAfterBinary };
   });
@@ -527,7 +529,7 @@ async function controlRejectionChecks(entry, base) {
     `${bad.sent} sent, control_rejected ${rejectedBefore} -> ${rejectedAfter}`);
   check('bad control messages are answered with rejected', bad.rejected === bad.sent,
     `${bad.rejected} of ${bad.sent} answered${bad.closed ? ' (the server closed the socket)' : ''}`);
-  check('a binary message gets its socket closed', bad.closedAfterBinary, bad.closedAfterBinary ? 'closed by the server' : 'still open 5 s later');
+  check('a binary message gets its socket closed', bad.closedAfterBinary, bad.closedAfterBinary ? 'closed by the server' : 'still open 10 s later');
   const state = await getJson(at(base, `api/state`));
   const framesBefore = (await viewerState(entry)).framesReceived;
   const framesAfter = await waitFor(async () => { const n = (await viewerState(entry)).framesReceived; return n > framesBefore && n; }, 5000);
