@@ -12,7 +12,8 @@ namespace videt::cli {
 
 void add_serve_options(CLI::App* command, ServeOptions& o) {
     command->add_option("--serve", o.listen,
-                        "Serve the live viewer at [ADDR:]PORT (ADDR defaults to 127.0.0.1; port 0: any free port)");
+                        "Serve the live viewer at [ADDR:]PORT (ADDR defaults to 127.0.0.1; port 0: any free port); "
+                        "the URL printed carries the run's access token");
     command->add_flag("--allow-control", o.allow_control,
                       "Let the viewer's pages take the finger from the virtual user and move it");
 }
@@ -33,6 +34,8 @@ ServedViewer::ServedViewer(const ServeOptions& o, const char* command) : impl_(s
     vo.allow_control = o.allow_control;
     impl_->viewer = std::make_unique<viewer::LiveViewer>(vo, &impl_->steering);
     std::fprintf(stderr, "videt %s: viewer at %s\n", command, impl_->viewer->url().c_str());
+    if (const std::string warning = impl_->viewer->reach_warning(); !warning.empty())
+        std::fprintf(stderr, "videt %s: %s\n", command, warning.c_str());
     std::fflush(stderr);
 }
 

@@ -22,7 +22,8 @@ void add_serve_options(CLI::App* command, ServeOptions& options);
 class ServedViewer {
 public:
     // Starts it when options.listen is set (else a no-op); prints "videt COMMAND: viewer at URL"
-    // on stderr. Throws videt::Error (a port in use, a bad address, a missing page file).
+    // on stderr (the URL with its token), and a second line when other machines can reach it.
+    // Throws videt::Error (a port in use, a bad address, a missing page file).
     ServedViewer(const ServeOptions& options, const char* command);
     ~ServedViewer();
     void attach(pipeline::PipelineOptions& options);  // view and steering

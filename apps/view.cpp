@@ -30,6 +30,8 @@ int run_view(const ViewOptions& o) {
     viewer::LiveViewer live(vo, nullptr);
     std::fprintf(stderr, "videt view: viewer at %s (%s: %zu frames, %.1f s; Ctrl-C ends)\n", live.url().c_str(),
                  o.input.c_str(), recording.model ? std::size_t{1} : recording.frames.size(), recording.duration_s);
+    if (const std::string warning = live.reach_warning(); !warning.empty())
+        std::fprintf(stderr, "videt view: %s\n", warning.c_str());
     std::fflush(stderr);
     const StopSignals stop;
     viewer::play_recording(recording, live, stop.flag(), o.seconds);

@@ -50,7 +50,7 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 
 stage "ThreadSanitizer build (build-tsan/)"
 tsan_targets=(test_thread_pool test_pipeline_sources test_haptic_loop test_haptic_session test_pipeline_dynamic test_run_cli
-              test_viewer_server test_serial_wire_device)
+              test_viewer_server test_viewer_hostile test_serial_wire_device)
 if [ ! -f build-tsan/build.ninja ]; then
   cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DCMAKE_CXX_FLAGS="-fsanitize=thread" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" -DVIDET_OPENCV=ON \

@@ -256,5 +256,10 @@ if(VIDET_HAVE_VIEWER)
   videt_register_tests(test_viewer_server FILTER "ServeOption.ARunServesItsPages*" CPU_SLOTS 2)
   target_link_libraries(test_viewer_server PRIVATE videt_viewer)
   target_compile_definitions(test_viewer_server PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer")
+  # A hostile client against the server (docs/viewer.md, "Security"): each case is its own process,
+  # so that its RSS is the server's.
+  videt_test(test_viewer_hostile)
+  target_link_libraries(test_viewer_hostile PRIVATE videt_viewer)
+  target_compile_definitions(test_viewer_hostile PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer")
   add_subdirectory(browser)
 endif()

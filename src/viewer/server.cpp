@@ -29,6 +29,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <list>
 #include <map>
 #include <mutex>
@@ -490,7 +491,9 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
     void read_request() {
         parser.emplace();
         parser->header_limit(kMaxHeaderBytes);
-        parser->body_limit(0);
+        // No body is read: handle() refuses any (405, 413). (Not boost::none: Beast 1.74 compares
+        // the length with it and finds every length over "no limit".)
+        parser->body_limit(std::numeric_limits<std::uint64_t>::max());
         stream.expires_after(kRequestTimeout);
         http::async_read_header(stream, buffer, *parser,
                                 [self = shared_from_this()](const beast::error_code& ec, std::size_t) { self->on_header(ec); });
@@ -549,7 +552,12 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
         };
         if (request.method() != http::verb::get && !head)
             return refuse(&ServerCounters::refused_malformed, http::status::method_not_allowed, "only GET and HEAD");
-        if (request.count(http::field::content_length) > 1 || request.count(http::field::transfer_encoding) > 0)
+        const auto lengths = request.equal_range(http::field::content_length);
+        const bool one_plain_length =
+            lengths.first == lengths.second ||
+            (std::next(lengths.first) == lengths.second && !lengths.first->value().empty() &&
+             lengths.first->value().find_first_not_of("0123456789") == std::string_view::npos);
+        if (!one_plain_length || request.count(http::field::transfer_encoding) > 0)
             return refuse(&ServerCounters::refused_malformed, http::status::bad_request, "the viewer takes no request body");
         if (const auto length = parser->content_length(); length && *length != 0)
             return refuse(&ServerCounters::refused_malformed, http::status::payload_too_large, "the viewer takes no request body");

@@ -39,6 +39,7 @@ public:
     ~LiveViewer() override;
 
     std::string url() const { return server_->url(); }
+    std::string reach_warning() const { return server_->reach_warning(); }  // ViewerServer::reach_warning
 
     void begin(const pipeline::LiveRunInfo& run) override;
     void frame(const pipeline::LiveFrame& frame) override;
