@@ -239,6 +239,7 @@ struct Page : std::enable_shared_from_this<Page> {
     ViewerServer::Impl& server;
     websocket::stream<beast::tcp_stream> ws;
     beast::flat_buffer incoming;
+    http::request<http::empty_body> upgrade_request;  // the request, checked, that asked for the page
     std::uint64_t id = 0;
     // I/O thread only.
     bool open = false, finished = false, closing_handshake = false, writing = false;
@@ -328,7 +329,8 @@ struct Page : std::enable_shared_from_this<Page> {
     }
 
     // The WebSocket handshake, the request already read and checked.
-    void accept(http::request<http::empty_body> request) {
+    void accept(http::request<http::empty_body>&& request) {
+        upgrade_request = std::move(request);
         ws.set_option(websocket::stream_base::timeout{kHandshakeTimeout, kPageIdleTimeout, true});
         ws.set_option(websocket::stream_base::decorator(
             [](websocket::response_type& r) { r.set(http::field::server, "videt"); }));
@@ -336,13 +338,16 @@ struct Page : std::enable_shared_from_this<Page> {
         ws.binary(true);
         ws.auto_fragment(false);  // one frame a message (a frame message is ~75 KB)
         beast::get_lowest_layer(ws).expires_never();  // the WebSocket's own timeouts take over
-        ws.async_accept(request, [self = shared_from_this()](const beast::error_code& ec) { self->on_accepted(ec); });
+        ws.async_accept(upgrade_request, [self = shared_from_this()](const beast::error_code& ec) { self->on_accepted(ec); });
     }
 
     void on_accepted(const beast::error_code& ec) {
         --server.handshaking;
         if (ec || server.stopping) {
-            if (ec) server.count(is_timeout(ec) ? &ServerCounters::connections_timed_out : &ServerCounters::network_errors);
+            if (ec)
+                server.count(is_timeout(ec)           ? &ServerCounters::connections_timed_out
+                             : is_websocket_error(ec) ? &ServerCounters::refused_malformed  // (answered 400)
+                                                      : &ServerCounters::network_errors);
             finish();
             return;
         }
