@@ -274,6 +274,10 @@ TEST(HostileClient, TheQueryTokenSetsTheCookieAndTheCookieAloneThenWorks) {
     ASSERT_EQ(status_of(reply), 200);
     const std::string cookie = "videt_token=" + s.token();
     EXPECT_NE(reply.find("Set-Cookie: " + cookie + "; Path=/; HttpOnly; SameSite=Strict\r\n"), std::string::npos) << reply.substr(0, 400);
+    const std::string port_cookie = "videt_token_" + std::to_string(s.port()) + "=" + s.token();
+    EXPECT_NE(reply.find("Set-Cookie: " + port_cookie + "; Path=/; HttpOnly; SameSite=Strict\r\n"), std::string::npos);
+    // Another viewer's token in videt_token (cookies do not tell ports apart): the port's own works.
+    EXPECT_EQ(status_of(exchange(s.port(), get(s.port(), "/viewer.js", "Cookie: videt_token=" + random_token() + "; " + port_cookie + "\r\n"))), 200);
     const std::string header = "Cookie: theme=dark; " + cookie + "\r\n";
     const std::string script = exchange(s.port(), get(s.port(), "/viewer.js", header));
     EXPECT_EQ(status_of(script), 200);

@@ -87,6 +87,9 @@ constexpr auto kWriteTimeout = 10s;      // a response or page message making no
 constexpr auto kHandshakeTimeout = 5s;   // the WebSocket handshake and closing handshake
 constexpr auto kPageIdleTimeout = 20s;   // a page silent for 10 s is pinged, for 20 s closed
 constexpr auto kLingerTimeout = 2s;      // reading what a refused client still sends, before closing
+// The token's cookie: `videt_token`, and the same again as `videt_token_PORT`. Cookies do not
+// tell ports apart: two viewers on one machine overwrite each other's `videt_token` in a
+// browser, never each other's `videt_token_PORT` (Jupyter names its cookie by port too).
 constexpr std::string_view kCookieName = "videt_token";
 
 std::string read_whole(const fs::path& path, const std::string& option) {
@@ -195,6 +198,7 @@ struct ViewerServer::Impl {
     TextHandler on_text;
     ApiHandler on_api;
     AccessRules rules;
+    int port = 0;  // as bound
     std::thread thread;
 
     std::list<std::weak_ptr<HttpSession>> pending;  // oldest first
@@ -537,8 +541,10 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
     bool authorised(const http::request<http::empty_body>& request, std::string_view query, bool& from_query) const {
         from_query = false;
         if (const auto t = query_parameter(query, "token"); t && server.rules.token_matches(*t)) return from_query = true;
+        const std::string port_cookie = std::string(kCookieName) + "_" + std::to_string(server.port);
         for (auto [it, end] = request.equal_range(http::field::cookie); it != end; ++it)
-            if (const auto t = cookie_value(it->value(), kCookieName); t && server.rules.token_matches(*t)) return true;
+            for (const std::string_view name : {kCookieName, std::string_view(port_cookie)})
+                if (const auto t = cookie_value(it->value(), name); t && server.rules.token_matches(*t)) return true;
         for (auto [it, end] = request.equal_range(http::field::authorization); it != end; ++it) {
             const std::string_view v = it->value();
             if (v.size() > 7 && equals_ignoring_case(v.substr(0, 7), "bearer ") && server.rules.token_matches(v.substr(7)))
@@ -602,10 +608,7 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
         }
         const auto file = server.files.find(path);  // exact names only: nothing outside the page's files
         if (file == server.files.end()) return answer(http::status::not_found, "not found");
-        const std::string cookie = from_query ? std::string(kCookieName) + "=" + server.rules.token() +
-                                                    "; Path=/; HttpOnly; SameSite=Strict"
-                                              : std::string();
-        answer(http::status::ok, file->second.second, file->second.first, cookie);
+        answer(http::status::ok, file->second.second, file->second.first, from_query);
     }
 
     void upgrade() {
@@ -620,7 +623,7 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
     // One response; a text/plain body gets a newline. Refusals and errors close the connection
     // after it (keep_alive false).
     void answer(http::status status, std::string body, std::string_view type = "text/plain; charset=utf-8",
-                const std::string& cookie = {}) {
+                bool set_cookies = false) {
         if (status != http::status::ok) {
             if (status != http::status::not_found) keep_alive = false;
             if (type.rfind("text/plain", 0) == 0) body = std::to_string(static_cast<int>(status)) + " " + body + "\n";
@@ -634,7 +637,9 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
         response.set("X-Content-Type-Options", "nosniff");
         response.set("X-Frame-Options", "DENY");
         response.set("Referrer-Policy", "no-referrer");
-        if (!cookie.empty()) response.set(http::field::set_cookie, cookie);
+        if (set_cookies)
+            for (const std::string& name : {std::string(kCookieName), std::string(kCookieName) + "_" + std::to_string(server.port)})
+                response.insert(http::field::set_cookie, name + "=" + server.rules.token() + "; Path=/; HttpOnly; SameSite=Strict");
         response.body() = std::move(body);
         response.prepare_payload();
         if (head) response.body().clear();  // the length GET would have, no body
@@ -780,6 +785,7 @@ ViewerServer::ViewerServer(const ServerOptions& options, TextHandler on_text, Ap
         throw Error(options.option_name + " " + options.listen + ": " + (problem.empty() ? e.code().message() : problem));
     }
     impl->rules = AccessRules(address, port_, token_);
+    impl->port = port_;
     const std::string shown = address == "0.0.0.0" ? "127.0.0.1" : address;
     url_ = "http://" + shown + ":" + std::to_string(port_) + "/?token=" + token_;
     if (impl->rules.reachable_from_other_machines())
