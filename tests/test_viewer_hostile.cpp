@@ -499,6 +499,37 @@ TEST(HostileClient, AHandlerThatThrowsIsCountedAnsweredAndTheServerGoesOn) {
     EXPECT_EQ(s.counters().handler_errors, 3);
 }
 
+// Two threads broadcast while pages come, read a little and go, one of them mid-message: the
+// offers never wait, every page that stays gets the newest, nothing races (ThreadSanitizer).
+TEST(HostileClient, BroadcastsFromManyThreadsWhilePagesComeAndGo) {
+    TestServer s;
+    std::atomic<bool> stop{false};
+    std::vector<std::thread> offerers;
+    for (int t = 0; t < 2; ++t)
+        offerers.emplace_back([&, t] {
+            for (int i = 0; i < 1000000 && !stop.load(); ++i) {  // (until the pages are done)
+                s.server->broadcast(t == 0 ? MessageKind::frame : MessageKind::haptic, bytes(std::string(1000 + i % 700, 'f')));
+                if (i % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            }
+        });
+    int received = 0;
+    for (int round = 0; round < 10; ++round) {
+        WsClient page(s.port(), s.ws());
+        ASSERT_EQ(page.status, 101);
+        for (int i = 0; i < 5; ++i) received += page.next().first == 2;
+        if (round % 2 == 0) {
+            ASSERT_TRUE(send_all(page.fd, frame(1, R"({"type":"ack"})")));
+        }
+    }  // each page closes here, often with a message on its way
+    stop = true;
+    for (auto& t : offerers) t.join();
+    EXPECT_EQ(received, 50);
+    EXPECT_TRUE(eventually([&] { return s.counters().clients_now == 0; }));
+    EXPECT_EQ(s.counters().clients_total, 10);
+    EXPECT_EQ(s.counters().handler_errors, 0);
+    EXPECT_EQ(status_of(exchange(s.port(), s.page())), 200);
+}
+
 // The rules for each kind of address served (no socket: tests listen on loopback only).
 TEST(AccessRules, HostsAreTheServedAddressAndNeverAnotherName) {
     const AccessRules loopback("127.0.0.1", 8080, "t"), any("0.0.0.0", 8080, "t"), lan("192.168.1.20", 8080, "t");
