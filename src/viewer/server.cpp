@@ -29,6 +29,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <list>
 #include <map>
 #include <mutex>
@@ -86,6 +87,9 @@ constexpr auto kWriteTimeout = 10s;      // a response or page message making no
 constexpr auto kHandshakeTimeout = 5s;   // the WebSocket handshake and closing handshake
 constexpr auto kPageIdleTimeout = 20s;   // a page silent for 10 s is pinged, for 20 s closed
 constexpr auto kLingerTimeout = 2s;      // reading what a refused client still sends, before closing
+// The token's cookie: `videt_token`, and the same again as `videt_token_PORT`. Cookies do not
+// tell ports apart: two viewers on one machine overwrite each other's `videt_token` in a
+// browser, never each other's `videt_token_PORT` (Jupyter names its cookie by port too).
 constexpr std::string_view kCookieName = "videt_token";
 
 std::string read_whole(const fs::path& path, const std::string& option) {
@@ -194,6 +198,7 @@ struct ViewerServer::Impl {
     TextHandler on_text;
     ApiHandler on_api;
     AccessRules rules;
+    int port = 0;  // as bound
     std::thread thread;
 
     std::list<std::weak_ptr<HttpSession>> pending;  // oldest first
@@ -238,6 +243,7 @@ struct Page : std::enable_shared_from_this<Page> {
     ViewerServer::Impl& server;
     websocket::stream<beast::tcp_stream> ws;
     beast::flat_buffer incoming;
+    http::request<http::empty_body> upgrade_request;  // the request, checked, that asked for the page
     std::uint64_t id = 0;
     // I/O thread only.
     bool open = false, finished = false, closing_handshake = false, writing = false;
@@ -327,7 +333,8 @@ struct Page : std::enable_shared_from_this<Page> {
     }
 
     // The WebSocket handshake, the request already read and checked.
-    void accept(http::request<http::empty_body> request) {
+    void accept(http::request<http::empty_body>&& request) {
+        upgrade_request = std::move(request);
         ws.set_option(websocket::stream_base::timeout{kHandshakeTimeout, kPageIdleTimeout, true});
         ws.set_option(websocket::stream_base::decorator(
             [](websocket::response_type& r) { r.set(http::field::server, "videt"); }));
@@ -335,13 +342,16 @@ struct Page : std::enable_shared_from_this<Page> {
         ws.binary(true);
         ws.auto_fragment(false);  // one frame a message (a frame message is ~75 KB)
         beast::get_lowest_layer(ws).expires_never();  // the WebSocket's own timeouts take over
-        ws.async_accept(request, [self = shared_from_this()](const beast::error_code& ec) { self->on_accepted(ec); });
+        ws.async_accept(upgrade_request, [self = shared_from_this()](const beast::error_code& ec) { self->on_accepted(ec); });
     }
 
     void on_accepted(const beast::error_code& ec) {
         --server.handshaking;
         if (ec || server.stopping) {
-            if (ec) server.count(is_timeout(ec) ? &ServerCounters::connections_timed_out : &ServerCounters::network_errors);
+            if (ec)
+                server.count(is_timeout(ec)           ? &ServerCounters::connections_timed_out
+                             : is_websocket_error(ec) ? &ServerCounters::refused_malformed  // (answered 400)
+                                                      : &ServerCounters::network_errors);
             finish();
             return;
         }
@@ -490,7 +500,9 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
     void read_request() {
         parser.emplace();
         parser->header_limit(kMaxHeaderBytes);
-        parser->body_limit(0);
+        // No body is read: handle() refuses any (405, 413). (Not boost::none: Beast 1.74 compares
+        // the length with it and finds every length over "no limit".)
+        parser->body_limit(std::numeric_limits<std::uint64_t>::max());
         stream.expires_after(kRequestTimeout);
         http::async_read_header(stream, buffer, *parser,
                                 [self = shared_from_this()](const beast::error_code& ec, std::size_t) { self->on_header(ec); });
@@ -529,8 +541,10 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
     bool authorised(const http::request<http::empty_body>& request, std::string_view query, bool& from_query) const {
         from_query = false;
         if (const auto t = query_parameter(query, "token"); t && server.rules.token_matches(*t)) return from_query = true;
+        const std::string port_cookie = std::string(kCookieName) + "_" + std::to_string(server.port);
         for (auto [it, end] = request.equal_range(http::field::cookie); it != end; ++it)
-            if (const auto t = cookie_value(it->value(), kCookieName); t && server.rules.token_matches(*t)) return true;
+            for (const std::string_view name : {kCookieName, std::string_view(port_cookie)})
+                if (const auto t = cookie_value(it->value(), name); t && server.rules.token_matches(*t)) return true;
         for (auto [it, end] = request.equal_range(http::field::authorization); it != end; ++it) {
             const std::string_view v = it->value();
             if (v.size() > 7 && equals_ignoring_case(v.substr(0, 7), "bearer ") && server.rules.token_matches(v.substr(7)))
@@ -549,7 +563,12 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
         };
         if (request.method() != http::verb::get && !head)
             return refuse(&ServerCounters::refused_malformed, http::status::method_not_allowed, "only GET and HEAD");
-        if (request.count(http::field::content_length) > 1 || request.count(http::field::transfer_encoding) > 0)
+        const auto lengths = request.equal_range(http::field::content_length);
+        const bool one_plain_length =
+            lengths.first == lengths.second ||
+            (std::next(lengths.first) == lengths.second && !lengths.first->value().empty() &&
+             lengths.first->value().find_first_not_of("0123456789") == std::string_view::npos);
+        if (!one_plain_length || request.count(http::field::transfer_encoding) > 0)
             return refuse(&ServerCounters::refused_malformed, http::status::bad_request, "the viewer takes no request body");
         if (const auto length = parser->content_length(); length && *length != 0)
             return refuse(&ServerCounters::refused_malformed, http::status::payload_too_large, "the viewer takes no request body");
@@ -589,10 +608,7 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
         }
         const auto file = server.files.find(path);  // exact names only: nothing outside the page's files
         if (file == server.files.end()) return answer(http::status::not_found, "not found");
-        const std::string cookie = from_query ? std::string(kCookieName) + "=" + server.rules.token() +
-                                                    "; Path=/; HttpOnly; SameSite=Strict"
-                                              : std::string();
-        answer(http::status::ok, file->second.second, file->second.first, cookie);
+        answer(http::status::ok, file->second.second, file->second.first, from_query);
     }
 
     void upgrade() {
@@ -607,7 +623,7 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
     // One response; a text/plain body gets a newline. Refusals and errors close the connection
     // after it (keep_alive false).
     void answer(http::status status, std::string body, std::string_view type = "text/plain; charset=utf-8",
-                const std::string& cookie = {}) {
+                bool set_cookies = false) {
         if (status != http::status::ok) {
             if (status != http::status::not_found) keep_alive = false;
             if (type.rfind("text/plain", 0) == 0) body = std::to_string(static_cast<int>(status)) + " " + body + "\n";
@@ -621,7 +637,9 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
         response.set("X-Content-Type-Options", "nosniff");
         response.set("X-Frame-Options", "DENY");
         response.set("Referrer-Policy", "no-referrer");
-        if (!cookie.empty()) response.set(http::field::set_cookie, cookie);
+        if (set_cookies)
+            for (const std::string& name : {std::string(kCookieName), std::string(kCookieName) + "_" + std::to_string(server.port)})
+                response.insert(http::field::set_cookie, name + "=" + server.rules.token() + "; Path=/; HttpOnly; SameSite=Strict");
         response.body() = std::move(body);
         response.prepare_payload();
         if (head) response.body().clear();  // the length GET would have, no body
@@ -767,6 +785,7 @@ ViewerServer::ViewerServer(const ServerOptions& options, TextHandler on_text, Ap
         throw Error(options.option_name + " " + options.listen + ": " + (problem.empty() ? e.code().message() : problem));
     }
     impl->rules = AccessRules(address, port_, token_);
+    impl->port = port_;
     const std::string shown = address == "0.0.0.0" ? "127.0.0.1" : address;
     url_ = "http://" + shown + ":" + std::to_string(port_) + "/?token=" + token_;
     if (impl->rules.reachable_from_other_machines())
