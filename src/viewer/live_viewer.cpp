@@ -89,6 +89,7 @@ void LiveViewer::offer_end(MessageKind kind, const Message& message) {
 // then connected and then nothing for kEndQuiet (each page's queue emptied: the end message, the
 // last of them, has gone), or kEndLinger at most (a page that does not read).
 void LiveViewer::wait_for_end_delivery() {
+    if (end_pages_ == 0) return;  // no page to tell (one that comes now gets it after its hello, if in time)
     using clock = std::chrono::steady_clock;
     const auto deadline = clock::now() + kEndLinger;
     std::int64_t last = -1;
