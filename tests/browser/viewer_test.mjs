@@ -595,6 +595,39 @@ async function foreignOriginChecks(browser, entryA, base) {
   }
 }
 
+// A run killed outright (SIGKILL: no end message): its page keeps trying to connect, not showing
+// an end it was never told of. Another run on the same port (another token) then refuses the page
+// (403): the page says it needs the URL with the token and stops trying.
+async function droppedThenRefusedChecks(browser, options) {
+  const first = startVidet(options.videt, ['run', '--source', 'synthetic:person', '--seconds', '120', '--serve', '127.0.0.1:0'], 'videt run');
+  const base = await first.url;
+  const port = new URL(base).port;
+  const d = await openPage(browser, base, 'page D', SMALL_VIEWPORT);
+  const connectionText = () => d.page.evaluate(() => document.getElementById('connection').textContent);
+  let second = null;
+  try {
+    await waitFor(async () => (await viewerState(d))?.ready, 20000);
+    first.child.kill('SIGKILL');
+    await first.exit;
+    const retrying = await waitFor(async () => /retrying/.test(await connectionText()), 5000);
+    const state = await viewerState(d);
+    check('page D: a connection dropped while the run was not said to end is tried again', retrying && !state.ended && !state.refused,
+      `connection shows "${await connectionText()}", ended ${JSON.stringify(state.ended)}`);
+    second = startVidet(options.videt, ['run', '--source', 'synthetic:person', '--seconds', '60', '--serve', `127.0.0.1:${port}`], 'videt run');
+    await second.url;
+    const refused = await waitFor(async () => (await viewerState(d)).refused, 20000);  // its retries: 0.5 s doubling to 8 s
+    const text = await connectionText();
+    await sleep(2000);
+    const still = await connectionText();
+    check('page D: refused by another run on the port (another token), it says so and stops', refused && /refused/.test(text) && still === text,
+      `videtViewer.refused ${refused}; connection shows "${text}", 2 s later "${still}"`);
+  } finally {
+    await closePage(d);
+    if (second) await stopVidet(second, 'SIGINT', 10000);
+    await stopVidet(first, 'SIGKILL', 1000);
+  }
+}
+
 // --- Replay checks ----------------------------------------------------------------------------------
 async function replayChecks(browser, base) {
   const r = await openPage(browser, base, 'replay page', VIEWPORT);
@@ -771,6 +804,11 @@ async function main() {
         await runEndedChecks(replayPage, 'replay_stopped');
         await closePage(replayPage);
       }
+    }
+    try {
+      await droppedThenRefusedChecks(browser, options);
+    } catch (error) {
+      check('dropped and refused checks ran to the end', false, error.stack || String(error));
     }
     if (spans.steered && spans.free !== null) {
       const view = startVidet(options.videt, ['view', liveRecording, '--serve', '127.0.0.1:0'], 'videt view');
