@@ -121,8 +121,8 @@ endif()
 # The live viewer (docs/viewer.md): its server and messages, and the page's files copied into
 # share/videt/viewer beside the `videt` program, where the server reads them (viewer_assets_dir).
 if(VIDET_HAVE_VIEWER)
-  add_library(videt_viewer STATIC viewer/messages.cpp viewer/access.cpp viewer/server.cpp viewer/live_viewer.cpp
-              viewer/replay.cpp)
+  add_library(videt_viewer STATIC viewer/messages.cpp viewer/access.cpp viewer/page_slots.cpp viewer/server.cpp
+              viewer/live_viewer.cpp viewer/replay.cpp)
   target_link_libraries(videt_viewer PUBLIC videt Threads::Threads PRIVATE Boost::headers ZLIB::ZLIB nlohmann_json::nlohmann_json)
   target_include_directories(videt_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(CMAKE_CXX_FLAGS MATCHES "sanitize=thread")  # (Asio's atomic_thread_fence: a warning per use, not a race)

@@ -26,7 +26,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -37,6 +36,7 @@
 #include <thread>
 
 #include "videt/error.hpp"
+#include "viewer/page_slots.hpp"
 
 namespace videt::viewer {
 namespace {
@@ -65,13 +65,6 @@ constexpr AssetFile kAssets[] = {
     {"/OrbitControls.js", "OrbitControls.js", "text/javascript; charset=utf-8"},
 };
 
-// Haptic messages a page may have waiting before the oldest is dropped, and how old a waiting
-// one may grow before it is dropped unsent (a page that falls behind sees the present, not the past).
-constexpr std::size_t kMaxQueuedHaptic = 16;
-constexpr auto kMaxHapticAge = std::chrono::milliseconds(250);
-constexpr std::size_t kMaxQueuedReplies = 8;
-// Frames a page that acknowledges them ({"type":"ack"}) may have unacknowledged in flight.
-constexpr int kMaxFramesInFlight = 2;
 constexpr std::string_view kAck = R"({"type":"ack"})";
 
 // What a client may make the server hold, each enforced before the bytes are buffered.
@@ -237,8 +230,8 @@ struct ViewerServer::Impl {
 
 namespace {
 
-// A connected page: its latest-wins slots and queues (any thread, under `mutex`) and the
-// WebSocket that sends them, one message at a time (the I/O thread).
+// A connected page: its slots (any thread) and the WebSocket that sends them, one message at a
+// time (the I/O thread).
 struct Page : std::enable_shared_from_this<Page> {
     ViewerServer::Impl& server;
     websocket::stream<beast::tcp_stream> ws;
@@ -251,85 +244,15 @@ struct Page : std::enable_shared_from_this<Page> {
     Message in_flight;
     MessageKind in_flight_kind = MessageKind::hello;
 
-    std::mutex mutex;
-    std::array<Message, kMessageKinds> latest{};  // hello, frame, metrics, replay: the newest wins
-    std::deque<std::pair<Clock::time_point, Message>> haptic;
-    std::deque<Message> replies;
-    bool closing = false, pump_posted = false;
-    // Flow control: once a page acknowledges frames, at most kMaxFramesInFlight go unacknowledged;
-    // newer ones replace the one waiting (a page that draws slowly gets the newest, not a backlog).
-    bool acknowledges = false;
-    int frames_in_flight = 0;
-    std::int64_t stale_haptic = 0;  // dropped unsent for their age
+    PageSlots slots;  // what waits to be sent (any thread)
 
     Page(ViewerServer::Impl& s, beast::tcp_stream stream) : server(s), ws(std::move(stream)) {}
 
     // Any thread. Returns whether a message waiting in that slot was replaced (dropped).
     bool offer(MessageKind kind, const Message& m) {
-        bool dropped = false, post = false;
-        {
-            const std::lock_guard lock(mutex);
-            if (closing) return false;
-            if (kind == MessageKind::haptic) {
-                if (haptic.size() >= kMaxQueuedHaptic) {
-                    haptic.pop_front();
-                    dropped = true;
-                }
-                haptic.emplace_back(Clock::now(), m);
-            } else if (kind == MessageKind::rejected) {
-                if (replies.size() >= kMaxQueuedReplies) {
-                    replies.pop_front();
-                    dropped = true;
-                }
-                replies.push_back(m);
-            } else {
-                Message& slot = latest[static_cast<std::size_t>(kind)];
-                dropped = slot != nullptr;
-                slot = m;
-            }
-            post = !std::exchange(pump_posted, true);
-        }
-        if (post) net::post(server.io, [self = shared_from_this()] { self->pump(); });
-        return dropped;
-    }
-
-    // The next message to send, hello first; nullopt when there is none (or none may go yet).
-    std::optional<std::pair<MessageKind, Message>> take_next() {
-        const std::lock_guard lock(mutex);
-        pump_posted = false;
-        if (closing) return std::nullopt;
-        const auto take = [&](MessageKind k) {
-            return std::pair{k, std::exchange(latest[static_cast<std::size_t>(k)], nullptr)};
-        };
-        if (latest[static_cast<std::size_t>(MessageKind::hello)]) return take(MessageKind::hello);
-        if (!replies.empty()) {
-            Message m = replies.front();
-            replies.pop_front();
-            return std::pair{MessageKind::rejected, m};
-        }
-        const auto too_old = Clock::now() - kMaxHapticAge;
-        while (!haptic.empty() && haptic.front().first < too_old) {
-            haptic.pop_front();
-            ++stale_haptic;
-        }
-        if (!haptic.empty()) {
-            Message m = haptic.front().second;
-            haptic.pop_front();
-            return std::pair{MessageKind::haptic, m};
-        }
-        if (latest[static_cast<std::size_t>(MessageKind::frame)] && (!acknowledges || frames_in_flight < kMaxFramesInFlight)) {
-            ++frames_in_flight;
-            return take(MessageKind::frame);
-        }
-        for (MessageKind k : {MessageKind::metrics, MessageKind::replay})
-            if (latest[static_cast<std::size_t>(k)]) return take(k);
-        return std::nullopt;
-    }
-
-    void acknowledge() {
-        const std::lock_guard lock(mutex);
-        acknowledges = true;
-        frames_in_flight = std::max(0, frames_in_flight - 1);
+        const PageSlots::Offered offered = slots.offer(kind, m);
+        if (offered.wake) net::post(server.io, [self = shared_from_this()] { self->pump(); });
+        return offered.dropped;
     }
 
     // The WebSocket handshake, the request already read and checked.
@@ -358,10 +281,7 @@ struct Page : std::enable_shared_from_this<Page> {
         {
             const std::lock_guard lock(server.mutex);
             id = server.next_page_id++;
-            {
-                const std::lock_guard page_lock(mutex);
-                latest = server.newest;
-            }
+            slots.seed(server.newest);
             server.pages[id] = shared_from_this();
             ServerCounters& c = server.counters;
             ++c.clients_total;
@@ -394,7 +314,7 @@ struct Page : std::enable_shared_from_this<Page> {
         const std::string text = beast::buffers_to_string(incoming.data());
         incoming.consume(incoming.size());
         if (text == kAck) {  // flow control, not a control message
-            acknowledge();
+            slots.acknowledge();
             pump();
         } else {
             server.count(&ServerCounters::control_received);
@@ -412,7 +332,7 @@ struct Page : std::enable_shared_from_this<Page> {
     // Sends the next message, when none is being sent.
     void pump() {
         if (!open || finished || writing) return;
-        auto next = take_next();
+        auto next = slots.take_next();
         if (!next) return;
         writing = true;
         write_started = Clock::now();
@@ -439,10 +359,7 @@ struct Page : std::enable_shared_from_this<Page> {
     void close_with(websocket::close_code code) {
         if (closing_handshake || finished) return;
         closing_handshake = true;
-        {
-            const std::lock_guard lock(mutex);
-            closing = true;
-        }
+        slots.close();
         ws.async_close(code, [self = shared_from_this()](const beast::error_code&) { self->finish(); });
     }
 
@@ -455,13 +372,7 @@ struct Page : std::enable_shared_from_this<Page> {
             const std::lock_guard lock(server.mutex);
             if (server.pages.erase(id) > 0) server.counters.clients_now = static_cast<std::int64_t>(server.pages.size());
         }
-        {
-            const std::lock_guard lock(mutex);
-            closing = true;
-            latest = {};
-            haptic.clear();
-            replies.clear();
-        }
+        slots.close();
         beast::error_code ignored;
         beast::get_lowest_layer(ws).socket().shutdown(tcp::socket::shutdown_both, ignored);
         beast::get_lowest_layer(ws).socket().close(ignored);
