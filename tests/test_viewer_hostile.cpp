@@ -412,6 +412,25 @@ TEST(HostileClient, IdleConnectionsNeverLockOutARequest) {
     for (const int fd : idle) ::close(fd);
 }
 
+// Pages are capped at 32: the 33rd upgrade gets 503, and a place freed is taken again.
+TEST(HostileClient, PagesAreCapped) {
+    TestServer s;
+    std::vector<std::unique_ptr<WsClient>> pages;
+    for (int i = 0; i < 32; ++i) {
+        pages.push_back(std::make_unique<WsClient>(s.port(), s.ws()));
+        ASSERT_EQ(pages.back()->status, 101) << "page " << i;
+    }
+    s.wait_for_pages(32);
+    WsClient over(s.port(), s.ws());
+    EXPECT_EQ(over.status, 503);
+    EXPECT_EQ(s.counters().refused_page_cap, 1);
+    EXPECT_EQ(status_of(exchange(s.port(), s.page())), 200) << "files and /api/ are still served";
+    pages.pop_back();
+    s.wait_for_pages(31);
+    WsClient again(s.port(), s.ws());
+    EXPECT_EQ(again.status, 101);
+}
+
 // A header sent a byte a second: closed within 5 s (+ margin), while GET / is answered.
 TEST(HostileClient, ASlowHeaderIsClosedWhileRequestsAreAnswered) {
     TestServer s;
