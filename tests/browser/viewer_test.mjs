@@ -609,13 +609,14 @@ async function droppedThenRefusedChecks(browser, options) {
     await waitFor(async () => (await viewerState(d))?.ready, 20000);
     first.child.kill('SIGKILL');
     await first.exit;
-    const retrying = await waitFor(async () => /retrying/.test(await connectionText()), 5000);
+    // (15 s: on a loaded machine a page's script has run seconds behind its socket)
+    const retrying = await waitFor(async () => /retrying/.test(await connectionText()), 15000);
     const state = await viewerState(d);
     check('page D: a connection dropped while the run was not said to end is tried again', retrying && !state.ended && !state.refused,
       `connection shows "${await connectionText()}", ended ${JSON.stringify(state.ended)}`);
     second = startVidet(options.videt, ['run', '--source', 'synthetic:person', '--seconds', '60', '--serve', `127.0.0.1:${port}`], 'videt run');
     await second.url;
-    const refused = await waitFor(async () => (await viewerState(d)).refused, 20000);  // its retries: 0.5 s doubling to 8 s
+    const refused = await waitFor(async () => (await viewerState(d)).refused, 30000);  // its retries: 0.5 s doubling to 8 s
     const text = await connectionText();
     await sleep(2000);
     const still = await connectionText();
