@@ -17,7 +17,7 @@ packages=(
   libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   # the live viewer (docs/viewer.md): HTTP + WebSocket server (Boost.Beast, header-only), frame
   # compression, the page's three.js; Chromium runs the viewer's browser test (tests/browser)
-  libboost-dev libcivetweb-dev zlib1g-dev libjs-three chromium
+  libboost-dev zlib1g-dev libjs-three chromium
   # the wire device core built freestanding for a Cortex-M7, as a firmware builds it (docs/device-protocol.md)
   gcc-arm-none-eabi
   # independent readers the relief export tests run: ADMesh (STL), tovrmlx3d (VRML), tinyobjloader (OBJ)
