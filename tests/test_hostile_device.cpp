@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "device_handshake.hpp"
 #include "scratch_dir.hpp"
 #include "stop_signals.hpp"
 #include "videt/device_core/protocol.hpp"
@@ -43,30 +44,12 @@ double ms_since(Clock::time_point origin, Clock::time_point t) {
     return std::chrono::duration<double, std::milli>(t - origin).count();
 }
 
-dc::Handshake three_wire_handshake() {
-    const WireDeviceConfig c = default_device_config("three-wire");
-    dc::Handshake h;
-    h.firmware[0] = 3;
-    h.wires = 3;
-    h.has_anchors = true;
-    h.counts_per_mm = 100.0f;
-    h.tension_n_per_count = 0.001f;
-    h.tension_sensor_max_n = 30.0f;
-    h.torque_max_nm = static_cast<float>(c.motor.torque_limit_nm);
-    h.tension_min_n = static_cast<float>(c.tension_min_n);
-    h.tension_max_n = static_cast<float>(c.tension_max_n);
-    h.drum_radius_mm = static_cast<float>(c.drum_radius_mm);
-    for (int w = 0; w < 3; ++w)
-        for (int a = 0; a < 3; ++a) h.anchors_mm[w][a] = static_cast<float>(c.anchors_mm[w][a]);
-    return h;
-}
-
 // What the fake device does once it has sent `good_states` good states (and, with on_cue, been
 // cued).
 enum class Then { good, wrong_wire_count, over_current, undefined_flag, silence };
 
 struct Script {
-    dc::Handshake handshake = three_wire_handshake();
+    dc::Handshake handshake = three_wire_handshake(3, 0);
     int good_states = 300;
     Then then = Then::good;
     bool on_cue = false;
@@ -380,7 +363,7 @@ TEST(HostileDevice, ANegativeTensionBeyondTheSensorsNoiseIsRefused) {
 // the value.
 TEST(HostileDevice, AHandshakeOutOfItsPhysicalRangesIsRefusedNamingTheField) {
     const auto refused = [](auto change, const std::string& part) {
-        dc::Handshake h = three_wire_handshake();
+        dc::Handshake h = three_wire_handshake(3, 0);
         change(h);
         Script s;
         s.handshake = h;

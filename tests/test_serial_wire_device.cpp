@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "device_handshake.hpp"
 #include "scratch_dir.hpp"
 #include "videt/device_core/device_core.hpp"
 #include "videt/error.hpp"
@@ -29,25 +30,6 @@ namespace videt::haptics {
 namespace {
 
 namespace dc = device_core;
-
-dc::Handshake three_wire_handshake() {
-    const WireDeviceConfig c = default_device_config("three-wire");
-    dc::Handshake h;
-    h.firmware[0] = 2;
-    h.wires = 3;
-    h.has_anchors = true;
-    h.calibration_id = 7;
-    h.counts_per_mm = 100.0f;
-    h.tension_n_per_count = 0.001f;
-    h.tension_sensor_max_n = 30.0f;
-    h.torque_max_nm = static_cast<float>(c.motor.torque_limit_nm);
-    h.tension_min_n = static_cast<float>(c.tension_min_n);
-    h.tension_max_n = static_cast<float>(c.tension_max_n);
-    h.drum_radius_mm = static_cast<float>(c.drum_radius_mm);
-    for (int w = 0; w < 3; ++w)
-        for (int a = 0; a < 3; ++a) h.anchors_mm[w][a] = static_cast<float>(c.anchors_mm[w][a]);
-    return h;
-}
 
 // A firmware on the device end of a pseudo-terminal: the device core at 1 kHz, with faults to
 // inject. The host opens path().
@@ -233,7 +215,7 @@ int run_host(SerialWireDevice& device, int ticks, double torque_nm, DeviceReadin
 }
 
 TEST(SerialWireDevice, TheHandshakeMakesTheConfigurationAndCommandsAndStatesFlow) {
-    Firmware firmware(three_wire_handshake());
+    Firmware firmware(three_wire_handshake(2, 7));
     SerialWireDevice device(options_for(firmware.path()));
     const WireDeviceConfig& c = device.config();
     EXPECT_EQ(c.wire_count, 3);
@@ -266,7 +248,7 @@ TEST(SerialWireDevice, TheHandshakeMakesTheConfigurationAndCommandsAndStatesFlow
 TEST(SerialWireDevice, CorruptFramesAreDroppedAndCountedExactly) {
     Firmware::Faults f;
     f.corrupt_every = 10;
-    Firmware firmware(three_wire_handshake(), f);
+    Firmware firmware(three_wire_handshake(2, 7), f);
     SerialWireDevice device(options_for(firmware.path()));
     DeviceReadings r;
     run_host(device, 600, 0.02, r);
@@ -287,7 +269,7 @@ TEST(SerialWireDevice, ReadingsOutOfTheSensorsRangeAreRefusedAndCounted) {
     Firmware::Faults f;
     f.bad_tension_every = 7;
     f.bad_encoder_every = 5;
-    Firmware firmware(three_wire_handshake(), f);
+    Firmware firmware(three_wire_handshake(2, 7), f);
     SerialWireDevice device(options_for(firmware.path()));
     DeviceReadings r;
     double largest_tension = 0.0, largest_length = 0.0;
@@ -313,7 +295,7 @@ TEST(SerialWireDevice, AnEncoderJumpIsJudgedByTheDevicesClockNotByWhenItArrived)
     f.burst_from_state = 200;
     f.burst_states = 100;
     f.jump_at_state = 201;
-    Firmware firmware(three_wire_handshake(), f);
+    Firmware firmware(three_wire_handshake(2, 7), f);
     SerialWireDevice device(options_for(firmware.path()));
     DeviceReadings r;
     run_host(device, 600, 0.02, r);
@@ -327,7 +309,7 @@ TEST(SerialWireDevice, AnEncoderJumpIsJudgedByTheDevicesClockNotByWhenItArrived)
 TEST(SerialWireDevice, SilenceMakesTheDeviceLostAfterTenMilliseconds) {
     Firmware::Faults f;
     f.silent_after_states = 300;
-    Firmware firmware(three_wire_handshake(), f);
+    Firmware firmware(three_wire_handshake(2, 7), f);
     SerialWireDevice device(options_for(firmware.path(), kDeviceLostAfterS));
     DeviceReadings r;
     run_host(device, 250, 0.02, r);
@@ -345,7 +327,7 @@ TEST(SerialWireDevice, SilenceMakesTheDeviceLostAfterTenMilliseconds) {
 TEST(SerialWireDevice, AnEmergencyStopIsLatchedAndStopsTheCommands) {
     Firmware::Faults f;
     f.estop_after_states = 100;
-    Firmware firmware(three_wire_handshake(), f);
+    Firmware firmware(three_wire_handshake(2, 7), f);
     SerialWireDevice device(options_for(firmware.path()));
     DeviceReadings r;
     run_host(device, 300, 0.05, r);
@@ -363,7 +345,7 @@ TEST(SerialWireDevice, AWatchdogTripStartsANewSession) {
     Firmware::Faults f;
     f.deaf_from_state = 200;
     f.deaf_states = 40;
-    Firmware firmware(three_wire_handshake(), f);
+    Firmware firmware(three_wire_handshake(2, 7), f);
     SerialWireDevice device(options_for(firmware.path()));
     DeviceReadings r;
     // Runs until, past the deaf states, the device is commanded again in a session after its
@@ -407,13 +389,13 @@ TEST(SerialWireDevice, BadPathsAndSilentOrImpossibleDevicesAreOneClearError) {
     {
         Firmware::Faults f;
         f.answer = false;
-        Firmware silent(three_wire_handshake(), f);
+        Firmware silent(three_wire_handshake(2, 7), f);
         SerialDeviceOptions o = options_for(silent.path());
         o.handshake_timeout_s = 0.3;
         expect_error(o, "no handshake from the device in 0.30 s");
     }
     const auto impossible = [&](auto change, const std::string& part) {
-        dc::Handshake h = three_wire_handshake();
+        dc::Handshake h = three_wire_handshake(2, 7);
         change(h);
         Firmware firmware(h);
         expect_error(options_for(firmware.path()), part);
@@ -436,7 +418,7 @@ TEST(SerialRun, ARunEndsWhenItsDeviceIsLostOrStoppedWithItsRecordingWhole) {
         Firmware::Faults f;
         (estop ? f.estop_after_states : f.silent_after_states) = 1500;
         f.on_cue = true;  // and once the recording has its first frame (seconds, in a sanitizer's build)
-        Firmware firmware(three_wire_handshake(), f);
+        Firmware firmware(three_wire_handshake(2, 7), f);
         // 300 ms: the firmware here is a thread beside a whole run on a small machine, which may
         // wait longer than the 10 ms default for a CPU (the 10 ms itself: the driver's own test);
         // in a sanitizer's build the option's largest value, 1 s, since a ThreadSanitizer run
