@@ -44,6 +44,13 @@ double ms_since(Clock::time_point origin, Clock::time_point t) {
     return std::chrono::duration<double, std::milli>(t - origin).count();
 }
 
+// A reading in counts as the fake device sends it: saturated to an int32's range (a handshake
+// out of its physical ranges, 1e-30 N per count, would otherwise overflow the conversion).
+std::int32_t to_counts(double value) {
+    if (std::isnan(value)) return 0;
+    return static_cast<std::int32_t>(std::clamp(value, -2147483648.0, 2147483647.0));
+}
+
 // What the fake device does once it has sent `good_states` good states (and, with on_cue, been
 // cued).
 enum class Then { good, wrong_wire_count, over_current, undefined_flag, silence };
@@ -167,15 +174,15 @@ private:
             s.wires = 3;
             ++states;
             for (int w = 0; w < 3; ++w) {
-                s.encoder_counts[w] = static_cast<std::int32_t>((300.0 + w) * script_.handshake.counts_per_mm);
-                s.tension_counts[w] = static_cast<std::int32_t>(1.5 / script_.handshake.tension_n_per_count);
+                s.encoder_counts[w] = to_counts((300.0 + w) * script_.handshake.counts_per_mm);
+                s.tension_counts[w] = to_counts(1.5 / script_.handshake.tension_n_per_count);
             }
             if (script_.negative_tension_every > 0 && states % script_.negative_tension_every == 0) {
-                s.tension_counts[1] = static_cast<std::int32_t>(-5.0 / script_.handshake.tension_n_per_count);
+                s.tension_counts[1] = to_counts(-5.0 / script_.handshake.tension_n_per_count);
                 ++negative_states_;
             }
             if (script_.noise_tension_every > 0 && states % script_.noise_tension_every == 1)
-                s.tension_counts[0] = static_cast<std::int32_t>(-0.1 / script_.handshake.tension_n_per_count);
+                s.tension_counts[0] = to_counts(-0.1 / script_.handshake.tension_n_per_count);
             if (turned && script_.then == Then::wrong_wire_count) s.wires = 4;  // the session has 3
             if (turned && script_.then == Then::over_current) s.status |= dc::kOverCurrent;
             if (turned && script_.then == Then::undefined_flag) s.status |= 1u << 9;
