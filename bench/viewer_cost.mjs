@@ -15,7 +15,20 @@ if (!videt) {
   process.exit(2);
 }
 
-// A page that reads everything: the handshake, then WebSocket frames counted by kind.
+// A client's pong (masked, as a client's frames must be) to the server's ping with that payload:
+// the server closes a page that answers none of its pings for 20 s (docs/viewer.md, Security).
+function pong(payload) {
+  const mask = crypto.randomBytes(4);
+  const frame = Buffer.alloc(6 + payload.length);
+  frame[0] = 0x8a;
+  frame[1] = 0x80 | payload.length;  // a ping's payload is at most 125 bytes
+  mask.copy(frame, 2);
+  for (let i = 0; i < payload.length; i++) frame[6 + i] = payload[i] ^ mask[i % 4];
+  return frame;
+}
+
+// A page that reads everything: the handshake, then WebSocket frames counted by kind (and
+// answers pings).
 function reader(port, token) {
   const counts = { bytes: 0, frames: 0, haptic: 0, metrics: 0 };
   const socket = net.connect(port, '127.0.0.1');
@@ -38,7 +51,9 @@ function reader(port, token) {
       if (length === 126) { if (pending.length < 4) return; length = pending.readUInt16BE(2); head = 4; }
       else if (length === 127) { if (pending.length < 10) return; length = Number(pending.readBigUInt64BE(2)); head = 10; }
       if (pending.length < head + length) return;
-      const kind = (pending[0] & 0x0f) === 2 ? pending[head + 4] : 0;
+      const opcode = pending[0] & 0x0f;
+      if (opcode === 9) socket.write(pong(pending.subarray(head, head + length)));  // as a browser does
+      const kind = opcode === 2 ? pending[head + 4] : 0;
       if (kind === 2) counts.frames++; else if (kind === 3) counts.haptic++; else if (kind === 4) counts.metrics++;
       pending = pending.subarray(head + length);
     }
