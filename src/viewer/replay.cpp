@@ -227,7 +227,7 @@ void play_recording(const Recording& recording, LiveViewer& viewer, const std::a
     if (!recording.metrics_json.empty()) viewer.recorded_metrics(recording.metrics_json);
 
     Timeline timeline;
-    // (the handler runs on a page's thread, inside the viewer's on_text, which catches what it throws)
+    // (the handler runs on the server's I/O thread, inside the viewer's on_text, which catches what it throws)
     viewer.set_replay_handler([&timeline, &recording](const ControlMessage& c) {
         const std::lock_guard lock(timeline.mutex);
         if (c.type == ControlMessage::Type::seek) {

@@ -53,8 +53,8 @@ public:
     // as ended); the destructor then waits up to a second for them to go out.
     void end(const pipeline::PipelineMetrics& final_metrics) override;
 
-    // Replay: seek / play / pause from a page go to `handler` (on that page's thread), and the
-    // timeline's state goes out to every page.
+    // Replay: seek / play / pause from a page go to `handler` (on the server's I/O thread: it
+    // must not block), and the timeline's state goes out to every page.
     void set_replay_handler(std::function<void(const ControlMessage&)> handler);
     void replay_status(double t_s, double duration_s, bool playing);
     // Replay: the recording's metrics.json (compact JSON), sent to the pages as metrics.
