@@ -219,10 +219,7 @@ SerialWireDevice::SerialWireDevice(const SerialDeviceOptions& options) : options
         io_ = std::thread([this] { io_loop(); });
     } catch (...) {  // no thread: the slot and the line back
         pthread_sigmask(SIG_SETMASK, &previous, nullptr);
-        failsafe_->fd.store(-1);
-        while (failsafe_->handlers.load() > 0) sched_yield();
-        failsafe_->claimed.store(false);
-        ::close(fd_);
+        close_line();
         throw;
     }
     pthread_sigmask(SIG_SETMASK, &previous, nullptr);
@@ -246,7 +243,12 @@ SerialWireDevice::~SerialWireDevice() {
     stop_ = true;
     if (io_.joinable()) io_.join();
     hold();  // the last word to the device, whatever ended the run
-    // The slot back: no signal handler is using the descriptor once it is closed.
+    close_line();
+}
+
+// The fail-safe slot back, then the line closed: no signal handler is using the descriptor by
+// then.
+void SerialWireDevice::close_line() {
     failsafe_->fd.store(-1);
     while (failsafe_->handlers.load() > 0) sched_yield();
     failsafe_->claimed.store(false);

@@ -137,6 +137,7 @@ private:
     void send_command(device_core::Command c);
     bool must_disable() const;
     void wait_for_writers() const;  // until no command is being written
+    void close_line();              // the fail-safe slot given back, the line closed
     void hold();       // a "disable" command: the device holds at minimum tension
     void say_hello();  // (again): starts the device's session
 
