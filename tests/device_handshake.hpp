@@ -1,8 +1,13 @@
 #pragma once
 // The handshake of the built-in three-wire device as a test's fake firmware sends it: its
 // anchors, limits and drum from default_device_config("three-wire"), 100 counts per mm, 1 mN per
-// tension count, a 30 N sensor.
+// tension count, a 30 N sensor; and the pseudo-terminal such a firmware sits behind.
+#include <fcntl.h>
+#include <stdlib.h>
+#include <unistd.h>
+
 #include <cstdint>
+#include <string>
 
 #include "videt/device_core/protocol.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
@@ -27,5 +32,21 @@ inline device_core::Handshake three_wire_handshake(std::uint8_t firmware_major, 
         for (int a = 0; a < 3; ++a) h.anchors_mm[w][a] = static_cast<float>(c.anchors_mm[w][a]);
     return h;
 }
+
+// A pseudo-terminal's master end, non-blocking, for a fake device: the host opens path.
+struct PseudoTerminal {
+    int master = -1;
+    std::string path;
+    PseudoTerminal() {
+        master = ::posix_openpt(O_RDWR | O_NOCTTY);
+        ::grantpt(master);
+        ::unlockpt(master);
+        path = ::ptsname(master);
+        ::fcntl(master, F_SETFL, O_NONBLOCK);
+    }
+    ~PseudoTerminal() { ::close(master); }
+    PseudoTerminal(const PseudoTerminal&) = delete;
+    PseudoTerminal& operator=(const PseudoTerminal&) = delete;
+};
 
 }  // namespace videt::haptics

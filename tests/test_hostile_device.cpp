@@ -76,19 +76,13 @@ public:
     };
 
     explicit HostileDevice(Script script) : script_(script) {
-        master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
-        ::grantpt(master_);
-        ::unlockpt(master_);
-        path_ = ::ptsname(master_);
-        ::fcntl(master_, F_SETFL, O_NONBLOCK);
         thread_ = std::thread([this] { run(); });
     }
     ~HostileDevice() {
         stop_ = true;
         thread_.join();
-        ::close(master_);
     }
-    const std::string& path() const { return path_; }
+    const std::string& path() const { return pty_.path; }
     Clock::time_point origin() const { return origin_; }
     void cue() { cued_ = true; }
     // Sends no more states; returns once its thread has seen it.
@@ -137,14 +131,14 @@ private:
             next += std::chrono::microseconds(1000);
             std::this_thread::sleep_until(next);
             std::uint8_t in[512];
-            for (ssize_t n; (n = ::read(master_, in, sizeof in)) > 0;)
+            for (ssize_t n; (n = ::read(pty_.master, in, sizeof in)) > 0;)
                 for (ssize_t i = 0; i < n; ++i) {
                     if (!parser.feed(in[i])) continue;
                     const dc::Frame& f = parser.frame();
                     if (f.type == dc::MessageType::hello) {
                         const std::size_t m = dc::write_frame(dc::MessageType::handshake, sequence++, payload,
                                                               dc::encode(script_.handshake, payload), out, sizeof out);
-                        (void)!::write(master_, out, m);
+                        (void)!::write(pty_.master, out, m);
                         session = true;
                     } else if (f.type == dc::MessageType::command) {
                         dc::Command c;
@@ -188,14 +182,13 @@ private:
             if (turned && script_.then == Then::undefined_flag) s.status |= 1u << 9;
             const std::size_t m = dc::write_frame(dc::MessageType::state, sequence++, payload, dc::encode(s, payload), out,
                                                   sizeof out);
-            (void)!::write(master_, out, m);
+            (void)!::write(pty_.master, out, m);
             states_sent_ = states;
         }
     }
 
     Script script_;
-    int master_ = -1;
-    std::string path_;
+    PseudoTerminal pty_;  // before the thread that uses it, closed after it is joined
     const Clock::time_point origin_ = Clock::now();
     std::atomic<bool> stop_{false}, cued_{false}, quiet_{false}, quiet_seen_{false}, hostile_{false};
     std::atomic<int> states_sent_{0}, negative_states_{0}, enabled_{0};

@@ -51,19 +51,13 @@ public:
     };
     explicit Firmware(const dc::Handshake& h) : Firmware(h, Faults()) {}
     Firmware(const dc::Handshake& h, Faults faults) : core_(h), handshake_(h), faults_(faults) {
-        master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
-        ::grantpt(master_);
-        ::unlockpt(master_);
-        path_ = ::ptsname(master_);
-        ::fcntl(master_, F_SETFL, O_NONBLOCK);
         thread_ = std::thread([this] { run(); });
     }
     ~Firmware() {
         stop_ = true;
         thread_.join();
-        ::close(master_);
     }
-    const std::string& path() const { return path_; }
+    const std::string& path() const { return pty_.path; }
     // Sends nothing more (so that what was sent can be counted exactly once it has arrived):
     // returns once the firmware's thread has seen it, so that no state is on its way out.
     void quiet() {
@@ -98,7 +92,7 @@ private:
             std::uint8_t in[512];
             const bool deaf = faults_.deaf_from_state >= 0 && states >= faults_.deaf_from_state &&
                               states < faults_.deaf_from_state + faults_.deaf_states;
-            for (ssize_t n; (n = ::read(master_, in, sizeof in)) > 0;)
+            for (ssize_t n; (n = ::read(pty_.master, in, sizeof in)) > 0;)
                 if (faults_.answer && !deaf) core_.receive(in, static_cast<std::size_t>(n), now_us);
             sessions_ = core_.sessions();
             float torque[dc::kMaxWires];
@@ -108,7 +102,7 @@ private:
             commands_ = core_.commands();
             largest_applied_ = core_.largest_applied_torque_nm();
             std::uint8_t out[dc::kMaxFrameBytes];
-            for (std::size_t n; (n = core_.next_reply(out, sizeof out)) > 0;) (void)!::write(master_, out, n);
+            for (std::size_t n; (n = core_.next_reply(out, sizeof out)) > 0;) (void)!::write(pty_.master, out, n);
             if (!core_.in_session()) continue;  // states once a hello started a session
             const bool due = !faults_.on_cue || cued_;
             if (quiet_) {
@@ -150,19 +144,18 @@ private:
             if (faults_.burst_from_state >= 0 && states > faults_.burst_from_state && states <= burst_end) {
                 held_.insert(held_.end(), out, out + n);
                 if (states < burst_end) continue;
-                (void)!::write(master_, held_.data(), held_.size());
+                (void)!::write(pty_.master, held_.data(), held_.size());
                 held_.clear();
                 continue;
             }
-            (void)!::write(master_, out, n);
+            (void)!::write(pty_.master, out, n);
         }
     }
 
     dc::DeviceCore core_;
     dc::Handshake handshake_;
     Faults faults_;
-    int master_ = -1;
-    std::string path_;
+    PseudoTerminal pty_;  // before the thread that uses it, closed after it is joined
     std::atomic<bool> stop_{false}, quiet_{false}, quiet_seen_{false}, cued_{false};
     std::atomic<int> corrupted_{0}, corrupted_at_end_{0}, bad_states_{0}, states_{0};
     std::atomic<std::uint32_t> commands_{0}, sessions_{0}, watchdog_trips_{0};
