@@ -1,7 +1,9 @@
-# `cmake --install BUILD --prefix P`: the public headers, the core library `videt`, the `videt`
-# command and a CMake package, so that a project outside this tree does
-#   find_package(videt CONFIG REQUIRED)            # or ... COMPONENTS opencv
-#   target_link_libraries(app PRIVATE videt::videt)  # videt::opencv: the OpenCV adapter
+# `cmake --install BUILD --prefix P`: the public headers, the library's layers (videt::core,
+# videt::stereo, videt::calibration, videt::relief, videt::haptics, videt::pipeline; videt::videt
+# for all of them), the `videt` command and a CMake package, so that a project outside this tree
+# does
+#   find_package(videt CONFIG REQUIRED)               # or ... COMPONENTS stereo, ... opencv
+#   target_link_libraries(app PRIVATE videt::videt)   # or only videt::stereo; videt::opencv: the OpenCV adapter
 # Included from the top-level CMakeLists.txt after src/ and apps/ (their targets must exist).
 include(CMakePackageConfigHelpers)
 
@@ -20,14 +22,17 @@ endif()
 
 # A sanitized static library needs the sanitizer runtimes wherever it is linked.
 if(VIDET_SANITIZE)
-  target_link_options(videt INTERFACE "$<INSTALL_INTERFACE:-fsanitize=address,undefined>")
+  target_link_options(videt_core INTERFACE "$<INSTALL_INTERFACE:-fsanitize=address,undefined>")
 endif()
 
-# The core library. It is static: its private dependencies (PNG::PNG, TurboJPEG::TurboJPEG,
+# The layers. Static (the default), their private dependencies (PNG::PNG, TurboJPEG::TurboJPEG,
 # nlohmann_json) go into the export as $<LINK_ONLY:...>, so videtConfig.cmake finds them too
-# (TurboJPEG with this project's FindTurboJPEG.cmake, installed beside it).
-install(TARGETS videt EXPORT videtTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# (TurboJPEG with this project's FindTurboJPEG.cmake, installed beside it); shared
+# (-DBUILD_SHARED_LIBS=ON), the command finds them beside it, in <prefix>/lib.
+get_property(installed_layers GLOBAL PROPERTY VIDET_LAYER_TARGETS)
+list(REMOVE_ITEM installed_layers videt_viewer)  # (the command's, like its headers)
+install(TARGETS videt ${installed_layers} EXPORT videtTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/cmake/FindTurboJPEG.cmake DESTINATION ${VIDET_INSTALL_CMAKEDIR}/modules)
 install(EXPORT videtTargets NAMESPACE videt:: DESTINATION ${VIDET_INSTALL_CMAKEDIR})
 
@@ -42,7 +47,7 @@ set(VIDET_OPENCV_MODULES "")
 if(VIDET_HAVE_OPENCV)
   set_target_properties(videt_opencv PROPERTIES EXPORT_NAME opencv)
   install(TARGETS videt_opencv EXPORT videtOpenCVTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   # The module the `videt` command loads for calibration, videos and cameras (where the
   # command looks for it: apps/opencv_adapter.hpp).
   install(TARGETS videt_opencv_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/videt)

@@ -1,86 +1,53 @@
-# The core library: no OpenCV, no logging library; throws videt::Error on bad input.
-add_library(videt STATIC
-  core/thread_pool.cpp
-  core/synthetic.cpp
-  image/image.cpp
-  image/atomic_file.cpp
-  image/output_set.cpp
-  image/image_io.cpp
-  calibration/calibration.cpp
-  calibration/rectify.cpp
-  stereo/params.cpp
-  stereo/preprocess.cpp
-  stereo/sad.cpp
-  stereo/validate.cpp
-  stereo/median.cpp
-  stereo/fill.cpp
-  stereo/smooth.cpp
-  stereo/matcher.cpp
-  stereo/preview.cpp
-  stereo/kernels/kernels_scalar.cpp
-  stereo/kernels/kernels_sse2.cpp
-  stereo/kernels/kernels_avx2.cpp
-  stereo/kernels/kernels_avx512.cpp
-  core/simd.cpp
-  eval/middlebury.cpp
-  eval/scene.cpp
-  eval/scene_benchmark.cpp
-  eval/background_fill.cpp
-  haptics/device/wire_device_config.cpp
-  haptics/device/wire_geometry.cpp
-  haptics/control/tension_distribution.cpp
-  haptics/device/wire_actuator.cpp
-  haptics/device/simulated_wire_device.cpp
-  haptics/control/tension_controller.cpp
-  haptics/contact/surface.cpp
-  haptics/contact/relief_surface.cpp
-  haptics/contact/proxy_contact.cpp
-  haptics/control/force_safety.cpp
-  haptics/control/haptic_controller.cpp
-  haptics/control/tension_monitor.cpp
-  haptics/control/tension_loop_check.cpp
-  haptics/user/exploration_path.cpp
-  haptics/user/virtual_user.cpp
-  haptics/session/trace.cpp
-  haptics/session/simulated_plant.cpp
-  haptics/session/haptic_session.cpp
-  haptics/session/explore_session.cpp
-  haptics/device/serial_wire_device.cpp
-  haptics/emulator/device_emulator.cpp
-  # the wire device's serial protocol and its device side (freestanding: a firmware builds them too)
-  device_core/protocol.cpp
-  device_core/device_core.cpp
-  relief/relief_input.cpp
-  relief/import_glb.cpp
-  relief/import_grid.cpp
-  relief/import_obj.cpp
-  relief/import_ply.cpp
-  plot/trace_plot.cpp
-  relief/height_mapping.cpp
-  relief/relief_model.cpp
-  relief/relief_queries.cpp
-  relief/mesh_arrays.cpp
-  relief/png_memory.cpp
-  relief/export.cpp
-  relief/export_vrml.cpp
-  relief/export_gltf.cpp
-  relief/export_ply.cpp
-  relief/export_obj.cpp
-  relief/export_stl.cpp
-  relief/render.cpp
-  pipeline/source.cpp
-  pipeline/source_pairs.cpp
-  pipeline/source_still.cpp
-  pipeline/source_rectified.cpp
-  pipeline/synthetic_scene.cpp
-  pipeline/metrics.cpp
-  pipeline/recorder.cpp
-  pipeline/haptic_loop.cpp
-  pipeline/video_side.cpp
-  pipeline/haptic_side.cpp
-  pipeline/pipeline.cpp
-  pipeline/real_time.cpp
-)
+# The library in layers (docs/architecture.md "Layers"): each a target of its own that links only
+# the layers below it — core, stereo, calibration, relief, haptics, pipeline — and, for all of
+# them, `videt` (videt::videt). A layer's headers are include/videt/<dir>/ for the directories
+# named in its DIRS, its sources the same directories under src/; the test Layers.* checks that no
+# file includes a layer its target does not link (the table written to layers.json below). None
+# links OpenCV or a logging library; each throws videt::Error on bad input. Static by default,
+# shared with -DBUILD_SHARED_LIBS=ON; position-independent either way (the Python module links
+# them).
+set(VIDET_LAYERS "")
+# A layer's line in the table (layers.json, written at the end of this file): the directories it
+# holds and the layers it links.
+macro(videt_layer_entry name)
+  cmake_parse_arguments(E "" "" "DIRS;DEPENDS" ${ARGN})
+  string(REPLACE ";" "\", \"" dirs_json "${E_DIRS}")
+  string(REPLACE ";" "\", \"" deps_json "${E_DEPENDS}")
+  string(APPEND VIDET_LAYERS "  \"${name}\": {\"dirs\": [\"${dirs_json}\"], \"depends\": [\"${deps_json}\"]},\n")
+endmacro()
+function(videt_layer name)
+  cmake_parse_arguments(PARSE_ARGV 1 L "" "" "DIRS;DEPENDS;SOURCES;PUBLIC_LIBS;PRIVATE_LIBS")
+  add_library(videt_${name} ${L_SOURCES})
+  add_library(videt::${name} ALIAS videt_${name})
+  set_target_properties(videt_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(videt_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  list(TRANSFORM L_DEPENDS PREPEND videt_ OUTPUT_VARIABLE deps)
+  target_link_libraries(videt_${name} PUBLIC ${deps} ${L_PUBLIC_LIBS} PRIVATE ${L_PRIVATE_LIBS})
+  target_compile_features(videt_${name} PUBLIC cxx_std_20)
+  videt_layer_entry(${name} DIRS ${L_DIRS} DEPENDS ${L_DEPENDS})
+  set(VIDET_LAYERS "${VIDET_LAYERS}" PARENT_SCOPE)
+  set_property(GLOBAL APPEND PROPERTY VIDET_LAYER_TARGETS videt_${name})  # (cmake/VidetInstall.cmake installs them)
+endfunction()
+
+# core: images and their I/O, errors, SIMD dispatch, the thread pool, the synthetic images, and
+# the real-time tools (LatestValue, FixedHistogram, SpscRing, the 1 kHz HapticLoop). Its
+# directories: the headers at include/videt/ itself (".") and realtime/; src/core, src/image and
+# src/realtime.
+videt_layer(core DIRS . core image realtime
+  SOURCES core/thread_pool.cpp core/synthetic.cpp core/simd.cpp
+          image/image.cpp image/atomic_file.cpp image/output_set.cpp image/image_io.cpp
+          realtime/histogram.cpp realtime/haptic_loop.cpp
+  PUBLIC_LIBS Threads::Threads nlohmann_json::nlohmann_json PRIVATE_LIBS PNG::PNG TurboJPEG::TurboJPEG)
+
+# stereo: VSA (stereo/) and its evaluation (eval/: Middlebury scoring, scenes, the benchmark).
+videt_layer(stereo DIRS stereo eval DEPENDS core
+  SOURCES stereo/params.cpp stereo/preprocess.cpp stereo/sad.cpp stereo/validate.cpp stereo/median.cpp
+          stereo/fill.cpp stereo/smooth.cpp stereo/matcher.cpp stereo/preview.cpp
+          stereo/kernels/kernels_scalar.cpp stereo/kernels/kernels_sse2.cpp stereo/kernels/kernels_avx2.cpp
+          stereo/kernels/kernels_avx512.cpp
+          eval/middlebury.cpp eval/scene.cpp eval/scene_benchmark.cpp eval/background_fill.cpp
+  PRIVATE_LIBS nlohmann_json::nlohmann_json)
 # Each SIMD level's kernels are compiled for its own instruction set and chosen at run time.
 set_source_files_properties(stereo/kernels/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
 set_source_files_properties(stereo/kernels/kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
@@ -88,12 +55,50 @@ set_source_files_properties(stereo/kernels/kernels_avx2.cpp PROPERTIES COMPILE_O
 # (-Wno-maybe-uninitialized: GCC 12 warns inside its own AVX-512 headers about _mm*_undefined_*.)
 set_source_files_properties(stereo/kernels/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
                             "-mavx512f;-mavx512bw;-mavx512vl;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
-# The public headers from the source tree when building, from <prefix>/include once installed
-# (cmake/VidetInstall.cmake); src/ stays private to the build.
-target_include_directories(videt PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(videt PUBLIC Threads::Threads Eigen3::Eigen PRIVATE PNG::PNG TurboJPEG::TurboJPEG nlohmann_json::nlohmann_json)
-target_compile_features(videt PUBLIC cxx_std_20)
+
+# calibration: a stereo calibration (CALIB.json), the rectification maps, depth from disparity.
+videt_layer(calibration DIRS calibration DEPENDS stereo core
+  SOURCES calibration/calibration.cpp calibration/rectify.cpp
+  PUBLIC_LIBS Eigen3::Eigen PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
+# relief: the bas-relief model, its height mapping, queries, exporters, readers and renderer.
+videt_layer(relief DIRS relief DEPENDS core
+  SOURCES relief/relief_input.cpp relief/import_glb.cpp relief/import_grid.cpp relief/import_obj.cpp
+          relief/import_ply.cpp relief/height_mapping.cpp relief/relief_model.cpp relief/relief_queries.cpp
+          relief/mesh_arrays.cpp relief/png_memory.cpp relief/export.cpp relief/export_vrml.cpp
+          relief/export_gltf.cpp relief/export_ply.cpp relief/export_obj.cpp relief/export_stl.cpp relief/render.cpp
+  PUBLIC_LIBS Eigen3::Eigen PRIVATE_LIBS PNG::PNG nlohmann_json::nlohmann_json)
+
+# haptics: contact, devices, control, the virtual user, sessions, the device emulator, the
+# device side of the serial protocol (device_core/: freestanding, for a firmware) and the trace
+# plot.
+videt_layer(haptics DIRS haptics device_core plot DEPENDS relief core
+  SOURCES haptics/device/wire_device_config.cpp haptics/device/wire_geometry.cpp
+          haptics/control/tension_distribution.cpp haptics/device/wire_actuator.cpp
+          haptics/device/simulated_wire_device.cpp haptics/control/tension_controller.cpp
+          haptics/contact/surface.cpp haptics/contact/relief_surface.cpp haptics/contact/proxy_contact.cpp
+          haptics/control/force_safety.cpp haptics/control/haptic_controller.cpp
+          haptics/control/tension_monitor.cpp haptics/control/tension_loop_check.cpp
+          haptics/user/exploration_path.cpp haptics/user/virtual_user.cpp
+          haptics/session/trace.cpp haptics/session/simulated_plant.cpp haptics/session/haptic_session.cpp
+          haptics/session/explore_session.cpp haptics/device/serial_wire_device.cpp
+          haptics/emulator/device_emulator.cpp
+          device_core/protocol.cpp device_core/device_core.cpp
+          plot/trace_plot.cpp
+  PUBLIC_LIBS Eigen3::Eigen PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
+# pipeline: sources, the synthetic scene, the live pipeline (run_pipeline), its metrics and
+# recorder, LiveView.
+videt_layer(pipeline DIRS pipeline DEPENDS haptics relief calibration stereo core
+  SOURCES pipeline/source.cpp pipeline/source_pairs.cpp pipeline/source_still.cpp pipeline/source_rectified.cpp
+          pipeline/synthetic_scene.cpp pipeline/metrics.cpp pipeline/recorder.cpp pipeline/video_side.cpp
+          pipeline/haptic_side.cpp pipeline/pipeline.cpp pipeline/real_time.cpp
+  PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
+# videt::videt: every layer above (not the viewer, which is the `videt` command's).
+add_library(videt INTERFACE)
+add_library(videt::videt ALIAS videt)
+target_link_libraries(videt INTERFACE videt_pipeline videt_haptics videt_relief videt_calibration videt_stereo videt_core)
 
 # The OpenCV adapter: video files and cameras as stereo sources, and stereo calibration (only
 # with OpenCV; the core library above never links it). Its two files are compiled once,
@@ -109,8 +114,9 @@ if(VIDET_HAVE_OPENCV)
   target_link_libraries(videt_opencv_objects PRIVATE Eigen3::Eigen)
   target_compile_features(videt_opencv_objects PRIVATE cxx_std_20)
 
-  add_library(videt_opencv STATIC $<TARGET_OBJECTS:videt_opencv_objects>)
-  target_link_libraries(videt_opencv PUBLIC videt PRIVATE ${OpenCV_LIBS})
+  add_library(videt_opencv $<TARGET_OBJECTS:videt_opencv_objects>)
+  add_library(videt::opencv ALIAS videt_opencv)
+  target_link_libraries(videt_opencv PUBLIC videt_pipeline videt_calibration PRIVATE ${OpenCV_LIBS})
 
   add_library(videt_opencv_module MODULE opencv/adapter_module.cpp $<TARGET_OBJECTS:videt_opencv_objects>)
   set_target_properties(videt_opencv_module PROPERTIES PREFIX "" OUTPUT_NAME videt-opencv
@@ -124,10 +130,10 @@ endif()
 # The live viewer (docs/viewer.md): its server and messages, and the page's files copied into
 # share/videt/viewer beside the `videt` program, where the server reads them (viewer_assets_dir).
 if(VIDET_HAVE_VIEWER)
-  add_library(videt_viewer STATIC viewer/messages.cpp viewer/access.cpp viewer/page_slots.cpp viewer/server.cpp
-              viewer/live_viewer.cpp viewer/replay.cpp)
-  target_link_libraries(videt_viewer PUBLIC videt Threads::Threads PRIVATE Boost::headers ZLIB::ZLIB nlohmann_json::nlohmann_json)
-  target_include_directories(videt_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  videt_layer(viewer DIRS viewer DEPENDS pipeline haptics relief core
+    SOURCES viewer/messages.cpp viewer/access.cpp viewer/page_slots.cpp viewer/server.cpp viewer/live_viewer.cpp
+            viewer/replay.cpp
+    PRIVATE_LIBS Boost::headers ZLIB::ZLIB nlohmann_json::nlohmann_json)
   if(CMAKE_CXX_FLAGS MATCHES "sanitize=thread")  # (Asio's atomic_thread_fence: a warning per use, not a race)
     set_source_files_properties(viewer/server.cpp PROPERTIES COMPILE_OPTIONS -Wno-tsan)
   endif()
@@ -141,4 +147,12 @@ if(VIDET_HAVE_VIEWER)
   add_custom_target(videt_viewer_page ALL DEPENDS ${viewer_dir}/index.html)
   add_dependencies(videt_viewer videt_viewer_page)
   install(FILES ${viewer_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/videt/viewer)
+else()
+  videt_layer_entry(viewer DIRS viewer DEPENDS pipeline haptics relief core)
 endif()
+
+# The layer table that tests/test_layers.cpp checks every include against (the OpenCV adapter is
+# a layer too, above the pipeline, whether or not it is built here).
+videt_layer_entry(opencv DIRS opencv DEPENDS pipeline calibration stereo core)
+string(REGEX REPLACE ",\n$" "\n" VIDET_LAYERS "${VIDET_LAYERS}")
+file(WRITE ${PROJECT_BINARY_DIR}/layers.json "{\n${VIDET_LAYERS}}\n")

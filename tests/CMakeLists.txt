@@ -94,6 +94,9 @@ videt_test(test_output_safety CPU_SLOTS 1)  # every command's outputs: never an 
 videt_test(test_disparity_io)
 target_link_libraries(test_image_io PRIVATE PNG::PNG)  # an independent reader of what we write
 videt_test(test_thread_pool)
+videt_test(test_layers)  # no file includes a layer its target does not link (src/CMakeLists.txt's table)
+target_compile_definitions(test_layers PRIVATE VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           VIDET_LAYERS_JSON="${PROJECT_BINARY_DIR}/layers.json")
 videt_test(test_preprocess)
 videt_test(test_sad)
 videt_test(test_validate)

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <vector>
 
-#include "videt/pipeline/haptic_loop.hpp"
+#include "videt/realtime/haptic_loop.hpp"
 
-namespace videt::pipeline {
+namespace videt::realtime {
 namespace {
 
 // A clock that moves only when the loop reads it (1 µs per reading: the spin's pace), sleeps
@@ -159,4 +159,4 @@ TEST(HapticLoop, RateOfTheTickSpan) {
 }
 
 }  // namespace
-}  // namespace videt::pipeline
+}  // namespace videt::realtime

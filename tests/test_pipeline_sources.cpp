@@ -8,7 +8,7 @@
 
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
-#include "videt/pipeline/latest.hpp"
+#include "videt/realtime/latest_value.hpp"
 #include "videt/pipeline/source.hpp"
 
 using namespace videt;
@@ -147,7 +147,7 @@ TEST(StillImages, SideBySideAndInterlacedSplitIntoTheTwoViews) {
 }
 
 TEST(LatestValue, TheReaderGetsTheNewestAndDropsAreCounted) {
-    LatestValue<int> v;
+    realtime::LatestValue<int> v;
     EXPECT_FALSE(v.refresh());
     v.write_slot() = 1;
     EXPECT_FALSE(v.publish());
@@ -172,7 +172,7 @@ TEST(LatestValue, TwoThreadsNeverShareASlotAndEveryValueIsTakenOrCountedDropped)
     struct Block {
         std::int64_t values[64];
     };
-    LatestValue<Block> v;
+    realtime::LatestValue<Block> v;
     constexpr std::int64_t kCount = 200000;
     std::atomic<bool> done{false};
     std::int64_t dropped = 0;

@@ -19,10 +19,10 @@ TEST(VideoSide, NoFrameOfARunAllocatesTheFirstIncluded) {
     // Frames of the scene moving, taken before the count starts (the source allocates).
     std::vector<FrameSlot> frames(4);
     for (FrameSlot& f : frames) ASSERT_TRUE(source->next(f.frame));
-    LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
+    realtime::LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
     VideoSide video(o, so.width, so.height, reliefs, nullptr, 0.0);
     // The set-up reliefs are no frame's (collect_result reports none for them).
-    for (int i = 0; i < LatestValue<ReliefSlot>::kSlots; ++i) EXPECT_EQ(reliefs.slot(i).frame, -1);
+    for (int i = 0; i < realtime::LatestValue<ReliefSlot>::kSlots; ++i) EXPECT_EQ(reliefs.slot(i).frame, -1);
     EXPECT_FALSE(reliefs.fresh());
     const long before = test::allocations();
     for (int pass = 0; pass < 3; ++pass)  // every slot of `reliefs` written more than once

@@ -20,7 +20,7 @@ std::unique_ptr<haptics::HapticSession> make_session(const PipelineOptions& o, c
 
 }  // namespace
 
-HapticSide::HapticSide(const PipelineOptions& o, LatestValue<ReliefSlot>& reliefs, const haptics::ExplorationPath& path,
+HapticSide::HapticSide(const PipelineOptions& o, realtime::LatestValue<ReliefSlot>& reliefs, const haptics::ExplorationPath& path,
                        std::int64_t planned_ticks)
     : session_(make_session(o, path, planned_ticks)), reliefs_(reliefs), steering_(o.steering), latency_ms_(0.01, 200000) {}
 
@@ -67,7 +67,7 @@ void fill_metrics(PipelineMetrics& m, const HapticSide& haptic, const VideoSide&
 }
 
 PipelineResult collect_result(PipelineMetrics m, const HapticSide& haptic, const VideoSide& video,
-                              const StereoFrame& last_frame, LatestValue<ReliefSlot>& reliefs) {
+                              const StereoFrame& last_frame, realtime::LatestValue<ReliefSlot>& reliefs) {
     PipelineResult r;
     r.metrics = std::move(m);
     const auto kept = haptic.session().history().rows();

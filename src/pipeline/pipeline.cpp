@@ -89,7 +89,7 @@ PipelineResult run_simulated(StereoSource& source, const PipelineOptions& o, Pip
                              const haptics::ExplorationPath& path, Recorder* recorder) {
     const double period = o.device.control_period_s();
     const auto total_ticks = static_cast<std::int64_t>(std::llround(o.seconds / period));
-    LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
+    realtime::LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
     HapticSide haptic(o, reliefs, path, total_ticks);
     VideoSide video(o, source.width(), source.height(), reliefs, recorder, 0.0);
     FrameSlot frame;

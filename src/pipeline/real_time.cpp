@@ -13,15 +13,15 @@
 #include "core/realtime_thread.hpp"
 #include "pipeline/recorder.hpp"
 #include "pipeline/sides.hpp"
-#include "pipeline/trace_ring.hpp"
-#include "videt/pipeline/haptic_loop.hpp"
+#include "videt/realtime/ring.hpp"
+#include "videt/realtime/haptic_loop.hpp"
 
 namespace videt::pipeline {
 namespace {
 
 // What the capture, video and calling threads share.
 struct Shared {
-    LatestValue<FrameSlot> frames;
+    realtime::LatestValue<FrameSlot> frames;
     std::atomic<std::uint64_t> frame_sequence{0};
     std::atomic<bool> stop_video{false}, stop_haptic{false}, capture_done{false}, video_done{false};
     std::atomic<std::int64_t> captured{0}, dropped{0}, ring_dropped{0};
@@ -49,7 +49,7 @@ struct Shared {
 void capture_loop(StereoSource& source, Shared& s) {
     try {
         const double rate = source.frame_rate_hz();
-        MonotonicClock clock;
+        realtime::MonotonicClock clock;
         double start = 0.0;
         for (std::int64_t k = 0; !s.stop_video.load(); ++k) {
             if (!source.live() && k > 0) {
@@ -114,7 +114,7 @@ private:
     int haptic_cpu_ = -1;
 };
 
-void fill_loop_metrics(PipelineMetrics& m, const HapticLoopResult& r) {
+void fill_loop_metrics(PipelineMetrics& m, const realtime::HapticLoopResult& r) {
     m.haptic_rate_hz = r.rate_hz;
     m.haptic_period_p99_dev_ms = r.period_p99_dev_ms;
     m.haptic_period_max_dev_ms = r.period_max_dev_ms;
@@ -133,12 +133,12 @@ void fill_loop_metrics(PipelineMetrics& m, const HapticLoopResult& r) {
 class Monitor {
 public:
     Monitor(const PipelineOptions& o, const PipelineMetrics& m, Shared& s, const VideoSide& video,
-            const HapticSide& haptic, const HapticLoop& loop, TraceRing& ring, Recorder* recorder, double origin)
+            const HapticSide& haptic, const realtime::HapticLoop& loop, realtime::SpscRing<haptics::TraceRow>& ring, Recorder* recorder, double origin)
         : o_(o), m_(m), s_(s), video_(video), haptic_(haptic), loop_(loop), ring_(ring), recorder_(recorder),
           origin_(origin) {}
 
     std::string run() {
-        MonotonicClock clock;
+        realtime::MonotonicClock clock;
         double next_status = origin_ + 0.25, next_metrics = origin_ + 1.0, next_view = origin_ + 0.25;
         for (;;) {
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -201,8 +201,8 @@ private:
     Shared& s_;
     const VideoSide& video_;
     const HapticSide& haptic_;
-    const HapticLoop& loop_;
-    TraceRing& ring_;
+    const realtime::HapticLoop& loop_;
+    realtime::SpscRing<haptics::TraceRow>& ring_;
     Recorder* recorder_;
     double origin_;
     std::int64_t trace_rows_ = 0;
@@ -212,25 +212,25 @@ private:
 
 PipelineResult run_real_time(StereoSource& source, const PipelineOptions& o, PipelineMetrics m,
                              const haptics::ExplorationPath& path, Recorder* recorder) {
-    MonotonicClock clock;
+    realtime::MonotonicClock clock;
     const double origin = clock.now_s(), period = o.device.control_period_s();
     const CpuPlacement placement(o.pin_threads);  // before the threads and the VSA pool are made
     Shared s;
-    LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
+    realtime::LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
     HapticSide haptic(o, reliefs, path, static_cast<std::int64_t>(std::llround(o.seconds / period)));
     VideoSide video(o, source.width(), source.height(), reliefs, recorder, origin);
-    TraceRing ring(1 << 14);
-    HapticLoopOptions lo;
+    realtime::SpscRing<haptics::TraceRow> ring(1 << 14);
+    realtime::HapticLoopOptions lo;
     lo.period_s = period;
     lo.spin_s = o.haptic_spin_s;
     lo.realtime_priority = o.realtime_priority;
     lo.cpu = placement.haptic_cpu();
-    HapticLoop loop(lo, clock);
+    realtime::HapticLoop loop(lo, clock);
 
     std::thread capture([&] { capture_loop(source, s); });
     std::thread processing([&] { video_loop(video, s); });
     if (o.realtime_priority) m.memory_locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
-    HapticLoopResult loop_result;
+    realtime::HapticLoopResult loop_result;
     std::thread haptic_thread([&] {
         // The stop signals' handlers run on another thread (they write a real device's disable,
         // which must not interrupt this thread's command): serial_wire_device.hpp.

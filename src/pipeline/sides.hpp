@@ -12,7 +12,7 @@
 #include "pipeline/recorder.hpp"
 #include "videt/haptics/contact/relief_surface.hpp"
 #include "videt/haptics/session/haptic_session.hpp"
-#include "videt/pipeline/latest.hpp"
+#include "videt/realtime/latest_value.hpp"
 #include "videt/pipeline/metrics.hpp"
 #include "videt/pipeline/pipeline.hpp"
 #include "videt/stereo/matcher.hpp"
@@ -44,7 +44,7 @@ double clock_now_s();
 
 class VideoSide {
 public:
-    VideoSide(const PipelineOptions& o, int width, int height, LatestValue<ReliefSlot>& reliefs, Recorder* recorder,
+    VideoSide(const PipelineOptions& o, int width, int height, realtime::LatestValue<ReliefSlot>& reliefs, Recorder* recorder,
               double clock_origin_s);
     void process(const FrameSlot& f);
     void fill(PipelineMetrics& m) const;
@@ -56,7 +56,7 @@ private:
     stereo::StereoMatcher matcher_;
     stereo::StereoResult result_;
     relief::ReliefParams relief_params_;
-    LatestValue<ReliefSlot>& reliefs_;
+    realtime::LatestValue<ReliefSlot>& reliefs_;
     Recorder* recorder_;
     int record_every_;
     double origin_s_;
@@ -74,7 +74,7 @@ private:
 class HapticSide {
 public:
     // `path` is the virtual user's (simulated device); `planned_ticks` sizes the plot history.
-    HapticSide(const PipelineOptions& o, LatestValue<ReliefSlot>& reliefs, const haptics::ExplorationPath& path,
+    HapticSide(const PipelineOptions& o, realtime::LatestValue<ReliefSlot>& reliefs, const haptics::ExplorationPath& path,
                std::int64_t planned_ticks);
     // One tick at clock time clock_s (for the latency of a newly adopted relief). No allocation.
     void tick(double clock_s, haptics::TraceRow& row);
@@ -87,9 +87,9 @@ public:
 
 private:
     std::unique_ptr<haptics::HapticSession> session_;
-    LatestValue<ReliefSlot>& reliefs_;
+    realtime::LatestValue<ReliefSlot>& reliefs_;
     haptics::SteeringInput* steering_;
-    FixedHistogram latency_ms_;
+    realtime::FixedHistogram latency_ms_;
     std::atomic<double> last_latency_ms_{0.0};
 };
 
@@ -97,7 +97,7 @@ private:
 void fill_metrics(PipelineMetrics& m, const HapticSide& haptic, const VideoSide& video);
 // The result of a run: the metrics (filled), the last frame and its maps, the newest relief, the rows kept.
 PipelineResult collect_result(PipelineMetrics m, const HapticSide& haptic, const VideoSide& video,
-                              const StereoFrame& last_frame, LatestValue<ReliefSlot>& reliefs);
+                              const StereoFrame& last_frame, realtime::LatestValue<ReliefSlot>& reliefs);
 
 // The two clocks. Both fill `m` and write the recording; neither throws for an error during the
 // run (it ends the run, in m.end_reason and m.error).

@@ -48,7 +48,7 @@ relief::ReliefParams video_relief_params(const PipelineOptions& o) {
     return p;
 }
 
-VideoSide::VideoSide(const PipelineOptions& o, int width, int height, LatestValue<ReliefSlot>& reliefs,
+VideoSide::VideoSide(const PipelineOptions& o, int width, int height, realtime::LatestValue<ReliefSlot>& reliefs,
                      Recorder* recorder, double clock_origin_s)
     : pool_(o.stereo_threads),
       matcher_(o.stereo, width, height, pool_),
@@ -66,7 +66,7 @@ VideoSide::VideoSide(const PipelineOptions& o, int width, int height, LatestValu
     // slots keep frame -1: none of this is ever published.
     const ImageU8 blank(width, height);
     matcher_.compute(blank, blank, result_);
-    for (int i = 0; i < LatestValue<ReliefSlot>::kSlots; ++i) reliefs_.slot(i).model->rebuild(result_.disparity, relief_params_);
+    for (int i = 0; i < realtime::LatestValue<ReliefSlot>::kSlots; ++i) reliefs_.slot(i).model->rebuild(result_.disparity, relief_params_);
 }
 
 void VideoSide::process(const FrameSlot& f) {

@@ -11,12 +11,14 @@ set(CONSUMER_VIDET_VERSION "" CACHE STRING "The videt version asked of find_pack
 if(CONSUMER_WITH_OPENCV)
   find_package(videt ${CONSUMER_VIDET_VERSION} CONFIG REQUIRED COMPONENTS opencv)
 else()
-  find_package(videt ${CONSUMER_VIDET_VERSION} CONFIG REQUIRED)
+  find_package(videt ${CONSUMER_VIDET_VERSION} CONFIG REQUIRED COMPONENTS stereo)
 endif()
 message(STATUS "consumer: videt ${videt_VERSION} from ${videt_DIR}")
 
 add_executable(stereo_consumer stereo_consumer.cpp)
-target_link_libraries(stereo_consumer PRIVATE videt::videt)
+# Only the stereo layer (and the core below it): a program that matches pairs needs nothing of
+# the relief, the haptics or the pipeline.
+target_link_libraries(stereo_consumer PRIVATE videt::stereo)
 
 if(CONSUMER_WITH_OPENCV)
   add_executable(opencv_consumer opencv_consumer.cpp)

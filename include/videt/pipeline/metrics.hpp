@@ -6,42 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "videt/realtime/histogram.hpp"
+
 namespace videt::pipeline {
-
-// A histogram of fixed bins over [0, bins · bin_width): add() is O(1) and never allocates
-// (fit for the haptic loop); values past the range go to the last bin (max() stays exact).
-class FixedHistogram {
-public:
-    FixedHistogram(double bin_width, int bins) : bin_width_(bin_width), counts_(static_cast<std::size_t>(bins), 0) {}
-    void add(double value) {
-        if (!(value >= 0.0)) value = 0.0;
-        const double b = value / bin_width_;
-        const std::size_t i = b < static_cast<double>(counts_.size() - 1) ? static_cast<std::size_t>(b) : counts_.size() - 1;
-        ++counts_[i];
-        ++count_;
-        sum_ += value;
-        if (value > max_) max_ = value;
-    }
-    std::int64_t count() const { return count_; }
-    double max() const { return max_; }
-    double mean() const { return count_ ? sum_ / count_ : 0.0; }
-    // The q-quantile (q in [0, 1]) to within one bin (the bin's upper edge, capped at max()); 0 when empty.
-    double quantile(double q) const;
-
-private:
-    double bin_width_;
-    std::vector<std::int64_t> counts_;
-    std::int64_t count_ = 0;
-    double sum_ = 0.0;
-    double max_ = 0.0;
-};
 
 struct PipelineMetrics;
 
 // The time a source takes to give its next frame, in 0.05 ms bins up to 200 ms (the capture loop's,
 // never allocating once made).
 struct SourceCost {
-    FixedHistogram ms{0.05, 4000};
+    realtime::FixedHistogram ms{0.05, 4000};
     void fill(PipelineMetrics& m) const;  // source_ms_*
 };
 

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "videt/haptics/user/steering.hpp"
-#include "videt/pipeline/latest.hpp"
+#include "videt/realtime/latest_value.hpp"
 #include "videt/pipeline/live_view.hpp"
 #include "videt/viewer/messages.hpp"
 #include "videt/viewer/server.hpp"
@@ -91,7 +91,7 @@ private:
     bool simulated_user_ = true;
 
     // Video thread → encoder.
-    pipeline::LatestValue<FrameSnapshot> snapshots_;
+    realtime::LatestValue<FrameSnapshot> snapshots_;
     // Calling thread → encoder (and the control handlers' view of the newest row).
     std::mutex pending_mutex_;
     std::condition_variable pending_wake_;

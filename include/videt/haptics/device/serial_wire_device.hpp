@@ -38,8 +38,8 @@
 
 #include "videt/device_core/protocol.hpp"
 #include "videt/haptics/device/wire_device.hpp"
-#include "videt/pipeline/latest.hpp"
-#include "videt/pipeline/metrics.hpp"
+#include "videt/realtime/latest_value.hpp"
+#include "videt/realtime/histogram.hpp"
 
 namespace videt::haptics {
 
@@ -146,7 +146,7 @@ private:
     device_core::Handshake handshake_;
     WireDeviceConfig config_;
     device_core::FrameParser parser_;  // the I/O thread's (and the handshake's, before it)
-    pipeline::LatestValue<Sample> latest_;
+    realtime::LatestValue<Sample> latest_;
     Sample current_;                   // the haptic thread's
     bool have_state_ = false;
     // The I/O thread's view of the newest reading, for the range checks.
@@ -163,7 +163,7 @@ private:
     bool have_echo_ = false;
     std::uint16_t last_device_sequence_ = 0;  // the newest frame's from the device (the I/O thread's)
     void count_sequence(std::uint16_t sequence);
-    pipeline::FixedHistogram round_trip_ms_{0.01, 20000};
+    realtime::FixedHistogram round_trip_ms_{0.01, 20000};
     mutable std::atomic<std::int64_t> states_{0}, missed_{0}, stale_{0}, restarts_{0}, rejected_{0}, faults_{0}, sent_{0}, not_sent_{0};
     mutable std::atomic<std::int64_t> frames_{0}, crc_errors_{0}, bad_frames_{0};
     std::atomic<double> rt_p50_{0.0}, rt_p99_{0.0}, rt_max_{0.0}, silence_ms_{0.0}, longest_gap_ms_{0.0};

@@ -6,7 +6,7 @@
 // Units: mm, relief (device) frame.
 #include <mutex>
 
-#include "videt/pipeline/latest.hpp"
+#include "videt/realtime/latest_value.hpp"
 
 namespace videt::haptics {
 
@@ -31,7 +31,7 @@ private:
         latest_.publish();
     }
     std::mutex writers_;
-    pipeline::LatestValue<SteeringCommand> latest_;
+    realtime::LatestValue<SteeringCommand> latest_;
 };
 
 }  // namespace videt::haptics

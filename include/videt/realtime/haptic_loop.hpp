@@ -19,9 +19,9 @@
 #include <cstdint>
 #include <functional>
 
-#include "videt/pipeline/metrics.hpp"
+#include "videt/realtime/histogram.hpp"
 
-namespace videt::pipeline {
+namespace videt::realtime {
 
 // The loop's view of time, injectable so that tests can drive it (a fake clock).
 class LoopClock {
@@ -99,4 +99,4 @@ private:
     std::atomic<double> first_start_s_{0.0}, last_start_s_{0.0};
 };
 
-}  // namespace videt::pipeline
+}  // namespace videt::realtime

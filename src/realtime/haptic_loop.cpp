@@ -1,5 +1,5 @@
 // The fixed-rate haptic loop: deadlines, sleep then spin, priority and pinning, statistics.
-#include "videt/pipeline/haptic_loop.hpp"
+#include "videt/realtime/haptic_loop.hpp"
 
 #include <time.h>
 
@@ -9,7 +9,7 @@
 
 #include "core/realtime_thread.hpp"
 
-namespace videt::pipeline {
+namespace videt::realtime {
 namespace {
 
 double seconds_of(const timespec& ts) { return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec); }
@@ -126,4 +126,4 @@ HapticLoopResult HapticLoop::run(const Tick& tick, const std::atomic<bool>& stop
     return r;
 }
 
-}  // namespace videt::pipeline
+}  // namespace videt::realtime

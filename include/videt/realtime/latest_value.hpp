@@ -8,7 +8,7 @@
 #include <atomic>
 #include <cstdint>
 
-namespace videt::pipeline {
+namespace videt::realtime {
 
 template <typename T>
 class LatestValue {
@@ -57,4 +57,4 @@ private:
     std::atomic<std::uint8_t> state_{1};     // middle slot index | fresh flag
 };
 
-}  // namespace videt::pipeline
+}  // namespace videt::realtime
