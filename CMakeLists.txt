@@ -95,6 +95,9 @@ message(STATUS "videt: live viewer: ${VIDET_HAVE_VIEWER}")
 set(VIDET_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "Bundled data (Middlebury scenes)")
 
 include(GNUInstallDirs)
+# Shared layers (-DBUILD_SHARED_LIBS=ON): the installed command finds them in <prefix>/lib, and
+# the OpenCV module (in <prefix>/lib/videt) one folder up.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/..")
 add_subdirectory(src)
 add_subdirectory(apps)
 # `cmake --install`: headers, the core library, the `videt` command and the CMake package videt::.

@@ -20,6 +20,9 @@ packages=(
   libboost-dev zlib1g-dev libjs-three chromium
   # the wire device core built freestanding for a Cortex-M7, as a firmware builds it (docs/device-protocol.md)
   gcc-arm-none-eabi
+  # the Python module (docs/python.md): pybind11 and NumPy; pytest runs its tests, SciPy is used
+  # by the tests only
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-scipy
   # independent readers the relief export tests run: ADMesh (STL), tovrmlx3d (VRML), tinyobjloader (OBJ)
   admesh view3dscene libtinyobjloader-dev
 )
@@ -65,5 +68,5 @@ if [ ! -f tests/browser/node_modules/playwright-core/package.json ]; then
 fi
 # --- end viewer browser block ---
 
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIDET_OPENCV=ON -DVIDET_VIEWER=ON -DVIDET_REQUIRE_TEST_TOOLS=ON >/dev/null
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIDET_OPENCV=ON -DVIDET_VIEWER=ON -DVIDET_PYTHON=ON -DVIDET_REQUIRE_TEST_TOOLS=ON >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"

@@ -5,7 +5,8 @@
 #      its library is also instrumented for libFuzzer, so that step 4 links against it);
 #   3. ThreadSanitizer: the threaded tests (thread pool, latest-value buffer, haptic loop and
 #      session, live pipeline, `videt run`, the live viewer's server, the serial device's
-#      driver) in build-tsan/;
+#      driver) in build-tsan/, whose layers are shared libraries (-DBUILD_SHARED_LIBS=ON: the
+#      shared build is tested there, the install consumer included);
 #   4. every fuzz target for 15 s (scripts/fuzz.sh all 15, on build-asan/; longer runs by hand: the
 #      seeds and regressions are replayed by CTest in every build).
 # Any failure, sanitizer report, skipped required tool or fuzz finding fails the whole run.
@@ -53,12 +54,14 @@ tsan_targets=(test_thread_pool test_pipeline_sources test_haptic_loop test_hapti
               test_viewer_server test_viewer_hostile test_serial_wire_device test_hostile_device)
 if [ ! -f build-tsan/build.ninja ]; then
   cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-    -DCMAKE_CXX_FLAGS="-fsanitize=thread" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" -DVIDET_OPENCV=ON \
-    -DVIDET_BUILD_BENCH=OFF >/dev/null
+    -DCMAKE_CXX_FLAGS="-fsanitize=thread" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" \
+    -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=thread" -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=thread" \
+    -DBUILD_SHARED_LIBS=ON -DVIDET_OPENCV=ON -DVIDET_PYTHON=OFF -DVIDET_BUILD_BENCH=OFF >/dev/null
 fi
-cmake --build build-tsan -j "$jobs" --target videt_cli "${tsan_targets[@]}"
+cmake --build build-tsan -j "$jobs" --target videt_cli videt_opencv "${tsan_targets[@]}"
 stage "ThreadSanitizer suite"
-labels="^($(IFS='|'; echo "${tsan_targets[*]}"))\$"  # each test carries its program's name as label
+# each test carries its program's name as label; "install": the install consumer, on the shared layers
+labels="^($(IFS='|'; echo "${tsan_targets[*]}")|install)\$"
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
   ctest --test-dir build-tsan --output-on-failure -j "$jobs" -L "$labels"
 

@@ -16,8 +16,12 @@ macro(videt_layer_entry name)
   string(APPEND VIDET_LAYERS "  \"${name}\": {\"dirs\": [\"${dirs_json}\"], \"depends\": [\"${deps_json}\"]},\n")
 endmacro()
 function(videt_layer name)
-  cmake_parse_arguments(PARSE_ARGV 1 L "" "" "DIRS;DEPENDS;SOURCES;PUBLIC_LIBS;PRIVATE_LIBS")
-  add_library(videt_${name} ${L_SOURCES})
+  cmake_parse_arguments(PARSE_ARGV 1 L "STATIC" "" "DIRS;DEPENDS;SOURCES;PUBLIC_LIBS;PRIVATE_LIBS")
+  if(L_STATIC)
+    add_library(videt_${name} STATIC ${L_SOURCES})
+  else()
+    add_library(videt_${name} ${L_SOURCES})
+  endif()
   add_library(videt::${name} ALIAS videt_${name})
   set_target_properties(videt_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
   target_include_directories(videt_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
@@ -130,7 +134,8 @@ endif()
 # The live viewer (docs/viewer.md): its server and messages, and the page's files copied into
 # share/videt/viewer beside the `videt` program, where the server reads them (viewer_assets_dir).
 if(VIDET_HAVE_VIEWER)
-  videt_layer(viewer DIRS viewer DEPENDS pipeline haptics relief core
+  # (Static whatever BUILD_SHARED_LIBS says: it is the `videt` command's, not installed.)
+  videt_layer(viewer STATIC DIRS viewer DEPENDS pipeline haptics relief core
     SOURCES viewer/messages.cpp viewer/access.cpp viewer/page_slots.cpp viewer/server.cpp viewer/live_viewer.cpp
             viewer/replay.cpp
     PRIVATE_LIBS Boost::headers ZLIB::ZLIB nlohmann_json::nlohmann_json)
