@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "stop_signals.hpp"
 #include "videt/error.hpp"
+#include "videt/haptics/device_registry.hpp"
 #include "videt/haptics/emulator/device_emulator.hpp"
 #include "videt/pipeline/pipeline.hpp"
 
@@ -90,7 +91,9 @@ int emulate(const EmulatorOptions& o) {
         throw Error("--over-current-at: must be a number of seconds (< 0: never)");
     // The virtual user's path over the relief of the host's source, as `videt run` lays it.
     pipeline::PipelineOptions po;
-    po.device = haptics::resolve_device_config(o.device, "--device");
+    haptics::DeviceOpenOptions device_options;
+    device_options.allow_real = false;  // the device it emulates is simulated
+    po.device = haptics::open_device(o.device, device_options).config;
     po.path = o.path;
     po.stereo.max_disparity = o.max_disparity;
     const auto [width, height] = parse_image_size(o.synthetic_size, "--synthetic-size");
@@ -140,6 +143,15 @@ int emulate(const EmulatorOptions& o) {
     return stop.stopped() ? kInterruptedExit : 0;
 }
 
+// The built-in devices a serial line can carry (protocol 1 has no wire-direction sensor: 3 or
+// more wires), as words.
+std::string serial_builtin_devices() {
+    std::string text;
+    for (const std::string& name : haptics::builtin_device_names())
+        if (haptics::default_device_config(name).wire_count >= 3) text += (text.empty() ? "" : ", ") + name;
+    return text;
+}
+
 }  // namespace
 
 void add_device_emulator_command(CLI::App& app, Action& action) {
@@ -148,7 +160,7 @@ void add_device_emulator_command(CLI::App& app, Action& action) {
         "device-emulator", "Emulate a wire device on a pseudo-terminal for `videt run --device serial:PATH`");
     cmd->add_option("--link", o->link, "Make the device end of the line reachable at this path (a symbolic link)")
         ->required();
-    cmd->add_option("--device", o->device, "three-wire, four-wire or a JSON device file")->capture_default_str();
+    cmd->add_option("--device", o->device, serial_builtin_devices() + " or a JSON device file")->capture_default_str();
     cmd->add_option("--path", o->path, "The virtual user's path: row:F, raster, line:X0,Y0,X1,Y1 (mm) or a file")
         ->capture_default_str();
     cmd->add_option("--synthetic-size", o->synthetic_size,

@@ -14,6 +14,7 @@
 #include "stop_signals.hpp"
 #include "videt/error.hpp"
 #include "videt/haptics/contact/relief_surface.hpp"
+#include "videt/haptics/device_registry.hpp"
 #include "videt/haptics/session/explore_session.hpp"
 #include "videt/plot/trace_plot.hpp"
 #include "videt/relief/relief_input.hpp"
@@ -44,7 +45,8 @@ void check_positive(double v, const char* option) {
 // Every file the command reads and writes, checked before any work (image/output_set.hpp).
 void declare_files(const ExploreCliOptions& o, OutputSet& files) {
     files.input(o.input, "MODEL_OR_DISPARITY");
-    if (o.device != "one-wire" && o.device != "three-wire" && o.device != "four-wire") files.input(o.device, "--device");
+    if (const std::string file = haptics::device_file(o.device, /*allow_real=*/false); !file.empty())
+        files.input(file, "--device");
     if (o.path != "raster" && o.path.rfind("line:", 0) != 0) files.input(o.path, "--path");
     files.output(o.trace_path, "--trace");
     if (!o.plot_path.empty()) files.output(o.plot_path, "--plot");
@@ -117,7 +119,9 @@ int run_explore(ExploreCliOptions& o) {
         o.relief.crop = true;
         o.relief.crop_px = relief::parse_crop(o.crop);
     }
-    const haptics::WireDeviceConfig device = haptics::resolve_device_config(o.device, "--device");
+    haptics::DeviceOpenOptions device_options;
+    device_options.allow_real = false;  // a simulated device only
+    const haptics::WireDeviceConfig device = haptics::open_device(o.device, device_options).config;
 
     const std::shared_ptr<const relief::ReliefModel> model = relief::load_relief_input(o.input, o.relief);
     if (model->empty()) throw Error(o.input + ": no valid disparity left to model");
@@ -182,7 +186,8 @@ void add_explore_command(CLI::App& app, Action& action) {
     cmd->add_option("--disparity-scale,--gt-scale", o->relief.disparity_scale,
                     "PNG/PNM disparity: disparity = value / scale, 0 = invalid (teddy: 4; --gt-scale is an alias)");
     cmd->add_option("--crop-px", o->crop, "Explore only this region of the disparity map: X,Y,WIDTH,HEIGHT in px");
-    cmd->add_option("--device", o->device, "one-wire, three-wire, four-wire or a JSON device file")->capture_default_str();
+    cmd->add_option("--device", o->device, haptics::builtin_device_list(", ") + " or a JSON device file")
+        ->capture_default_str();
     cmd->add_option("--path", o->path, "raster, line:X0,Y0,X1,Y1 (mm) or a file of 'x y' points (mm)")
         ->capture_default_str();
     cmd->add_option("--raster-spacing-mm", o->raster_spacing_mm, "Distance between raster lines, mm")->capture_default_str();

@@ -19,8 +19,7 @@
 #include "stereo_options.hpp"
 #include "stop_signals.hpp"
 #include "videt/error.hpp"
-#include "videt/haptics/device/serial_wire_device.hpp"
-#include "videt/haptics/device/wire_device_config.hpp"
+#include "videt/haptics/device_registry.hpp"
 #include "videt/pipeline/pipeline.hpp"
 #include "videt/pipeline/rectified_source.hpp"
 #include "videt/pipeline/source.hpp"
@@ -57,20 +56,6 @@ struct RunOptions {
     ServeOptions serve;
 };
 
-void fill_device_link(const haptics::SerialWireDevice& d, pipeline::PipelineMetrics& m) {
-    const haptics::SerialLinkStatistics s = d.statistics();
-    m.device_link = true;
-    m.device_frames_received = s.frames_received;
-    m.device_crc_errors = s.crc_errors;
-    m.device_missed_states = s.missed_states;
-    m.device_stale_reads = s.stale_reads;
-    m.device_longest_gap_ms = s.longest_gap_ms;
-    m.device_session_restarts = s.session_restarts;
-    m.device_rejected_readings = s.rejected_readings;
-    m.device_round_trip_ms_p50 = s.round_trip_ms_p50;
-    m.device_round_trip_ms_p99 = s.round_trip_ms_p99;
-}
-
 void print_summary(const pipeline::PipelineMetrics& m) {
     std::printf(
         "videt run: %s, %s clock, %.1f s (%s)\n"
@@ -90,13 +75,13 @@ void print_summary(const pipeline::PipelineMetrics& m) {
         m.haptic_realtime_priority ? "yes" : "no", 100.0 * m.contact_share, m.max_force_n, m.max_commanded_force_n,
         m.max_force_rate_n_per_s, m.tension_min_n, m.tension_max_n, m.true_tension_min_n, m.true_tension_max_n,
         m.tension_limit_min_n, m.tension_limit_max_n, static_cast<long long>(m.safety_trips));
-    if (m.device_link)
+    if (const auto& d = m.device_link)
         std::printf("  device link: %lld frames, %lld CRC errors, %lld missed, %lld stale reads, round trip p50 %.2f ms "
                     "(p99 %.2f), longest gap %.1f ms, %lld session restarts\n",
-                    static_cast<long long>(m.device_frames_received), static_cast<long long>(m.device_crc_errors),
-                    static_cast<long long>(m.device_missed_states), static_cast<long long>(m.device_stale_reads),
-                    m.device_round_trip_ms_p50, m.device_round_trip_ms_p99, m.device_longest_gap_ms,
-                    static_cast<long long>(m.device_session_restarts));
+                    static_cast<long long>(d->frames_received), static_cast<long long>(d->crc_errors),
+                    static_cast<long long>(d->missed_states), static_cast<long long>(d->stale_reads),
+                    d->round_trip_ms_p50, d->round_trip_ms_p99, d->longest_gap_ms,
+                    static_cast<long long>(d->session_restarts));
     if (m.frames_scored > 0)
         std::printf("  ground truth: bad > 1 px %.2f%% (mean over %lld frames)\n", 100.0 * m.bad_1px_share_mean,
                     static_cast<long long>(m.frames_scored));
@@ -117,9 +102,7 @@ void declare_files(const RunOptions& o, OutputSet& files) {
     }
     if (!o.device_config.empty()) files.input(o.device_config, "--device-config");
     if (!o.calibration.empty()) files.input(o.calibration, "--calibration");
-    if (o.device != "one-wire" && o.device != "three-wire" && o.device != "four-wire" &&
-        haptics::serial_device_path(o.device).empty())
-        files.input(o.device, "--device");
+    if (const std::string file = haptics::device_file(o.device); !file.empty()) files.input(file, "--device");
     if (o.path != "raster" && o.path.rfind("row:", 0) != 0 && o.path.rfind("line:", 0) != 0) files.input(o.path, "--path");
     if (o.record_dir.empty()) return;
     files.output_folder(o.record_dir, "--record");
@@ -153,24 +136,22 @@ int run(const RunOptions& o) {
     // device a disable; the device's own last command, whatever the ending, is a disable too
     // (~SerialWireDevice). Made before the device opens, so that no signal finds it unguarded.
     const StopSignals stop;
-    // A device on a serial line: its driver, and its configuration from the handshake.
-    std::unique_ptr<haptics::SerialWireDevice> serial;
-    if (const std::string path = haptics::serial_device_path(o.device); !path.empty()) {
+    // The device (the registry's: haptics/device_registry.hpp), checked; a real one's driver, and
+    // its configuration from the handshake.
+    if (haptics::names_real_device(o.device)) {
         if (o.simulated) throw Error("--simulated: not with a real device (" + o.device + ")");
-        haptics::SerialDeviceOptions so_serial;
-        so_serial.path = path;
-        so_serial.config_file = o.device_config;
         if (!(o.device_timeout_ms >= 2.0 && o.device_timeout_ms <= 1000.0))
             throw Error("--device-timeout-ms: must be in [2, 1000] ms");
-        so_serial.lost_after_s = o.device_timeout_ms * 1e-3;
-        so_serial.realtime_priority = !o.no_realtime_priority;
-        serial = std::make_unique<haptics::SerialWireDevice>(so_serial);
-        po.device = serial->config();
-        po.hardware = serial.get();
-    } else {
-        if (!o.device_config.empty()) throw Error("--device-config: only with --device serial:PATH");
-        po.device = haptics::resolve_device_config(o.device, "--device");
+    } else if (!o.device_config.empty()) {
+        throw Error("--device-config: only with --device serial:PATH");
     }
+    haptics::DeviceOpenOptions device_options;
+    device_options.config_file = o.device_config;
+    device_options.lost_after_s = o.device_timeout_ms * 1e-3;
+    device_options.realtime_priority = !o.no_realtime_priority;
+    const haptics::OpenedDevice device = haptics::open_device(o.device, device_options);
+    po.device = device.config;
+    po.hardware = device.hardware.get();
     po.path = o.path;
     po.seed = o.seed;
     po.record_dir = o.record_dir;
@@ -188,7 +169,6 @@ int run(const RunOptions& o) {
     po.stop = stop.flag();
     pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
     viewer.fill(r.metrics);
-    if (serial) fill_device_link(*serial, r.metrics);
 
     const pipeline::PipelineMetrics& m = r.metrics;
     if (o.json)
@@ -210,7 +190,7 @@ int run(const RunOptions& o) {
         const std::string what =
             m.end_reason == "device_lost"
                 ? "lost (no usable state for " + std::to_string(static_cast<int>(o.device_timeout_ms)) + " ms)"
-            : m.end_reason == "device_fault" ? "device fault: " + (serial ? serial->fault() : std::string("?")) + ", disabled"
+            : m.end_reason == "device_fault" ? "device fault: " + (device.hardware ? device.hardware->fault() : std::string("?")) + ", disabled"
                                              : "emergency stop";
         std::fprintf(stderr, "videt: error: %s: %s after %.2f s%s\n", o.device.c_str(), what.c_str(), m.seconds,
                      o.record_dir.empty() ? "" : "; the recording is complete up to there");
@@ -237,8 +217,9 @@ void add_run_command(CLI::App& app, Action& action) {
     cmd->add_option("--calibration", o->calibration,
                     "CALIB.json (videt calibrate): the source's frames are undistorted and rectified before the VSA");
     cmd->add_option("--device", o->device,
-                    "one-wire, three-wire, four-wire or a JSON device file (simulated), or serial:PATH (a real device, "
-                    "docs/device-protocol.md)")
+                    haptics::builtin_device_list(", ") +
+                        " or a JSON device file (simulated), or serial:PATH[,baud=N] (a real device, "
+                        "docs/device-protocol.md)")
         ->capture_default_str();
     cmd->add_option("--device-config", o->device_config,
                     "With serial:PATH: the device's JSON file (for a device that sends only a calibration id)");

@@ -81,17 +81,7 @@ std::string PipelineMetrics::to_json(int indent) const {
         {"bad_1px_share_mean", bad_1px_share_mean},
     };
     if (!error.empty()) j["error"] = error;
-    if (device_link) {
-        j["device_frames_received"] = device_frames_received;
-        j["device_crc_errors"] = device_crc_errors;
-        j["device_missed_states"] = device_missed_states;
-        j["device_stale_reads"] = device_stale_reads;
-        j["device_longest_gap_ms"] = device_longest_gap_ms;
-        j["device_session_restarts"] = device_session_restarts;
-        j["device_rejected_readings"] = device_rejected_readings;
-        j["device_round_trip_ms_p50"] = device_round_trip_ms_p50;
-        j["device_round_trip_ms_p99"] = device_round_trip_ms_p99;
-    }
+    if (device_link) device_link->write_json(j);
     if (!viewer_url.empty()) {
         j["viewer_url"] = viewer_url;
         j["viewer_clients_max"] = viewer_clients_max;

@@ -7,6 +7,7 @@
 #include "pipeline/recorder.hpp"
 #include "pipeline/sides.hpp"
 #include "videt/error.hpp"
+#include "videt/haptics/device_registry.hpp"
 #include "videt/haptics/user/exploration_path.hpp"
 
 namespace videt::pipeline {
@@ -46,6 +47,7 @@ void check_options(const PipelineOptions& o, const StereoSource& source) {
         throw Error(source.description() + ": its views make a relief of " + std::to_string(grid) +
                     " grid points, more than the limit of " + std::to_string(relief::kMaxReliefGridPoints));
     haptics::validate(o.device, "PipelineOptions::device");
+    haptics::check_device(o.device, "PipelineOptions::device");
 }
 
 }  // namespace

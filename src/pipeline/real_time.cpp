@@ -275,6 +275,7 @@ PipelineResult run_real_time(StereoSource& source, const PipelineOptions& o, Pip
     m.trace_rows = monitor.trace_rows();
     m.trace_rows_dropped = s.ring_dropped.load();
     fill_metrics(m, haptic, video);
+    if (o.hardware) m.device_link = o.hardware->link_metrics();  // the device reports its link's part
     if (recorder) recorder->metrics(m);
     // The frame VSA took last is in the reader's slot of `frames`.
     return collect_result(std::move(m), haptic, video, s.frames.read_slot().frame, reliefs);

@@ -14,6 +14,7 @@
 #include "core/checked.hpp"
 #include "core/json_file.hpp"
 #include "videt/error.hpp"
+#include "videt/haptics/device_registry.hpp"
 #include "videt/image_io.hpp"
 #include "videt/relief/relief_input.hpp"
 
@@ -140,10 +141,11 @@ Recording Recording::load(const std::string& path, const std::string& model_path
     }
     r.trace = read_trace_csv(trace_path, r.wires, &r.steered_recorded);
     if (r.trace.empty()) throw Error(trace_path + ": no rows");
-    const char* builtin[] = {"", "one-wire", "", "three-wire", "four-wire"};
-    const std::string name = !device.empty() ? device : r.wires < 5 ? builtin[r.wires] : "";
+    const std::string name = !device.empty() ? device : haptics::builtin_device_with_wires(r.wires);
     if (name.empty()) throw Error(trace_path + ": " + std::to_string(r.wires) + " wires: name the device with --device");
-    r.device = haptics::resolve_device_config(name, "--device");
+    haptics::DeviceOpenOptions device_options;
+    device_options.allow_real = false;  // a recording is replayed on its device's description
+    r.device = haptics::open_device(name, device_options).config;
     if (r.device.wire_count != r.wires)
         throw Error("--device " + name + ": " + std::to_string(r.device.wire_count) + " wires, the trace has " +
                     std::to_string(r.wires));

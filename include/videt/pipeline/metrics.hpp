@@ -3,9 +3,11 @@
 // relief the haptic loop uses, the haptic loop's period, forces and tensions. Times in ms unless
 // a name says otherwise; forces N; tensions N.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "videt/haptics/device/device_link_metrics.hpp"
 #include "videt/realtime/histogram.hpp"
 
 namespace videt::pipeline {
@@ -95,16 +97,9 @@ struct PipelineMetrics {
     std::int64_t viewer_control_accepted = 0, viewer_control_rejected = 0;
     std::int64_t viewer_control_errors = 0, viewer_api_errors = 0;
     double viewer_encode_ms_mean = 0.0, viewer_encode_cpu_ms_mean = 0.0;
-    // A device on a serial line (`--device serial:PATH`; in the JSON only with one): valid frames
-    // received, CRC failures, frames the device sent that never arrived intact (missed: gaps in
-    // its sequence numbers), haptic ticks whose newest state was older than 2 periods (stale),
-    // readings refused, the command → state round trip.
-    bool device_link = false;
-    std::int64_t device_frames_received = 0, device_crc_errors = 0, device_missed_states = 0, device_rejected_readings = 0;
-    std::int64_t device_stale_reads = 0;
-    double device_longest_gap_ms = 0.0;  // the longest time between two states received
-    std::int64_t device_session_restarts = 0;  // new hellos after the device's watchdog tripped
-    double device_round_trip_ms_p50 = 0.0, device_round_trip_ms_p99 = 0.0;
+    // A real device's link (`--device serial:PATH`; in the JSON only with one), as the device
+    // reported it at the end of the run (WireDevice::link_metrics).
+    std::optional<haptics::DeviceLinkMetrics> device_link;
 
     std::string to_json(int indent = 2) const;
     // One line for a terminal, from the counters kept live during a run (seconds, stereo_fps,

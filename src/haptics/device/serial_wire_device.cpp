@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <sstream>
 
 #include "core/realtime_thread.hpp"
@@ -98,6 +99,23 @@ void block_stop_signals(sigset_t& previous) {
     pthread_sigmask(SIG_BLOCK, &blocked, &previous);
 }
 
+// The termios speed of `baud` bit/s (one of kBauds); B0 for any other.
+speed_t termios_speed(int baud) {
+    static constexpr speed_t kSpeeds[] = {B9600,   B19200,  B38400,   B57600,   B115200,  B230400,
+                                          B460800, B500000, B576000,  B921600,  B1000000, B1152000,
+                                          B1500000, B2000000, B2500000, B3000000, B3500000, B4000000};
+    static_assert(std::size(kSpeeds) == std::size(kBauds));
+    for (std::size_t i = 0; i < std::size(kBauds); ++i)
+        if (kBauds[i] == baud) return kSpeeds[i];
+    return B0;
+}
+
+std::string baud_list() {
+    std::string text;
+    for (const int b : kBauds) text += (text.empty() ? "" : ", ") + std::to_string(b);
+    return text;
+}
+
 // The device's configuration: the built-in device of its wire count (or the file), with the
 // handshake's calibration and limits.
 WireDeviceConfig config_from(const dc::Handshake& h, const SerialDeviceOptions& o) {
@@ -114,7 +132,7 @@ WireDeviceConfig config_from(const dc::Handshake& h, const SerialDeviceOptions& 
         throw Error(o.option + " serial:" + o.path + ": the device sends only its calibration id " +
                     std::to_string(h.calibration_id) + ": give its device file with --device-config FILE");
     } else {
-        c = default_device_config(h.wires == 3 ? "three-wire" : "four-wire");
+        c = default_device_config(builtin_device_with_wires(h.wires));
     }
     c.name = "serial:" + o.path;
     c.wire_count = h.wires;
@@ -160,13 +178,12 @@ void disable_open_serial_devices() noexcept {
     }
 }
 
-std::string serial_device_path(const std::string& device) {
-    return device.rfind("serial:", 0) == 0 ? device.substr(7) : "";
-}
-
 SerialWireDevice::SerialWireDevice(const SerialDeviceOptions& options) : options_(options) {
     for (auto& s : sent_s_) s.store(-1.0);
     const std::string name = options.option + " serial:" + options.path;
+    const speed_t speed = termios_speed(options.baud);
+    if (speed == B0)
+        throw Error(name + ": baud " + std::to_string(options.baud) + " is not a serial line speed (" + baud_list() + ")");
     fd_ = ::open(options.path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
     if (fd_ < 0) throw Error(name + ": cannot open: " + std::strerror(errno));
     if (!::isatty(fd_)) {
@@ -176,8 +193,8 @@ SerialWireDevice::SerialWireDevice(const SerialDeviceOptions& options) : options
     termios t{};
     ::tcgetattr(fd_, &t);
     ::cfmakeraw(&t);
-    ::cfsetispeed(&t, B921600);
-    ::cfsetospeed(&t, B921600);
+    ::cfsetispeed(&t, speed);
+    ::cfsetospeed(&t, speed);
     t.c_cc[VMIN] = 0;
     t.c_cc[VTIME] = 0;
     ::tcsetattr(fd_, TCSANOW, &t);
@@ -504,6 +521,21 @@ std::string SerialWireDevice::fault() const {
                           " does not define";
     }
     return text;
+}
+
+std::optional<DeviceLinkMetrics> SerialWireDevice::link_metrics() const {
+    const SerialLinkStatistics s = statistics();
+    DeviceLinkMetrics m;
+    m.frames_received = s.frames_received;
+    m.crc_errors = s.crc_errors;
+    m.missed_states = s.missed_states;
+    m.stale_reads = s.stale_reads;
+    m.longest_gap_ms = s.longest_gap_ms;
+    m.session_restarts = s.session_restarts;
+    m.rejected_readings = s.rejected_readings;
+    m.round_trip_ms_p50 = s.round_trip_ms_p50;
+    m.round_trip_ms_p99 = s.round_trip_ms_p99;
+    return m;
 }
 
 SerialLinkStatistics SerialWireDevice::statistics() const {

@@ -7,14 +7,13 @@
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include "core/json_file.hpp"
 #include "videt/error.hpp"
-#include "videt/haptics/control/force_safety.hpp"
-#include "videt/haptics/control/tension_loop_check.hpp"
 
 namespace videt::haptics {
 namespace {
@@ -73,6 +72,13 @@ WireDeviceConfig four_wire() {
     for (int i = 0; i < 4; ++i) c.anchors_mm[i] = kReliefCentre + a * Vec3{s[i][0], s[i][1], s[i][2]};
     return c;
 }
+
+// The built-in devices, by name: the one list of them (builtin_device_names).
+struct BuiltinDevice {
+    const char* name;
+    WireDeviceConfig (*make)();
+};
+constexpr BuiltinDevice kBuiltinDevices[] = {{"one-wire", one_wire}, {"three-wire", three_wire}, {"four-wire", four_wire}};
 
 // --- JSON reading with one-line errors naming the file and the key ------------------------------
 
@@ -148,12 +154,40 @@ int WireDeviceConfig::physics_substeps() const {
     return static_cast<int>(std::lround(physics_rate_hz / control_rate_hz));
 }
 
+const std::vector<std::string>& builtin_device_names() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> list;
+        for (const BuiltinDevice& d : kBuiltinDevices) list.emplace_back(d.name);
+        return list;
+    }();
+    return names;
+}
+
+bool is_builtin_device(std::string_view name) {
+    for (const BuiltinDevice& d : kBuiltinDevices)
+        if (name == d.name) return true;
+    return false;
+}
+
+std::string builtin_device_list(const std::string& last_joint) {
+    const std::vector<std::string>& names = builtin_device_names();
+    std::string text;
+    for (std::size_t i = 0; i < names.size(); ++i)
+        text += (i == 0 ? "" : i + 1 == names.size() ? last_joint : ", ") + names[i];
+    return text;
+}
+
+std::string builtin_device_with_wires(int wires) {
+    for (const BuiltinDevice& d : kBuiltinDevices)
+        if (d.make().wire_count == wires) return d.name;
+    return "";
+}
+
 WireDeviceConfig default_device_config(std::string_view kind, const std::string& option) {
-    if (kind == "one-wire") return one_wire();
-    if (kind == "three-wire") return three_wire();
-    if (kind == "four-wire") return four_wire();
-    throw ParameterError(option, "unknown device '" + std::string(kind) +
-                "' (one-wire, three-wire, four-wire or a JSON device file)");
+    for (const BuiltinDevice& d : kBuiltinDevices)
+        if (kind == d.name) return d.make();
+    throw ParameterError(option, "unknown device '" + std::string(kind) + "' (" + builtin_device_list(", ") +
+                                     " or a JSON device file)");
 }
 
 namespace {
@@ -306,8 +340,6 @@ void validate(const WireDeviceConfig& c, const std::string& source) {
         if (!(ev.maxCoeff() > 0.0) || std::sqrt(std::max(ev.minCoeff(), 0.0) / ev.maxCoeff()) < 0.1)
             fail("anchors nearly coplanar: " + std::to_string(n) + " wires need anchors spanning 3D space");
     }
-    // In range, and together a stable tension loop (tension_loop_check.hpp; the controller's force-rate bound):
-    check_tension_loop(c, SafetyParams{}.max_force_rate_n_per_s, source);
 }
 
 WireDeviceConfig load_device_config(const std::string& path) {
@@ -400,17 +432,6 @@ WireDeviceConfig load_device_config(const std::string& path) {
     }
     validate(c, path);
     return c;
-}
-
-WireDeviceConfig resolve_device_config(const std::string& kind_or_path, const std::string& option) {
-    if (kind_or_path == "one-wire" || kind_or_path == "three-wire" || kind_or_path == "four-wire") {
-        WireDeviceConfig c = default_device_config(kind_or_path, option);
-        validate(c, option + " " + kind_or_path);
-        return c;
-    }
-    if (!detail::readable(kind_or_path))  // not opened here: a FIFO would wait for a writer
-        throw ParameterError(option, "'" + kind_or_path + "' is neither one-wire, three-wire, four-wire nor a readable device file");
-    return load_device_config(kind_or_path);
 }
 
 std::string to_json(const WireDeviceConfig& c) {

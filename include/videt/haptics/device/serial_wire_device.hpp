@@ -43,8 +43,16 @@
 
 namespace videt::haptics {
 
+// The line speeds a serial device may be opened at, bit/s (the termios speeds from 9600 up), and
+// the default: USB CDC-ACM ignores the speed, a UART runs at it.
+inline constexpr int kBauds[] = {9600,    19200,   38400,   57600,   115200,  230400,  460800,
+                                 500000,  576000,  921600,  1000000, 1152000, 1500000, 2000000,
+                                 2500000, 3000000, 3500000, 4000000};
+inline constexpr int kDefaultBaud = 921600;
+
 struct SerialDeviceOptions {
     std::string path;                 // the serial line (a tty: /dev/ttyACM0, a pseudo-terminal's link)
+    int baud = kDefaultBaud;          // the line's speed, bit/s: one of kBauds
     std::string config_file;          // a device JSON file: the device only sends a calibration id, or to
                                       // override the built-in device's other parameters (workspace, …)
     double handshake_timeout_s = 1.0;
@@ -122,6 +130,7 @@ public:
     bool faulted() const override { return fault_flags_.load(std::memory_order_relaxed) != 0; }
     std::string fault() const override;
     SerialLinkStatistics statistics() const;
+    std::optional<DeviceLinkMetrics> link_metrics() const override;
 
 private:
     struct Sample {
@@ -172,8 +181,5 @@ private:
     SerialFailSafeSlot* failsafe_ = nullptr;  // this device's disable frame for disable_open_serial_devices
     std::thread io_;
 };
-
-// "serial:PATH" → PATH; empty for anything else.
-std::string serial_device_path(const std::string& device);
 
 }  // namespace videt::haptics

@@ -4,10 +4,12 @@
 // the motor encoders (mm), tensions from the tension sensors (N), the wire direction where a
 // direction sensor is fitted — and write motor torques (N·m). Nothing in it knows about
 // contact, surfaces or the simulation; the simulated device is one implementation.
+#include <optional>
 #include <span>
 #include <string>
 
 #include "videt/haptics/common.hpp"
+#include "videt/haptics/device/device_link_metrics.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
 
 namespace videt::haptics {
@@ -45,6 +47,9 @@ public:
     virtual bool emergency_stopped() const { return false; }
     virtual bool faulted() const { return false; }
     virtual std::string fault() const { return ""; }
+    // What the device's link counted so far (any thread; the pipeline asks once, at the end of a
+    // run, for its metrics). A device without a link — the simulated one — has none.
+    virtual std::optional<DeviceLinkMetrics> link_metrics() const { return std::nullopt; }
 };
 
 }  // namespace videt::haptics

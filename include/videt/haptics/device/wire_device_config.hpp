@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "videt/haptics/common.hpp"
 
@@ -88,25 +89,34 @@ struct WireDeviceConfig {
     int physics_substeps() const;  // physics steps per control tick
 };
 
-// The built-in devices: "one-wire", "three-wire", "four-wire" (SPIDAR layout). Throws
-// videt::Error naming `option` for any other name.
+// The built-in devices' names, in order: "one-wire", "three-wire", "four-wire" (SPIDAR layout) —
+// the one list of them; whatever names or offers them asks here (or the device registry,
+// haptics/device_registry.hpp).
+const std::vector<std::string>& builtin_device_names();
+bool is_builtin_device(std::string_view name);
+// The names as words: "one-wire, three-wire" + last_joint + "four-wire".
+std::string builtin_device_list(const std::string& last_joint);
+// The first built-in device with that many wires ("one-wire" for 1); empty when none has.
+std::string builtin_device_with_wires(int wires);
+
+// The built-in device of that name. Throws videt::Error naming `option` for any other name.
 WireDeviceConfig default_device_config(std::string_view kind, const std::string& option = "device");
 
 // A JSON device file. "base" (optional) names the built-in device to start from (default
 // "three-wire"); every other key overrides it (unknown keys are refused). Throws videt::Error
 // with one line naming the file and the key on any problem (a wrong type, a number that does not
 // fit a double such as 1e999), including the checks of validate. The file must be a regular file
-// of at most kMaxDeviceFileBytes.
+// of at most kMaxDeviceFileBytes. Its tension loop is not run here: open_device
+// (haptics/device_registry.hpp) runs the checks that need the controller.
 inline constexpr std::int64_t kMaxDeviceFileBytes = std::int64_t{1} << 20;  // 1 MiB
 WireDeviceConfig load_device_config(const std::string& path);
-
-// The built-in device of that name, or else the JSON file at that path.
-WireDeviceConfig resolve_device_config(const std::string& kind_or_path, const std::string& option = "device");
 
 // Refuses (videt::Error naming `source`) a device that cannot work: wire count not 1 or ≥ 3,
 // non-finite or out-of-range values, a torque limit that cannot hold tension_max, anchors inside
 // the workspace, three anchors nearly collinear or a workspace that crosses their plane (the two
-// mirror position solutions would be ambiguous), four or more anchors nearly coplanar.
+// mirror position solutions would be ambiguous), four or more anchors nearly coplanar. Range and
+// geometry checks only: whether the parameters together make a stable tension loop is
+// check_device's (haptics/device_registry.hpp), which open_device runs.
 void validate(const WireDeviceConfig& config, const std::string& source);
 
 // The shortest and the longest wire the workspace allows, mm: the least distance from an anchor
