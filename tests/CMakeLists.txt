@@ -164,6 +164,7 @@ videt_test(test_plane_stability)
 videt_test(test_exploration)
 videt_test(test_tension_monitor)
 videt_test(test_tension_loop_check)
+videt_test(test_device_registry)  # open_device: built-ins, files, serial lines, a kind registered here; checks at open
 videt_test(test_virtual_user)
 videt_test(test_explore_cli)
 add_dependencies(test_explore_cli videt_cli)

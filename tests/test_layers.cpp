@@ -160,6 +160,37 @@ TEST(Layers, AnInversionPlantedInACopyIsFound) {
     EXPECT_EQ(found[2], "src/stereo/sad.cpp (stereo) includes pipeline/sides.hpp (pipeline), a layer it does not link");
 }
 
+// Inside the haptics layer, the devices know nothing of their control: no file of haptics/device/
+// includes haptics/control/ (the tension-loop check, which needs the controller, runs when the
+// device registry opens a device: haptics/device_registry.hpp).
+std::vector<std::string> device_includes_of_control(const fs::path& root) {
+    std::vector<std::string> found;
+    static const std::regex control_include(R"(^\s*#\s*include\s*["<](videt/)?haptics/control/)");
+    for (const char* top : {"include/videt/haptics/device", "src/haptics/device"}) {
+        if (!fs::exists(root / top)) continue;
+        for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
+            std::ifstream in(entry.path());
+            for (std::string line; std::getline(in, line);)
+                if (std::regex_search(line, control_include))
+                    found.push_back(fs::relative(entry.path(), root).generic_string() + ": " + line);
+        }
+    }
+    std::sort(found.begin(), found.end());
+    return found;
+}
+
+TEST(Layers, TheDevicesIncludeNoControl) {
+    const auto found = device_includes_of_control(VIDET_SOURCE_DIR);
+    EXPECT_TRUE(found.empty()) << joined(found);
+    ScratchDir dir;  // and a planted one is found
+    fs::create_directories(dir.path() / "src/haptics/device");
+    std::ofstream(dir.path() / "src/haptics/device/wire_device_config.cpp")
+        << "#include \"videt/haptics/device/wire_device_config.hpp\"\n#include \"videt/haptics/control/tension_loop_check.hpp\"\n";
+    const auto planted = device_includes_of_control(dir.path());
+    ASSERT_EQ(planted.size(), 1u) << joined(planted);
+    EXPECT_EQ(planted[0], "src/haptics/device/wire_device_config.cpp: #include \"videt/haptics/control/tension_loop_check.hpp\"");
+}
+
 TEST(Layers, AMissingTableIsAnError) {
     ScratchDir dir;
     EXPECT_THROW(load_layers(dir / "layers.json"), std::runtime_error);

@@ -2,7 +2,8 @@
 // holds it at the shortest and the longest wire (the three-wire device rings by 5 N when held
 // rigidly at its shortest wire: measured, within the bar); combinations of in-range parameters
 // whose loop rings grossly (a drum-cable mode too fast for the 1 kHz loop) are refused when the
-// device is loaded, with one message naming the file and the parameters.
+// device is opened (open_device; reading its file is range checks only), with one message naming
+// the file and the parameters.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "videt/haptics/control/force_safety.hpp"
 #include "videt/haptics/control/tension_loop_check.hpp"
 #include "videt/haptics/control/tension_monitor.hpp"
+#include "videt/haptics/device_registry.hpp"
 
 namespace videt::haptics {
 namespace {
@@ -62,18 +64,19 @@ TEST(TensionLoopCheck, ARingingLoopIsRefusedNamingTheDeviceAndItsParameters) {
     }
 }
 
-TEST(TensionLoopCheck, LoadingADeviceFileRunsIt) {
+TEST(TensionLoopCheck, OpeningADeviceFileRunsIt) {
     const ScratchDir dir;
     const std::string path = dir.file("stiff.json");
     std::ofstream(path) << R"({"base": "three-wire", "motor": {"rotor_inertia_kg_m2": 1e-7}, "cable": {"axial_stiffness_n": 1e4}})";
+    EXPECT_NO_THROW(load_device_config(path)) << "reading a file is range checks only";
     try {
-        load_device_config(path);
+        open_device(path);
         FAIL() << "accepted";
     } catch (const Error& e) {
         EXPECT_EQ(std::string(e.what()).rfind(path + ": the tension loop is unstable", 0), 0u) << e.what();
     }
     std::ofstream(path) << R"({"base": "three-wire", "motor": {"rotor_inertia_kg_m2": 3e-6}, "cable": {"axial_stiffness_n": 3000}})";
-    EXPECT_NO_THROW(load_device_config(path));
+    EXPECT_NO_THROW(open_device(path));
 }
 
 }  // namespace
