@@ -125,6 +125,22 @@ TEST(DeviceRegistry, ARingingDeviceParsesAndIsRefusedWhenOpened) {
 
 // --- a device registered from outside the library: one file, one registration ----------------
 
+// Link metrics with every field set apart: frames as given, then 2, 3, 4, 5.5 ms, 6, 7, 0.25 and
+// 0.75 ms in the order of DeviceLinkMetrics.
+DeviceLinkMetrics numbered_link_metrics(std::int64_t frames) {
+    DeviceLinkMetrics m;
+    m.frames_received = frames;
+    m.crc_errors = 2;
+    m.missed_states = 3;
+    m.stale_reads = 4;
+    m.longest_gap_ms = 5.5;
+    m.session_restarts = 6;
+    m.rejected_readings = 7;
+    m.round_trip_ms_p50 = 0.25;
+    m.round_trip_ms_p99 = 0.75;
+    return m;
+}
+
 // A scripted device: a real kind whose "hardware" holds the thimble at the device's home (the
 // wire lengths to it, every tension at its minimum) and counts what the host wrote; its link
 // reports fixed numbers.
@@ -140,19 +156,7 @@ public:
         }
     }
     void write_torques(std::span<const double>) override { ++writes_; }
-    std::optional<DeviceLinkMetrics> link_metrics() const override {
-        DeviceLinkMetrics m;
-        m.frames_received = reads_.load();
-        m.crc_errors = 2;
-        m.missed_states = 3;
-        m.stale_reads = 4;
-        m.longest_gap_ms = 5.5;
-        m.session_restarts = 6;
-        m.rejected_readings = 7;
-        m.round_trip_ms_p50 = 0.25;
-        m.round_trip_ms_p99 = 0.75;
-        return m;
-    }
+    std::optional<DeviceLinkMetrics> link_metrics() const override { return numbered_link_metrics(reads_.load()); }
     std::int64_t writes() const { return writes_.load(); }
 
 private:
@@ -287,16 +291,7 @@ TEST(DeviceRegistry, SerialSpecsWithAndWithoutABaudRate) {
 // --- the device's link metrics --------------------------------------------------------------
 
 TEST(DeviceLinkMetrics, WritesTodaysKeys) {
-    DeviceLinkMetrics m;
-    m.frames_received = 1;
-    m.crc_errors = 2;
-    m.missed_states = 3;
-    m.stale_reads = 4;
-    m.longest_gap_ms = 5.5;
-    m.session_restarts = 6;
-    m.rejected_readings = 7;
-    m.round_trip_ms_p50 = 0.25;
-    m.round_trip_ms_p99 = 0.75;
+    const DeviceLinkMetrics m = numbered_link_metrics(1);
     nlohmann::json j = {{"seconds", 1.0}};
     m.write_json(j);
     const nlohmann::json expected = {
