@@ -190,8 +190,9 @@ int run(const RunOptions& o) {
         const std::string what =
             m.end_reason == "device_lost"
                 ? "lost (no usable state for " + std::to_string(static_cast<int>(o.device_timeout_ms)) + " ms)"
-            : m.end_reason == "device_fault" ? "device fault: " + (device.hardware ? device.hardware->fault() : std::string("?")) + ", disabled"
-                                             : "emergency stop";
+            : m.end_reason == "device_fault"
+                ? "device fault: " + (device.hardware ? device.hardware->fault() : std::string("?")) + ", disabled"
+                : "emergency stop";
         std::fprintf(stderr, "videt: error: %s: %s after %.2f s%s\n", o.device.c_str(), what.c_str(), m.seconds,
                      o.record_dir.empty() ? "" : "; the recording is complete up to there");
         return 1;
