@@ -39,11 +39,11 @@ const opencv::OpenCvAdapter& load(const std::string& path) {
     return *adapter;
 }
 
-std::unique_ptr<pipeline::StereoSource> open_on_demand(const std::string& kind, const std::string& argument,
+std::unique_ptr<pipeline::StereoSource> open_on_demand(const pipeline::SourceSpec& spec,
                                                        const pipeline::SourceOptions& options) {
     // The core asks its openers only for the kinds it cannot open itself (sbs and interlaced
     // that are not still images, and cameras), so the module loads for those alone.
-    return opencv_adapter().open_video_source(kind, argument, options);
+    return opencv_adapter().open_video_source(spec, options);
 }
 
 // The file to load (opencv_adapter.hpp).

@@ -106,15 +106,8 @@ void print_summary(const pipeline::PipelineMetrics& m) {
 // frames and metrics.json renamed into place): checked before any work (image/output_set.hpp).
 void declare_files(const RunOptions& o, OutputSet& files) {
     namespace fs = std::filesystem;
-    const auto colon = o.source.find(':');
-    const std::string kind = o.source.substr(0, colon), argument = colon == std::string::npos ? "" : o.source.substr(colon + 1);
-    if (kind == "pairs") {  // printf patterns (not checked) or folders
-        const auto comma = argument.find(',');
-        files.input(argument.substr(0, comma), "--source");
-        if (comma != std::string::npos) files.input(argument.substr(comma + 1), "--source");
-    } else if (kind == "sbs" || kind == "interlaced") {
-        files.input(argument, "--source");
-    }
+    for (const std::string& file : pipeline::parse_source_spec(o.source).files)  // printf patterns: not checked
+        files.input(file, "--source");
     if (!o.device_config.empty()) files.input(o.device_config, "--device-config");
     if (!o.calibration.empty()) files.input(o.calibration, "--calibration");
     if (o.device != "one-wire" && o.device != "three-wire" && o.device != "four-wire" &&

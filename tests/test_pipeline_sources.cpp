@@ -4,7 +4,9 @@
 
 #include <atomic>
 #include <filesystem>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "videt/error.hpp"
 #include "videt/image_io.hpp"
@@ -115,6 +117,50 @@ TEST(Sources, BadSpecificationsSayWhatIsExpected) {
     // This test program links only the core library: no video or camera without the adapter.
     EXPECT_NE(error_of("camera:0").find("OpenCV"), std::string::npos);
     EXPECT_NE(error_of("sbs:movie.avi").find("OpenCV"), std::string::npos);
+}
+
+TEST(Sources, ASpecificationIsTakenApartIntoItsKindFilesAndCameras) {
+    const SourceSpec pairs = parse_source_spec("pairs:l/%04d.png,r/a,b.png");
+    EXPECT_EQ(pairs.text, "pairs:l/%04d.png,r/a,b.png");
+    EXPECT_EQ(pairs.kind, "pairs");
+    EXPECT_EQ(pairs.argument, "l/%04d.png,r/a,b.png");
+    EXPECT_EQ(pairs.files, (std::vector<std::string>{"l/%04d.png", "r/a,b.png"}));  // split at the first comma
+    EXPECT_TRUE(pairs.cameras.empty());
+    for (const std::string kind : {"sbs", "interlaced"}) {
+        const SourceSpec still = parse_source_spec(kind + ":a:b.avi");  // split at the first colon
+        EXPECT_EQ(still.kind, kind);
+        EXPECT_EQ(still.files, (std::vector<std::string>{"a:b.avi"}));
+    }
+    const SourceSpec synthetic = parse_source_spec("synthetic:person");
+    EXPECT_EQ(synthetic.kind, "synthetic");
+    EXPECT_EQ(synthetic.argument, "person");
+    EXPECT_TRUE(synthetic.files.empty());
+    EXPECT_EQ(parse_source_spec("camera:2").cameras, (std::vector<int>{2}));
+    EXPECT_EQ(parse_source_spec("camera:0,13").cameras, (std::vector<int>{0, 13}));
+    EXPECT_TRUE(parse_source_spec("camera:0,13").files.empty());
+}
+
+TEST(Sources, ASpecificationOfTheWrongShapeIsRefusedInOneLineNamingTheSource) {
+    auto refusal = [](const std::string& text) -> std::string {
+        try {
+            parse_source_spec(text);
+        } catch (const ParameterError& e) {
+            EXPECT_EQ(e.parameter(), "source") << text;
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+            EXPECT_EQ(std::string(e.what()).rfind("source: " + text + ": ", 0), 0u) << e.what();
+            return e.problem();
+        }
+        ADD_FAILURE() << text << ": accepted";
+        return "";
+    };
+    EXPECT_NE(refusal("nonsense").find("expected synthetic:person"), std::string::npos);
+    EXPECT_NE(refusal("pairs:").find("expected synthetic:person"), std::string::npos);
+    EXPECT_NE(refusal("tv:1").find("unknown kind 'tv'"), std::string::npos);
+    EXPECT_NE(refusal("synthetic:cat").find("'person'"), std::string::npos);
+    for (const char* pairs : {"pairs:onlyone", "pairs:,right", "pairs:left,"})
+        EXPECT_NE(refusal(pairs).find("pairs:LEFT,RIGHT"), std::string::npos) << pairs;
+    for (const char* camera : {"camera:x", "camera:-1", "camera:1,", "camera:1,2,3", "camera:2.5"})
+        EXPECT_NE(refusal(camera).find("camera numbers >= 0"), std::string::npos) << camera;
 }
 
 TEST(StillImages, SideBySideAndInterlacedSplitIntoTheTwoViews) {

@@ -39,16 +39,6 @@ void to_gray(const cv::Mat& in, cv::Mat& gray_scratch, ImageU8& out) {
     for (int y = 0; y < g->rows; ++y) std::copy_n(g->ptr<std::uint8_t>(y), g->cols, out.row(y));
 }
 
-int parse_camera_index(const std::string& text, const std::string& spec) {
-    try {
-        std::size_t used = 0;
-        const int n = std::stoi(text, &used);
-        if (used == text.size() && n >= 0) return n;
-    } catch (const std::exception&) {
-    }
-    throw ParameterError("source", spec + ": expected camera:N or camera:N,M with camera numbers >= 0");
-}
-
 class CaptureSource final : public StereoSource {
 public:
     CaptureSource(std::string name, Layout layout, bool live, double rate, bool loop)
@@ -153,33 +143,31 @@ void quiet_opencv() {
 
 }  // namespace
 
-std::unique_ptr<StereoSource> open_video_source(const std::string& kind, const std::string& argument,
-                                               const SourceOptions& o) {
+std::unique_ptr<StereoSource> open_video_source(const pipeline::SourceSpec& spec, const SourceOptions& o) {
     quiet_opencv();
-    const std::string spec = kind + ":" + argument;
-    if (kind == "sbs" || kind == "interlaced") {
+    if (spec.kind == "sbs" || spec.kind == "interlaced") {
         auto source = std::make_unique<CaptureSource>(
-            spec, kind == "sbs" ? Layout::side_by_side : Layout::line_interlaced, false, o.frame_rate_hz, o.loop);
+            spec.text, spec.kind == "sbs" ? Layout::side_by_side : Layout::line_interlaced, false, o.frame_rate_hz, o.loop);
         // FFmpeg by name: OpenCV's default (CAP_ANY) also probes gphoto2 cameras through libusb
         // for a file name, which takes time and leaks at exit.
-        if (!source->first().open(argument, cv::CAP_FFMPEG))
-            throw Error(argument + ": cannot open the video (missing, or not a video OpenCV reads)");
+        const std::string& file = spec.files[0];
+        if (!source->first().open(file, cv::CAP_FFMPEG))
+            throw Error(file + ": cannot open the video (missing, or not a video OpenCV reads)");
         source->use_device_rate();
         source->start();
         return source;
     }
-    if (kind == "camera") {
-        const auto comma = argument.find(',');
-        const int a = parse_camera_index(argument.substr(0, comma), spec);
-        const bool pair = comma != std::string::npos;
-        const int b = pair ? parse_camera_index(argument.substr(comma + 1), spec) : -1;
-        auto source = std::make_unique<CaptureSource>(spec, pair ? Layout::pair : Layout::side_by_side, true,
+    if (spec.kind == "camera") {
+        const bool pair = spec.cameras.size() == 2;
+        auto source = std::make_unique<CaptureSource>(spec.text, pair ? Layout::pair : Layout::side_by_side, true,
                                                       o.frame_rate_hz, false);
         // Video4Linux by name, not CAP_ANY's probe through gphoto2 and libusb (see above).
-        if (!source->first().open(a, cv::CAP_V4L2))
-            throw ParameterError("source", spec + ": camera " + std::to_string(a) + " is not there (cannot open it)");
-        if (pair && !source->second().open(b, cv::CAP_V4L2))
-            throw ParameterError("source", spec + ": camera " + std::to_string(b) + " is not there (cannot open it)");
+        for (std::size_t k = 0; k < spec.cameras.size(); ++k) {
+            cv::VideoCapture& capture = k == 0 ? source->first() : source->second();
+            if (!capture.open(spec.cameras[k], cv::CAP_V4L2))
+                throw ParameterError("source", spec.text + ": camera " + std::to_string(spec.cameras[k]) +
+                                                   " is not there (cannot open it)");
+        }
         source->use_device_rate();
         source->start();
         return source;

@@ -1,9 +1,11 @@
-// open_source: parses a source specification and opens the source it names; frame splitting.
+// parse_source_spec, the grammar of source specifications; open_source, which opens the source one
+// names; frame splitting.
 #include "videt/pipeline/source.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cstring>
+#include <exception>
 #include <mutex>
 #include <vector>
 
@@ -24,6 +26,17 @@ std::mutex& openers_mutex() {
 }
 
 const char* kKinds = "synthetic:person, pairs:LEFT,RIGHT, sbs:FILE, interlaced:FILE or camera:N[,M]";
+
+// One camera number of camera:N[,M]: an integer >= 0, all of `text`.
+int camera_number(const std::string& text, const std::string& spec) {
+    try {
+        std::size_t used = 0;
+        const int n = std::stoi(text, &used);
+        if (used == text.size() && n >= 0) return n;
+    } catch (const std::exception&) {
+    }
+    throw ParameterError("source", spec + ": expected camera:N or camera:N,M with camera numbers >= 0");
+}
 
 }  // namespace
 
@@ -67,36 +80,50 @@ void split_line_interlaced(const ImageU8& frame, ImageU8& left, ImageU8& right, 
     }
 }
 
+SourceSpec parse_source_spec(const std::string& text) {
+    const auto colon = text.find(':');
+    if (colon == std::string::npos || colon + 1 >= text.size())
+        throw ParameterError("source", text + ": expected " + kKinds);
+    SourceSpec spec{text, text.substr(0, colon), text.substr(colon + 1), {}, {}};
+    const std::string& argument = spec.argument;
+    const auto comma = argument.find(',');
+    if (spec.kind == "synthetic") {
+        if (argument != "person") throw ParameterError("source", text + ": the built-in synthetic scene is 'person'");
+    } else if (spec.kind == "pairs") {
+        if (comma == std::string::npos || comma == 0 || comma + 1 >= argument.size())
+            throw ParameterError("source", text + ": expected pairs:LEFT,RIGHT (printf patterns or folders)");
+        spec.files = {argument.substr(0, comma), argument.substr(comma + 1)};
+    } else if (spec.kind == "sbs" || spec.kind == "interlaced") {
+        spec.files = {argument};
+    } else if (spec.kind == "camera") {
+        spec.cameras.push_back(camera_number(argument.substr(0, comma), text));
+        if (comma != std::string::npos) spec.cameras.push_back(camera_number(argument.substr(comma + 1), text));
+    } else {
+        throw ParameterError("source", text + ": unknown kind '" + spec.kind + "' (expected " + kKinds + ")");
+    }
+    return spec;
+}
+
 std::unique_ptr<StereoSource> open_source(const std::string& spec, const SourceOptions& options) {
-    const auto colon = spec.find(':');
-    if (colon == std::string::npos || colon + 1 >= spec.size())
-        throw ParameterError("source", spec + ": expected " + kKinds);
-    const std::string kind = spec.substr(0, colon), argument = spec.substr(colon + 1);
+    return open_source(parse_source_spec(spec), options);
+}
+
+std::unique_ptr<StereoSource> open_source(const SourceSpec& spec, const SourceOptions& options) {
     if (!(options.frame_rate_hz > 0.0) || options.frame_rate_hz > 1000.0) throw ParameterError("SourceOptions::frame_rate_hz", "must be in (0, 1000] Hz");
-    if (kind == "synthetic") {
-        if (argument != "person") throw ParameterError("source", spec + ": the built-in synthetic scene is 'person'");
+    if (spec.kind == "synthetic")
         return std::make_unique<SyntheticSource>(
             person_scene(options.width, options.height, options.max_disparity, options.seed), options.frame_rate_hz,
-            argument);
-    }
-    if (kind == "pairs") {
-        const auto comma = argument.find(',');
-        if (comma == std::string::npos || comma == 0 || comma + 1 >= argument.size())
-            throw ParameterError("source", spec + ": expected pairs:LEFT,RIGHT (printf patterns or folders)");
-        return open_image_pairs(argument.substr(0, comma), argument.substr(comma + 1), options);
-    }
-    if (kind == "sbs" || kind == "interlaced") {
-        const StillLayout layout = kind == "sbs" ? StillLayout::side_by_side : StillLayout::line_interlaced;
-        if (is_image_file_name(argument)) return open_still_stereo_image(argument, layout, options);
-    } else if (kind != "camera") {
-        throw ParameterError("source", spec + ": unknown kind '" + kind + "' (expected " + kKinds + ")");
-    }
+            spec.argument);
+    if (spec.kind == "pairs") return open_image_pairs(spec.files[0], spec.files[1], options);
+    if ((spec.kind == "sbs" || spec.kind == "interlaced") && is_image_file_name(spec.files[0]))
+        return open_still_stereo_image(
+            spec.files[0], spec.kind == "sbs" ? StillLayout::side_by_side : StillLayout::line_interlaced, options);
     {
         std::lock_guard lock(openers_mutex());
         for (SourceOpener opener : openers())
-            if (auto source = opener(kind, argument, options)) return source;
+            if (auto source = opener(spec, options)) return source;
     }
-    throw ParameterError("source", spec + ": " + (kind == "camera" ? "cameras" : "video files") +
+    throw ParameterError("source", spec.text + ": " + (spec.kind == "camera" ? "cameras" : "video files") +
                                        " need the OpenCV adapter, and this videt was built without OpenCV");
 }
 

@@ -15,9 +15,9 @@ void register_opencv_sources();
 
 // The opener register_opencv_sources() registers (a pipeline::SourceOpener): a started source
 // for kind sbs, interlaced or camera, null for any other kind. Throws videt::Error naming the
-// file when the video cannot be opened, videt::ParameterError naming `source` for a camera
-// index that is not a number or a camera that is not there.
-std::unique_ptr<pipeline::StereoSource> open_video_source(const std::string& kind, const std::string& argument,
+// file when the video cannot be opened, videt::ParameterError naming `source` for a camera that
+// is not there.
+std::unique_ptr<pipeline::StereoSource> open_video_source(const pipeline::SourceSpec& spec,
                                                           const pipeline::SourceOptions& options);
 
 }  // namespace videt::opencv

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "videt/image.hpp"
 
@@ -62,16 +63,37 @@ struct SourceOptions {
     int width = 640, height = 480, max_disparity = 63;
 };
 
+// A source specification taken apart: "KIND:ARGUMENT" in one of the forms above. The one
+// reader of the grammar: open_source, its openers and the `videt` command (the files it checks
+// before a run) all take it from here.
+struct SourceSpec {
+    std::string text;      // the specification as given, for messages
+    std::string kind;      // synthetic, pairs, sbs, interlaced or camera
+    std::string argument;  // everything after the first ':'
+    // The files the source reads, as named: pairs: LEFT and RIGHT (printf patterns or folders);
+    // sbs and interlaced: FILE (a still image, or a video for the OpenCV adapter); else none.
+    std::vector<std::string> files;
+    // camera: the camera numbers (>= 0), N alone (one side-by-side camera) or N and M (a pair).
+    std::vector<int> cameras;
+};
+
+// Takes a specification apart, checking its shape (not whether its files or cameras exist).
+// Throws videt::ParameterError naming `source`, one line with the specification and what is
+// expected: no ':' or nothing after it, an unknown kind, a synthetic scene other than person,
+// pairs without two names, camera numbers that are not integers >= 0.
+SourceSpec parse_source_spec(const std::string& text);
+
 // Opens the source a specification names. Throws videt::ParameterError naming `source` (the
 // specification) or a SourceOptions field, or videt::Error naming the file or camera, when it
-// cannot (an unknown kind, a missing file, a camera that is not there, unequal sizes, a video
-// kind while the OpenCV adapter is not linked).
+// cannot (a specification parse_source_spec refuses, a missing file, a camera that is not
+// there, unequal sizes, a video kind while the OpenCV adapter is not linked).
+std::unique_ptr<StereoSource> open_source(const SourceSpec& spec, const SourceOptions& options);
 std::unique_ptr<StereoSource> open_source(const std::string& spec, const SourceOptions& options);
 
 // Hook for sources outside the core library (the OpenCV adapter registers video and cameras):
-// returns a source for (kind, argument), or null when it does not handle that combination.
-using SourceOpener = std::unique_ptr<StereoSource> (*)(const std::string& kind, const std::string& argument,
-                                                       const SourceOptions& options);
+// returns a source for the specification, or null when it does not handle it. Asked only for
+// what the core cannot open itself: sbs and interlaced that are not still images, and cameras.
+using SourceOpener = std::unique_ptr<StereoSource> (*)(const SourceSpec& spec, const SourceOptions& options);
 void register_source_opener(SourceOpener opener);
 
 // The two views of a side-by-side frame (left half, right half; width must be even) and of a
