@@ -1,11 +1,16 @@
 #pragma once
 // Plain, obviously-correct reference implementations and test images for the stereo tests.
+// The library keeps the fast paths; what is here is what the tests hold them against.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <random>
+#include <vector>
 
 #include "videt/image.hpp"
+#include "videt/stereo/validate.hpp"
 
 namespace videt::test {
 
@@ -58,5 +63,51 @@ struct SmoothTexture {
     }
     std::array<std::array<double, 4>, 6> waves{};
 };
+
+// The validation checks of one row of winners (validate.hpp), one at a time, each a plain loop:
+// the matcher's path (a SIMD level's own_checks_row, then stereo::claim_accepted) must give the
+// same reasons as these run in sequence. Disparities in px, -1 for none.
+
+// reason[x] = border where disparity[x] is -1, else texture where texture_ok (if given) is 0,
+// else none.
+inline void plain_border_and_texture_check(int width, const std::int16_t* disparity, const std::uint8_t* texture_ok,
+                                           std::uint8_t* reason) {
+    using stereo::Rejection, stereo::to_byte;
+    for (int x = 0; x < width; ++x)
+        reason[x] = disparity[x] < 0                  ? to_byte(Rejection::border)
+                    : texture_ok && texture_ok[x] == 0 ? to_byte(Rejection::texture)
+                                                       : to_byte(Rejection::none);
+}
+
+// Left-right consistency of the pixels still accepted: the right view's winner at x - d must
+// exist and be within tolerance_px of d, else left_right.
+inline void plain_left_right_check(int width, const std::int16_t* disparity, const std::int16_t* right_disparity,
+                                   int tolerance_px, std::uint8_t* reason) {
+    using stereo::Rejection, stereo::to_byte;
+    for (int x = 0; x < width; ++x) {
+        if (reason[x] != to_byte(Rejection::none)) continue;
+        const int d = disparity[x], right_d = right_disparity[x - d];
+        if (right_d < 0 || std::abs(right_d - d) > tolerance_px) reason[x] = to_byte(Rejection::left_right);
+    }
+}
+
+// Uniqueness by a single matching phase (Di Stefano, Marchionni & Mattoccia 2004): the pixels
+// still accepted, in x order, each claim right pixel x - d. A claim on a right pixel whose holder
+// has a strictly higher cost evicts the holder (uniqueness); otherwise the claimant is rejected.
+inline void plain_uniqueness_check(int width, const std::int16_t* disparity, const std::uint16_t* cost,
+                                   std::uint8_t* reason) {
+    using stereo::Rejection, stereo::to_byte;
+    std::vector<int> holder(static_cast<std::size_t>(width), -1);  // of each right pixel
+    for (int x = 0; x < width; ++x) {
+        if (reason[x] != to_byte(Rejection::none)) continue;
+        int& h = holder[static_cast<std::size_t>(x - disparity[x])];
+        if (h >= 0 && cost[x] >= cost[h]) {
+            reason[x] = to_byte(Rejection::uniqueness);
+        } else {
+            if (h >= 0) reason[h] = to_byte(Rejection::uniqueness);
+            h = x;
+        }
+    }
+}
 
 }  // namespace videt::test

@@ -6,9 +6,13 @@
 #include <random>
 #include <vector>
 
+#include "reference.hpp"
 #include "validation_support.hpp"
 
 using namespace videt::stereo;
+using videt::test::plain_border_and_texture_check;
+using videt::test::plain_left_right_check;
+using videt::test::plain_uniqueness_check;
 
 namespace {
 // A cost row of `width` pixels and `count` disparities, all costs `fill`.
@@ -72,16 +76,16 @@ TEST(Validate, LeftRightRejectsAnInconsistentMatchAndKeepsAConsistentOne) {
     std::vector<std::uint8_t> reason(30);
     select_left_winners(c.row(), d.data(), cost.data());
     select_right_winners(c.row(), dr.data());
-    reject_border_and_texture(30, d.data(), nullptr, reason.data());
+    plain_border_and_texture_check(30, d.data(), nullptr, reason.data());
     ASSERT_EQ(d[10], 3);
     ASSERT_EQ(dr[7], 6);
-    left_right_check(30, d.data(), dr.data(), 1, reason.data());
+    plain_left_right_check(30, d.data(), dr.data(), 1, reason.data());
     EXPECT_EQ(reason[10], static_cast<std::uint8_t>(Rejection::left_right));
     EXPECT_EQ(reason[20], kNone);
     EXPECT_EQ(reason[13], kNone);  // 13 -> right 7 -> back to 13: consistent
     // With a tolerance of 3 px the first match passes too.
-    reject_border_and_texture(30, d.data(), nullptr, reason.data());
-    left_right_check(30, d.data(), dr.data(), 3, reason.data());
+    plain_border_and_texture_check(30, d.data(), nullptr, reason.data());
+    plain_left_right_check(30, d.data(), dr.data(), 3, reason.data());
     EXPECT_EQ(reason[10], kNone);
 }
 
@@ -89,7 +93,7 @@ TEST(Validate, TextureAndBorderAreRejectedWithTheirReason) {
     const std::vector<std::int16_t> d{-1, -1, 4, 4, 4};
     const std::vector<std::uint8_t> texture{1, 1, 1, 0, 1};
     std::vector<std::uint8_t> reason(5);
-    reject_border_and_texture(5, d.data(), texture.data(), reason.data());
+    plain_border_and_texture_check(5, d.data(), texture.data(), reason.data());
     EXPECT_EQ(reason, (std::vector<std::uint8_t>{1, 1, 0, 2, 0}));
 }
 
@@ -108,7 +112,13 @@ TEST(Validate, UniquenessKeepsTheBetterOfTwoClaimsOnOneRightPixel) {
         reason[10] = reason[12] = kNone;
         cost[10] = cost10;
         cost[12] = cost12;
-        uniqueness_check(20, d.data(), cost.data(), reason.data(), claimed.data(), claimed_cost.data());
+        // The library's claims of the two accepted pixels give what the plain reference gives.
+        std::vector<std::uint8_t> library_reason = reason;
+        const std::int32_t accepted[] = {10, 12}, accepted_xr[] = {10 - d[10], 12 - d[12]};
+        claim_accepted(accepted, accepted_xr, 2, 20, cost.data(), library_reason.data(), claimed.data(),
+                       claimed_cost.data());
+        plain_uniqueness_check(20, d.data(), cost.data(), reason.data());
+        EXPECT_EQ(library_reason, reason) << cost10 << " " << cost12;
         return std::pair{reason[10], reason[12]};
     };
     EXPECT_EQ(run(90, 40), std::pair(uniqueness, kNone));  // a better later claim evicts the holder
@@ -132,7 +142,7 @@ TEST(Validate, UniquenessEvictionChains) {
         for (int x = 10; x <= 13; ++x) reason[x] = kNone;
         std::vector<std::int32_t> claimed(20);
         std::vector<std::uint16_t> claimed_cost(20);
-        uniqueness_check(20, d.data(), cost.data(), reason.data(), claimed.data(), claimed_cost.data());
+        plain_uniqueness_check(20, d.data(), cost.data(), reason.data());
         // The matcher's path gives the same.
         std::vector<std::uint8_t> matcher_reason(20, static_cast<std::uint8_t>(Rejection::texture));
         const std::int32_t accepted[] = {10, 11, 12, 13}, accepted_xr[] = {7, 7, 7, 7};

@@ -1,12 +1,13 @@
 #pragma once
 // Random rows of winners to validate, and their rejection reasons two ways: the plain checks
-// run one after the other (validate.hpp), and the matcher's path (a SIMD level's own checks,
+// run one after the other (reference.hpp), and the matcher's path (a SIMD level's own checks,
 // then the claims of the accepted pixels).
 #include <algorithm>
 #include <cstdint>
 #include <random>
 #include <vector>
 
+#include "reference.hpp"
 #include "stereo/kernels/kernels.hpp"
 #include "videt/stereo/validate.hpp"
 
@@ -50,14 +51,11 @@ struct Checks {
 inline std::vector<std::uint8_t> reasons_in_sequence(const ValidationRow& r, Checks checks) {
     const int w = r.width();
     std::vector<std::uint8_t> reason(w);
-    std::vector<std::int32_t> claimed(w);
-    std::vector<std::uint16_t> claimed_cost(w);
-    stereo::reject_border_and_texture(w, r.disparity.data(), checks.texture ? r.texture_ok.data() : nullptr,
-                                      reason.data());
-    if (checks.left_right) stereo::left_right_check(w, r.disparity.data(), r.right_disparity.data(), checks.left_right_tolerance_px,
-                                                  reason.data());
-    if (checks.uniqueness)
-        stereo::uniqueness_check(w, r.disparity.data(), r.cost.data(), reason.data(), claimed.data(), claimed_cost.data());
+    plain_border_and_texture_check(w, r.disparity.data(), checks.texture ? r.texture_ok.data() : nullptr, reason.data());
+    if (checks.left_right)
+        plain_left_right_check(w, r.disparity.data(), r.right_disparity.data(), checks.left_right_tolerance_px,
+                               reason.data());
+    if (checks.uniqueness) plain_uniqueness_check(w, r.disparity.data(), r.cost.data(), reason.data());
     return reason;
 }
 

@@ -1,7 +1,7 @@
+// Winner selection on a cost row and the uniqueness claims of the accepted pixels (validate.hpp).
 #include "videt/stereo/validate.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 
 namespace videt::stereo {
 
@@ -44,25 +44,6 @@ void select_right_winners(const CostRow& row, std::int16_t* right_disparity) {
     }
 }
 
-void reject_border_and_texture(int width, const std::int16_t* disparity, const std::uint8_t* texture_ok,
-                               std::uint8_t* reason) {
-    for (int x = 0; x < width; ++x) {
-        if (disparity[x] < 0) reason[x] = to_byte(Rejection::border);
-        else if (texture_ok && !texture_ok[x]) reason[x] = to_byte(Rejection::texture);
-        else reason[x] = to_byte(Rejection::none);
-    }
-}
-
-void left_right_check(int width, const std::int16_t* disparity, const std::int16_t* right_disparity,
-                      int tolerance_px, std::uint8_t* reason) {
-    for (int x = 0; x < width; ++x) {
-        if (reason[x] != to_byte(Rejection::none)) continue;
-        const int xr = x - disparity[x];
-        const int dr = right_disparity[xr];
-        if (dr < 0 || std::abs(dr - disparity[x]) > tolerance_px) reason[x] = to_byte(Rejection::left_right);
-    }
-}
-
 namespace {
 // Left pixel x (accepted so far) claims right pixel xr: a holder with a strictly worse cost is
 // evicted, otherwise x itself is rejected.
@@ -80,13 +61,6 @@ inline void claim(int x, int xr, const std::uint16_t* cost, std::uint8_t* reason
     claimed_cost[xr] = cost[x];
 }
 }  // namespace
-
-void uniqueness_check(int width, const std::int16_t* disparity, const std::uint16_t* cost, std::uint8_t* reason,
-                      std::int32_t* claimed_by, std::uint16_t* claimed_cost) {
-    std::fill(claimed_by, claimed_by + width, -1);
-    for (int x = 0; x < width; ++x)
-        if (reason[x] == to_byte(Rejection::none)) claim(x, x - disparity[x], cost, reason, claimed_by, claimed_cost);
-}
 
 void claim_accepted(const std::int32_t* accepted, const std::int32_t* accepted_xr, int count, int width,
                     const std::uint16_t* cost, std::uint8_t* reason, std::int32_t* claimed_by,

@@ -2,7 +2,7 @@
 // VSA stage 3, winner selection and validation of one row of matches.
 // Disparities here are integers (px); -1 means "no disparity". Rejection reasons are kept per
 // pixel; a check only looks at pixels that every earlier check accepted. The order is
-// border, texture, left-right, uniqueness.
+// border, texture, left-right (each pixel alone: the kernels' own_checks_row), uniqueness.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -33,26 +33,13 @@ void select_left_winners(const CostRow& row, std::int16_t* disparity, std::uint1
 // disparities whose left pixel xr + d is inside the image; -1 where there is none.
 void select_right_winners(const CostRow& row, std::int16_t* right_disparity);
 
-// Marks `border` where disparity is -1, `texture` where texture_ok is 0 (if given).
-void reject_border_and_texture(int width, const std::int16_t* disparity, const std::uint8_t* texture_ok,
-                               std::uint8_t* reason);
-
-// Left-right consistency: |d_left(x) - d_right(x - d_left(x))| <= tolerance, else `left_right`.
-void left_right_check(int width, const std::int16_t* disparity, const std::int16_t* right_disparity,
-                      int tolerance_px, std::uint8_t* reason);
-
-// Uniqueness by a single matching phase (Di Stefano, Marchionni & Mattoccia 2004): left pixels
-// are taken in order; each claims right pixel x - d. A claim on a right pixel already held by a
-// strictly worse (higher) cost evicts the holder (`uniqueness`); otherwise the newcomer is
-// rejected. claimed_by/claimed_cost are scratch of `width` entries.
-void uniqueness_check(int width, const std::int16_t* disparity, const std::uint16_t* cost, std::uint8_t* reason,
-                      std::int32_t* claimed_by, std::uint16_t* claimed_cost);
-
-// The uniqueness claims of uniqueness_check, taken only by the pixels listed in `accepted` (in
-// x order: those that passed every other check), so that no branch looks at the others;
-// accepted_xr lists their right pixels x - d. The matcher validates a row with this after each
-// pixel's own checks (kernels' own_checks_row, which lists both): the same reasons as the
-// checks above run in sequence.
+// Uniqueness by a single matching phase (Di Stefano, Marchionni & Mattoccia 2004), over the
+// pixels listed in `accepted` (in x order: those that passed every check a pixel takes alone,
+// kernels' own_checks_row, which lists them and their right pixels x - d in accepted_xr), so that
+// no branch looks at the others. Each claims its right pixel: a claim on a right pixel already
+// held by a strictly worse (higher) cost evicts the holder (reason `uniqueness`); otherwise the
+// newcomer is rejected. claimed_by/claimed_cost are scratch of `width` entries. The checks one
+// at a time, as the tests' plain reference of this path, are in tests/reference.hpp.
 void claim_accepted(const std::int32_t* accepted, const std::int32_t* accepted_xr, int count, int width,
                     const std::uint16_t* cost, std::uint8_t* reason, std::int32_t* claimed_by,
                     std::uint16_t* claimed_cost);
