@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "stereo/kernels/kernels.hpp"
 #include "reference.hpp"
@@ -247,6 +248,39 @@ TEST_P(SimdEquivalence, ValidationEqualsTheChecksInSequence) {
 
 INSTANTIATE_TEST_SUITE_P(Levels, SimdEquivalence, ::testing::ValuesIn(kVectorLevels),
                          [](const auto& info) { return std::string(simd_name(info.param)); });
+
+// Each level's kernel table (kernels_<level>.cpp, filled by name): it names its own level, the
+// lookup by level gives it, every kernel a level runs is there, and the optional ones are there
+// exactly where the level says it takes their layout, within the layout's limits: a table filled
+// by position with its two counts swapped (both ints, so it compiled) fails here.
+TEST(KernelTables, EveryLevelNamesItsLevelAndHasEveryKernelItRuns) {
+    const std::pair<SimdLevel, const kernels::Kernels& (*)()> tables[] = {
+        {SimdLevel::scalar, &kernels::scalar_kernels},
+        {SimdLevel::sse2, &kernels::sse2_kernels},
+        {SimdLevel::avx2, &kernels::avx2_kernels},
+        {SimdLevel::avx512, &kernels::avx512_kernels}};
+    for (const auto& [level, table_of] : tables) {
+        if (!simd_supported(level)) continue;  // its code may not run here (EveryLevelThisCpuHasIsTested)
+        const kernels::Kernels& k = table_of();
+        const std::string name = simd_name(level);
+        EXPECT_EQ(k.level, level) << name;
+        EXPECT_EQ(&kernels::kernels_for(level), &k) << name;
+        const std::pair<const char*, bool> every_level_runs[] = {
+            {"match_row", k.match_row != nullptr},           {"plane_winners", k.plane_winners != nullptr},
+            {"box_row_step", k.box_row_step != nullptr},     {"preprocess_row", k.preprocess_row != nullptr},
+            {"median3_row", k.median3_row != nullptr},       {"median_taps", k.median_taps != nullptr},
+            {"semi_dense_row", k.semi_dense_row != nullptr}, {"quarters_to_pixels", k.quarters_to_pixels != nullptr},
+            {"own_checks_row", k.own_checks_row != nullptr}};
+        for (const auto& [kernel, there] : every_level_runs) EXPECT_TRUE(there) << name << ": no " << kernel;
+        const bool lanes = k.lane_layout_max_count > 0;
+        EXPECT_LE(k.lane_layout_max_count, kernels::kLaneLayoutMaxCount) << name;
+        EXPECT_EQ(k.sad_step != nullptr, lanes) << name;
+        EXPECT_EQ(k.sad_step_winners != nullptr, lanes) << name;
+        EXPECT_EQ(k.winners != nullptr, lanes || level == SimdLevel::scalar) << name;  // scalar: the reference
+        EXPECT_LE(k.byte_plane_max_count, 255) << name;
+        EXPECT_EQ(k.match_row_bytes != nullptr, k.byte_plane_max_count > 0) << name;
+    }
+}
 
 // The levels above skip where the CPU lacks them; none may skip where it has them. The kernel's
 // own list of CPU flags (read independently of the library's detection) names what this machine

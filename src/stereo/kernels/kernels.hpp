@@ -272,6 +272,9 @@ struct OwnChecksRow {
 
 inline constexpr int kLaneLayoutMaxCount = 128;
 
+// A level's table of kernels, one per kernels_<level>.cpp, filled by name (designated
+// initialisers, which C++20 takes only in this order: a field moved here fails to compile there,
+// it cannot end up holding another's kernel). test_simd_equivalence checks each table.
 struct Kernels {
     SimdLevel level;
     // The row step of the planes, then (when winners is set) the winners of the row it completes.

@@ -318,10 +318,24 @@ struct MedianOpsAvx2 {
 }  // namespace
 
 const Kernels& avx2_kernels() {
-    static const Kernels k{SimdLevel::avx2, match_row_simd<OpsAvx2>, plane_winners_simd<OpsAvx2>, 0, nullptr, nullptr, nullptr, box_row_step_impl, preprocess_row_impl,
-                           median3_row_impl,
-                           median_taps_impl<MedianOpsAvx2>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_avx2,
-                           255, match_row_bytes_simd<ByteOpsAvx2>};
+    static const Kernels k{
+        .level = SimdLevel::avx2,
+        .match_row = match_row_simd<OpsAvx2>,
+        .plane_winners = plane_winners_simd<OpsAvx2>,
+        .lane_layout_max_count = 0,
+        .sad_step = nullptr,
+        .winners = nullptr,
+        .sad_step_winners = nullptr,
+        .box_row_step = box_row_step_impl,
+        .preprocess_row = preprocess_row_impl,
+        .median3_row = median3_row_impl,
+        .median_taps = median_taps_impl<MedianOpsAvx2>,
+        .semi_dense_row = semi_dense_row_impl,
+        .quarters_to_pixels = quarters_to_pixels_impl,
+        .own_checks_row = own_checks_row_avx2,
+        .byte_plane_max_count = 255,
+        .match_row_bytes = match_row_bytes_simd<ByteOpsAvx2>,
+    };
     return k;
 }
 

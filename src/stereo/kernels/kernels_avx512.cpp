@@ -509,11 +509,24 @@ struct MedianOpsAvx512 {
 }  // namespace
 
 const Kernels& avx512_kernels() {
-    static const Kernels k{SimdLevel::avx512, match_row_simd<PlaneOpsAvx512>, plane_winners_simd<PlaneOpsAvx512>, kLaneLayoutMaxCount,
-                           sad_step_simd<LaneOpsAvx512>, winners_simd<LaneOpsAvx512>, sad_step_winners_avx512, box_row_step_impl, preprocess_row_impl,
-                           median3_row_impl,
-                           median_taps_impl<MedianOpsAvx512>, semi_dense_row_impl, quarters_to_pixels_impl,
-                           own_checks_row_avx512, 255, match_row_bytes_simd<ByteOpsAvx512>};
+    static const Kernels k{
+        .level = SimdLevel::avx512,
+        .match_row = match_row_simd<PlaneOpsAvx512>,
+        .plane_winners = plane_winners_simd<PlaneOpsAvx512>,
+        .lane_layout_max_count = kLaneLayoutMaxCount,
+        .sad_step = sad_step_simd<LaneOpsAvx512>,
+        .winners = winners_simd<LaneOpsAvx512>,
+        .sad_step_winners = sad_step_winners_avx512,
+        .box_row_step = box_row_step_impl,
+        .preprocess_row = preprocess_row_impl,
+        .median3_row = median3_row_impl,
+        .median_taps = median_taps_impl<MedianOpsAvx512>,
+        .semi_dense_row = semi_dense_row_impl,
+        .quarters_to_pixels = quarters_to_pixels_impl,
+        .own_checks_row = own_checks_row_avx512,
+        .byte_plane_max_count = 255,
+        .match_row_bytes = match_row_bytes_simd<ByteOpsAvx512>,
+    };
     return k;
 }
 

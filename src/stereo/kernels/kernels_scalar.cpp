@@ -88,8 +88,24 @@ void match_row_scalar(const PlaneStep& s, const PlaneWinners* winners) {
 }  // namespace
 
 const Kernels& scalar_kernels() {
-    static const Kernels k{SimdLevel::scalar, match_row_scalar, plane_winners_scalar, 0, nullptr, winners_scalar, nullptr,
-                           box_row_step_impl, preprocess_row_impl, median3_row_impl, median_taps_impl<ScalarMedianOps>, semi_dense_row_impl, quarters_to_pixels_impl, own_checks_row_impl, 0, nullptr};
+    static const Kernels k{
+        .level = SimdLevel::scalar,
+        .match_row = match_row_scalar,
+        .plane_winners = plane_winners_scalar,
+        .lane_layout_max_count = 0,
+        .sad_step = nullptr,
+        .winners = winners_scalar,  // the reference the levels' lane winners are held against
+        .sad_step_winners = nullptr,
+        .box_row_step = box_row_step_impl,
+        .preprocess_row = preprocess_row_impl,
+        .median3_row = median3_row_impl,
+        .median_taps = median_taps_impl<ScalarMedianOps>,
+        .semi_dense_row = semi_dense_row_impl,
+        .quarters_to_pixels = quarters_to_pixels_impl,
+        .own_checks_row = own_checks_row_impl,
+        .byte_plane_max_count = 0,
+        .match_row_bytes = nullptr,
+    };
     return k;
 }
 
