@@ -10,15 +10,18 @@
 // --levels: instead, VSA at 640x480/64 on one thread with each SIMD level the CPU has.
 // --simd: the VSA's kernels at that level (default: the best the CPU has).
 // Every table and JSON names the CPU: its name, vendor, family and model (CPUID), and the level.
+// Options are read by CLI11, as the `videt` command's: a bad one is refused in one line on
+// stderr (exit 2) before anything is timed.
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
+
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -192,151 +195,171 @@ int time_simd_levels(int repeat) {
     return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// What the command line asks for.
+struct BenchOptions {
     int repeat = 30;
     int threads_all = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     std::string json_path, plot_path;
     bool quick = false, levels = false;
     videt::SimdLevel simd = videt::SimdLevel::best;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "bench_stereo: error: %s needs a value\n", a.c_str());
-                std::exit(2);
-            }
-            return argv[++i];
-        };
-        if (a == "--repeat") repeat = std::atoi(value().c_str());
-        else if (a == "--threads-all") threads_all = std::atoi(value().c_str());
-        else if (a == "--json") json_path = value();
-        else if (a == "--plot") plot_path = value();
-        else if (a == "--quick") quick = true;
-        else if (a == "--levels") levels = true;
-        else if (a == "--simd") {
-            const std::string name = value();
-            if (!videt::parse_simd(name.c_str(), simd)) {
-                std::fprintf(stderr, "bench_stereo: error: --simd %s: not one of scalar, sse2, avx2, avx512, best\n", name.c_str());
-                return 2;
-            }
-            if (!videt::simd_supported(simd)) {
-                std::fprintf(stderr, "bench_stereo: error: --simd %s: this CPU does not have it\n", name.c_str());
-                return 2;
-            }
-        }
-        else {
-            std::fprintf(stderr, "bench_stereo: error: unknown option %s\n", a.c_str());
-            return 2;
-        }
-    }
-    if (repeat < 1 || threads_all < 1) {
-        std::fprintf(stderr, "bench_stereo: error: --repeat and --threads-all must be >= 1\n");
-        return 2;
-    }
-    if (levels) return time_simd_levels(repeat);
-    std::vector<Config> configs{{320, 240, 32}, {640, 480, 64}, {1280, 720, 128}};
-    if (quick) configs = {{640, 480, 64}};
-    std::vector<int> thread_counts{1};
-    if (threads_all > 1) thread_counts.push_back(threads_all);
+};
 
+// One configuration at one thread count: the methods in interleaved rounds, a row each printed
+// (and the VSA's stages), the measurements returned in the order printed.
+std::vector<Measurement> time_methods(const Config& c, int threads, const BenchOptions& o) {
+    const videt::SyntheticFrame frame =
+        videt::render_synthetic(videt::textured_planes_scene(c.width, c.height, c.disparities - 1));
+    const cv::Mat left(c.height, c.width, CV_8UC1, const_cast<std::uint8_t*>(frame.left.data()));
+    const cv::Mat right(c.height, c.width, CV_8UC1, const_cast<std::uint8_t*>(frame.right.data()));
+    cv::setNumThreads(threads);
+    cv::Mat out;
+    auto bm9 = cv::StereoBM::create(c.disparities, 9);
+    auto bm15 = cv::StereoBM::create(c.disparities, 15);
+    auto sgbm = cv::StereoSGBM::create(0, c.disparities, 3, 8 * 9, 32 * 9);
+    videt::ThreadPool pool(threads);
+    videt::stereo::StereoParams p;
+    p.max_disparity = c.disparities - 1;
+    p.simd = o.simd;
+    videt::stereo::StereoMatcher matcher(p, c.width, c.height, pool);
+    videt::stereo::StereoResult result;
+    std::map<std::string, std::vector<double>> stages;
+    struct Method {
+        std::string name;
+        std::function<void()> run;
+        int every;  // timed on every `every`-th round (SGBM is slow)
+    };
+    std::vector<Method> methods{
+        {"StereoBM 9x9", [&] { bm9->compute(left, right, out); }, 1},
+        {"StereoBM 15x15", [&] { bm15->compute(left, right, out); }, 1},
+        {"StereoSGBM 3x3", [&] { sgbm->compute(left, right, out); }, 5},
+        {"videt VSA", [&] { matcher.compute(frame.left, frame.right, result); }, 1},
+    };
+    const std::size_t vsa_index = methods.size() - 1;
+    auto record_stages = [&] {  // of the frames that are timed
+        for (int s = 0; s < static_cast<int>(videt::stereo::Stage::count); ++s)
+            stages[videt::stereo::stage_name(static_cast<videt::stereo::Stage>(s))].push_back(result.stage_ms[s]);
+    };
+    // Rounds interleave the methods, so that each sees the same machine conditions. In a round
+    // each method runs a short burst of frames back to back, as a stream at full rate does, and
+    // only the frames after the first are timed: the first one starts from threads the other
+    // method left idle (both pools sleep after a while), and waking them costs this VM up to a
+    // millisecond.
+    constexpr int kBurst = 3;
+    std::vector<std::vector<double>> ms(methods.size());
+    for (auto& m : methods) m.run();  // warm-up: first-frame allocations, caches
+    for (int round = 0; round < o.repeat; ++round)
+        for (std::size_t i = 0; i < methods.size(); ++i) {
+            if (round % methods[i].every) continue;
+            methods[i].run();
+            for (int f = 1; f < kBurst; ++f) {
+                const auto t0 = Clock::now();
+                methods[i].run();
+                ms[i].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+                if (i == vsa_index) record_stages();
+            }
+        }
+    std::vector<Measurement> rows;
+    for (std::size_t i = 0; i < methods.size(); ++i)
+        rows.push_back({methods[i].name, c, threads, median(ms[i]), *std::min_element(ms[i].begin(), ms[i].end()), {}});
+    for (auto& [name, v] : stages) rows.back().stage_ms[name] = median(v);
+    return rows;
+}
+
+// The rows of one configuration and thread count, StereoBM 9x9 first, the VSA last.
+void print_rows(const std::vector<Measurement>& rows) {
+    const double bm9_ms = rows.front().ms_median;
+    for (const auto& m : rows) {
+        const Config& c = m.config;
+        const double pd = double(c.width) * c.height * c.disparities;
+        std::printf("%-16s %4dx%-4d/%-3d %3d %10.2f %9.2f %8.1f %12.0f %8.2fx\n", m.method.c_str(), c.width, c.height,
+                    c.disparities, m.threads, m.ms_median, m.ms_min, 1000.0 / m.ms_median, pd / m.ms_median / 1e3,
+                    bm9_ms / m.ms_median);
+    }
+    std::printf("  VSA stages (ms, median):");
+    for (const auto& [name, ms] : rows.back().stage_ms) std::printf(" %s %.2f", name.c_str(), ms);
+    std::printf("\n");
+}
+
+void write_json(const std::string& path, const std::vector<Measurement>& all, videt::SimdLevel simd) {
+    nlohmann::json j;
+    const CpuId id = cpu_id();
+    j["cpu"] = cpu_name();
+    j["cpu_vendor"] = id.vendor;
+    j["cpu_family"] = id.family;
+    j["cpu_model"] = id.model;
+    j["cpu_stepping"] = id.stepping;
+    j["simd"] = videt::simd_name(videt::resolve_simd(simd));
+    j["gathers_slow"] = videt::gathers_slow();  // videt/simd.hpp: the AVX2 kernels then use scalar loads
+    j["opencv"] = CV_VERSION;
+    for (const auto& m : all) {
+        nlohmann::json r{{"method", m.method},  {"width", m.config.width}, {"height", m.config.height},
+                         {"disparities", m.config.disparities}, {"threads", m.threads}, {"ms_median", m.ms_median},
+                         {"ms_min", m.ms_min}};
+        if (!m.stage_ms.empty()) r["stage_ms"] = m.stage_ms;
+        j["runs"].push_back(r);
+    }
+    std::ofstream(path) << j.dump(2) << "\n";
+}
+
+// The comparison: every configuration at one thread and at --threads-all, then the JSON and plot.
+int compare_methods(const BenchOptions& o) {
+    std::vector<Config> configs{{320, 240, 32}, {640, 480, 64}, {1280, 720, 128}};
+    if (o.quick) configs = {{640, 480, 64}};
+    std::vector<int> thread_counts{1};
+    if (o.threads_all > 1) thread_counts.push_back(o.threads_all);
     std::printf("CPU: %s; VSA kernels: %s (gathers %s); OpenCV %s\n", cpu_line().c_str(),
-                videt::simd_name(videt::resolve_simd(simd)), videt::gathers_slow() ? "slow: scalar loads" : "used", CV_VERSION);
+                videt::simd_name(videt::resolve_simd(o.simd)), videt::gathers_slow() ? "slow: scalar loads" : "used",
+                CV_VERSION);
     std::printf("%-16s %-14s %3s %10s %9s %8s %12s %9s\n", "method", "size/disp", "thr", "ms/frame", "ms (min)", "fps",
                 "Mpd/s", "vs BM9x9");
     std::vector<Measurement> all;
-    for (const Config& c : configs) {
-        const videt::SyntheticFrame frame =
-            videt::render_synthetic(videt::textured_planes_scene(c.width, c.height, c.disparities - 1));
-        const cv::Mat left(c.height, c.width, CV_8UC1, const_cast<std::uint8_t*>(frame.left.data()));
-        const cv::Mat right(c.height, c.width, CV_8UC1, const_cast<std::uint8_t*>(frame.right.data()));
+    for (const Config& c : configs)
         for (int threads : thread_counts) {
-            cv::setNumThreads(threads);
-            cv::Mat out;
-            auto bm9 = cv::StereoBM::create(c.disparities, 9);
-            auto bm15 = cv::StereoBM::create(c.disparities, 15);
-            auto sgbm = cv::StereoSGBM::create(0, c.disparities, 3, 8 * 9, 32 * 9);
-            videt::ThreadPool pool(threads);
-            videt::stereo::StereoParams p;
-            p.max_disparity = c.disparities - 1;
-            p.simd = simd;
-            videt::stereo::StereoMatcher matcher(p, c.width, c.height, pool);
-            videt::stereo::StereoResult result;
-            std::map<std::string, std::vector<double>> stages;
-            struct Method {
-                std::string name;
-                std::function<void()> run;
-                int every;  // timed on every `every`-th round (SGBM is slow)
-            };
-            std::vector<Method> methods{
-                {"StereoBM 9x9", [&] { bm9->compute(left, right, out); }, 1},
-                {"StereoBM 15x15", [&] { bm15->compute(left, right, out); }, 1},
-                {"StereoSGBM 3x3", [&] { sgbm->compute(left, right, out); }, 5},
-                {"videt VSA", [&] { matcher.compute(frame.left, frame.right, result); }, 1},
-            };
-            const std::size_t vsa_index = methods.size() - 1;
-            auto record_stages = [&] {  // of the frames that are timed
-                for (int s = 0; s < static_cast<int>(videt::stereo::Stage::count); ++s)
-                    stages[videt::stereo::stage_name(static_cast<videt::stereo::Stage>(s))].push_back(result.stage_ms[s]);
-            };
-            // Rounds interleave the methods, so that each sees the same machine conditions. In a
-            // round each method runs a short burst of frames back to back, as a stream at full
-            // rate does, and only the frames after the first are timed: the first one starts
-            // from threads the other method left idle (both pools sleep after a while), and
-            // waking them costs this VM up to a millisecond.
-            constexpr int kBurst = 3;
-            std::vector<std::vector<double>> ms(methods.size());
-            for (auto& m : methods) m.run();  // warm-up: first-frame allocations, caches
-            for (int round = 0; round < repeat; ++round)
-                for (std::size_t i = 0; i < methods.size(); ++i) {
-                    if (round % methods[i].every) continue;
-                    methods[i].run();
-                    for (int f = 1; f < kBurst; ++f) {
-                        const auto t0 = Clock::now();
-                        methods[i].run();
-                        ms[i].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-                        if (i == vsa_index) record_stages();
-                    }
-                }
-            std::vector<Measurement> rows;
-            for (std::size_t i = 0; i < methods.size(); ++i)
-                rows.push_back({methods[i].name, c, threads, median(ms[i]), *std::min_element(ms[i].begin(), ms[i].end()), {}});
-            for (auto& [name, v] : stages) rows.back().stage_ms[name] = median(v);
-            const double bm9_ms = rows[0].ms_median;
-            for (const auto& m : rows) {
-                const double pd = double(c.width) * c.height * c.disparities;
-                std::printf("%-16s %4dx%-4d/%-3d %3d %10.2f %9.2f %8.1f %12.0f %8.2fx\n", m.method.c_str(), c.width, c.height,
-                            c.disparities, threads, m.ms_median, m.ms_min, 1000.0 / m.ms_median, pd / m.ms_median / 1e3,
-                            bm9_ms / m.ms_median);
-                all.push_back(m);
-            }
-            const auto& vsa = rows.back();
-            std::printf("  VSA stages (ms, median):");
-            for (const auto& [name, ms] : vsa.stage_ms) std::printf(" %s %.2f", name.c_str(), ms);
-            std::printf("\n");
+            const std::vector<Measurement> rows = time_methods(c, threads, o);
+            print_rows(rows);
+            all.insert(all.end(), rows.begin(), rows.end());
         }
-    }
-    if (!json_path.empty()) {
-        nlohmann::json j;
-        const CpuId id = cpu_id();
-        j["cpu"] = cpu_name();
-        j["cpu_vendor"] = id.vendor;
-        j["cpu_family"] = id.family;
-        j["cpu_model"] = id.model;
-        j["cpu_stepping"] = id.stepping;
-        j["simd"] = videt::simd_name(videt::resolve_simd(simd));
-        j["gathers_slow"] = videt::gathers_slow();  // videt/simd.hpp: the AVX2 kernels then use scalar loads
-        j["opencv"] = CV_VERSION;
-        for (const auto& m : all) {
-            nlohmann::json r{{"method", m.method},  {"width", m.config.width}, {"height", m.config.height},
-                             {"disparities", m.config.disparities}, {"threads", m.threads}, {"ms_median", m.ms_median},
-                             {"ms_min", m.ms_min}};
-            if (!m.stage_ms.empty()) r["stage_ms"] = m.stage_ms;
-            j["runs"].push_back(r);
-        }
-        std::ofstream(json_path) << j.dump(2) << "\n";
-    }
-    if (!plot_path.empty()) write_plot(plot_path, all, configs, thread_counts);
+    if (!o.json_path.empty()) write_json(o.json_path, all, o.simd);
+    if (!o.plot_path.empty()) write_plot(o.plot_path, all, configs, thread_counts);
     return 0;
+}
+
+void add_options(CLI::App& app, BenchOptions& o) {
+    app.add_option("--repeat", o.repeat, "Rounds of interleaved bursts per configuration")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    app.add_option("--threads-all", o.threads_all, "The second thread count (the first is 1); default: every core")
+        ->check(CLI::Range(1, 4096))
+        ->capture_default_str();
+    app.add_option("--json", o.json_path, "Write the measurements and the CPU as JSON here");
+    app.add_option("--plot", o.plot_path, "Write an SVG plot of time per frame against resolution here");
+    app.add_flag("--quick", o.quick, "640x480/64 only");
+    app.add_flag("--levels", o.levels, "Instead: the VSA at 640x480/64 on one thread at each SIMD level the CPU has");
+    app.add_option_function<std::string>(
+           "--simd",
+           [&o](const std::string& name) {
+               if (!videt::parse_simd(name.c_str(), o.simd))
+                   throw CLI::ValidationError("--simd", "'" + name + "' is not one of scalar, sse2, avx2, avx512, best");
+               if (!videt::simd_supported(o.simd))
+                   throw CLI::ValidationError("--simd", "'" + name + "': this CPU does not have it");
+           },
+           "The VSA's kernels: scalar, sse2, avx2, avx512 or best (the widest the CPU has)")
+        ->default_str("best");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"bench_stereo: videt's VSA against OpenCV StereoBM and StereoSGBM on synthetic pairs"};
+    BenchOptions o;
+    add_options(app, o);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "bench_stereo: error: %s (see --help)\n", e.what());
+        return 2;
+    }
+    return o.levels ? time_simd_levels(o.repeat) : compare_methods(o);
 }
