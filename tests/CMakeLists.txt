@@ -183,6 +183,7 @@ videt_test(test_haptic_session)
 videt_test(test_synthetic_scene)
 videt_test(test_gray_level)
 videt_test(test_pipeline_sources)
+videt_test(test_pair_to_relief)  # one call from a pair to its relief: the two steps' model
 videt_test(test_pipeline_dynamic CPU_SLOTS 1)
 videt_test(test_video_side allocation_count.cpp)  # VSA and the relief rebuild of a run: nothing allocated, the first frame included
 videt_test(test_haptic_loop)

@@ -6,6 +6,7 @@
 #include <videt/error.hpp>
 #include <videt/image_io.hpp>
 #include <videt/stereo/matcher.hpp>
+#include <videt/thread_pool.hpp>
 
 #include <charconv>
 #include <cstdio>
