@@ -95,6 +95,26 @@ TEST(RunCli, UnequalSizesNameTheFile) {
     fs::remove_all(d);
 }
 
+TEST(RunCli, ARecordingIntoASourceFolderIsRefusedBeforeItWrites) {
+    // The source's files are declared from its parsed specification: --record onto one of its
+    // folders is refused in one line, and nothing is written there.
+    const fs::path d = fresh_dir("into_source");
+    for (const char* side : {"L", "R"}) {
+        fs::create_directories(d / side);
+        for (int k = 0; k < 2; ++k)
+            videt::write_png((d / side / ("f_" + std::to_string(k) + ".png")).string(), noise_image(160, 120, k));
+    }
+    const Result r = run("run --simulated --seconds 1 --max-disparity 31 --source pairs:" + (d / "L").string() + "," +
+                         (d / "R").string() + " --record " + (d / "R").string());
+    EXPECT_NE(r.code, 0);
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("--record"), std::string::npos) << r.err;
+    int entries = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(d / "R")) ++entries;
+    EXPECT_EQ(entries, 2) << "the source's folder was written to";
+    fs::remove_all(d);
+}
+
 TEST(RunCli, ACameraThatIsNotThere) {
     const Result r = run("run --source camera:57 --seconds 1");
     EXPECT_NE(r.code, 0);
