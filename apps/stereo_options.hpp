@@ -9,10 +9,24 @@
 
 #include "videt/calibration/calibration.hpp"
 #include "videt/error.hpp"
+#include "videt/simd.hpp"
 #include "videt/stereo/matcher.hpp"
 #include "videt/stereo/params.hpp"
 
 namespace videt::cli {
+
+// --simd NAME: the VSA's kernels by level name (parse_simd; default best), a name that is none
+// refused as a parse error naming --simd. Shared with bench_stereo.
+inline void add_simd_option(CLI::App& cmd, SimdLevel& simd, const std::string& help) {
+    cmd.add_option_function<std::string>(
+           "--simd",
+           [&simd](const std::string& name) {
+               if (!parse_simd(name.c_str(), simd))
+                   throw CLI::ValidationError("--simd", "'" + name + "' is not one of scalar, sse2, avx2, avx512, best");
+           },
+           help)
+        ->default_str("best");
+}
 
 inline void add_stereo_params(CLI::App& cmd, stereo::StereoParams& p, bool with_range = true) {
     if (with_range) {
@@ -34,14 +48,7 @@ inline void add_stereo_params(CLI::App& cmd, stereo::StereoParams& p, bool with_
     cmd.add_flag("!--no-uniqueness", p.uniqueness_check, "Disable the uniqueness check");
     cmd.add_flag("!--no-subpixel", p.subpixel, "Disable 1/4 px refinement");
     cmd.add_flag("!--no-fill", p.fill, "Leave unmatched pixels invalid in the final map");
-    cmd.add_option_function<std::string>(
-           "--simd",
-           [&p](const std::string& name) {
-               if (!parse_simd(name.c_str(), p.simd))
-                   throw CLI::ValidationError("--simd", "'" + name + "' is not one of scalar, sse2, avx2, avx512, best");
-           },
-           "Kernels: scalar, sse2, avx2, avx512 or best (all give identical maps)")
-        ->default_str("best");
+    add_simd_option(cmd, p.simd, "Kernels: scalar, sse2, avx2, avx512 or best (all give identical maps)");
 }
 
 // --nearest-mm: the search range from a calibration and the nearest depth wanted (`videt stereo`

@@ -5,6 +5,7 @@ if(VIDET_HAVE_OPENCV)
   add_executable(bench_stereo bench_stereo.cpp)
   set_target_properties(bench_stereo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   target_link_libraries(bench_stereo PRIVATE videt ${OpenCV_LIBS} nlohmann_json::nlohmann_json CLI11::CLI11)
+  target_include_directories(bench_stereo PRIVATE ${PROJECT_SOURCE_DIR}/apps)  # stereo_options.hpp: --simd
 endif()
 # Speed checks (no asserts): run by hand, e.g. build/bench/bench_haptic_tick.
 add_executable(bench_haptic_tick bench_haptic_tick.cpp)

@@ -35,6 +35,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "stereo_options.hpp"  // apps/: --simd as the videt command reads it
 #include "videt/simd.hpp"
 #include "videt/stereo/matcher.hpp"
 #include "videt/synthetic.hpp"
@@ -335,16 +336,8 @@ void add_options(CLI::App& app, BenchOptions& o) {
     app.add_option("--plot", o.plot_path, "Write an SVG plot of time per frame against resolution here");
     app.add_flag("--quick", o.quick, "640x480/64 only");
     app.add_flag("--levels", o.levels, "Instead: the VSA at 640x480/64 on one thread at each SIMD level the CPU has");
-    app.add_option_function<std::string>(
-           "--simd",
-           [&o](const std::string& name) {
-               if (!videt::parse_simd(name.c_str(), o.simd))
-                   throw CLI::ValidationError("--simd", "'" + name + "' is not one of scalar, sse2, avx2, avx512, best");
-               if (!videt::simd_supported(o.simd))
-                   throw CLI::ValidationError("--simd", "'" + name + "': this CPU does not have it");
-           },
-           "The VSA's kernels: scalar, sse2, avx2, avx512 or best (the widest the CPU has)")
-        ->default_str("best");
+    videt::cli::add_simd_option(app, o.simd,
+                                "The VSA's kernels: scalar, sse2, avx2, avx512 or best (the widest the CPU has)");
 }
 
 }  // namespace
@@ -359,6 +352,10 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "bench_stereo: error: %s (see --help)\n", e.what());
+        return 2;
+    }
+    if (!videt::simd_supported(o.simd)) {
+        std::fprintf(stderr, "bench_stereo: error: --simd %s: this CPU does not have it\n", videt::simd_name(o.simd));
         return 2;
     }
     return o.levels ? time_simd_levels(o.repeat) : compare_methods(o);

@@ -274,32 +274,33 @@ inline constexpr int kLaneLayoutMaxCount = 128;
 
 // A level's table of kernels, one per kernels_<level>.cpp, filled by name (designated
 // initialisers, which C++20 takes only in this order: a field moved here fails to compile there,
-// it cannot end up holding another's kernel). test_simd_equivalence checks each table.
+// it cannot end up holding another's kernel); what a level leaves out is null or 0, which only
+// the optional kernels and counts may be. test_simd_equivalence checks each table.
 struct Kernels {
     SimdLevel level;
     // The row step of the planes, then (when winners is set) the winners of the row it completes.
-    void (*match_row)(const PlaneStep&, const PlaneWinners* winners);
-    void (*plane_winners)(const PlaneWinners&);  // the winners alone, of planes already stepped
+    void (*match_row)(const PlaneStep&, const PlaneWinners* winners) = nullptr;
+    void (*plane_winners)(const PlaneWinners&) = nullptr;  // the winners alone, of planes already stepped
     // Ranges of up to this many disparities take the disparity-lane layout (0: none):
-    int lane_layout_max_count;
+    int lane_layout_max_count = 0;
     // The disparity-lane kernels (null where lane_layout_max_count is 0; the scalar level has the
     // winners, as the reference): the SAD step, the winners of a stored cost row, and both in one
     // pass (false, and nothing done, where the level has no such kernel for the stride).
-    void (*sad_step)(const SadStep&);
-    void (*winners)(const WinnerJob&);
-    bool (*sad_step_winners)(const SadStep&, const WinnerJob&);
-    void (*box_row_step)(const BoxRowStep&);
-    void (*preprocess_row)(const PreprocessRow&);
-    void (*median3_row)(const Median3Row&);
-    void (*median_taps)(const MedianTaps&);
-    void (*semi_dense_row)(const SemiDenseRow&);
+    void (*sad_step)(const SadStep&) = nullptr;
+    void (*winners)(const WinnerJob&) = nullptr;
+    bool (*sad_step_winners)(const SadStep&, const WinnerJob&) = nullptr;
+    void (*box_row_step)(const BoxRowStep&) = nullptr;
+    void (*preprocess_row)(const PreprocessRow&) = nullptr;
+    void (*median3_row)(const Median3Row&) = nullptr;
+    void (*median_taps)(const MedianTaps&) = nullptr;
+    void (*semi_dense_row)(const SemiDenseRow&) = nullptr;
     // px = quarters / 4 for a row of quarter-pixel disparities, +inf where -1.
-    void (*quarters_to_pixels)(const std::int16_t* quarters, int width, float* pixels);
-    int (*own_checks_row)(const OwnChecksRow&);
+    void (*quarters_to_pixels)(const std::int16_t* quarters, int width, float* pixels) = nullptr;
+    int (*own_checks_row)(const OwnChecksRow&) = nullptr;
     // Ranges of up to this many disparities, where byte_costs_fit, take the byte planes (0: the
     // level has none), by this kernel: the row step and (when winners is set) the row's winners.
-    int byte_plane_max_count;
-    void (*match_row_bytes)(const BytePlaneStep&, const BytePlaneWinners* winners);
+    int byte_plane_max_count = 0;
+    void (*match_row_bytes)(const BytePlaneStep&, const BytePlaneWinners* winners) = nullptr;
 };
 
 // The kernels of a level (best resolved to the widest supported). The caller checks support.

@@ -92,10 +92,7 @@ const Kernels& scalar_kernels() {
         .level = SimdLevel::scalar,
         .match_row = match_row_scalar,
         .plane_winners = plane_winners_scalar,
-        .lane_layout_max_count = 0,
-        .sad_step = nullptr,
         .winners = winners_scalar,  // the reference the levels' lane winners are held against
-        .sad_step_winners = nullptr,
         .box_row_step = box_row_step_impl,
         .preprocess_row = preprocess_row_impl,
         .median3_row = median3_row_impl,
@@ -103,8 +100,6 @@ const Kernels& scalar_kernels() {
         .semi_dense_row = semi_dense_row_impl,
         .quarters_to_pixels = quarters_to_pixels_impl,
         .own_checks_row = own_checks_row_impl,
-        .byte_plane_max_count = 0,
-        .match_row_bytes = nullptr,
     };
     return k;
 }

@@ -54,10 +54,6 @@ const Kernels& sse2_kernels() {
         .level = SimdLevel::sse2,
         .match_row = match_row_simd<OpsSse2>,
         .plane_winners = plane_winners_simd<OpsSse2>,
-        .lane_layout_max_count = 0,
-        .sad_step = nullptr,
-        .winners = nullptr,
-        .sad_step_winners = nullptr,
         .box_row_step = box_row_step_impl,
         .preprocess_row = preprocess_row_impl,
         .median3_row = median3_row_impl,
@@ -65,8 +61,6 @@ const Kernels& sse2_kernels() {
         .semi_dense_row = semi_dense_row_impl,
         .quarters_to_pixels = quarters_to_pixels_impl,
         .own_checks_row = own_checks_row_impl,
-        .byte_plane_max_count = 0,
-        .match_row_bytes = nullptr,
     };
     return k;
 }
