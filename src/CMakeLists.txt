@@ -137,16 +137,24 @@ if(VIDET_HAVE_VIEWER)
   if(CMAKE_CXX_FLAGS MATCHES "sanitize=thread")  # (Asio's atomic_thread_fence: a warning per use, not a race)
     set_source_files_properties(viewer/server.cpp PROPERTIES COMPILE_OPTIONS -Wno-tsan)
   endif()
-  set(viewer_files ${PROJECT_SOURCE_DIR}/web/index.html ${PROJECT_SOURCE_DIR}/web/viewer.js
-      ${PROJECT_SOURCE_DIR}/web/viewer.css ${VIDET_THREE_JS} ${VIDET_ORBIT_CONTROLS_JS})
+  set(viewer_files ${PROJECT_SOURCE_DIR}/web/index.html ${PROJECT_SOURCE_DIR}/web/viewer.css
+      ${VIDET_THREE_JS} ${VIDET_ORBIT_CONTROLS_JS})
+  # The page's ES modules (web/viewer/, into share/videt/viewer/viewer/): the same names as the
+  # server's list of them (kModules in viewer/server.cpp), which serves nothing else.
+  set(viewer_modules colours connection dom finger finger3d history hook images log main messages metrics
+      pairs playback plots protocol relief_mesh replay scene3d state steering)
+  list(TRANSFORM viewer_modules PREPEND ${PROJECT_SOURCE_DIR}/web/viewer/)
+  list(TRANSFORM viewer_modules APPEND .js)
   set(viewer_dir ${PROJECT_BINARY_DIR}/share/videt/viewer)
   add_custom_command(OUTPUT ${viewer_dir}/index.html
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${viewer_dir}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${viewer_dir}/viewer
+    COMMAND ${CMAKE_COMMAND} -E copy ${viewer_modules} ${viewer_dir}/viewer/
     COMMAND ${CMAKE_COMMAND} -E copy ${viewer_files} ${viewer_dir}/
-    DEPENDS ${viewer_files} COMMENT "The viewer's page into share/videt/viewer")
+    DEPENDS ${viewer_files} ${viewer_modules} COMMENT "The viewer's page into share/videt/viewer")
   add_custom_target(videt_viewer_page ALL DEPENDS ${viewer_dir}/index.html)
   add_dependencies(videt_viewer videt_viewer_page)
   install(FILES ${viewer_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/videt/viewer)
+  install(FILES ${viewer_modules} DESTINATION ${CMAKE_INSTALL_DATADIR}/videt/viewer/viewer)
 else()
   videt_layer_entry(viewer DIRS viewer DEPENDS pipeline haptics relief core)
 endif()

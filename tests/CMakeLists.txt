@@ -277,11 +277,13 @@ if(VIDET_HAVE_VIEWER)
   videt_test(test_viewer_server CPU_SLOTS 1 FILTER "-ServeOption.ARunServesItsPages*")
   videt_register_tests(test_viewer_server FILTER "ServeOption.ARunServesItsPages*" CPU_SLOTS 2)
   target_link_libraries(test_viewer_server PRIVATE videt_viewer)
-  target_compile_definitions(test_viewer_server PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer")
+  target_compile_definitions(test_viewer_server PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer"
+                                                        VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # A hostile client against the server (docs/viewer.md, "Security"): each case is its own process,
   # so that its RSS is the server's.
   videt_test(test_viewer_hostile)
   target_link_libraries(test_viewer_hostile PRIVATE videt_viewer)
-  target_compile_definitions(test_viewer_hostile PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer")
+  target_compile_definitions(test_viewer_hostile PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer"
+                                                         VIDET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_subdirectory(browser)
 endif()

@@ -8,9 +8,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -252,7 +254,7 @@ TEST(HostileClient, NoOrAWrongTokenIsRefusedEverywhere) {
     std::string wrong = s.token();
     wrong.back() = wrong.back() == '0' ? '1' : '0';
     for (const std::string& credential : {std::string(), "?token=" + wrong, std::string("?token="), "?token=" + s.token().substr(0, 31)}) {
-        for (const char* path : {"/", "/viewer.js", "/api/state", "/index.html"}) {
+        for (const char* path : {"/", "/viewer/main.js", "/api/state", "/index.html"}) {
             const std::string reply = exchange(s.port(), get(s.port(), path + credential));
             EXPECT_EQ(status_of(reply), 403) << path << credential;
             const std::string body = reply.substr(reply.find("\r\n\r\n") + 4);
@@ -277,9 +279,9 @@ TEST(HostileClient, TheQueryTokenSetsTheCookieAndTheCookieAloneThenWorks) {
     const std::string port_cookie = "videt_token_" + std::to_string(s.port()) + "=" + s.token();
     EXPECT_NE(reply.find("Set-Cookie: " + port_cookie + "; Path=/; HttpOnly; SameSite=Strict\r\n"), std::string::npos);
     // Another viewer's token in videt_token (cookies do not tell ports apart): the port's own works.
-    EXPECT_EQ(status_of(exchange(s.port(), get(s.port(), "/viewer.js", "Cookie: videt_token=" + random_token() + "; " + port_cookie + "\r\n"))), 200);
+    EXPECT_EQ(status_of(exchange(s.port(), get(s.port(), "/viewer/main.js", "Cookie: videt_token=" + random_token() + "; " + port_cookie + "\r\n"))), 200);
     const std::string header = "Cookie: theme=dark; " + cookie + "\r\n";
-    const std::string script = exchange(s.port(), get(s.port(), "/viewer.js", header));
+    const std::string script = exchange(s.port(), get(s.port(), "/viewer/main.js", header));
     EXPECT_EQ(status_of(script), 200);
     EXPECT_EQ(script.find("Set-Cookie"), std::string::npos) << "only a query token sets it";
     EXPECT_EQ(status_of(exchange(s.port(), get(s.port(), "/api/state", header))), 200);
@@ -473,9 +475,45 @@ TEST(HostileClient, TwoContentLengthHeadersAreABadRequest) {
 TEST(HostileClient, PathsAreMatchedExactly) {
     TestServer s;
     for (const char* path : {"/index.html%00.txt", "/index.html%00", "/..%2f..%2fetc/passwd", "//index.html", "/index.html/",
-                             "/INDEX.HTML", "/viewer.js.map", "/%2fviewer.js", "/ws/..", "http://127.0.0.1/"})
+                             "/INDEX.HTML", "/viewer/main.js.map", "/%2fviewer/main.js", "/ws/..", "http://127.0.0.1/"})
         EXPECT_EQ(status_of(exchange(s.port(), get(s.port(), std::string(path) + "?token=" + s.token()))), 404) << path;
     EXPECT_EQ(status_of(exchange(s.port(), get(s.port(), "/index.html?token=" + s.token()))), 200);
+}
+
+// The page's modules, web/viewer/*.js (the build serves the copies in VIDET_VIEWER_ASSETS/viewer/).
+std::vector<std::string> page_modules() {
+    std::vector<std::string> names;
+    for (const auto& file : std::filesystem::directory_iterator(std::string(VIDET_SOURCE_DIR) + "/web/viewer"))
+        names.push_back(file.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// Each module of the page needs the token like the page itself and comes as JavaScript (a
+// browser runs a module of no other type); nothing else under /viewer/ is served, however named.
+TEST(HostileClient, EachModuleNeedsTheTokenAndNothingElseUnderTheModulesFolderIsServed) {
+    TestServer s;
+    std::string wrong = s.token();
+    wrong.front() = wrong.front() == '0' ? '1' : '0';
+    const std::vector<std::string> modules = page_modules();
+    ASSERT_GE(modules.size(), 10u);
+    for (const std::string& name : modules) {
+        const std::string path = "/viewer/" + name;
+        EXPECT_EQ(status_of(exchange(s.port(), get(s.port(), path))), 403) << path;
+        EXPECT_EQ(status_of(exchange(s.port(), get(s.port(), path, "Cookie: videt_token=" + wrong + "\r\n"))), 403) << path;
+        const std::string reply = exchange(s.port(), get(s.port(), path, "Cookie: videt_token=" + s.token() + "\r\n"));
+        EXPECT_EQ(status_of(reply), 200) << path;
+        EXPECT_NE(reply.find("\r\nContent-Type: text/javascript; charset=utf-8\r\n"), std::string::npos) << path;
+        EXPECT_NE(reply.find("\r\nX-Content-Type-Options: nosniff\r\n"), std::string::npos) << path;
+    }
+    const std::vector<std::string> unknown = {"/viewer/", "/viewer", "/viewer/nothing.js", "/viewer/main.js.map",
+                                              "/viewer/MAIN.JS", "/viewer//main.js", "/viewer/./main.js", "/viewer/../index.html",
+                                              "/viewer/%6dain.js", "/viewer/main.js/", "/viewer/index.html", "/viewer.js"};
+    for (const std::string& path : unknown) {
+        EXPECT_EQ(status_of(exchange(s.port(), get(s.port(), path))), 403) << path;
+        EXPECT_EQ(status_of(exchange(s.port(), get(s.port(), path + "?token=" + s.token()))), 404) << path;
+    }
+    EXPECT_EQ(s.counters().refused_token, static_cast<std::int64_t>(2 * modules.size() + unknown.size()));
 }
 
 TEST(HostileClient, RequestsWithABodyOrAnOversizedHeaderAreRefused) {

@@ -11,8 +11,11 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
+#include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -138,7 +141,7 @@ TEST(ViewerServer, ServesThePagesOwnFilesAndNothingElse) {
     std::string body;
     EXPECT_EQ(http_status(server.port(), token, "GET / HTTP/1.1", &body), 200);
     EXPECT_EQ(body, test::read_text(std::string(VIDET_VIEWER_ASSETS) + "/index.html"));
-    for (const char* file : {"/viewer.js", "/viewer.css", "/three.min.js", "/OrbitControls.js"})
+    for (const char* file : {"/viewer/main.js", "/viewer.css", "/three.min.js", "/OrbitControls.js"})
         EXPECT_EQ(http_status(server.port(), token, std::string("GET ") + file + " HTTP/1.1"), 200) << file;
     EXPECT_EQ(http_status(server.port(), token, "GET /api/state HTTP/1.1", &body), 200);
     EXPECT_EQ(body, "{\"ok\":true}");
@@ -146,6 +149,45 @@ TEST(ViewerServer, ServesThePagesOwnFilesAndNothingElse) {
                              "/index.html/../../../etc/passwd", "/api/nothing", "/CMakeLists.txt"})
         EXPECT_EQ(http_status(server.port(), token, std::string("GET ") + path + " HTTP/1.1"), 404) << path;
     EXPECT_EQ(http_status(server.port(), token, "POST / HTTP/1.1"), 405);
+}
+
+// The relative module paths ('./NAME.js') a module imports: the targets of its `from '…'` and
+// `import '…'` (the page's modules import nothing else).
+std::vector<std::string> imports_of(const std::string& source) {
+    std::vector<std::string> found;
+    for (const std::string_view keyword : {"from './", "import './"})
+        for (std::size_t at = source.find(keyword); at != std::string::npos; at = source.find(keyword, at + 1)) {
+            const std::size_t start = at + keyword.size(), end = source.find('\'', start);
+            if (end != std::string::npos) found.push_back(source.substr(start, end - start));
+        }
+    return found;
+}
+
+// What a browser fetches for the page, followed from index.html's module script through every
+// import: each is served, as JavaScript, the very file in web/viewer/; and no file of web/viewer/
+// is left out of the page.
+TEST(ViewerServer, EveryModuleThePageImportsIsServed) {
+    ViewerServer server(local_server(), nullptr, nullptr);
+    const std::string index = test::read_text(std::string(VIDET_SOURCE_DIR) + "/web/index.html");
+    const std::string entry = R"(<script type="module" src="/viewer/)";
+    const std::size_t at = index.find(entry);
+    ASSERT_NE(at, std::string::npos) << "index.html loads its modules from /viewer/";
+    std::vector<std::string> queue{index.substr(at + entry.size(), index.find('"', at + entry.size()) - at - entry.size())};
+    std::set<std::string> seen(queue.begin(), queue.end());
+    while (!queue.empty()) {
+        const std::string name = queue.back();
+        queue.pop_back();
+        const std::string source = test::read_text(std::string(VIDET_SOURCE_DIR) + "/web/viewer/" + name);
+        ASSERT_FALSE(source.empty()) << name << " is imported but is not in web/viewer/";
+        std::string reply;
+        EXPECT_EQ(http_status(server.port(), server.token(), "GET /viewer/" + name + " HTTP/1.1", &reply), 200) << name;
+        EXPECT_TRUE(reply == source) << name << " is served other than web/viewer/ holds it";
+        for (const std::string& imported : imports_of(source))
+            if (seen.insert(imported).second) queue.push_back(imported);
+    }
+    for (const auto& file : std::filesystem::directory_iterator(std::string(VIDET_SOURCE_DIR) + "/web/viewer"))
+        EXPECT_EQ(seen.count(file.path().filename().string()), 1u) << file.path() << " is not imported by the page";
+    EXPECT_GE(seen.size(), 10u);
 }
 
 TEST(ViewerServer, AMissingPageFileIsNamed) {

@@ -56,13 +56,21 @@ struct AssetFile {
     const char* file;
     const char* type;
 };
+constexpr const char* kJavaScript = "text/javascript; charset=utf-8";  // what a browser runs as a module, too
 constexpr AssetFile kAssets[] = {
     {"/", "index.html", "text/html; charset=utf-8"},
     {"/index.html", "index.html", "text/html; charset=utf-8"},
-    {"/viewer.js", "viewer.js", "text/javascript; charset=utf-8"},
     {"/viewer.css", "viewer.css", "text/css; charset=utf-8"},
-    {"/three.min.js", "three.min.js", "text/javascript; charset=utf-8"},
-    {"/OrbitControls.js", "OrbitControls.js", "text/javascript; charset=utf-8"},
+    {"/three.min.js", "three.min.js", kJavaScript},
+    {"/OrbitControls.js", "OrbitControls.js", kJavaScript},
+};
+// The page's ES modules (web/viewer/; main.js imports the others): each NAME at /viewer/NAME, from viewer/NAME
+// under the assets folder. The same list as viewer_modules in src/CMakeLists.txt.
+constexpr std::string_view kModuleDir = "viewer/";
+constexpr const char* kModules[] = {
+    "main.js", "colours.js", "connection.js", "dom.js", "finger.js", "finger3d.js", "history.js", "hook.js",
+    "images.js", "log.js", "messages.js", "metrics.js", "pairs.js", "playback.js", "plots.js", "protocol.js",
+    "relief_mesh.js", "replay.js", "scene3d.js", "state.js", "steering.js",
 };
 
 constexpr std::string_view kAck = R"({"type":"ack"})";
@@ -677,6 +685,10 @@ ViewerServer::ViewerServer(const ServerOptions& options, TextHandler on_text, Ap
     const fs::path dir = options.assets_dir.empty() ? fs::path(viewer_assets_dir()) : fs::path(options.assets_dir);
     std::map<std::string, std::pair<std::string, std::string>, std::less<>> files;
     for (const AssetFile& a : kAssets) files[a.url] = {a.type, read_whole(dir / a.file, options.option_name)};
+    for (const char* module : kModules) {
+        const std::string file = std::string(kModuleDir) + module;
+        files["/" + file] = {kJavaScript, read_whole(dir / file, options.option_name)};
+    }
     if (port != 0)
         if (const std::string problem = listen_problem(address, port); !problem.empty())
             throw Error(options.option_name + " " + options.listen + ": " + problem);
