@@ -137,8 +137,12 @@ if(VIDET_HAVE_VIEWER)
   if(CMAKE_CXX_FLAGS MATCHES "sanitize=thread")  # (Asio's atomic_thread_fence: a warning per use, not a race)
     set_source_files_properties(viewer/server.cpp PROPERTIES COMPILE_OPTIONS -Wno-tsan)
   endif()
+  # Debian's build/three.min.js is a relative symlink: the file it names is installed, not a link
+  # that would dangle in share/videt/viewer.
+  file(REAL_PATH ${VIDET_THREE_JS} viewer_three_js)
+  file(REAL_PATH ${VIDET_ORBIT_CONTROLS_JS} viewer_orbit_controls_js)
   set(viewer_files ${PROJECT_SOURCE_DIR}/web/index.html ${PROJECT_SOURCE_DIR}/web/viewer.css
-      ${VIDET_THREE_JS} ${VIDET_ORBIT_CONTROLS_JS})
+      ${viewer_three_js} ${viewer_orbit_controls_js})
   # The page's ES modules (web/viewer/, into share/videt/viewer/viewer/): the same names as the
   # server's list of them (kModules in viewer/server.cpp), which serves nothing else.
   set(viewer_modules colours connection dom finger finger3d history hook images log main messages metrics
