@@ -239,7 +239,8 @@ add_test(NAME install_consumer
                  "-DVIDET_VERSION=${PROJECT_VERSION}"
                  "-DINSTALL_BINDIR=${CMAKE_INSTALL_BINDIR}" "-DINSTALL_LIBDIR=${CMAKE_INSTALL_LIBDIR}"
                  "-DINSTALL_INCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}" "-DINSTALL_CMAKEDIR=${VIDET_INSTALL_CMAKEDIR}"
-                 "-DWITH_OPENCV=${VIDET_HAVE_OPENCV}" "-DSCENE_DIR=${VIDET_DATA_DIR}/stereo/tsukuba"
+                 "-DWITH_OPENCV=${VIDET_HAVE_OPENCV}" "-DWITH_VIEWER=${VIDET_HAVE_VIEWER}"
+                 "-DINSTALL_DATADIR=${CMAKE_INSTALL_DATADIR}" "-DSCENE_DIR=${VIDET_DATA_DIR}/stereo/tsukuba"
                  "-DSTEREO_ARGS=--min-disparity 1 --max-disparity 15 --window 7 --norm-window 9 --threads 2"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)

@@ -12,10 +12,10 @@
 # cmake -DBUILD_DIR=... -DCONFIG=... -DSCRATCH_DIR=... -DCONSUMER_SOURCE_DIR=... -DGENERATOR=...
 #       -DMAKE_PROGRAM=... -DCXX_COMPILER=... -DCXX_FLAGS=... -DVIDET_VERSION=...
 #       -DINSTALL_BINDIR=... -DINSTALL_LIBDIR=... -DINSTALL_INCLUDEDIR=... -DINSTALL_CMAKEDIR=...
-#       -DWITH_OPENCV=ON|OFF -DSCENE_DIR=... "-DSTEREO_ARGS=--max-disparity 15 ..." -P this file
+#       -DWITH_OPENCV=ON|OFF -DWITH_VIEWER=ON|OFF -DINSTALL_DATADIR=share -DSCENE_DIR=... "-DSTEREO_ARGS=--max-disparity 15 ..." -P this file
 cmake_minimum_required(VERSION 3.25)
 
-foreach(var BUILD_DIR SCRATCH_DIR CONSUMER_SOURCE_DIR GENERATOR CXX_COMPILER INSTALL_BINDIR INSTALL_LIBDIR
+foreach(var BUILD_DIR SCRATCH_DIR CONSUMER_SOURCE_DIR GENERATOR CXX_COMPILER INSTALL_BINDIR INSTALL_LIBDIR INSTALL_DATADIR
             INSTALL_INCLUDEDIR INSTALL_CMAKEDIR SCENE_DIR STEREO_ARGS)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "install_consumer: -D${var}=... is missing")
@@ -81,6 +81,17 @@ if(WITH_OPENCV)
   endif()
   require_file(1 "${prefix}/${INSTALL_LIBDIR}/videt/videt-opencv.so")
   require_file(1 "${prefix}/${INSTALL_CMAKEDIR}/videtOpenCVTargets.cmake")
+endif()
+# The viewer's page, its modules and Debian's three.js as files, not links into /usr/share that a
+# relative link would miss (the installed `videt run --serve` reads them).
+if(WITH_VIEWER)
+  foreach(f index.html viewer.css three.min.js OrbitControls.js viewer/main.js viewer/connection.js)
+    set(path "${prefix}/${INSTALL_DATADIR}/videt/viewer/${f}")
+    require_file(1 "${path}")
+    if(IS_SYMLINK "${path}")
+      message(FATAL_ERROR "install_consumer: step 1: ${path} was installed as a link, not as the file")
+    endif()
+  endforeach()
 endif()
 set(include_root "${prefix}/${INSTALL_INCLUDEDIR}")
 require_file(1 "${include_root}/videt/stereo/matcher.hpp")
