@@ -302,3 +302,30 @@ TEST(ReliefModel, RebuildEqualsBuildAndKeepsTheModelOnError) {
     EXPECT_EQ(m.columns(), 20);  // unchanged
     EXPECT_EQ(m.stats().triangles, 2 * 19 * 9);
 }
+
+// relief_extents gives the built model's extents, bit for bit, without building it: over sizes
+// whose last step is whole or not, steps, widths and aspect ratios (a flat map: the extents do
+// not depend on the heights); and it refuses what build refuses.
+TEST(ReliefExtents, EqualTheBuiltModelsExtentsExactly) {
+    const int sizes[][2] = {{2, 2}, {10, 7}, {64, 48}, {321, 239}, {640, 480}, {161, 1200}, {1280, 720}};
+    for (const auto& size : sizes)
+        for (const int step : {1, 2, 3, 7})
+            for (const double width_mm : {160.0, 100.0, 33.3, 250.75}) {
+                const int w = size[0], h = size[1];
+                if ((w - 1) / step < 1 || (h - 1) / step < 1) continue;
+                ReliefParams p;
+                p.step_px = step;
+                p.width_mm = width_mm;
+                const ReliefModel model = ReliefModel::build(ImageF32(w, h, 1, 10.0f), p);
+                const ReliefExtents e = relief_extents(p, w, h);
+                EXPECT_EQ(e.x_mm, model.extent_x_mm()) << w << "x" << h << " step " << step << " width " << width_mm;
+                EXPECT_EQ(e.y_mm, model.extent_y_mm()) << w << "x" << h << " step " << step << " width " << width_mm;
+            }
+    ReliefParams p;
+    p.step_px = 10;
+    EXPECT_THROW(relief_extents(p, 10, 10), Error);
+    p = {};
+    p.width_mm = 0;
+    EXPECT_THROW(relief_extents(p, 100, 100), Error);
+    EXPECT_THROW(relief_extents(ReliefParams{}, 4000, 4000), Error);  // over kMaxReliefGridPoints
+}

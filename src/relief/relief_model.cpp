@@ -44,13 +44,9 @@ std::int64_t fill_line(float* first, int count, std::ptrdiff_t stride) {
     return filled;
 }
 
-// Throws videt::Error unless the map is 1-channel and has from 2x2 to kMaxReliefGridPoints
+// Throws videt::Error unless a width × height map makes a grid of 2x2 to kMaxReliefGridPoints
 // samples at `step` px.
-void check_source(const ImageF32& disparity_px, int step) {
-    if (disparity_px.channels() != 1)
-        throw Error("disparity map: must have 1 channel (has " + std::to_string(disparity_px.channels()) + ")");
-    const int width = disparity_px.width();
-    const int height = disparity_px.height();
+void check_grid(int width, int height, int step) {
     if (width < 1 || height < 1 || (width - 1) / step < 1 || (height - 1) / step < 1)
         throw Error("disparity map: " + std::to_string(width) + "x" + std::to_string(height) +
                     " is too small for --step " + std::to_string(step) + " (needs 2x2 samples)");
@@ -59,6 +55,13 @@ void check_source(const ImageF32& disparity_px, int step) {
         throw Error("disparity map: " + std::to_string(width) + "x" + std::to_string(height) + " at --step " +
                     std::to_string(step) + " gives " + std::to_string(points) + " grid points, more than the limit of " +
                     std::to_string(kMaxReliefGridPoints) + " (use a larger step)");
+}
+
+// The same, and the map must be 1-channel.
+void check_source(const ImageF32& disparity_px, int step) {
+    if (disparity_px.channels() != 1)
+        throw Error("disparity map: must have 1 channel (has " + std::to_string(disparity_px.channels()) + ")");
+    check_grid(disparity_px.width(), disparity_px.height(), step);
 }
 
 // What sampling found: the range of the valid disparities (px) and the count of invalid samples.
@@ -204,6 +207,15 @@ void ReliefParams::validate() const {
         throw ParameterError("HeightMapOptions::disparity_range", "needs 0 <= min < max px (got " +
                                                                    number(mapping.disparity_min_px) + ", " +
                                                                    number(mapping.disparity_max_px) + ")");
+}
+
+ReliefExtents relief_extents(const ReliefParams& params, int width, int height) {
+    params.validate();
+    check_grid(width, height, params.step_px);
+    // As rebuild lays the grid out: the spacing first, then the extents from it.
+    const int columns = (width - 1) / params.step_px + 1, rows = (height - 1) / params.step_px + 1;
+    const double spacing_mm = params.width_mm / (columns - 1);
+    return {spacing_mm * (columns - 1), spacing_mm * (rows - 1)};
 }
 
 ReliefModel ReliefModel::build(const ImageF32& disparity_px, const ReliefParams& params) {

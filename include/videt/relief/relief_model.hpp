@@ -98,6 +98,14 @@ struct Triangle {
     Vec3 normal;        // unit face normal, z > 0
 };
 
+// The grid extent of the model a width × height disparity map makes with `params`, mm: the
+// built model's extent_x_mm() and extent_y_mm(), exactly, without building it. Throws
+// videt::Error as ReliefModel::build does for bad params or a map too small or too large.
+struct ReliefExtents {
+    double x_mm = 0.0, y_mm = 0.0;
+};
+ReliefExtents relief_extents(const ReliefParams& params, int width, int height);
+
 class ReliefModel {
 public:
     ReliefModel() = default;  // empty: no triangles, every query finds nothing
