@@ -78,22 +78,24 @@ int run_demo(const DemoOptions& o) {
     declare_files(o.out, files);
     pipeline::SourceOptions so;  // 640x480, disparities 0..63, 30 fps
     const auto source = pipeline::open_source("synthetic:person", so);
-    pipeline::PipelineOptions po;
+    pipeline::PipelineSettings po;
+    pipeline::PipelineAttachments attached;
     po.seconds = o.seconds;
     po.stereo.max_disparity = so.max_disparity;
     po.device = haptics::default_device_config("three-wire");
     po.record_dir = o.out;
     po.record_every = 30;  // one disparity frame a second (disparity/frame_NNNNNN.pfm)
-    po.status = ::isatty(2) ? stderr : nullptr;
+    attached.status = ::isatty(2) ? stderr : nullptr;
     ServedViewer viewer(o.serve, "demo");
-    viewer.attach(po);
+    viewer.attach(attached);
     // SIGINT or SIGTERM ends the run early: the recording is whole up to there, and the final
     // files show the last frame VSA took.
     StopSignals stop;
-    po.stop = stop.flag();
-    pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
-    viewer.fill(r.metrics);
+    attached.stop = stop.flag();
+    pipeline::PipelineResult r = pipeline::run_pipeline(*source, po, attached);
     const pipeline::PipelineMetrics& m = r.metrics;
+    const pipeline::StereoMetrics& st = m.stereo;
+    const pipeline::HapticLoopMetrics& h = m.haptic;
     if (m.end_reason == "error") throw Error(m.error);
     const bool interrupted = m.end_reason == "interrupted";
     const bool have_relief = r.last_relief && !r.last_relief->empty();
@@ -113,12 +115,12 @@ int run_demo(const DemoOptions& o) {
             "  tensions measured %.2f..%.2f N, true %.2f..%.2f N (limits %.2f..%.2f), %lld safety trips\n"
             "wrote %s: left.png, disparity.png, disparity_color.png, ground_truth.png, relief.wrl, relief.png, "
             "trace.csv, trace.svg, frames.csv, metrics.json, disparity/\n",
-            m.source.c_str(), m.seconds, m.stereo_fps, static_cast<long long>(m.frames),
-            static_cast<long long>(m.dropped_frames), m.stereo_ms_mean, 100.0 * m.bad_1px_share_mean, m.latency_ms_p50,
-            m.latency_ms_p95, m.latency_ms_max, m.haptic_rate_hz, m.haptic_period_p99_dev_ms,
-            static_cast<long long>(m.haptic_overruns_over_1ms), 100.0 * m.contact_share, m.max_force_n,
-            m.max_commanded_force_n, m.tension_min_n, m.tension_max_n, m.true_tension_min_n, m.true_tension_max_n,
-            m.tension_limit_min_n, m.tension_limit_max_n, static_cast<long long>(m.safety_trips), o.out.c_str());
+            m.source.description.c_str(), m.seconds, st.stereo_fps, static_cast<long long>(st.frames),
+            static_cast<long long>(m.source.dropped_frames), st.stereo_ms_mean, 100.0 * st.bad_1px_share_mean,
+            h.latency_ms_p50, h.latency_ms_p95, h.latency_ms_max, h.haptic_rate_hz, h.haptic_period_p99_dev_ms,
+            static_cast<long long>(h.haptic_overruns_over_1ms), 100.0 * h.contact_share, h.max_force_n,
+            h.max_commanded_force_n, h.tension_min_n, h.tension_max_n, h.true_tension_min_n, h.true_tension_max_n,
+            h.tension_limit_min_n, h.tension_limit_max_n, static_cast<long long>(h.safety_trips), o.out.c_str());
     }
     if (!interrupted) return 0;
     std::fprintf(stderr, "videt demo: interrupted after %.1f s; %s holds the recording up to there%s\n", m.seconds,

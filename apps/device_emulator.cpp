@@ -89,7 +89,7 @@ int emulate(const EmulatorOptions& o) {
     if (std::isnan(o.over_current_at_s) || o.over_current_at_s > haptics::kMaxSessionSeconds)
         throw Error("--over-current-at: must be a number of seconds (< 0: never)");
     // The virtual user's path over the relief of the host's source, as `videt run` lays it.
-    pipeline::PipelineOptions po;
+    pipeline::PipelineSettings po;
     po.device = haptics::resolve_device_config(o.device, "--device");
     po.path = o.path;
     po.stereo.max_disparity = o.max_disparity;

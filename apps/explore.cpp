@@ -15,6 +15,7 @@
 #include "videt/error.hpp"
 #include "videt/haptics/contact/relief_surface.hpp"
 #include "videt/haptics/session/explore_session.hpp"
+#include "videt/haptics/user/exploration_path.hpp"
 #include "videt/plot/trace_plot.hpp"
 #include "videt/relief/relief_input.hpp"
 #include "videt/relief/export.hpp"
@@ -45,7 +46,7 @@ void check_positive(double v, const char* option) {
 void declare_files(const ExploreCliOptions& o, OutputSet& files) {
     files.input(o.input, "MODEL_OR_DISPARITY");
     if (o.device != "one-wire" && o.device != "three-wire" && o.device != "four-wire") files.input(o.device, "--device");
-    if (o.path != "raster" && o.path.rfind("line:", 0) != 0) files.input(o.path, "--path");
+    if (haptics::ExplorationPath::names_file(o.path)) files.input(o.path, "--path");
     files.output(o.trace_path, "--trace");
     if (!o.plot_path.empty()) files.output(o.plot_path, "--plot");
     if (!o.export_path.empty()) files.output(o.export_path, "--export-relief");
@@ -91,8 +92,8 @@ haptics::ExplorationPath path_in_workspace(const ExploreCliOptions& o, const hap
     };
     const haptics::Vec2 far_corner(ex - o.margin_mm, ey - o.margin_mm);
     if (o.path == "raster" && outside(far_corner)) refuse(raster_blame, far_corner);  // before the raster is built
-    haptics::ExplorationPath path = haptics::ExplorationPath::parse(
-        o.path, o.margin_mm, o.margin_mm, ex - o.margin_mm, ey - o.margin_mm, o.raster_spacing_mm, "--path");
+    haptics::ExplorationPath path =
+        haptics::ExplorationPath::parse(o.path, {ex, ey, o.margin_mm, o.raster_spacing_mm}, "--path");
     for (const haptics::Vec2& p : path.points())
         if (outside(p)) refuse(o.path == "raster" ? raster_blame : "--path", p);
     if (model.bounds().max_mm.z() + 5.0 > hi.z())

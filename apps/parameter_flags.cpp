@@ -44,12 +44,12 @@ constexpr std::pair<std::string_view, std::string_view> kFlags[] = {
     {"ExploreOptions::seconds", "--seconds"},
     {"ExplorationPath::raster_spacing_mm", "--raster-spacing-mm"},
     {"VirtualUserParams::speed_mm_s", "--speed-mm-s"},
-    {"PipelineOptions::seconds", "--seconds"},
-    {"PipelineOptions::stereo_threads", "--stereo-threads"},
-    {"PipelineOptions::record_every", "--record-every"},
-    {"PipelineOptions::record_dir", "--record"},
-    {"PipelineOptions::path", "--path"},
-    {"PipelineOptions::device", "--device"},
+    {"PipelineSettings::seconds", "--seconds"},
+    {"PipelineSettings::stereo_threads", "--stereo-threads"},
+    {"PipelineSettings::record_every", "--record-every"},
+    {"PipelineSettings::record_dir", "--record"},
+    {"PipelineSettings::path", "--path"},
+    {"PipelineSettings::device", "--device"},
 };
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "videt/error.hpp"
 #include "videt/haptics/device/serial_wire_device.hpp"
 #include "videt/haptics/device/wire_device_config.hpp"
+#include "videt/haptics/user/exploration_path.hpp"
 #include "videt/pipeline/pipeline.hpp"
 #include "videt/pipeline/rectified_source.hpp"
 #include "videt/pipeline/source.hpp"
@@ -72,6 +73,8 @@ void fill_device_link(const haptics::SerialWireDevice& d, pipeline::PipelineMetr
 }
 
 void print_summary(const pipeline::PipelineMetrics& m) {
+    const pipeline::StereoMetrics& st = m.stereo;
+    const pipeline::HapticLoopMetrics& h = m.haptic;
     std::printf(
         "videt run: %s, %s clock, %.1f s (%s)\n"
         "  stereo: %lld frames, %.1f fps, %lld dropped, VSA %.1f ms mean (p95 %.1f), relief %.1f ms mean\n"
@@ -81,15 +84,15 @@ void print_summary(const pipeline::PipelineMetrics& m) {
         "%lld its own), SCHED_FIFO %s\n"
         "  contact %.1f%%, max force applied %.2f N (commanded %.2f N), max force rate %.0f N/s\n"
         "  tensions measured %.2f..%.2f N, true %.2f..%.2f N (limits %.2f..%.2f), %lld safety trips\n",
-        m.source.c_str(), m.clock.c_str(), m.seconds, m.end_reason.c_str(), static_cast<long long>(m.frames),
-        m.stereo_fps, static_cast<long long>(m.dropped_frames), m.stereo_ms_mean, m.stereo_ms_p95, m.relief_ms_mean,
-        m.source_ms_mean, m.source_ms_p95, m.after_relief_ms_mean,
-        m.latency_ms_p50, m.latency_ms_p95, m.latency_ms_max, m.haptic_rate_hz, m.haptic_period_p99_dev_ms,
-        m.haptic_period_max_dev_ms, static_cast<long long>(m.haptic_overruns_over_1ms),
-        static_cast<long long>(m.haptic_overruns_host), static_cast<long long>(m.haptic_overruns_own),
-        m.haptic_realtime_priority ? "yes" : "no", 100.0 * m.contact_share, m.max_force_n, m.max_commanded_force_n,
-        m.max_force_rate_n_per_s, m.tension_min_n, m.tension_max_n, m.true_tension_min_n, m.true_tension_max_n,
-        m.tension_limit_min_n, m.tension_limit_max_n, static_cast<long long>(m.safety_trips));
+        m.source.description.c_str(), m.clock.c_str(), m.seconds, m.end_reason.c_str(), static_cast<long long>(st.frames),
+        st.stereo_fps, static_cast<long long>(m.source.dropped_frames), st.stereo_ms_mean, st.stereo_ms_p95,
+        m.relief.relief_ms_mean, m.source.source_ms_mean, m.source.source_ms_p95, m.relief.after_relief_ms_mean,
+        h.latency_ms_p50, h.latency_ms_p95, h.latency_ms_max, h.haptic_rate_hz, h.haptic_period_p99_dev_ms,
+        h.haptic_period_max_dev_ms, static_cast<long long>(h.haptic_overruns_over_1ms),
+        static_cast<long long>(h.haptic_overruns_host), static_cast<long long>(h.haptic_overruns_own),
+        h.haptic_realtime_priority ? "yes" : "no", 100.0 * h.contact_share, h.max_force_n, h.max_commanded_force_n,
+        h.max_force_rate_n_per_s, h.tension_min_n, h.tension_max_n, h.true_tension_min_n, h.true_tension_max_n,
+        h.tension_limit_min_n, h.tension_limit_max_n, static_cast<long long>(h.safety_trips));
     if (m.device_link)
         std::printf("  device link: %lld frames, %lld CRC errors, %lld missed, %lld stale reads, round trip p50 %.2f ms "
                     "(p99 %.2f), longest gap %.1f ms, %lld session restarts\n",
@@ -97,9 +100,9 @@ void print_summary(const pipeline::PipelineMetrics& m) {
                     static_cast<long long>(m.device_missed_states), static_cast<long long>(m.device_stale_reads),
                     m.device_round_trip_ms_p50, m.device_round_trip_ms_p99, m.device_longest_gap_ms,
                     static_cast<long long>(m.device_session_restarts));
-    if (m.frames_scored > 0)
-        std::printf("  ground truth: bad > 1 px %.2f%% (mean over %lld frames)\n", 100.0 * m.bad_1px_share_mean,
-                    static_cast<long long>(m.frames_scored));
+    if (st.frames_scored > 0)
+        std::printf("  ground truth: bad > 1 px %.2f%% (mean over %lld frames)\n", 100.0 * st.bad_1px_share_mean,
+                    static_cast<long long>(st.frames_scored));
 }
 
 // The files the run reads, and what --record fills in place while it runs (its rows flushed, its
@@ -120,7 +123,7 @@ void declare_files(const RunOptions& o, OutputSet& files) {
     if (o.device != "one-wire" && o.device != "three-wire" && o.device != "four-wire" &&
         haptics::serial_device_path(o.device).empty())
         files.input(o.device, "--device");
-    if (o.path != "raster" && o.path.rfind("row:", 0) != 0 && o.path.rfind("line:", 0) != 0) files.input(o.path, "--path");
+    if (haptics::ExplorationPath::names_file(o.path)) files.input(o.path, "--path");
     if (o.record_dir.empty()) return;
     files.output_folder(o.record_dir, "--record");
     files.output_folder((fs::path(o.record_dir) / "disparity").string(), "--record");
@@ -144,7 +147,8 @@ int run(const RunOptions& o) {
     so.seed = o.seed;
     so.max_disparity = max_disparity;
     std::tie(so.width, so.height) = parse_image_size(o.synthetic_size, "--synthetic-size");
-    pipeline::PipelineOptions po;
+    pipeline::PipelineSettings po;
+    pipeline::PipelineAttachments attached;
     po.clock = o.simulated ? pipeline::ClockMode::simulated : pipeline::ClockMode::real_time;
     po.seconds = o.seconds;
     po.stereo.max_disparity = max_disparity;
@@ -166,7 +170,7 @@ int run(const RunOptions& o) {
         so_serial.realtime_priority = !o.no_realtime_priority;
         serial = std::make_unique<haptics::SerialWireDevice>(so_serial);
         po.device = serial->config();
-        po.hardware = serial.get();
+        attached.hardware = serial.get();
     } else {
         if (!o.device_config.empty()) throw Error("--device-config: only with --device serial:PATH");
         po.device = haptics::resolve_device_config(o.device, "--device");
@@ -179,15 +183,14 @@ int run(const RunOptions& o) {
     po.realtime_priority = !o.no_realtime_priority;
     if (!(o.spin_us >= 0.0 && o.spin_us <= 1000.0)) throw Error("--spin-us: must be in [0, 1000]");
     po.haptic_spin_s = o.spin_us * 1e-6;
-    po.status = !o.simulated && ::isatty(2) ? stderr : nullptr;
+    attached.status = !o.simulated && ::isatty(2) ? stderr : nullptr;
     std::unique_ptr<pipeline::StereoSource> source = pipeline::open_source(o.source, so);
     if (calib) source = pipeline::rectified_source(std::move(source), *calib, o.calibration);
     ServedViewer viewer(o.serve, "run");
-    viewer.attach(po);
+    viewer.attach(attached);
 
-    po.stop = stop.flag();
-    pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
-    viewer.fill(r.metrics);
+    attached.stop = stop.flag();
+    pipeline::PipelineResult r = pipeline::run_pipeline(*source, po, attached);
     if (serial) fill_device_link(*serial, r.metrics);
 
     const pipeline::PipelineMetrics& m = r.metrics;
@@ -195,15 +198,16 @@ int run(const RunOptions& o) {
         std::printf("%s\n", m.to_json().c_str());
     else
         print_summary(m);
-    if (m.saturated_frames > 0)  // once, over the run
+    const pipeline::StereoMetrics& st = m.stereo;
+    if (st.saturated_frames > 0)  // once, over the run
         warn_saturated("videt run",
-                       m.matched_pixels ? static_cast<double>(m.at_last_disparity_pixels) / static_cast<double>(m.matched_pixels) : 0.0,
+                       st.matched_pixels ? static_cast<double>(st.at_last_disparity_pixels) / static_cast<double>(st.matched_pixels) : 0.0,
                        max_disparity, calib ? &*calib : nullptr,
-                       " (over the run; in " + std::to_string(m.saturated_frames) + " of " + std::to_string(m.frames) +
+                       " (over the run; in " + std::to_string(st.saturated_frames) + " of " + std::to_string(st.frames) +
                            " frames more than 1%)");
     if (m.end_reason == "error") {
         std::fprintf(stderr, "videt: error: %s (stopped after %lld frames%s)\n", m.error.c_str(),
-                     static_cast<long long>(m.frames), o.record_dir.empty() ? "" : "; the recording is complete up to there");
+                     static_cast<long long>(st.frames), o.record_dir.empty() ? "" : "; the recording is complete up to there");
         return 1;
     }
     if (m.end_reason == "device_lost" || m.end_reason == "emergency_stop" || m.end_reason == "device_fault") {
@@ -218,7 +222,7 @@ int run(const RunOptions& o) {
     }
     if (m.end_reason == "source_ended")
         std::fprintf(stderr, "videt run: %s ended after %lld frames\n", o.source.c_str(),
-                     static_cast<long long>(m.frames_captured));
+                     static_cast<long long>(m.source.frames_captured));
     return m.end_reason == "interrupted" ? kInterruptedExit : 0;
 }
 

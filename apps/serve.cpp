@@ -41,14 +41,10 @@ ServedViewer::ServedViewer(const ServeOptions& o, const char* command) : impl_(s
 
 ServedViewer::~ServedViewer() = default;
 
-void ServedViewer::attach(pipeline::PipelineOptions& options) {
+void ServedViewer::attach(pipeline::PipelineAttachments& attachments) {
     if (!impl_->viewer) return;
-    options.view = impl_->viewer.get();
-    options.steering = &impl_->steering;
-}
-
-void ServedViewer::fill(pipeline::PipelineMetrics& metrics) const {
-    if (impl_->viewer) impl_->viewer->fill(metrics);
+    attachments.view = impl_->viewer.get();
+    attachments.steering = &impl_->steering;
 }
 #else
 struct ServedViewer::Impl {};
@@ -58,8 +54,7 @@ ServedViewer::ServedViewer(const ServeOptions& o, const char*) {
     if (o.allow_control) throw Error("--allow-control: only with --serve");
 }
 ServedViewer::~ServedViewer() = default;
-void ServedViewer::attach(pipeline::PipelineOptions&) {}
-void ServedViewer::fill(pipeline::PipelineMetrics&) const {}
+void ServedViewer::attach(pipeline::PipelineAttachments&) {}
 #endif
 
 }  // namespace videt::cli

@@ -1,7 +1,7 @@
 #pragma once
 // `--serve [ADDR:]PORT` and `--allow-control` for the commands that run the pipeline (run, demo):
 // the live viewer (docs/viewer.md) started before the run, its URL on stderr, its counters in the
-// metrics. A videt built without the viewer refuses --serve with one line saying so.
+// metrics (the viewer fills them). A videt built without the viewer refuses --serve with one line saying so.
 #include <CLI/CLI.hpp>
 
 #include <memory>
@@ -18,7 +18,7 @@ struct ServeOptions {
 
 void add_serve_options(CLI::App* command, ServeOptions& options);
 
-// The viewer of one run: plugged into the pipeline's options, its counters into the metrics.
+// The viewer of one run: attached to the pipeline (a LiveView: it fills its part of the metrics).
 class ServedViewer {
 public:
     // Starts it when options.listen is set (else a no-op); prints "videt COMMAND: viewer at URL"
@@ -26,8 +26,7 @@ public:
     // Throws videt::Error (a port in use, a bad address, a missing page file).
     ServedViewer(const ServeOptions& options, const char* command);
     ~ServedViewer();
-    void attach(pipeline::PipelineOptions& options);  // view and steering
-    void fill(pipeline::PipelineMetrics& metrics) const;
+    void attach(pipeline::PipelineAttachments& attachments);  // view and steering
 
 private:
     struct Impl;

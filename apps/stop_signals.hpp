@@ -2,7 +2,7 @@
 // StopSignals: while one lives, SIGINT, SIGTERM and SIGHUP set its flag instead of ending the
 // process, and write a disable to every real wire device open (disable_open_serial_devices:
 // every later command of theirs is a disable). The command hands the flag to the loop that polls
-// it (PipelineOptions::stop, ExploreOptions::stop), which ends early; the command then writes
+// it (PipelineAttachments::stop, ExploreOptions::stop), which ends early; the command then writes
 // what it has, prints its summary and exits kInterruptedExit (130, as a shell reports a process
 // ended by SIGINT). One at a time; the previous actions come back when it ends.
 //

@@ -87,12 +87,13 @@ videt_layer(haptics DIRS haptics device_core plot DEPENDS relief core
           plot/trace_plot.cpp
   PUBLIC_LIBS Eigen3::Eigen PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
-# pipeline: sources, the synthetic scene, the live pipeline (run_pipeline), its metrics and
-# recorder, LiveView.
+# pipeline: sources, the synthetic scene, the live pipeline (run_pipeline: settings and
+# attachments), its metrics by part, recorder, relief sinks, LiveView.
 videt_layer(pipeline DIRS pipeline DEPENDS haptics relief calibration stereo core
   SOURCES pipeline/source.cpp pipeline/source_pairs.cpp pipeline/source_still.cpp pipeline/source_rectified.cpp
           pipeline/synthetic_scene.cpp pipeline/metrics.cpp pipeline/recorder.cpp pipeline/video_side.cpp
-          pipeline/haptic_side.cpp pipeline/pipeline.cpp pipeline/real_time.cpp
+          pipeline/haptic_side.cpp pipeline/pipeline.cpp pipeline/real_time.cpp pipeline/relief_sinks.cpp
+          pipeline/settings.cpp
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 # videt::videt: every layer above (not the viewer, which is the `videt` command's).

@@ -184,6 +184,7 @@ videt_test(test_synthetic_scene)
 videt_test(test_gray_level)
 videt_test(test_pipeline_sources)
 videt_test(test_pipeline_dynamic CPU_SLOTS 1)
+videt_test(test_relief_sinks CPU_SLOTS 2)  # sinks on the real clock: a blocked one holds up nothing, counts its drops
 videt_test(test_video_side allocation_count.cpp)  # VSA and the relief rebuild of a run: nothing allocated, the first frame included
 videt_test(test_haptic_loop)
 videt_test(test_run_cli CPU_SLOTS 1)

@@ -23,15 +23,37 @@ TEST(ExplorationPath, RasterLine) {
     EXPECT_LT((r.direction(150) - Vec2(-1, 0)).norm(), 1e-9);
     // Past the end it turns back.
     EXPECT_LT((r.at(r.length_mm() + 10) - r.at(r.length_mm() - 10)).norm(), 1e-9);
-    const ExplorationPath l = ExplorationPath::parse("line:10,20,30,20", 0, 0, 1, 1, 1);
+    const ExplorationPath l = ExplorationPath::parse("line:10,20,30,20", {1, 1, 0, 1});
     EXPECT_NEAR(l.length_mm(), 20.0, 1e-12);
+}
+
+// row:F crosses the relief at fraction F of its height from the top, inset by the margin; the
+// other forms are laid over the inset rectangle; only what is none of them names a file.
+TEST(ExplorationPath, RowCrossesTheReliefAtAFractionOfItsHeight) {
+    const PathArea area{160.0, 120.0, 5.0, 20.0};
+    const ExplorationPath row = ExplorationPath::parse("row:0.25", area);
+    ASSERT_EQ(row.points().size(), 2u);
+    EXPECT_EQ(row.points()[0], Vec2(5.0, 120.0 * 0.75));
+    EXPECT_EQ(row.points()[1], Vec2(155.0, 120.0 * 0.75));
+    EXPECT_EQ(ExplorationPath::parse("row:0", area).points()[0].y(), 120.0);
+    EXPECT_EQ(ExplorationPath::parse("row:1", area).points()[0].y(), 0.0);
+    const ExplorationPath raster = ExplorationPath::parse("raster", area);
+    EXPECT_EQ(raster.points().front(), Vec2(5.0, 115.0));
+    try {
+        ExplorationPath::parse("row:1.5", area, "--path");
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), "--path: row:1.5: expected row:F with F in [0, 1]");
+    }
+    for (const char* spec : {"raster", "row:0.4", "row:x", "line:1,2,3,4"}) EXPECT_FALSE(ExplorationPath::names_file(spec)) << spec;
+    for (const char* spec : {"path.txt", "rows.txt", "lines/a.txt", "raster2"}) EXPECT_TRUE(ExplorationPath::names_file(spec)) << spec;
 }
 
 TEST(ExplorationPath, BadSpecsNameTheOption) {
     const ScratchDir scratch;
-    for (const char* spec : {"line:1,2,3", "line:a,b,c,d", "zigzag", "line:1,1,1,1"}) {
+    for (const char* spec : {"line:1,2,3", "line:a,b,c,d", "zigzag", "line:1,1,1,1", "row:2", "row:-0.1", "row:0.5x", "row:"}) {
         try {
-            ExplorationPath::parse(spec, 0, 0, 100, 100, 10);
+            ExplorationPath::parse(spec, {100, 100, 0, 10});
             FAIL() << spec;
         } catch (const Error& e) {
             EXPECT_EQ(std::string(e.what()).rfind("path: ", 0), 0u) << e.what();

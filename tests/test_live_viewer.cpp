@@ -34,7 +34,7 @@ struct LiveRun {
     haptics::SteeringInput steering;
     LiveViewer viewer;
     explicit LiveRun(bool allow_control) : viewer(local_options(allow_control), &steering) {
-        pipeline::LiveRunInfo run;
+        pipeline::RunInfo run;
         run.device = &device;
         run.simulated_user = true;
         viewer.begin(run);
@@ -45,7 +45,7 @@ struct LiveRun {
     }
     pipeline::PipelineMetrics counters() const {
         pipeline::PipelineMetrics m;
-        viewer.fill(m);
+        viewer.fill(m.viewer);
         return m;
     }
 };
@@ -57,8 +57,8 @@ TEST(LiveViewerControl, WithoutAllowControlNothingReachesTheSteering) {
     for (const char* text : kControl) run.viewer.on_text(1, text);
     EXPECT_FALSE(run.steering.refresh()) << "a page steered the finger of a run started without --allow-control";
     const pipeline::PipelineMetrics m = run.counters();
-    EXPECT_EQ(m.viewer_control_rejected, 3);
-    EXPECT_EQ(m.viewer_control_accepted, 0);
+    EXPECT_EQ(m.viewer.viewer_control_rejected, 3);
+    EXPECT_EQ(m.viewer.viewer_control_accepted, 0);
 }
 
 TEST(LiveViewerControl, WithAllowControlTheSteeringGetsIt) {
@@ -74,7 +74,7 @@ TEST(LiveViewerControl, WithAllowControlTheSteeringGetsIt) {
     run.viewer.on_text(1, kControl[2]);
     ASSERT_TRUE(run.steering.refresh());
     EXPECT_FALSE(run.steering.current().active);
-    EXPECT_EQ(run.counters().viewer_control_accepted, 3);
+    EXPECT_EQ(run.counters().viewer.viewer_control_accepted, 3);
 }
 
 // The frame that aborted `videt run` and `videt view` (issue 29): its unknown type, quoted in the
@@ -88,8 +88,8 @@ TEST(LiveViewerControl, AnyBytesFromAPageAreRefusedNotFatal) {
         LiveRun run(allow);
         for (const std::string& text : texts) run.viewer.on_text(1, text);
         const pipeline::PipelineMetrics m = run.counters();
-        EXPECT_EQ(m.viewer_control_rejected, 5);
-        EXPECT_EQ(m.viewer_control_errors, 0) << "refused by the checks, not by an exception";
+        EXPECT_EQ(m.viewer.viewer_control_rejected, 5);
+        EXPECT_EQ(m.viewer.viewer_control_errors, 0) << "refused by the checks, not by an exception";
         EXPECT_FALSE(run.steering.refresh());
     }
     const ControlParse p = parse_control(texts[0]);
@@ -119,7 +119,7 @@ TEST(LiveViewerControl, AnExceptionInAHandlerIsCountedAndTheViewerGoesOn) {
     o.replay = true;
     LiveViewer viewer(o, nullptr);
     const haptics::WireDeviceConfig device = haptics::default_device_config("three-wire");
-    pipeline::LiveRunInfo run;
+    pipeline::RunInfo run;
     run.device = &device;
     viewer.begin(run);
     int seeks = 0;
@@ -131,10 +131,10 @@ TEST(LiveViewerControl, AnExceptionInAHandlerIsCountedAndTheViewerGoesOn) {
     viewer.on_text(1, R"({"type":"seek","t_s":1})");
     EXPECT_EQ(seeks, 1);
     pipeline::PipelineMetrics m;
-    viewer.fill(m);
-    EXPECT_EQ(m.viewer_control_errors, 1);
-    EXPECT_EQ(m.viewer_control_rejected, 1) << "answered with a rejected message";
-    EXPECT_EQ(m.viewer_control_accepted, 1);
+    viewer.fill(m.viewer);
+    EXPECT_EQ(m.viewer.viewer_control_errors, 1);
+    EXPECT_EQ(m.viewer.viewer_control_rejected, 1) << "answered with a rejected message";
+    EXPECT_EQ(m.viewer.viewer_control_accepted, 1);
     EXPECT_NE(m.to_json().find("\"viewer_control_errors\": 1"), std::string::npos) << "in --json and metrics.json";
     viewer.set_replay_handler(nullptr);
 }

@@ -69,8 +69,8 @@ Trace read_trace(const fs::path& path) {
     return t;
 }
 
-PipelineOptions options(const fs::path& record) {
-    PipelineOptions o;
+PipelineSettings options(const fs::path& record) {
+    PipelineSettings o;
     o.clock = ClockMode::simulated;
     o.seconds = 6.0;
     o.stereo.max_disparity = kMaxDisparity;
@@ -92,11 +92,11 @@ TEST(DynamicScene, FartherGivesFreeSpaceNearerPushesBack) {
     const fs::path dir = fs::temp_directory_path() / ("videt_dynamic_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     SyntheticSource source(step_scene(), 30.0, "steps");
-    const PipelineOptions o = options(dir);
+    const PipelineSettings o = options(dir);
     const PipelineResult r = run_pipeline(source, o);
     ASSERT_EQ(r.metrics.end_reason, "time") << r.metrics.error;
-    EXPECT_EQ(r.metrics.frames, 180);
-    EXPECT_LT(r.metrics.bad_1px_share_mean, 0.05);
+    EXPECT_EQ(r.metrics.stereo.frames, 180);
+    EXPECT_LT(r.metrics.stereo.bad_1px_share_mean, 0.05);
 
     const Trace t = read_trace(dir / "trace.csv");
     ASSERT_EQ(static_cast<long long>(t.rows.size()), 6000);
@@ -109,8 +109,8 @@ TEST(DynamicScene, FartherGivesFreeSpaceNearerPushesBack) {
 
     // Bounds throughout. The tension set-points stay within the device's limits; the measured
     // tensions (sensor noise, the tension loop's lag) never go slack nor above the maximum.
-    EXPECT_GE(r.metrics.setpoint_min_n, tmin - 1e-9);
-    EXPECT_LE(r.metrics.setpoint_max_n, tmax + 1e-9);
+    EXPECT_GE(r.metrics.haptic.setpoint_min_n, tmin - 1e-9);
+    EXPECT_LE(r.metrics.haptic.setpoint_max_n, tmax + 1e-9);
     double prev[3] = {0, 0, 0};
     for (std::size_t k = 0; k < t.rows.size(); ++k) {
         const auto& row = t.rows[k];
@@ -157,7 +157,7 @@ TEST(DynamicScene, FartherGivesFreeSpaceNearerPushesBack) {
 TEST(DynamicScene, SimulatedClockIsDeterministic) {
     auto run_once = [](const fs::path& dir) {
         SyntheticSource source(step_scene(), 30.0, "steps");
-        PipelineOptions o = options(dir);
+        PipelineSettings o = options(dir);
         o.seconds = 0.8;
         run_pipeline(source, o);
         std::ifstream in(dir / "trace.csv");

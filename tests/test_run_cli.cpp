@@ -70,6 +70,32 @@ videt::ImageU8 noise_image(int w, int h, int shift) {
     return im;
 }
 
+// The keys of the metrics JSON (`--json`, metrics.json) as they were before the metrics were
+// split by part, recorded from `videt run --simulated --json` and `videt demo --json` of commit
+// 00eb0eb (the same 62 keys for both, and these 11 more with --serve): every one is still there.
+const char* const kRecordedKeys[] = {
+    "after_relief_ms_max", "after_relief_ms_mean", "at_last_disparity_pixels", "bad_1px_share_mean", "clock",
+    "contact_share", "dropped_frames", "end_reason", "frames", "frames_captured", "frames_scored", "haptic_cpu",
+    "haptic_missed_ticks", "haptic_overruns_host", "haptic_overruns_over_1ms", "haptic_overruns_own",
+    "haptic_period_max_dev_ms", "haptic_period_p99_dev_ms", "haptic_rate_hz", "haptic_realtime_priority",
+    "haptic_tick_ms_max", "haptic_tick_ms_p99", "haptic_ticks", "height", "latency_ms_last", "latency_ms_max",
+    "latency_ms_p50", "latency_ms_p95", "latency_samples", "matched_pixels", "max_commanded_force_n",
+    "max_disparity", "max_force_n", "max_force_rate_n_per_s", "memory_locked", "relief_ms_max", "relief_ms_mean",
+    "reliefs_unused", "rms_z_error_mm", "safety_trips", "saturated_frames", "seconds", "setpoint_max_n",
+    "setpoint_min_n", "source", "source_ms_max", "source_ms_mean", "source_ms_p95", "stereo_fps", "stereo_ms_max",
+    "stereo_ms_mean", "stereo_ms_p95", "stereo_threads", "tension_limits_n", "tension_max_n", "tension_mean_n",
+    "tension_min_n", "trace_rows", "trace_rows_dropped", "true_tension_max_n", "true_tension_min_n", "width"};
+const char* const kRecordedViewerKeys[] = {
+    "viewer_api_errors", "viewer_bytes_sent", "viewer_clients_max", "viewer_control_accepted",
+    "viewer_control_errors", "viewer_control_rejected", "viewer_encode_cpu_ms_mean", "viewer_encode_ms_mean",
+    "viewer_frames_dropped", "viewer_frames_sent", "viewer_url"};
+
+void expect_recorded_keys(const nlohmann::json& j, bool viewer, const std::string& what) {
+    for (const char* key : kRecordedKeys) EXPECT_TRUE(j.contains(key)) << what << ": " << key;
+    if (!viewer) return;
+    for (const char* key : kRecordedViewerKeys) EXPECT_TRUE(j.contains(key)) << what << ": " << key;
+}
+
 }  // namespace
 
 TEST(RunCli, MissingFilesGiveOneLineAndNoRecording) {
@@ -153,6 +179,10 @@ TEST(RunCli, JsonCarriesTheNamedMetrics) {
         EXPECT_TRUE(j.contains(key)) << key;
     EXPECT_EQ(j["frames"], 9);  // 0.3 s at 30 fps
     EXPECT_LT(j["bad_1px_share_mean"].get<double>(), 0.05);
+    expect_recorded_keys(j, false, "run --json");
+    const Result served = run("run --source synthetic:person --simulated --seconds 0.3 --json --serve 127.0.0.1:0");
+    ASSERT_EQ(served.code, 0) << served.err;
+    expect_recorded_keys(nlohmann::json::parse(served.out), true, "run --json --serve");
 }
 
 TEST(RunCli, RealTimeRunAndDemoWriteTheirOutputs) {
@@ -160,12 +190,14 @@ TEST(RunCli, RealTimeRunAndDemoWriteTheirOutputs) {
     // sanitizer the first frame alone may take 1.5 s beside the other tests (measured under
     // ThreadSanitizer: "no relief was built"), so the run is longer there.
     const fs::path d = fresh_dir("demo");
-    const Result r = run(std::string("demo --seconds ") + (VIDET_SANITIZED ? "6" : "1.5") + " --out " + d.string());
+    const Result r = run(std::string("demo --json --seconds ") + (VIDET_SANITIZED ? "6" : "1.5") + " --out " + d.string());
     ASSERT_EQ(r.code, 0) << r.err;
+    expect_recorded_keys(nlohmann::json::parse(r.out), false, "demo --json");
     for (const char* f : {"left.png", "disparity.png", "relief.wrl", "relief.png", "trace.csv", "trace.svg", "metrics.json"})
         EXPECT_TRUE(fs::exists(d / f)) << f;
     std::ifstream metrics(d / "metrics.json");
     const nlohmann::json j = nlohmann::json::parse(metrics);
+    expect_recorded_keys(j, false, "metrics.json");
     EXPECT_GT(j["frames"].get<int>(), 0);
     // The trace holds one whole row per haptic tick the metrics count (how many ticks 1.5 s gave
     // depends on the machine, and is not asserted).

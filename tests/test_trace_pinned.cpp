@@ -16,11 +16,13 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_runner.hpp"
 #include "scratch_dir.hpp"
 #include "videt/haptics/user/steering.hpp"
 #include "videt/pipeline/pipeline.hpp"
+#include "videt/pipeline/relief_sink.hpp"
 #include "videt/pipeline/source.hpp"
 
 namespace {
@@ -66,6 +68,65 @@ TEST(PinnedTrace, SimulatedRunWritesTheSameTraceAsBefore) {
     EXPECT_EQ(fnv1a64(text), 0x963207c53cf1eb14ull) << std::hex << fnv1a64(text);
 }
 
+// Relief sinks (relief_sink.hpp) see every relief of a simulated run and change nothing the
+// haptic side does: the run above with two more sinks — one delivered on a thread of its own on
+// the real clock, one at once — writes the same trace, and each sink is told every frame, in
+// order, with its images and a relief of the source's size.
+struct CountingSink : videt::pipeline::ReliefSink {
+    std::string label;
+    videt::pipeline::SinkDelivery how;
+    std::vector<std::int64_t> indices;
+    bool whole = true;  // every relief came with its images and a non-empty model of the source's size
+    CountingSink(std::string l, videt::pipeline::SinkDelivery d) : label(std::move(l)), how(d) {}
+    std::string name() const override { return label; }
+    videt::pipeline::SinkDelivery delivery() const override { return how; }
+    void relief(const videt::pipeline::ReliefFrame& f) override {
+        indices.push_back(f.index);
+        whole = whole && f.left && f.disparity && f.relief && !f.relief->empty() && f.left->width() == 640 &&
+                f.disparity->width() == 640 && f.relief->source_width() == 640 && f.max_disparity_px == 63.0f;
+    }
+};
+
+TEST(PinnedTrace, TwoMoreReliefSinksLeaveTheTraceAsItWasAndEachSeesEveryRelief) {
+    const ScratchDir dir;
+    videt::pipeline::SourceOptions so;  // as `videt run --source synthetic:person` opens it
+    const auto source = videt::pipeline::open_source("synthetic:person", so);
+    videt::pipeline::PipelineSettings o;  // as `videt run --simulated --seconds 3 --record DIR` sets it
+    o.clock = videt::pipeline::ClockMode::simulated;
+    o.seconds = 3.0;
+    o.device = videt::haptics::default_device_config("three-wire");
+    o.record_dir = dir.file("rec");
+    o.record_every = 0;  // no disparity frames: the trace is the same without them
+    CountingSink threaded("threaded", videt::pipeline::SinkDelivery::own_thread);
+    CountingSink at_once("at_once", videt::pipeline::SinkDelivery::at_once);
+    videt::pipeline::PipelineAttachments attached;
+    attached.sinks = {&threaded, &at_once};
+    const videt::pipeline::PipelineResult r = videt::pipeline::run_pipeline(*source, o, attached);
+    ASSERT_EQ(r.metrics.end_reason, "time") << r.metrics.error;
+    const std::string text = read_text(dir.path() / "rec" / "trace.csv");
+    EXPECT_EQ(fnv1a64(text), 0x963207c53cf1eb14ull) << std::hex << fnv1a64(text);
+    const std::int64_t frames = r.metrics.stereo.frames;
+    EXPECT_EQ(frames, 90);
+    for (const CountingSink* sink : {&threaded, &at_once}) {
+        SCOPED_TRACE(sink->label);
+        ASSERT_EQ(static_cast<std::int64_t>(sink->indices.size()), frames);
+        for (std::int64_t k = 0; k < frames; ++k) EXPECT_EQ(sink->indices[k], k);
+        EXPECT_TRUE(sink->whole);
+    }
+    // The metrics: the haptic side first, then the sinks in order, none dropped.
+    const auto& told = r.metrics.relief.sinks;
+    ASSERT_EQ(told.size(), 3u);
+    EXPECT_EQ(told[0].name, "haptic");
+    EXPECT_EQ(told[1].name, "threaded");
+    EXPECT_EQ(told[2].name, "at_once");
+    for (std::size_t i = 1; i < 3; ++i) {
+        EXPECT_EQ(told[i].reliefs, frames);
+        EXPECT_EQ(told[i].dropped, 0);
+    }
+    EXPECT_EQ(told[0].dropped, r.metrics.relief.reliefs_unused);
+    EXPECT_EQ(told[0].reliefs, r.metrics.haptic.latency_samples);
+}
+
 // The steered column, last in every row, is 1 at each tick a page has the finger (the pipeline's
 // SteeringInput, as the live viewer drives it) and 0 otherwise: a simulated run steered from its
 // first tick records 1 on every row, the same run unsteered 0 on every row.
@@ -74,7 +135,8 @@ TEST(TraceSteeredColumn, RecordsEachTickWhetherAPageHadTheFinger) {
     const auto last_column = [&](bool steer) {
         videt::pipeline::SourceOptions so;
         const auto source = videt::pipeline::open_source("synthetic:person", so);
-        videt::pipeline::PipelineOptions o;
+        videt::pipeline::PipelineSettings o;
+        videt::pipeline::PipelineAttachments attached;
         o.clock = videt::pipeline::ClockMode::simulated;
         o.seconds = 0.5;
         o.record_dir = dir.file(steer ? "steered" : "unsteered");
@@ -82,8 +144,8 @@ TEST(TraceSteeredColumn, RecordsEachTickWhetherAPageHadTheFinger) {
         o.device = videt::haptics::default_device_config("three-wire");
         videt::haptics::SteeringInput steering;
         if (steer) steering.steer_to(90.0, 70.0);
-        o.steering = &steering;
-        const videt::pipeline::PipelineResult r = videt::pipeline::run_pipeline(*source, o);
+        attached.steering = &steering;
+        const videt::pipeline::PipelineResult r = videt::pipeline::run_pipeline(*source, o, attached);
         EXPECT_EQ(r.metrics.end_reason, "time") << r.metrics.error;
         std::ifstream in(o.record_dir + "/trace.csv");
         std::string line;

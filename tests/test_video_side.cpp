@@ -14,13 +14,13 @@ TEST(VideoSide, NoFrameOfARunAllocatesTheFirstIncluded) {
     SourceOptions so;
     so.width = 320, so.height = 240, so.max_disparity = 31;
     const auto source = open_source("synthetic:person", so);
-    PipelineOptions o;
+    PipelineSettings o;
     o.stereo.max_disparity = so.max_disparity;
     // Frames of the scene moving, taken before the count starts (the source allocates).
     std::vector<FrameSlot> frames(4);
     for (FrameSlot& f : frames) ASSERT_TRUE(source->next(f.frame));
     realtime::LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
-    VideoSide video(o, so.width, so.height, reliefs, nullptr, 0.0);
+    VideoSide video(o, so.width, so.height, reliefs, nullptr, nullptr, 0.0);
     // The set-up reliefs are no frame's (collect_result reports none for them).
     for (int i = 0; i < realtime::LatestValue<ReliefSlot>::kSlots; ++i) EXPECT_EQ(reliefs.slot(i).frame, -1);
     EXPECT_FALSE(reliefs.fresh());

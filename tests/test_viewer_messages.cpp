@@ -40,7 +40,7 @@ struct Scene {
         p.mapping.disparity_max_px = 63;
         model = relief::ReliefModel::build(disparity, p);
     }
-    pipeline::LiveFrame frame() const { return {42, 1.5, &left, &disparity, &model, 63.0f}; }
+    pipeline::ReliefFrame frame() const { return {42, 1.5, &left, &disparity, &model, 63.0f}; }
 };
 
 TEST(FrameSnapshot, EverySentSampleIsTheModelsAtTheDocumentedPlace) {

@@ -228,7 +228,7 @@ TEST(LiveViewer, BadControlMessagesAreAnsweredCountedAndGoNowhere) {
     o.allow_control = true;
     LiveViewer viewer(o, &steering);
     const haptics::WireDeviceConfig device = haptics::default_device_config("three-wire");
-    pipeline::LiveRunInfo run;
+    pipeline::RunInfo run;
     run.device = &device;
     viewer.begin(run);
     WsClient page(std::stoi(viewer.url().substr(viewer.url().rfind(':') + 1)), token_of(viewer.url()));
@@ -252,9 +252,9 @@ TEST(LiveViewer, BadControlMessagesAreAnsweredCountedAndGoNowhere) {
     EXPECT_TRUE(steering.current().active);
     EXPECT_EQ(steering.current().x_mm, 90.0);
     pipeline::PipelineMetrics m;
-    viewer.fill(m);
-    EXPECT_EQ(m.viewer_control_rejected, 6);
-    EXPECT_EQ(m.viewer_control_accepted, 1);
+    viewer.fill(m.viewer);
+    EXPECT_EQ(m.viewer.viewer_control_rejected, 6);
+    EXPECT_EQ(m.viewer.viewer_control_accepted, 1);
 }
 
 // A whole `videt run --serve`: one page that reads, one that never does. The reading page gets

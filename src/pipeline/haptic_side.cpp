@@ -4,8 +4,8 @@
 namespace videt::pipeline {
 namespace {
 
-std::unique_ptr<haptics::HapticSession> make_session(const PipelineOptions& o, const haptics::ExplorationPath& path,
-                                                     std::int64_t planned_ticks) {
+std::unique_ptr<haptics::HapticSession> make_session(const PipelineSettings& o, haptics::WireDevice* hardware,
+                                                     const haptics::ExplorationPath& path, std::int64_t planned_ticks) {
     haptics::HapticSessionOptions so;
     so.render = o.render;
     so.user = o.user;
@@ -14,15 +14,18 @@ std::unique_ptr<haptics::HapticSession> make_session(const PipelineOptions& o, c
     so.planned_ticks = planned_ticks;
     so.plot_every_ticks = o.plot_every_ticks;
     so.measure_distance = false;  // not among the pipeline's metrics: kept out of the 1 kHz loop
-    if (o.hardware) return std::make_unique<haptics::HapticSession>(*o.hardware, so);
+    if (hardware) return std::make_unique<haptics::HapticSession>(*hardware, so);
     return std::make_unique<haptics::HapticSession>(o.device, path, so);
 }
 
 }  // namespace
 
-HapticSide::HapticSide(const PipelineOptions& o, realtime::LatestValue<ReliefSlot>& reliefs, const haptics::ExplorationPath& path,
-                       std::int64_t planned_ticks)
-    : session_(make_session(o, path, planned_ticks)), reliefs_(reliefs), steering_(o.steering), latency_ms_(0.01, 200000) {}
+HapticSide::HapticSide(const PipelineSettings& s, const PipelineAttachments& a, realtime::LatestValue<ReliefSlot>& reliefs,
+                       const haptics::ExplorationPath& path, std::int64_t planned_ticks)
+    : session_(make_session(s, a.hardware, path, planned_ticks)),
+      reliefs_(reliefs),
+      steering_(a.steering),
+      latency_ms_(0.01, 200000) {}
 
 void HapticSide::tick(double clock_s, haptics::TraceRow& row) {
     if (reliefs_.refresh()) {
@@ -36,7 +39,7 @@ void HapticSide::tick(double clock_s, haptics::TraceRow& row) {
     session_->tick(row);
 }
 
-void HapticSide::fill(PipelineMetrics& m) const {
+void HapticSide::fill(HapticLoopMetrics& m) const {
     const haptics::SessionStatistics s = session_->statistics();
     m.haptic_ticks = s.ticks;
     m.latency_samples = latency_ms_.count();
@@ -61,9 +64,13 @@ void HapticSide::fill(PipelineMetrics& m) const {
     m.tension_limit_max_n = s.tension_max_limit_n;
 }
 
-void fill_metrics(PipelineMetrics& m, const HapticSide& haptic, const VideoSide& video) {
-    haptic.fill(m);
-    video.fill(m);
+void fill_metrics(PipelineMetrics& m, const HapticSide& haptic, const VideoSide& video, const ReliefSinks& sinks) {
+    haptic.fill(m.haptic);
+    video.fill(m.stereo);
+    video.fill(m.relief);
+    m.relief.sinks.clear();
+    m.relief.sinks.push_back({"haptic", haptic.reliefs_taken(), m.relief.reliefs_unused});
+    sinks.fill(m.relief.sinks);
 }
 
 PipelineResult collect_result(PipelineMetrics m, const HapticSide& haptic, const VideoSide& video,

@@ -1,5 +1,5 @@
-// The pipeline on the real clock: capture, video and haptic threads; the calling thread drains
-// the trace, rewrites the metrics and draws the status line.
+// The pipeline on the real clock: capture, video and haptic threads (and the relief sinks'); the
+// calling thread drains the trace, rewrites the metrics and draws the status line.
 #include <pthread.h>
 #include <sched.h>
 #include <signal.h>
@@ -114,7 +114,7 @@ private:
     int haptic_cpu_ = -1;
 };
 
-void fill_loop_metrics(PipelineMetrics& m, const realtime::HapticLoopResult& r) {
+void fill_loop_metrics(HapticLoopMetrics& m, const realtime::HapticLoopResult& r) {
     m.haptic_rate_hz = r.rate_hz;
     m.haptic_period_p99_dev_ms = r.period_p99_dev_ms;
     m.haptic_period_max_dev_ms = r.period_max_dev_ms;
@@ -132,10 +132,10 @@ void fill_loop_metrics(PipelineMetrics& m, const realtime::HapticLoopResult& r) 
 // metrics.json once a second, and ends the run (returns the end reason).
 class Monitor {
 public:
-    Monitor(const PipelineOptions& o, const PipelineMetrics& m, Shared& s, const VideoSide& video,
-            const HapticSide& haptic, const realtime::HapticLoop& loop, realtime::SpscRing<haptics::TraceRow>& ring, Recorder* recorder, double origin)
-        : o_(o), m_(m), s_(s), video_(video), haptic_(haptic), loop_(loop), ring_(ring), recorder_(recorder),
-          origin_(origin) {}
+    Monitor(const RunParts& parts, const PipelineMetrics& m, Shared& s, const VideoSide& video, const HapticSide& haptic,
+            const realtime::HapticLoop& loop, realtime::SpscRing<haptics::TraceRow>& ring, double origin)
+        : o_(parts.settings), a_(parts.attachments), sinks_(parts.sinks), m_(m), s_(s), video_(video), haptic_(haptic),
+          loop_(loop), ring_(ring), recorder_(parts.recorder), origin_(origin) {}
 
     std::string run() {
         realtime::MonotonicClock clock;
@@ -144,21 +144,22 @@ public:
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
             const double t = clock.now_s();
             drain();
-            if (o_.stop && o_.stop->load()) return "interrupted";
+            if (a_.stop && a_.stop->load()) return "interrupted";
+            if (const std::string e = sinks_.error(); !e.empty()) s_.fail(e);
             if (!s_.error_text().empty()) return "error";
             // The device's own word first: a fault or its emergency stop may also silence it.
-            if (o_.hardware && o_.hardware->faulted()) return "device_fault";
-            if (o_.hardware && o_.hardware->emergency_stopped()) return "emergency_stop";
-            if (o_.hardware && o_.hardware->lost()) return "device_lost";
+            if (a_.hardware && a_.hardware->faulted()) return "device_fault";
+            if (a_.hardware && a_.hardware->emergency_stopped()) return "emergency_stop";
+            if (a_.hardware && a_.hardware->lost()) return "device_lost";
             if (s_.video_done.load()) return "source_ended";
             if (t - origin_ >= o_.seconds) return "time";
-            if (o_.status && t >= next_status) {
-                std::fprintf(o_.status, "\r\033[K%s", live(t - origin_).status_line().c_str());
-                std::fflush(o_.status);
+            if (a_.status && t >= next_status) {
+                std::fprintf(a_.status, "\r\033[K%s", live(t - origin_).status_line().c_str());
+                std::fflush(a_.status);
                 next_status += 0.25;
             }
-            if (o_.view && t >= next_view) {
-                o_.view->metrics(live(t - origin_));
+            if (a_.view && t >= next_view) {
+                a_.view->metrics(live(t - origin_));
                 next_view += 0.25;
             }
             if (recorder_ && t >= next_metrics) {
@@ -171,7 +172,7 @@ public:
     void drain() {
         ring_.drain([&](const haptics::TraceRow& row) {
             if (recorder_) recorder_->trace_row(row);
-            if (o_.view && trace_rows_ % kLiveViewTickStride == 0) o_.view->haptic(row);
+            if (a_.view && trace_rows_ % kLiveViewTickStride == 0) a_.view->haptic(row);
             ++trace_rows_;
         });
         if (recorder_) recorder_->flush();
@@ -183,20 +184,22 @@ private:
     PipelineMetrics live(double elapsed) const {
         PipelineMetrics s = m_;
         s.seconds = elapsed;
-        s.frames = video_.frames();
-        s.frames_captured = s_.captured.load();
-        s.dropped_frames = s_.dropped.load();
-        s.stereo_fps = elapsed > 0 ? s.frames / elapsed : 0.0;
-        s.haptic_ticks = haptic_.ticks();
-        s.haptic_rate_hz = loop_.rate_hz();
-        s.haptic_overruns_over_1ms = loop_.overruns();
-        s.max_force_n = haptic_.last_force_n();
-        s.latency_ms_last = haptic_.last_latency_ms();
+        s.stereo.frames = video_.frames();
+        s.source.frames_captured = s_.captured.load();
+        s.source.dropped_frames = s_.dropped.load();
+        s.stereo.stereo_fps = elapsed > 0 ? s.stereo.frames / elapsed : 0.0;
+        s.haptic.haptic_ticks = haptic_.ticks();
+        s.haptic.haptic_rate_hz = loop_.rate_hz();
+        s.haptic.haptic_overruns_over_1ms = loop_.overruns();
+        s.haptic.max_force_n = haptic_.last_force_n();
+        s.haptic.latency_ms_last = haptic_.last_latency_ms();
         s.end_reason = "running";
         return s;
     }
 
-    const PipelineOptions& o_;
+    const PipelineSettings& o_;
+    const PipelineAttachments& a_;
+    const ReliefSinks& sinks_;
     const PipelineMetrics& m_;
     Shared& s_;
     const VideoSide& video_;
@@ -210,15 +213,16 @@ private:
 
 }  // namespace
 
-PipelineResult run_real_time(StereoSource& source, const PipelineOptions& o, PipelineMetrics m,
-                             const haptics::ExplorationPath& path, Recorder* recorder) {
+PipelineResult run_real_time(StereoSource& source, const RunParts& parts, PipelineMetrics m) {
+    const PipelineSettings& o = parts.settings;
+    const PipelineAttachments& a = parts.attachments;
     realtime::MonotonicClock clock;
     const double origin = clock.now_s(), period = o.device.control_period_s();
     const CpuPlacement placement(o.pin_threads);  // before the threads and the VSA pool are made
     Shared s;
     realtime::LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
-    HapticSide haptic(o, reliefs, path, static_cast<std::int64_t>(std::llround(o.seconds / period)));
-    VideoSide video(o, source.width(), source.height(), reliefs, recorder, origin);
+    HapticSide haptic(o, a, reliefs, parts.path, static_cast<std::int64_t>(std::llround(o.seconds / period)));
+    VideoSide video(o, source.width(), source.height(), reliefs, &parts.sinks, parts.recorder, origin);
     realtime::SpscRing<haptics::TraceRow> ring(1 << 14);
     realtime::HapticLoopOptions lo;
     lo.period_s = period;
@@ -229,7 +233,7 @@ PipelineResult run_real_time(StereoSource& source, const PipelineOptions& o, Pip
 
     std::thread capture([&] { capture_loop(source, s); });
     std::thread processing([&] { video_loop(video, s); });
-    if (o.realtime_priority) m.memory_locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+    if (o.realtime_priority) m.haptic.memory_locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
     realtime::HapticLoopResult loop_result;
     std::thread haptic_thread([&] {
         // The stop signals' handlers run on another thread (they write a real device's disable,
@@ -251,31 +255,32 @@ PipelineResult run_real_time(StereoSource& source, const PipelineOptions& o, Pip
         }
     });
 
-    Monitor monitor(o, m, s, video, haptic, loop, ring, recorder, origin);
+    Monitor monitor(parts, m, s, video, haptic, loop, ring, origin);
     m.end_reason = monitor.run();
     const double end = clock.now_s();
     s.stop_video = true;
     s.wake();
     processing.join();
     capture.join();
+    parts.sinks.finish();
     s.stop_haptic = true;
     haptic_thread.join();
     monitor.drain();
-    if (o.status) {
-        std::fprintf(o.status, "\r\033[K");
-        std::fflush(o.status);
+    if (a.status) {
+        std::fprintf(a.status, "\r\033[K");
+        std::fflush(a.status);
     }
-    if (m.memory_locked) munlockall();
+    if (m.haptic.memory_locked) munlockall();
+    if (const std::string e = parts.sinks.error(); !e.empty()) s.fail(e);  // one that failed at the end
     m.error = s.error_text();
     m.seconds = end - origin;
-    m.frames_captured = s.captured.load();
-    m.dropped_frames = s.dropped.load();
-    s.source_cost.fill(m);
-    fill_loop_metrics(m, loop_result);
-    m.trace_rows = monitor.trace_rows();
-    m.trace_rows_dropped = s.ring_dropped.load();
-    fill_metrics(m, haptic, video);
-    if (recorder) recorder->metrics(m);
+    m.source.frames_captured = s.captured.load();
+    m.source.dropped_frames = s.dropped.load();
+    s.source_cost.fill(m.source);
+    fill_loop_metrics(m.haptic, loop_result);
+    m.haptic.trace_rows = monitor.trace_rows();
+    m.haptic.trace_rows_dropped = s.ring_dropped.load();
+    fill_metrics(m, haptic, video, parts.sinks);
     // The frame VSA took last is in the reader's slot of `frames`.
     return collect_result(std::move(m), haptic, video, s.frames.read_slot().frame, reliefs);
 }

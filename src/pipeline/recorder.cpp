@@ -16,11 +16,11 @@ Recorder::Recorder(const std::string& dir, int wires) : dir_(dir) {
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::create_directories(fs::path(dir) / "disparity", ec);
-    if (ec) throw ParameterError("PipelineOptions::record_dir", dir + ": cannot create the folder: " + ec.message());
+    if (ec) throw ParameterError("PipelineSettings::record_dir", dir + ": cannot create the folder: " + ec.message());
     auto open = [&](const char* name) {
         const std::string path = (fs::path(dir) / name).string();
         std::FILE* f = std::fopen(path.c_str(), "w");
-        if (!f) throw ParameterError("PipelineOptions::record_dir", path + ": cannot write: " + std::strerror(errno));
+        if (!f) throw ParameterError("PipelineSettings::record_dir", path + ": cannot write: " + std::strerror(errno));
         return f;
     };
     frames_ = open("frames.csv");

@@ -1,4 +1,5 @@
-// The video side of the pipeline: VSA, relief rebuild and publication, recording, statistics.
+// The video side of the pipeline: VSA, relief rebuild and publication, the sinks told, recording,
+// statistics.
 #include <time.h>
 
 #include <algorithm>
@@ -38,7 +39,7 @@ ReliefSlot ReliefSlot::make() {
     return s;
 }
 
-relief::ReliefParams video_relief_params(const PipelineOptions& o) {
+relief::ReliefParams video_relief_params(const PipelineSettings& o) {
     relief::ReliefParams p = o.relief;
     if (!p.mapping.fixed_range) {
         p.mapping.fixed_range = true;
@@ -48,25 +49,28 @@ relief::ReliefParams video_relief_params(const PipelineOptions& o) {
     return p;
 }
 
-VideoSide::VideoSide(const PipelineOptions& o, int width, int height, realtime::LatestValue<ReliefSlot>& reliefs,
-                     Recorder* recorder, double clock_origin_s)
+VideoSide::VideoSide(const PipelineSettings& o, int width, int height, realtime::LatestValue<ReliefSlot>& reliefs,
+                     ReliefSinks* sinks, Recorder* recorder, double clock_origin_s)
     : pool_(o.stereo_threads),
       matcher_(o.stereo, width, height, pool_),
       relief_params_(video_relief_params(o)),
       reliefs_(reliefs),
+      sinks_(sinks),
       recorder_(recorder),
       record_every_(o.record_every),
       origin_s_(clock_origin_s),
-      view_(o.view),
-      max_disparity_px_(o.stereo.max_disparity) {
+      max_disparity_px_(o.stereo.max_disparity),
+      stereo_threads_(o.stereo_threads) {
     stereo_ms_.reserve(1 << 16);
     // One frame of work before the run, on a blank pair: the matcher's buffers and every relief
-    // slot's are sized here, so that no frame of the run allocates (at 640x480 the first rebuild
-    // of each slot took 9-13 ms, against 1.6 ms after, and made the first frames' spikes). The
-    // slots keep frame -1: none of this is ever published.
+    // slot's (the haptic side's and the sinks') are sized here, so that no frame of the run
+    // allocates (at 640x480 the first rebuild of each slot took 9-13 ms, against 1.6 ms after,
+    // and made the first frames' spikes). The slots keep frame -1: none of this is ever published.
     const ImageU8 blank(width, height);
     matcher_.compute(blank, blank, result_);
     for (int i = 0; i < realtime::LatestValue<ReliefSlot>::kSlots; ++i) reliefs_.slot(i).model->rebuild(result_.disparity, relief_params_);
+    if (sinks_)
+        sinks_->prepare({-1, 0.0, &blank, &result_.disparity, reliefs_.slot(0).model.get(), static_cast<float>(max_disparity_px_)});
 }
 
 void VideoSide::process(const FrameSlot& f) {
@@ -79,9 +83,9 @@ void VideoSide::process(const FrameSlot& f) {
     r.frame = f.frame.index;
     const double t2 = clock_now_s();
     if (reliefs_.publish()) ++reliefs_unused_;
-    // The viewer copies what it shows from the published slot, which only this thread rebuilds.
-    if (view_)
-        view_->frame({f.frame.index, f.capture_s - origin_s_, &f.frame.left, &result_.disparity, r.model.get(),
+    // The sinks copy what they need from the published slot, which only this thread rebuilds.
+    if (sinks_)
+        sinks_->tell({f.frame.index, f.capture_s - origin_s_, &f.frame.left, &result_.disparity, r.model.get(),
                       static_cast<float>(max_disparity_px_)});
     if (frames_ == 0) first_capture_s_ = f.capture_s;
     last_capture_s_ = f.capture_s;
@@ -108,9 +112,10 @@ void VideoSide::process(const FrameSlot& f) {
     after_relief_ms_max_ = std::max(after_relief_ms_max_, after_ms);
 }
 
-void VideoSide::fill(PipelineMetrics& m) const {
+void VideoSide::fill(StereoMetrics& m) const {
+    m.max_disparity = max_disparity_px_;
+    m.stereo_threads = stereo_threads_;
     m.frames = frames_;
-    m.reliefs_unused = reliefs_unused_;
     // Sustained rate: frames between the first and the last one taken, over the time between
     // their captures (start-up and the run's end do not count).
     const double span = last_capture_s_ - first_capture_s_;
@@ -124,15 +129,19 @@ void VideoSide::fill(PipelineMetrics& m) const {
         m.stereo_ms_p95 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.95 * v.size()))];
         m.stereo_ms_max = v.back();
     }
-    m.relief_ms_mean = frames_ ? relief_ms_sum_ / frames_ : 0.0;
-    m.relief_ms_max = relief_ms_max_;
-    m.after_relief_ms_mean = frames_ ? after_relief_ms_sum_ / frames_ : 0.0;
-    m.after_relief_ms_max = after_relief_ms_max_;
     m.matched_pixels = matched_pixels_;
     m.at_last_disparity_pixels = at_last_disparity_pixels_;
     m.saturated_frames = saturated_frames_;
     m.frames_scored = scored_;
     m.bad_1px_share_mean = scored_ ? bad_sum_ / scored_ : 0.0;
+}
+
+void VideoSide::fill(ReliefMetrics& m) const {
+    m.reliefs_unused = reliefs_unused_;
+    m.relief_ms_mean = frames_ ? relief_ms_sum_ / frames_ : 0.0;
+    m.relief_ms_max = relief_ms_max_;
+    m.after_relief_ms_mean = frames_ ? after_relief_ms_sum_ / frames_ : 0.0;
+    m.after_relief_ms_max = after_relief_ms_max_;
 }
 
 }  // namespace videt::pipeline

@@ -106,7 +106,7 @@ void LiveViewer::wait_for_end_delivery() {
     }
 }
 
-void LiveViewer::begin(const pipeline::LiveRunInfo& run) {
+void LiveViewer::begin(const pipeline::RunInfo& run) {
     device_ = *run.device;
     wires_ = device_.wire_count;
     haptic_rate_hz_ = device_.control_rate_hz;
@@ -117,9 +117,9 @@ void LiveViewer::begin(const pipeline::LiveRunInfo& run) {
         encode_json(MessageKind::hello, hello, sequence_[static_cast<int>(MessageKind::hello)]++)));
 }
 
-void LiveViewer::frame(const pipeline::LiveFrame& frame) {
+void LiveViewer::relief(const pipeline::ReliefFrame& frame) {
     snapshot_frame(frame, snapshots_.write_slot());
-    snapshots_.publish();
+    if (snapshots_.publish()) snapshots_dropped_.fetch_add(1, std::memory_order_relaxed);
     pending_wake_.notify_one();
 }
 
@@ -137,33 +137,23 @@ void LiveViewer::haptic(const haptics::TraceRow& row) {
 namespace {
 
 std::string live_metrics_json(const pipeline::PipelineMetrics& m) {
-    const nlohmann::json j = {{"source", m.source},
-                              {"clock", m.clock},
-                              {"end_reason", m.end_reason},
-                              {"width", m.width},
-                              {"height", m.height},
-                              {"max_disparity", m.max_disparity},
-                              {"seconds", m.seconds},
-                              {"frames", m.frames},
-                              {"frames_captured", m.frames_captured},
-                              {"dropped_frames", m.dropped_frames},
-                              {"stereo_fps", m.stereo_fps},
-                              {"latency_ms_last", m.latency_ms_last},
-                              {"haptic_ticks", m.haptic_ticks},
-                              {"haptic_rate_hz", m.haptic_rate_hz},
-                              {"haptic_overruns_over_1ms", m.haptic_overruns_over_1ms},
-                              {"force_n", m.max_force_n},  // the live counters hold the current force here
-                              {"viewer_url", m.viewer_url},
-                              {"viewer_clients_max", m.viewer_clients_max},
-                              {"viewer_frames_sent", m.viewer_frames_sent},
-                              {"viewer_frames_dropped", m.viewer_frames_dropped},
-                              {"viewer_bytes_sent", m.viewer_bytes_sent},
-                              {"viewer_control_accepted", m.viewer_control_accepted},
-                              {"viewer_control_rejected", m.viewer_control_rejected},
-                              {"viewer_control_errors", m.viewer_control_errors},
-                              {"viewer_api_errors", m.viewer_api_errors},
-                              {"viewer_encode_ms_mean", m.viewer_encode_ms_mean},
-                              {"viewer_encode_cpu_ms_mean", m.viewer_encode_cpu_ms_mean}};
+    nlohmann::json j = {{"source", m.source.description},
+                        {"clock", m.clock},
+                        {"end_reason", m.end_reason},
+                        {"width", m.source.width},
+                        {"height", m.source.height},
+                        {"max_disparity", m.stereo.max_disparity},
+                        {"seconds", m.seconds},
+                        {"frames", m.stereo.frames},
+                        {"frames_captured", m.source.frames_captured},
+                        {"dropped_frames", m.source.dropped_frames},
+                        {"stereo_fps", m.stereo.stereo_fps},
+                        {"latency_ms_last", m.haptic.latency_ms_last},
+                        {"haptic_ticks", m.haptic.haptic_ticks},
+                        {"haptic_rate_hz", m.haptic.haptic_rate_hz},
+                        {"haptic_overruns_over_1ms", m.haptic.haptic_overruns_over_1ms},
+                        {"force_n", m.haptic.max_force_n}};  // the live counters hold the current force here
+    m.viewer.write_json(j);
     return j.dump();
 }
 
@@ -179,7 +169,7 @@ void LiveViewer::post_metrics(std::string json) {
 
 void LiveViewer::metrics(const pipeline::PipelineMetrics& live) {
     pipeline::PipelineMetrics m = live;
-    fill(m);
+    fill(m.viewer);
     post_metrics(live_metrics_json(m));
 }
 
@@ -198,7 +188,7 @@ void LiveViewer::end(const pipeline::PipelineMetrics& final_metrics) {
         server_->broadcast(MessageKind::haptic, std::make_shared<const std::vector<std::uint8_t>>(encode_haptic(
                                                     rows, wires_, sequence_[static_cast<int>(MessageKind::haptic)]++)));
     pipeline::PipelineMetrics m = final_metrics;
-    fill(m);
+    fill(m.viewer);
     if (m.end_reason.empty() || m.end_reason == "running") m.end_reason = "ended";  // a page shows the run as ended
     offer_end(MessageKind::metrics, std::make_shared<const std::vector<std::uint8_t>>(encode_json(
                                         MessageKind::metrics, m.to_json(-1), sequence_[static_cast<int>(MessageKind::metrics)]++)));
@@ -280,7 +270,7 @@ void LiveViewer::replay_ended(double t_s, double duration_s) {
 
 void LiveViewer::recorded_metrics(const std::string& json) { post_metrics(json); }
 
-void LiveViewer::fill(pipeline::PipelineMetrics& m) const {
+void LiveViewer::fill(pipeline::ViewerMetrics& m) const {
     const ServerCounters c = server_->counters();
     m.viewer_url = server_->url();
     m.viewer_clients_max = c.clients_max;

@@ -32,7 +32,7 @@ void put_header(std::vector<std::uint8_t>& out, MessageKind kind, std::uint8_t f
 
 int ceil_div(int a, int b) { return (a + b - 1) / b; }
 
-void snapshot_images(const pipeline::LiveFrame& f, FrameSnapshot& out) {
+void snapshot_images(const pipeline::ReliefFrame& f, FrameSnapshot& out) {
     const ImageF32* d = f.disparity;
     const int w = d ? d->width() : 0, h = d ? d->height() : 0;
     const int step = w > kMaxImageWidth ? ceil_div(w, kMaxImageWidth) : 1;
@@ -134,7 +134,7 @@ std::optional<double> FrameSnapshot::height_at_mm(double x_mm, double y_mm) cons
     return q * static_cast<double>(height_per_unit_mm);
 }
 
-void snapshot_frame(const pipeline::LiveFrame& frame, FrameSnapshot& out) {
+void snapshot_frame(const pipeline::ReliefFrame& frame, FrameSnapshot& out) {
     out.index = frame.index;
     out.capture_s = frame.capture_s;
     snapshot_images(frame, out);
@@ -207,7 +207,7 @@ std::vector<std::uint8_t> encode_json(MessageKind kind, std::string_view json, s
     return out;
 }
 
-std::string hello_json(const pipeline::LiveRunInfo& run, bool replay, bool control_allowed, double haptic_rate_hz,
+std::string hello_json(const pipeline::RunInfo& run, bool replay, bool control_allowed, double haptic_rate_hz,
                        bool steered_recorded) {
     const haptics::WireDeviceConfig& d = *run.device;
     const auto xyz = [](const haptics::Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };

@@ -174,7 +174,7 @@ public:
         if (r_.model) {
             if (shown_ == 0) return;
             shown_ = 0;
-            v_.frame({0, 0.0, nullptr, nullptr, r_.model.get(), static_cast<float>(r_.max_disparity_px)});
+            v_.relief({0, 0.0, nullptr, nullptr, r_.model.get(), static_cast<float>(r_.max_disparity_px)});
             return;
         }
         const auto after = std::upper_bound(r_.frames.begin(), r_.frames.end(), t,
@@ -185,7 +185,7 @@ public:
         const Recording::Frame& f = r_.frames[static_cast<std::size_t>(k)];
         disparity_ = read_pfm(f.disparity_path);
         model_.rebuild(disparity_, params_);
-        v_.frame({f.index, f.capture_s, nullptr, &disparity_, &model_, static_cast<float>(r_.max_disparity_px)});
+        v_.relief({f.index, f.capture_s, nullptr, &disparity_, &model_, static_cast<float>(r_.max_disparity_px)});
     }
 
     // The haptic rows from the last time shown to t (one in kLiveViewTickStride); after a jump,
@@ -217,7 +217,7 @@ private:
 }  // namespace
 
 void play_recording(const Recording& recording, LiveViewer& viewer, const std::atomic<bool>* stop, double seconds) {
-    pipeline::LiveRunInfo info;
+    pipeline::RunInfo info;
     info.device = &recording.device;
     const relief::ReliefModel* shape = recording.model.get();
     info.relief_width_mm = shape ? shape->extent_x_mm() : relief::ReliefParams{}.width_mm;

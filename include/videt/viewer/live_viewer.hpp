@@ -1,6 +1,6 @@
 #pragma once
 // LiveViewer: the pipeline's LiveView served to web pages (docs/viewer.md). The video thread's
-// frame() only samples the frame into a free slot of a latest-wins buffer; the haptic rows and
+// relief() (it is a relief sink told at once) only samples the frame into a free slot of a latest-wins buffer; the haptic rows and
 // the metrics come from the pipeline's calling thread into a short queue; a thread of the
 // viewer's own encodes them and offers them to every page (ViewerServer: a slow page drops
 // messages, it never holds anyone up). Control messages from the pages are checked here: they
@@ -45,8 +45,11 @@ public:
     std::string url() const { return server_->url(); }
     std::string reach_warning() const { return server_->reach_warning(); }  // ViewerServer::reach_warning
 
-    void begin(const pipeline::LiveRunInfo& run) override;
-    void frame(const pipeline::LiveFrame& frame) override;
+    void begin(const pipeline::RunInfo& run) override;
+    // The video thread: samples the frame into the encoder's latest-wins slot and returns.
+    void relief(const pipeline::ReliefFrame& frame) override;
+    // Frames replaced in that slot before the encoder took them.
+    std::int64_t reliefs_dropped() const override { return snapshots_dropped_.load(std::memory_order_relaxed); }
     void haptic(const haptics::TraceRow& row) override;
     void metrics(const pipeline::PipelineMetrics& live) override;
     // The final metrics go to every page as the last message (end_reason: the page shows the run
@@ -68,7 +71,7 @@ public:
     void on_text(std::uint64_t client, std::string_view text) noexcept;
 
     // The viewer's counters into m (viewer_url and the viewer_* fields).
-    void fill(pipeline::PipelineMetrics& m) const;
+    void fill(pipeline::ViewerMetrics& m) const override;
 
 private:
     void encode_loop();
@@ -92,6 +95,7 @@ private:
 
     // Video thread → encoder.
     realtime::LatestValue<FrameSnapshot> snapshots_;
+    std::atomic<std::int64_t> snapshots_dropped_{0};
     // Calling thread → encoder (and the control handlers' view of the newest row).
     std::mutex pending_mutex_;
     std::condition_variable pending_wake_;

@@ -49,7 +49,7 @@ struct FrameSnapshot {
 // Samples and quantises `frame` into `out` (reusing its storage). A relief grid of R rows is
 // sampled every s-th row counted from the bottom one, so that sent row j lies at
 // y = (R − 1 − j) · spacing exactly as in the model.
-void snapshot_frame(const pipeline::LiveFrame& frame, FrameSnapshot& out);
+void snapshot_frame(const pipeline::ReliefFrame& frame, FrameSnapshot& out);
 
 // A whole message (header and payload). deflate_level: zlib's 1..9, 0: not deflated.
 std::vector<std::uint8_t> encode_frame(const FrameSnapshot& frame, std::uint32_t sequence, int deflate_level);
@@ -58,7 +58,7 @@ std::vector<std::uint8_t> encode_json(MessageKind kind, std::string_view json, s
 
 // The hello message's JSON (docs/viewer.md): the device, the relief's size, the mode, whether the
 // haptic samples' steered flag is known (false: a replay of a trace without the steered column).
-std::string hello_json(const pipeline::LiveRunInfo& run, bool replay, bool control_allowed, double haptic_rate_hz,
+std::string hello_json(const pipeline::RunInfo& run, bool replay, bool control_allowed, double haptic_rate_hz,
                        bool steered_recorded);
 
 // A control message from a page, checked.

@@ -1,4 +1,4 @@
-// Exploration paths: raster, line, polyline file; there-and-back traversal by arc length.
+// Exploration paths: row, raster, line, polyline file (the grammar: parse); there-and-back traversal by arc length.
 #include "videt/haptics/user/exploration_path.hpp"
 
 #include <algorithm>
@@ -95,9 +95,27 @@ ExplorationPath ExplorationPath::from_file(const std::string& path) {
     }
 }
 
-ExplorationPath ExplorationPath::parse(const std::string& spec, double x_min, double y_min, double x_max, double y_max,
-                                       double raster_spacing_mm, const std::string& option) {
-    if (spec == "raster") return raster(x_min, y_min, x_max, y_max, raster_spacing_mm);
+bool ExplorationPath::names_file(const std::string& spec) {
+    return spec != "raster" && spec.rfind("row:", 0) != 0 && spec.rfind("line:", 0) != 0;
+}
+
+ExplorationPath ExplorationPath::parse(const std::string& spec, const PathArea& area, const std::string& option) {
+    const double m = area.margin_mm, ex = area.extent_x_mm, ey = area.extent_y_mm;
+    if (spec.rfind("row:", 0) == 0) {
+        const std::string fraction = spec.substr(4);
+        std::size_t used = 0;
+        double f = -1.0;
+        try {
+            f = std::stod(fraction, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != fraction.size() || !(f >= 0.0 && f <= 1.0))
+            throw ParameterError(option, spec + ": expected row:F with F in [0, 1]");
+        const double y = ey * (1.0 - f);
+        return line({m, y}, {ex - m, y});
+    }
+    if (spec == "raster") return raster(m, m, ex - m, ey - m, area.raster_spacing_mm);
     if (spec.rfind("line:", 0) == 0) {
         double v[4];
         char extra = 0;
