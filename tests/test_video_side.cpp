@@ -1,7 +1,9 @@
-// VideoSide (src/pipeline/sides.hpp): VSA and the relief rebuild of each frame of a run. Its
-// buffers and every relief slot's are sized when it is made, so no frame of the run allocates,
-// the first included.
+// VideoSide (src/pipeline/sides.hpp): VSA and the relief rebuild of each frame of a run, and
+// the relief sinks told. Its buffers and every relief slot's (the sinks' too) are sized when it
+// is made, so no frame of the run allocates, the first included.
 #include <gtest/gtest.h>
+
+#include <atomic>
 
 #include "allocation_count.hpp"
 #include "pipeline/sides.hpp"
@@ -20,7 +22,18 @@ TEST(VideoSide, NoFrameOfARunAllocatesTheFirstIncluded) {
     std::vector<FrameSlot> frames(4);
     for (FrameSlot& f : frames) ASSERT_TRUE(source->next(f.frame));
     realtime::LatestValue<ReliefSlot> reliefs(&ReliefSlot::make);
-    VideoSide video(o, so.width, so.height, reliefs, nullptr, nullptr, 0.0);
+    // Two sinks as on the real clock: one with its slot and thread (the copy into the slot
+    // allocates nothing either), one told at once.
+    struct QuietSink : ReliefSink {
+        SinkDelivery how;
+        std::atomic<std::int64_t> told{0};
+        explicit QuietSink(SinkDelivery d) : how(d) {}
+        std::string name() const override { return "quiet"; }
+        SinkDelivery delivery() const override { return how; }
+        void relief(const ReliefFrame&) override { told.fetch_add(1); }
+    } threaded(SinkDelivery::own_thread), at_once(SinkDelivery::at_once);
+    ReliefSinks sinks({&threaded, &at_once}, /*threaded=*/true);
+    VideoSide video(o, so.width, so.height, reliefs, &sinks, nullptr, 0.0);
     // The set-up reliefs are no frame's (collect_result reports none for them).
     for (int i = 0; i < realtime::LatestValue<ReliefSlot>::kSlots; ++i) EXPECT_EQ(reliefs.slot(i).frame, -1);
     EXPECT_FALSE(reliefs.fresh());
@@ -32,6 +45,9 @@ TEST(VideoSide, NoFrameOfARunAllocatesTheFirstIncluded) {
         }
     EXPECT_EQ(test::allocations() - before, 0);
     EXPECT_EQ(video.frames(), 12);
+    sinks.finish();
+    EXPECT_EQ(at_once.told.load(), 12);
+    EXPECT_GE(threaded.told.load(), 1);
     // What it published is a real relief of the last frame, not the blank set-up one.
     reliefs.refresh();
     EXPECT_EQ(reliefs.read_slot().frame, frames.back().frame.index);
