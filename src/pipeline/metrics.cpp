@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -15,93 +16,60 @@ void SourceCost::fill(SourceMetrics& m) const {
     m.source_ms_max = ms.max();
 }
 
+namespace {
+
+// j[name] = value for each name of `names` ("a, b, c", as VIDET_JSON_FIELDS spells its
+// arguments) and each value, in order.
+template <typename... Values>
+void put_fields(nlohmann::json& j, std::string_view names, const Values&... values) {
+    const auto next_name = [&names] {
+        const std::size_t comma = names.find(',');
+        const std::string_view name = names.substr(0, comma);
+        names = comma == std::string_view::npos ? std::string_view{} : names.substr(comma + 1);
+        const std::size_t first = name.find_first_not_of(' ');
+        return std::string(name.substr(first, name.find_last_not_of(' ') - first + 1));
+    };
+    ((j[next_name()] = values), ...);
+}
+
+}  // namespace
+
+// Each named member into j under its own name.
+#define VIDET_JSON_FIELDS(j, ...) put_fields(j, #__VA_ARGS__, __VA_ARGS__)
+
 void SourceMetrics::write_json(nlohmann::json& j) const {
     j["source"] = description;
-    j["width"] = width;
-    j["height"] = height;
-    j["frames_captured"] = frames_captured;
-    j["dropped_frames"] = dropped_frames;
-    j["source_ms_mean"] = source_ms_mean;
-    j["source_ms_p95"] = source_ms_p95;
-    j["source_ms_max"] = source_ms_max;
+    VIDET_JSON_FIELDS(j, width, height, frames_captured, dropped_frames, source_ms_mean, source_ms_p95, source_ms_max);
 }
 
 void StereoMetrics::write_json(nlohmann::json& j) const {
-    j["max_disparity"] = max_disparity;
-    j["stereo_threads"] = stereo_threads;
-    j["frames"] = frames;
-    j["stereo_fps"] = stereo_fps;
-    j["stereo_ms_mean"] = stereo_ms_mean;
-    j["stereo_ms_p95"] = stereo_ms_p95;
-    j["stereo_ms_max"] = stereo_ms_max;
-    j["matched_pixels"] = matched_pixels;
-    j["at_last_disparity_pixels"] = at_last_disparity_pixels;
-    j["saturated_frames"] = saturated_frames;
-    j["frames_scored"] = frames_scored;
-    j["bad_1px_share_mean"] = bad_1px_share_mean;
+    VIDET_JSON_FIELDS(j, max_disparity, stereo_threads, frames, stereo_fps, stereo_ms_mean, stereo_ms_p95, stereo_ms_max,
+                      matched_pixels, at_last_disparity_pixels, saturated_frames, frames_scored, bad_1px_share_mean);
 }
 
 void ReliefMetrics::write_json(nlohmann::json& j) const {
-    j["relief_ms_mean"] = relief_ms_mean;
-    j["relief_ms_max"] = relief_ms_max;
-    j["after_relief_ms_mean"] = after_relief_ms_mean;
-    j["after_relief_ms_max"] = after_relief_ms_max;
-    j["reliefs_unused"] = reliefs_unused;
+    VIDET_JSON_FIELDS(j, relief_ms_mean, relief_ms_max, after_relief_ms_mean, after_relief_ms_max, reliefs_unused);
     nlohmann::json told = nlohmann::json::array();
     for (const SinkMetrics& s : sinks) told.push_back({{"name", s.name}, {"reliefs", s.reliefs}, {"dropped", s.dropped}});
     j["relief_sinks"] = std::move(told);
 }
 
 void HapticLoopMetrics::write_json(nlohmann::json& j) const {
-    j["latency_samples"] = latency_samples;
-    j["latency_ms_p50"] = latency_ms_p50;
-    j["latency_ms_p95"] = latency_ms_p95;
-    j["latency_ms_max"] = latency_ms_max;
-    j["latency_ms_last"] = latency_ms_last;
-    j["haptic_ticks"] = haptic_ticks;
-    j["haptic_rate_hz"] = haptic_rate_hz;
-    j["haptic_period_p99_dev_ms"] = haptic_period_p99_dev_ms;
-    j["haptic_period_max_dev_ms"] = haptic_period_max_dev_ms;
-    j["haptic_overruns_over_1ms"] = haptic_overruns_over_1ms;
-    j["haptic_overruns_host"] = haptic_overruns_host;
-    j["haptic_overruns_own"] = haptic_overruns_own;
-    j["haptic_missed_ticks"] = haptic_missed_ticks;
-    j["haptic_tick_ms_p99"] = haptic_tick_ms_p99;
-    j["haptic_tick_ms_max"] = haptic_tick_ms_max;
-    j["haptic_realtime_priority"] = haptic_realtime_priority;
-    j["memory_locked"] = memory_locked;
-    j["haptic_cpu"] = haptic_cpu;
-    j["contact_share"] = contact_share;
-    j["rms_z_error_mm"] = rms_z_error_mm;
-    j["max_force_n"] = max_force_n;
-    j["max_force_rate_n_per_s"] = max_force_rate_n_per_s;
-    j["max_commanded_force_n"] = max_commanded_force_n;
-    j["tension_min_n"] = tension_min_n;
-    j["tension_max_n"] = tension_max_n;
-    j["tension_mean_n"] = tension_mean_n;
-    j["true_tension_min_n"] = true_tension_min_n;
-    j["true_tension_max_n"] = true_tension_max_n;
-    j["safety_trips"] = safety_trips;
-    j["setpoint_min_n"] = setpoint_min_n;
-    j["setpoint_max_n"] = setpoint_max_n;
+    VIDET_JSON_FIELDS(j, latency_samples, latency_ms_p50, latency_ms_p95, latency_ms_max, latency_ms_last, haptic_ticks,
+                      haptic_rate_hz, haptic_period_p99_dev_ms, haptic_period_max_dev_ms, haptic_overruns_over_1ms,
+                      haptic_overruns_host, haptic_overruns_own, haptic_missed_ticks, haptic_tick_ms_p99,
+                      haptic_tick_ms_max, haptic_realtime_priority, memory_locked, haptic_cpu, contact_share,
+                      rms_z_error_mm, max_force_n, max_force_rate_n_per_s, max_commanded_force_n, tension_min_n,
+                      tension_max_n, tension_mean_n, true_tension_min_n, true_tension_max_n, safety_trips,
+                      setpoint_min_n, setpoint_max_n, trace_rows, trace_rows_dropped);
     j["tension_limits_n"] = {tension_limit_min_n, tension_limit_max_n};
-    j["trace_rows"] = trace_rows;
-    j["trace_rows_dropped"] = trace_rows_dropped;
 }
 
 void ViewerMetrics::write_json(nlohmann::json& j) const {
     if (viewer_url.empty()) return;
-    j["viewer_url"] = viewer_url;
-    j["viewer_clients_max"] = viewer_clients_max;
-    j["viewer_frames_sent"] = viewer_frames_sent;
-    j["viewer_frames_dropped"] = viewer_frames_dropped;
-    j["viewer_bytes_sent"] = viewer_bytes_sent;
-    j["viewer_control_accepted"] = viewer_control_accepted;
-    j["viewer_control_rejected"] = viewer_control_rejected;
-    j["viewer_control_errors"] = viewer_control_errors;
-    j["viewer_api_errors"] = viewer_api_errors;
-    j["viewer_encode_ms_mean"] = viewer_encode_ms_mean;
-    j["viewer_encode_cpu_ms_mean"] = viewer_encode_cpu_ms_mean;
+    VIDET_JSON_FIELDS(j, viewer_url, viewer_clients_max, viewer_frames_sent, viewer_frames_dropped, viewer_bytes_sent,
+                      viewer_control_accepted, viewer_control_rejected, viewer_control_errors, viewer_api_errors,
+                      viewer_encode_ms_mean, viewer_encode_cpu_ms_mean);
 }
 
 std::string PipelineMetrics::to_json(int indent) const {
