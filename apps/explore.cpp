@@ -184,7 +184,9 @@ void add_explore_command(CLI::App& app, Action& action) {
                     "PNG/PNM disparity: disparity = value / scale, 0 = invalid (teddy: 4; --gt-scale is an alias)");
     cmd->add_option("--crop-px", o->crop, "Explore only this region of the disparity map: X,Y,WIDTH,HEIGHT in px");
     cmd->add_option("--device", o->device, "one-wire, three-wire, four-wire or a JSON device file")->capture_default_str();
-    cmd->add_option("--path", o->path, "raster, line:X0,Y0,X1,Y1 (mm) or a file of 'x y' points (mm)")
+    cmd->add_option("--path", o->path,
+                    "row:F (across at fraction F of the height from the top), raster, line:X0,Y0,X1,Y1 (mm) or a file "
+                    "of 'x y' points (mm)")
         ->capture_default_str();
     cmd->add_option("--raster-spacing-mm", o->raster_spacing_mm, "Distance between raster lines, mm")->capture_default_str();
     cmd->add_option("--margin-mm", o->margin_mm, "Raster inset from the relief's border, mm")->capture_default_str();
