@@ -93,7 +93,7 @@ videt_layer(pipeline DIRS pipeline DEPENDS haptics relief calibration stereo cor
   SOURCES pipeline/source.cpp pipeline/source_pairs.cpp pipeline/source_still.cpp pipeline/source_rectified.cpp
           pipeline/synthetic_scene.cpp pipeline/metrics.cpp pipeline/recorder.cpp pipeline/video_side.cpp
           pipeline/haptic_side.cpp pipeline/pipeline.cpp pipeline/real_time.cpp pipeline/relief_sinks.cpp
-          pipeline/settings.cpp
+          pipeline/settings.cpp pipeline/model_recorder.cpp
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 # videt::videt: every layer above (not the viewer, which is the `videt` command's).

@@ -1,10 +1,11 @@
 // Relief sinks on the real clock (relief_sink.hpp): a sink that blocks inside its handler holds
 // up neither the video side nor the other sinks — it misses the reliefs made meanwhile, counted
-// as its drops — and one that throws ends the run with its name. PipelineSettings compare and
-// print whole.
+// as its drops — and one that throws ends the run with its name; a recorder of models is one.
+// PipelineSettings compare and print whole.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -13,10 +14,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
+
 #include "videt/error.hpp"
+#include "videt/pipeline/model_recorder.hpp"
 #include "videt/pipeline/pipeline.hpp"
 #include "videt/pipeline/relief_sink.hpp"
 #include "videt/pipeline/source.hpp"
+#include "videt/relief/import.hpp"
 
 namespace videt::pipeline {
 namespace {
@@ -130,6 +135,46 @@ TEST(ReliefSinks, ASinkThatThrowsEndsTheRunWithItsName) {
     attached.sinks = {nullptr};
     const auto source = open_source("synthetic:person", so);
     EXPECT_THROW(run_pipeline(*source, real_time_settings(so), attached), ParameterError);
+}
+
+// A run of the small scene with `models` attached, on `clock`, for `seconds`.
+PipelineResult run_recording_models(ModelRecorder& models, ClockMode clock, double seconds) {
+    const SourceOptions so = small_scene();
+    const auto source = open_source("synthetic:person", so);
+    PipelineSettings o = real_time_settings(so);
+    o.clock = clock;
+    o.seconds = seconds;
+    PipelineAttachments attached;
+    attached.sinks = {&models};
+    return run_pipeline(*source, o, attached);
+}
+
+// A recorder of models as a sink: on the simulated clock every relief of the run is a model
+// file that reads back onto the grid the run made; on the real clock the models written and
+// the reliefs it missed add up to the frames.
+TEST(ModelRecorder, WritesEveryReliefItTakesAsAModel) {
+    const ScratchDir scratch;
+    ModelRecorder simulated(scratch.file("simulated"));
+    const PipelineResult r = run_recording_models(simulated, ClockMode::simulated, 0.25);
+    ASSERT_EQ(r.metrics.end_reason, "time") << r.metrics.error;
+    const std::int64_t frames = r.metrics.stereo.frames;
+    EXPECT_EQ(frames, 15);  // 0.25 s at 60 fps
+    EXPECT_EQ(simulated.models_written(), frames);
+    for (std::int64_t k = 0; k < frames; ++k) EXPECT_TRUE(std::filesystem::exists(simulated.path_of(k))) << k;
+    const relief::ReliefModel last = relief::read_ply_relief(simulated.path_of(frames - 1));
+    EXPECT_EQ(last.columns(), r.last_relief->columns());
+    EXPECT_EQ(last.rows(), r.last_relief->rows());
+    EXPECT_NEAR(last.bounds().max_mm.z(), r.last_relief->bounds().max_mm.z(), 1e-3);
+
+    ModelRecorder real_time(scratch.file("real_time"));
+    const PipelineResult rt = run_recording_models(real_time, ClockMode::real_time, 1.0);
+    ASSERT_EQ(rt.metrics.end_reason, "time") << rt.metrics.error;
+    const SinkMetrics& told = rt.metrics.relief.sinks.at(1);
+    EXPECT_EQ(told.name, "model_recorder");
+    EXPECT_EQ(told.reliefs, real_time.models_written() + real_time.empty_skipped());
+    EXPECT_EQ(told.reliefs + told.dropped, rt.metrics.stereo.frames);
+    EXPECT_GE(real_time.models_written(), 1);
+    EXPECT_THROW(ModelRecorder(simulated.path_of(0) + "/inside"), ParameterError);  // a file in the way
 }
 
 TEST(PipelineSettings, CompareAndPrintEveryFieldNestedOnesIncluded) {
