@@ -90,7 +90,7 @@ int emulate(const EmulatorOptions& o) {
     if (std::isnan(o.over_current_at_s) || o.over_current_at_s > haptics::kMaxSessionSeconds)
         throw Error("--over-current-at: must be a number of seconds (< 0: never)");
     // The virtual user's path over the relief of the host's source, as `videt run` lays it.
-    pipeline::PipelineOptions po;
+    pipeline::PipelineSettings po;
     haptics::DeviceOpenOptions device_options;
     device_options.allow_real = false;  // the device it emulates is simulated
     po.device = haptics::open_device(o.device, device_options).config;

@@ -16,6 +16,7 @@
 #include "videt/haptics/contact/relief_surface.hpp"
 #include "videt/haptics/device_registry.hpp"
 #include "videt/haptics/session/explore_session.hpp"
+#include "videt/haptics/user/exploration_path.hpp"
 #include "videt/plot/trace_plot.hpp"
 #include "videt/relief/relief_input.hpp"
 #include "videt/relief/export.hpp"
@@ -47,7 +48,7 @@ void declare_files(const ExploreCliOptions& o, OutputSet& files) {
     files.input(o.input, "MODEL_OR_DISPARITY");
     if (const std::string file = haptics::device_file(o.device, /*allow_real=*/false); !file.empty())
         files.input(file, "--device");
-    if (o.path != "raster" && o.path.rfind("line:", 0) != 0) files.input(o.path, "--path");
+    if (haptics::ExplorationPath::names_file(o.path)) files.input(o.path, "--path");
     files.output(o.trace_path, "--trace");
     if (!o.plot_path.empty()) files.output(o.plot_path, "--plot");
     if (!o.export_path.empty()) files.output(o.export_path, "--export-relief");
@@ -93,8 +94,8 @@ haptics::ExplorationPath path_in_workspace(const ExploreCliOptions& o, const hap
     };
     const haptics::Vec2 far_corner(ex - o.margin_mm, ey - o.margin_mm);
     if (o.path == "raster" && outside(far_corner)) refuse(raster_blame, far_corner);  // before the raster is built
-    haptics::ExplorationPath path = haptics::ExplorationPath::parse(
-        o.path, o.margin_mm, o.margin_mm, ex - o.margin_mm, ey - o.margin_mm, o.raster_spacing_mm, "--path");
+    haptics::ExplorationPath path =
+        haptics::ExplorationPath::parse(o.path, {ex, ey, o.margin_mm, o.raster_spacing_mm}, "--path");
     for (const haptics::Vec2& p : path.points())
         if (outside(p)) refuse(o.path == "raster" ? raster_blame : "--path", p);
     if (model.bounds().max_mm.z() + 5.0 > hi.z())
@@ -188,7 +189,9 @@ void add_explore_command(CLI::App& app, Action& action) {
     cmd->add_option("--crop-px", o->crop, "Explore only this region of the disparity map: X,Y,WIDTH,HEIGHT in px");
     cmd->add_option("--device", o->device, haptics::builtin_device_list(", ") + " or a JSON device file")
         ->capture_default_str();
-    cmd->add_option("--path", o->path, "raster, line:X0,Y0,X1,Y1 (mm) or a file of 'x y' points (mm)")
+    cmd->add_option("--path", o->path,
+                    "row:F (across at fraction F of the height from the top), raster, line:X0,Y0,X1,Y1 (mm) or a file "
+                    "of 'x y' points (mm)")
         ->capture_default_str();
     cmd->add_option("--raster-spacing-mm", o->raster_spacing_mm, "Distance between raster lines, mm")->capture_default_str();
     cmd->add_option("--margin-mm", o->margin_mm, "Raster inset from the relief's border, mm")->capture_default_str();

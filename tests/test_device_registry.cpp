@@ -321,15 +321,16 @@ TEST(DeviceLinkMetrics, ThePipelineAsksTheDeviceAtTheEndOfARun) {
     so.height = 120;
     so.max_disparity = 15;
     const std::unique_ptr<pipeline::StereoSource> source = pipeline::open_source("synthetic:person", so);
-    pipeline::PipelineOptions po;
+    pipeline::PipelineSettings po;
+    pipeline::PipelineAttachments attached;
     po.seconds = 0.2;
     po.stereo.max_disparity = 15;
     po.device = d.config;
-    po.hardware = d.hardware.get();
+    attached.hardware = d.hardware.get();
     po.pin_threads = false;
     po.realtime_priority = false;
     po.haptic_spin_s = 0.0;
-    const pipeline::PipelineResult r = pipeline::run_pipeline(*source, po);
+    const pipeline::PipelineResult r = pipeline::run_pipeline(*source, po, attached);
     ASSERT_EQ(r.metrics.end_reason, "time") << r.metrics.error;
     ASSERT_TRUE(r.metrics.device_link.has_value());
     const auto& scripted = static_cast<const ScriptedDevice&>(*d.hardware);
@@ -342,7 +343,6 @@ TEST(DeviceLinkMetrics, ThePipelineAsksTheDeviceAtTheEndOfARun) {
     EXPECT_EQ(j["device_round_trip_ms_p99"], 0.75);
 
     po.clock = pipeline::ClockMode::simulated;
-    po.hardware = nullptr;
     const std::unique_ptr<pipeline::StereoSource> again = pipeline::open_source("synthetic:person", so);
     const pipeline::PipelineResult sim = pipeline::run_pipeline(*again, po);
     EXPECT_FALSE(sim.metrics.device_link.has_value());
