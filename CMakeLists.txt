@@ -92,11 +92,17 @@ if(NOT VIDET_VIEWER STREQUAL "OFF")
 endif()
 message(STATUS "videt: live viewer: ${VIDET_HAVE_VIEWER}")
 
+# The Python module `videt` (python/, docs/python.md): pybind11 (Debian's pybind11-dev), the
+# Python 3 headers and, to use it, NumPy. Not built under the sanitizers (a plain python3 cannot
+# load an ASan module).
+set(VIDET_PYTHON "AUTO" CACHE STRING "Build the Python module videt (pybind11, NumPy): AUTO, ON or OFF")
+
 set(VIDET_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "Bundled data (Middlebury scenes)")
 
 include(GNUInstallDirs)
 add_subdirectory(src)
 add_subdirectory(apps)
+add_subdirectory(python)
 # `cmake --install`: headers, the core library, the `videt` command and the CMake package videt::.
 include(VidetInstall)
 if(VIDET_BUILD_TESTS)

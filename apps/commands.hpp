@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "parameter_flags.hpp"  // flag_for: the flag that sets a library parameter
+
 namespace videt::cli {
 
 using Action = std::function<int()>;
@@ -21,9 +23,5 @@ void add_view_command(CLI::App& app, Action& action);     // apps/view.cpp (with
 void add_device_emulator_command(CLI::App& app, Action& action);  // apps/device_emulator.cpp
 void add_rectify_command(CLI::App& app, Action& action);    // apps/rectify.cpp
 void add_calibrate_command(CLI::App& app, Action& action);  // apps/calibrate.cpp (with the OpenCV adapter)
-
-// The flag that sets a library parameter named by videt::ParameterError (`StereoParams::window`
-// → `--window`); the name itself when no flag sets it (apps/parameter_flags.cpp).
-std::string flag_for(const std::string& parameter);
 
 }  // namespace videt::cli

@@ -1,6 +1,6 @@
 // The `videt` command's name for each library parameter that a videt::ParameterError names:
 // one flag per parameter, the same in every subcommand.
-#include "commands.hpp"
+#include "parameter_flags.hpp"
 
 #include <string_view>
 #include <utility>

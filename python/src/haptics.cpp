@@ -1,0 +1,171 @@
+// videt.explore: a simulated person exploring a relief through a simulated wire device
+// (haptics/session/explore_session.hpp), in simulated time, deterministic for a seed; the trace
+// comes back as a dict of arrays named by the trace's CSV columns (haptics/session/trace.hpp).
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "image/atomic_file.hpp"
+#include "relief.hpp"
+#include "videt/error.hpp"
+#include "videt/haptics/contact/relief_surface.hpp"
+#include "videt/haptics/session/explore_session.hpp"
+#include "videt/relief/relief_input.hpp"
+
+namespace videt::python {
+namespace {
+
+using haptics::TraceRow;
+
+// The rows as one array per CSV column: float64, and bool for contact, safety_hold and steered.
+py::dict trace_columns(std::span<const TraceRow> rows, int wires) {
+    std::vector<std::string> names;
+    const std::string header = haptics::trace_csv_header(wires);
+    for (std::size_t start = 0; start <= header.size();) {
+        const std::size_t comma = std::min(header.find(',', start), header.size());
+        names.push_back(header.substr(start, comma - start));
+        start = comma + 1;
+    }
+    // Each row's values in the header's order (format_trace_row's).
+    auto values = [wires](const TraceRow& r, std::vector<double>& v) {
+        v.clear();
+        v.push_back(r.t_s);
+        v.insert(v.end(), r.thimble_mm, r.thimble_mm + 3);
+        v.insert(v.end(), r.proxy_mm, r.proxy_mm + 3);
+        v.push_back(r.surface_z_mm);
+        v.push_back(r.contact);
+        v.insert(v.end(), r.ideal_force_n, r.ideal_force_n + 3);
+        v.insert(v.end(), r.force_n, r.force_n + 3);
+        v.insert(v.end(), r.tension_n, r.tension_n + wires);
+        v.insert(v.end(), r.torque_nm, r.torque_nm + wires);
+        v.push_back(r.safety_hold);
+        v.push_back(r.steered);
+    };
+    const auto n = static_cast<py::ssize_t>(rows.size());
+    py::array_t<double> table({n, static_cast<py::ssize_t>(names.size())});
+    auto t = table.mutable_unchecked<2>();
+    std::vector<double> v;
+    for (py::ssize_t k = 0; k < n; ++k) {
+        values(rows[static_cast<std::size_t>(k)], v);
+        for (std::size_t c = 0; c < v.size(); ++c) t(k, static_cast<py::ssize_t>(c)) = v[c];
+    }
+    py::dict columns;
+    const py::object flags = py::module_::import("numpy").attr("bool_");
+    for (std::size_t c = 0; c < names.size(); ++c) {
+        py::array column = table[py::make_tuple(py::slice(py::none(), py::none(), py::none()), py::int_(c))];
+        const bool flag = names[c] == "contact" || names[c] == "safety_hold" || names[c] == "steered";
+        columns[py::str(names[c])] = flag ? column.attr("astype")(flags) : column.attr("copy")();
+    }
+    return columns;
+}
+
+// The path over the relief, every point inside the device's workspace and the relief under its top.
+haptics::ExplorationPath path_over(const std::string& spec, const relief::ReliefModel& model,
+                                   const haptics::WireDeviceConfig& device, double margin_mm, double spacing_mm) {
+    const double ex = model.extent_x_mm(), ey = model.extent_y_mm();
+    if (!(margin_mm >= 0.0) || 2.0 * margin_mm >= std::min(ex, ey))
+        throw ParameterError("--margin-mm", "must be >= 0 and leave some of the " + std::to_string(ex) + " x " +
+                                                std::to_string(ey) + " mm relief to explore");
+    haptics::ExplorationPath path =
+        haptics::ExplorationPath::parse(spec, margin_mm, margin_mm, ex - margin_mm, ey - margin_mm, spacing_mm, "--path");
+    const haptics::Vec3& lo = device.workspace_min_mm;
+    const haptics::Vec3& hi = device.workspace_max_mm;
+    for (const haptics::Vec2& p : path.points())
+        if (p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y()) {
+            char text[200];
+            std::snprintf(text, sizeof text, "point (%.1f, %.1f) mm of the path lies outside the %s workspace x %.0f..%.0f, y %.0f..%.0f mm",
+                          p.x(), p.y(), device.name.c_str(), lo.x(), hi.x(), lo.y(), hi.y());
+            throw ParameterError("--path", text);
+        }
+    if (model.bounds().max_mm.z() + 5.0 > hi.z())
+        throw ParameterError("--height-mm", "the relief rises to within 5 mm of the top of the device workspace (" +
+                                                std::to_string(hi.z()) + " mm)");
+    return path;
+}
+
+py::dict explore(const py::object& relief_or_path, const std::string& device_spec, const std::string& path_spec,
+                 double raster_spacing_mm, double margin_mm, double speed_mm_s, double push_n, double stiffness_n_per_mm,
+                 double seconds, std::uint64_t seed, const std::optional<std::string>& trace_path, int every_ticks,
+                 double disparity_scale, double width_mm, double height_mm) {
+    std::shared_ptr<const relief::ReliefModel> model;
+    if (py::isinstance<PyRelief>(relief_or_path)) {
+        model = relief_or_path.cast<const PyRelief&>().model;
+    } else {
+        relief::ReliefInputOptions o;
+        o.disparity_scale = disparity_scale;
+        o.params.width_mm = width_mm;
+        o.params.height_mm = height_mm;
+        model = relief::load_relief_input(relief_or_path.cast<std::string>(), o);
+    }
+    if (model->empty()) throw Error("relief: no valid triangle to explore");
+    if (every_ticks < 1) throw ParameterError("every_ticks", "must be at least 1");
+    haptics::ExploreOptions options;
+    options.seconds = seconds;
+    options.seed = seed;
+    options.user.speed_mm_s = speed_mm_s;
+    options.user.push_n = push_n;
+    options.render.proxy.stiffness_n_per_mm = stiffness_n_per_mm;
+    options.plot_every_ticks = every_ticks;
+    options.validate();
+    const haptics::WireDeviceConfig device = haptics::resolve_device_config(device_spec, "--device");
+    const haptics::ReliefSurface surface(model);
+    const haptics::ExplorationPath path = path_over(path_spec, *model, device, margin_mm, raster_spacing_mm);
+
+    std::unique_ptr<haptics::ExploreSession> session;
+    haptics::ExploreMetrics metrics;
+    {
+        py::gil_scoped_release release;
+        std::unique_ptr<AtomicFile> trace;
+        if (trace_path) trace = std::make_unique<AtomicFile>(*trace_path);
+        session = std::make_unique<haptics::ExploreSession>(device, surface, path, options);
+        metrics = session->run(trace ? trace->stream() : nullptr);
+        if (trace) {
+            if (std::ferror(trace->stream())) throw Error(*trace_path + ": write failed");
+            trace->commit();
+        }
+    }
+    py::dict result = trace_columns(session->history(), device.wire_count);
+    result["metrics"] = parse_json(haptics::to_json(metrics));
+    result["device"] = device.name;
+    result["wires"] = device.wire_count;
+    return result;
+}
+
+}  // namespace
+
+void bind_haptics(py::module_& m) {
+    const haptics::ExploreOptions d;
+    m.def("explore", &explore, py::arg("relief"), py::kw_only(), py::arg("device") = "three-wire",
+          py::arg("path") = "raster", py::arg("raster_spacing_mm") = 20.0, py::arg("margin_mm") = 5.0,
+          py::arg("speed_mm_s") = d.user.speed_mm_s, py::arg("push_n") = d.user.push_n,
+          py::arg("stiffness_n_per_mm") = d.render.proxy.stiffness_n_per_mm, py::arg("seconds") = d.seconds,
+          py::arg("seed") = d.seed, py::arg("trace") = py::none(), py::arg("every_ticks") = 1,
+          py::arg("disparity_scale") = 0.0, py::arg("width_mm") = 160.0, py::arg("height_mm") = 30.0,
+          R"(explore(relief, *, device="three-wire", path="raster", seconds=20, seed=1, ...) -> dict
+
+A simulated person explores a relief through a simulated wire-actuated device, as `videt explore`
+does: in simulated time (1 kHz ticks, faster than real time, the GIL released), deterministic for a
+seed. relief: a videt.ReliefModel, or a file (a disparity map, with disparity_scale for PNG/PNM and
+width_mm / height_mm for its relief, or a PLY, OBJ or GLB model).
+
+Keywords (the `videt explore` flags, dashes as underscores): device ("one-wire", "three-wire",
+"four-wire" or a JSON device file), path ("raster", "line:X0,Y0,X1,Y1" in mm, or a file of points),
+raster_spacing_mm, margin_mm (the raster's inset), speed_mm_s (hand speed), push_n (the user's
+push, N), stiffness_n_per_mm (contact stiffness), seconds (simulated), seed (sensor noise),
+trace (also write the per-tick CSV there, as --trace).
+
+Returns the trace as arrays named by its CSV columns (t_s, x_mm, y_mm, z_mm, proxy_*_mm,
+surface_z_mm, contact, ideal_f*_n, f*_n, tension_K_n, torque_K_nm, safety_hold, steered; contact,
+safety_hold and steered bool, the rest float64), one row per every_ticks ticks (the history keeps
+at most 65,536 rows: a longer run keeps one in seconds * 1000 / 65,536), with "metrics" (the
+`--json` metrics as a dict), "device" and "wires".)");
+}
+
+}  // namespace videt::python
