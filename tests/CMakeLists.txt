@@ -285,3 +285,18 @@ if(VIDET_HAVE_VIEWER)
   target_compile_definitions(test_viewer_hostile PRIVATE VIDET_VIEWER_ASSETS="${PROJECT_BINARY_DIR}/share/videt/viewer")
   add_subdirectory(browser)
 endif()
+
+# The Python module's tests (tests/python/, pytest), in the plain builds only (python/CMakeLists.txt
+# builds no module under the sanitizers): one CTest test per file, each in its own scratch folder
+# (pytest's tmp_path under --basetemp), the `videt` command and the bundled data named by
+# environment variables.
+if(VIDET_HAVE_PYTHON AND NOT videt_sanitized)
+  foreach(unit images stereo calibration relief explore eval pipeline)
+    add_test(NAME python_${unit}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python_scratch_${unit}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${unit}.py)
+    set_tests_properties(python_${unit} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;VIDET_CLI=$<TARGET_FILE:videt_cli>;VIDET_DATA_DIR=${VIDET_DATA_DIR};VIDET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

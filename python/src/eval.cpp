@@ -2,6 +2,7 @@
 // metadata and the bad-pixel rates of an estimate against ground truth, as `videt eval` scores.
 #include <pybind11/stl.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -29,7 +30,11 @@ py::dict scene_dict(const eval::Scene& s) {
 
 py::dict percentages(const std::array<double, eval::kBadThresholdsPx.size()>& values) {
     py::dict d;
-    for (std::size_t k = 0; k < values.size(); ++k) d[py::float_(eval::kBadThresholdsPx[k])] = values[k];
+    char key[32];
+    for (std::size_t k = 0; k < values.size(); ++k) {
+        std::snprintf(key, sizeof key, "%g", eval::kBadThresholdsPx[k]);
+        d[py::str(key)] = values[k];
+    }
     return d;
 }
 
@@ -60,8 +65,8 @@ py::dict evaluate(const py::handle& estimate, const py::object& ground_truth, do
         d["bad_percent"] = percentages(r.bad_percent);
         d["bad_valid_percent"] = percentages(r.bad_valid_percent);
         d["density_percent"] = r.density_percent;
-        d["mean_abs_error_px"] = r.mean_abs_error_px;
-        d["rms_error_px"] = r.rms_error_px;
+        d["mae_px"] = r.mean_abs_error_px;
+        d["rms_px"] = r.rms_error_px;
         regions[py::str(r.region)] = d;
     }
     return regions;
@@ -82,8 +87,9 @@ file (8-bit, value / gt_scale px, 0 = unknown; masks all/nonocc/disc.png from th
 float32 array of px (+inf = unknown; the region "all" only).
 
 Returns {region: {scored_pixels, valid_pixels, bad_percent, bad_valid_percent, density_percent,
-mean_abs_error_px, rms_error_px}} for the regions "all", "nonocc" and "disc" there are, with
-bad_percent and bad_valid_percent as {threshold_px: percent} for 0.5, 1, 2 and 4 px.)");
+mae_px, rms_px}} for the regions "all", "nonocc" and "disc" there are — the "regions" of
+`videt eval --json` — with bad_percent and bad_valid_percent as {"0.5": %, "1": %, "2": %, "4": %}
+(bad: |d - d_gt| above that many px, or no estimate).)");
 }
 
 }  // namespace videt::python
