@@ -291,7 +291,7 @@ endif()
 # (pytest's tmp_path under --basetemp), the `videt` command and the bundled data named by
 # environment variables.
 if(VIDET_HAVE_PYTHON AND NOT videt_sanitized)
-  foreach(unit images stereo calibration relief explore eval pipeline)
+  foreach(unit images stereo calibration relief explore eval pipeline stub)
     add_test(NAME python_${unit}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python_scratch_${unit}

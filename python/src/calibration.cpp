@@ -19,7 +19,7 @@ public:
         : path_(path), calibration_(calibration::read_calibration(path)),
           rectifier_(std::make_unique<calibration::StereoRectifier>(calibration_, path)) {}
 
-    py::tuple rectify(const py::handle& left, const py::handle& right) const {
+    py::tuple rectify(const py::array& left, const py::array& right) const {
         const ImageU8 raw_left = to_image<std::uint8_t>(left, "left", true);
         const ImageU8 raw_right = to_image<std::uint8_t>(right, "right", true);
         ImageU8 out_left, out_right;
@@ -30,7 +30,7 @@ public:
         return py::make_tuple(to_array(std::move(out_left)), to_array(std::move(out_right)));
     }
 
-    py::array_t<float> depth(const py::handle& disparity) const {
+    py::array_t<float> depth(const py::array& disparity) const {
         const ImageF32 d = to_image<float>(disparity, "disparity", false);
         ImageF32 z;
         calibration::depth_from_disparity(d, calibration_, z);

@@ -38,7 +38,7 @@ py::dict percentages(const std::array<double, eval::kBadThresholdsPx.size()>& va
     return d;
 }
 
-py::dict evaluate(const py::handle& estimate, const py::object& ground_truth, double gt_scale, const std::string& mask_dir) {
+py::dict evaluate(const py::array& estimate, const py::object& ground_truth, double gt_scale, const std::string& mask_dir) {
     const ImageF32 e = to_image<float>(estimate, "estimate", false);
     eval::GroundTruth gt;
     if (py::isinstance<py::array>(ground_truth)) {

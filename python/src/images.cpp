@@ -46,7 +46,7 @@ py::array read_image_array(const std::string& path, bool gray) {
     return to_array(std::move(decoded.samples));
 }
 
-void write_image_array(const std::string& path, const py::handle& image) {
+void write_image_array(const std::string& path, const py::array& image) {
     const std::string ext = lower_extension(path);
     const bool png = ext == "png", pnm = ext == "pgm" || ext == "ppm" || ext == "pnm";
     if (ext == "pfm") {
@@ -98,7 +98,7 @@ The file is written under a temporary name and renamed: a failure leaves no part
 (height, width, 3); the array owns the pixels read (no copy).)");
     m.def(
         "write_pfm",
-        [](const std::string& path, const py::handle& image) {
+        [](const std::string& path, const py::array& image) {
             const ImageF32 f = to_image<float>(image, "image", true);
             py::gil_scoped_release release;
             write_pfm(path, f);
@@ -122,7 +122,7 @@ invalid), or a gray 8/16-bit PNG/PNM (Middlebury ground truth) as value / dispar
 0 = invalid (+inf); a PNG/PNM needs disparity_scale > 0. A PFM tagged a depth map is refused.)");
     m.def(
         "to_gray",
-        [](const py::handle& image) {
+        [](const py::array& image) {
             const ImageU8 colour = to_image<std::uint8_t>(image, "image", true);
             return to_array(to_gray(colour));
         },

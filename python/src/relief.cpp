@@ -101,8 +101,8 @@ py::dict stats_dict(const relief::ReliefStats& s) {
 
 py::tuple point(const relief::Vec3& v) { return py::make_tuple(v.x(), v.y(), v.z()); }
 
-py::dict export_model(const PyRelief& self, const std::string& path, const py::object& texture, double base_mm) {
-    const ImageU8 image = texture.is_none() ? ImageU8() : to_image<std::uint8_t>(texture, "texture", true);
+py::dict export_model(const PyRelief& self, const std::string& path, const std::optional<py::array>& texture, double base_mm) {
+    const ImageU8 image = texture ? to_image<std::uint8_t>(*texture, "texture", true) : ImageU8();
     relief::ExportOptions options;
     options.base_mm = base_mm;
     relief::ExportSummary s;
@@ -146,7 +146,7 @@ triangles, counter-clockwise seen from +z.)";
 void bind_relief(py::module_& m) {
     const ReliefParams d;
     py::class_<PyRelief>(m, "ReliefModel", kReliefDoc)
-        .def(py::init([](const py::handle& disparity, int step, double width_mm, double height_mm, const std::string& map,
+        .def(py::init([](const py::array& disparity, int step, double width_mm, double height_mm, const std::string& map,
                          double compression, double focal_baseline, double depth_scale, double depth_range_mm,
                          const std::optional<std::pair<double, double>>& disparity_range, const std::string& invalid) {
                  const ReliefParams p = relief_params(step, width_mm, height_mm, map, compression, focal_baseline,

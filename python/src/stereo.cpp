@@ -61,7 +61,7 @@ public:
         matcher_ = std::make_unique<stereo::StereoMatcher>(params, width, height, *pool_);
     }
 
-    py::array_t<float> match(const py::handle& left, const py::handle& right) {
+    py::array_t<float> match(const py::array& left, const py::array& right) {
         ImageF32 disparity;
         {
             const Inputs in = inputs(left, right);
@@ -73,7 +73,7 @@ public:
         return to_array(std::move(disparity));
     }
 
-    py::dict match_all(const py::handle& left, const py::handle& right) {
+    py::dict match_all(const py::array& left, const py::array& right) {
         stereo::StereoResult out;
         double seconds = 0.0;
         {
@@ -114,7 +114,7 @@ private:
         py::array_t<std::uint8_t> left, right;
     };
 
-    Inputs inputs(const py::handle& left, const py::handle& right) const {
+    Inputs inputs(const py::array& left, const py::array& right) const {
         Inputs in{input_array<std::uint8_t>(left, "left", false), input_array<std::uint8_t>(right, "right", false)};
         for (const auto& [array, name] : {std::pair{&in.left, "left"}, std::pair{&in.right, "right"}})
             if (array->shape(0) != height() || array->shape(1) != width())

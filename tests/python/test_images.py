@@ -56,7 +56,7 @@ def test_bad_arrays_are_refused_with_type_and_value_errors(tmp_path):
     path = str(tmp_path / "x.pfm")
     with pytest.raises(TypeError, match="image: must have dtype float32, not float64"):
         videt.write_pfm(path, np.zeros((4, 4)))
-    with pytest.raises(TypeError, match="image: must be a numpy.ndarray of float32, not list"):
+    with pytest.raises(TypeError, match="incompatible function arguments"):  # (pybind11: not an array)
         videt.write_pfm(path, [[1.0]])
     with pytest.raises(ValueError, match="image: must be a 2-D array"):
         videt.write_pfm(path, np.zeros((2, 2, 2, 2), np.float32))
