@@ -4,6 +4,7 @@ import gc
 import pydoc
 import sys
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -113,23 +114,28 @@ def test_the_gil_is_released_while_matching(data_dir):
     done = threading.Event()
     ticks = [0]
 
-    def count():  # runs only while the matching thread does not hold the GIL
+    def count():  # gives the GIL back after every tick: it counts only while no one else holds it
         while not done.is_set():
             ticks[0] += 1
+            time.sleep(0)
 
-    counter = threading.Thread(target=count)
     old = sys.getswitchinterval()
-    sys.setswitchinterval(10.0)  # with the GIL held throughout, the counter would not run at all
+    sys.setswitchinterval(10.0)  # nothing takes the GIL from a thread that holds it
+    counter = threading.Thread(target=count)
     try:
         counter.start()
+        while ticks[0] == 0:
+            time.sleep(0.001)
+        during = 0
         for _ in range(3):
-            matcher.match(left, right)
-        seen = ticks[0]
+            before = ticks[0]
+            matcher.match(left, right)  # the counter ticks meanwhile only if match() let go of the GIL
+            during += ticks[0] - before
     finally:
         done.set()
         sys.setswitchinterval(old)
         counter.join()
-    assert seen > 0
+    assert during > 0
 
 
 def test_bad_inputs(data_dir):
