@@ -1,5 +1,6 @@
 """videt.run: a live session on its own thread with a callback per frame."""
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -11,9 +12,10 @@ def test_every_frame_reaches_the_callback_on_the_simulated_clock():
     frames = []
     threads = set()
 
-    def on_frame(frame):
+    def on_frame(frame):  # slower than the pipeline makes frames: it must wait for this
         threads.add(threading.get_ident())
         frames.append((frame["index"], frame["capture_s"], frame["disparity"], frame["left"], frame["relief"]))
+        time.sleep(0.03)
 
     session = videt.run("synthetic:person", seconds=1.0, simulated=True, fps=10, synthetic_size=(160, 120),
                         max_disparity=15, on_frame=on_frame)
