@@ -261,24 +261,12 @@ frames_delivered, frames_skipped}, raising the pipeline's error or the callback'
            std::pair<int, int> synthetic_size, int max_disparity, int stereo_threads, const std::string& device,
            const std::string& path, const std::string& record, int record_every, const std::string& calibration,
            bool pin_threads, bool realtime_priority, double spin_us, std::function<void(py::dict)> on_frame) {
-            RunSettings s;
-            s.source = source;
-            s.seconds = seconds;
-            s.simulated = simulated;
-            s.fps = fps;
-            s.loop = loop;
-            s.seed = seed;
-            s.synthetic_size = synthetic_size;
-            s.max_disparity = max_disparity;
-            s.stereo_threads = stereo_threads;
-            s.device = device;
-            s.path = path;
-            s.record = record;
-            s.record_every = record_every;
-            s.calibration = calibration;
-            s.pin_threads = pin_threads;
-            s.realtime_priority = realtime_priority;
-            s.spin_us = spin_us;
+            const RunSettings s{.source = source, .device = device, .path = path, .record = record,
+                                .calibration = calibration, .seconds = seconds, .fps = fps, .spin_us = spin_us,
+                                .simulated = simulated, .loop = loop, .pin_threads = pin_threads,
+                                .realtime_priority = realtime_priority, .seed = seed, .synthetic_size = synthetic_size,
+                                .max_disparity = max_disparity, .stereo_threads = stereo_threads,
+                                .record_every = record_every};
             return std::make_unique<LiveSession>(s, std::move(on_frame));
         },
         py::arg("source") = "synthetic:person", py::kw_only(), py::arg("seconds") = 10.0, py::arg("simulated") = false,

@@ -87,16 +87,10 @@ py::array_t<std::int32_t> triangles(const ReliefModel& m) {
 }
 
 py::dict stats_dict(const relief::ReliefStats& s) {
-    py::dict d;
-    d["columns"] = s.columns;
-    d["rows"] = s.rows;
-    d["samples"] = s.samples;
-    d["invalid_samples"] = s.invalid_samples;
-    d["filled_samples"] = s.filled_samples;
-    d["dropped_cells"] = s.dropped_cells;
-    d["vertices"] = s.vertices;
-    d["triangles"] = s.triangles;
-    return d;
+    using namespace pybind11::literals;
+    return py::dict("columns"_a = s.columns, "rows"_a = s.rows, "samples"_a = s.samples,
+                    "invalid_samples"_a = s.invalid_samples, "filled_samples"_a = s.filled_samples,
+                    "dropped_cells"_a = s.dropped_cells, "vertices"_a = s.vertices, "triangles"_a = s.triangles);
 }
 
 py::tuple point(const relief::Vec3& v) { return py::make_tuple(v.x(), v.y(), v.z()); }

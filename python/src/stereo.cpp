@@ -142,24 +142,14 @@ private:
 };
 
 py::dict params_dict(const StereoParams& p) {
-    py::dict d;
-    d["max_disparity"] = p.max_disparity;
-    d["min_disparity"] = p.min_disparity;
-    d["window"] = p.window;
-    d["cost_truncation"] = p.cost_truncation;
-    d["norm_window"] = p.norm_window;
-    d["lr_tolerance"] = p.left_right_tolerance_px;
-    d["texture_variance"] = p.texture_min_variance;
-    d["median"] = p.median_window;
-    d["smooth"] = p.smooth_window;
-    d["fill_gradient"] = p.fill_max_gradient;
-    d["lr_check"] = p.left_right_check;
-    d["texture_check"] = p.texture_check;
-    d["uniqueness"] = p.uniqueness_check;
-    d["subpixel"] = p.subpixel;
-    d["fill"] = p.fill;
-    d["simd"] = simd_name(p.simd);
-    return d;
+    using namespace pybind11::literals;
+    return py::dict("max_disparity"_a = p.max_disparity, "min_disparity"_a = p.min_disparity, "window"_a = p.window,
+                    "cost_truncation"_a = p.cost_truncation, "norm_window"_a = p.norm_window,
+                    "lr_tolerance"_a = p.left_right_tolerance_px, "texture_variance"_a = p.texture_min_variance,
+                    "median"_a = p.median_window, "smooth"_a = p.smooth_window, "fill_gradient"_a = p.fill_max_gradient,
+                    "lr_check"_a = p.left_right_check, "texture_check"_a = p.texture_check,
+                    "uniqueness"_a = p.uniqueness_check, "subpixel"_a = p.subpixel, "fill"_a = p.fill,
+                    "simd"_a = simd_name(p.simd));
 }
 
 }  // namespace
@@ -171,22 +161,12 @@ void bind_stereo(py::module_& m) {
                          int norm_window, int lr_tolerance, double texture_variance, int median, int smooth,
                          double fill_gradient, bool lr_check, bool texture_check, bool uniqueness, bool subpixel,
                          bool fill, const std::string& simd, int threads) {
-                 StereoParams p;
-                 p.max_disparity = max_disparity;
-                 p.min_disparity = min_disparity;
-                 p.window = window;
-                 p.cost_truncation = cost_truncation;
-                 p.norm_window = norm_window;
-                 p.left_right_tolerance_px = lr_tolerance;
-                 p.texture_min_variance = texture_variance;
-                 p.median_window = median;
-                 p.smooth_window = smooth;
-                 p.fill_max_gradient = fill_gradient;
-                 p.left_right_check = lr_check;
-                 p.texture_check = texture_check;
-                 p.uniqueness_check = uniqueness;
-                 p.subpixel = subpixel;
-                 p.fill = fill;
+                 StereoParams p{.min_disparity = min_disparity, .max_disparity = max_disparity, .window = window,
+                                .norm_window = norm_window, .cost_truncation = cost_truncation, .left_right_check = lr_check,
+                                .left_right_tolerance_px = lr_tolerance, .texture_check = texture_check,
+                                .texture_min_variance = texture_variance, .uniqueness_check = uniqueness,
+                                .subpixel = subpixel, .median_window = median, .fill = fill,
+                                .fill_max_gradient = fill_gradient, .smooth_window = smooth};
                  if (!parse_simd(simd.c_str(), p.simd))
                      throw ParameterError("StereoParams::simd", "'" + simd + "' is not one of scalar, sse2, avx2, avx512, best");
                  return std::make_unique<PyStereoMatcher>(width, height, p, threads);

@@ -29,6 +29,7 @@ def test_maps_equal_the_commands_byte_for_byte(cli, data_dir, tmp_path, scene, k
     run_cli(cli, "stereo", folder / "left.png", folder / "right.png", "-o", cli_dense, "--semi-dense", cli_semi, *flags)
     left, right = gray_pair(data_dir, scene)
     matcher = videt.StereoMatcher(left.shape[1], left.shape[0], **keywords)
+    assert {k: matcher.params[k] for k in keywords if k != "threads"} == {k: v for k, v in keywords.items() if k != "threads"}
     dense = matcher.match(left, right)
     everything = matcher.match_all(left, right)
     py_dense, py_semi = tmp_path / "py.pfm", tmp_path / "py_semi.pfm"
