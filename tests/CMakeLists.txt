@@ -291,7 +291,7 @@ endif()
 # (pytest's tmp_path under --basetemp), the `videt` command and the bundled data named by
 # environment variables.
 if(VIDET_HAVE_PYTHON AND NOT videt_sanitized)
-  foreach(unit images stereo calibration relief explore eval pipeline stub install)
+  foreach(unit images stereo calibration relief explore eval pipeline live stub install)
     add_test(NAME python_${unit}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python_scratch_${unit}
@@ -299,4 +299,5 @@ if(VIDET_HAVE_PYTHON AND NOT videt_sanitized)
     set_tests_properties(python_${unit} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;VIDET_CLI=$<TARGET_FILE:videt_cli>;VIDET_DATA_DIR=${VIDET_DATA_DIR};VIDET_SOURCE_DIR=${PROJECT_SOURCE_DIR};VIDET_BUILD_DIR=${PROJECT_BINARY_DIR};VIDET_CMAKE=${CMAKE_COMMAND};VIDET_PYTHON_INSTALL_DIR=${VIDET_PYTHON_INSTALL_DIR}")
   endforeach()
+  set_tests_properties(python_live PROPERTIES RESOURCE_GROUPS cpus:1)  # (a real-time haptic loop)
 endif()
