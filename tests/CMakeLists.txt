@@ -288,8 +288,8 @@ endif()
 
 # The Python module's tests (tests/python/, pytest), in the plain builds only (python/CMakeLists.txt
 # builds no module under the sanitizers): one CTest test per file, each in its own scratch folder
-# (pytest's tmp_path under --basetemp), the `videt` command and the bundled data named by
-# environment variables.
+# (pytest's tmp_path under --basetemp; no bytecode written beside the sources), the `videt`
+# command and the bundled data named by environment variables.
 if(VIDET_HAVE_PYTHON AND NOT videt_sanitized)
   foreach(unit images stereo calibration relief explore eval pipeline live stub install)
     add_test(NAME python_${unit}
@@ -297,7 +297,7 @@ if(VIDET_HAVE_PYTHON AND NOT videt_sanitized)
                      --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python_scratch_${unit}
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${unit}.py)
     set_tests_properties(python_${unit} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;VIDET_CLI=$<TARGET_FILE:videt_cli>;VIDET_DATA_DIR=${VIDET_DATA_DIR};VIDET_SOURCE_DIR=${PROJECT_SOURCE_DIR};VIDET_BUILD_DIR=${PROJECT_BINARY_DIR};VIDET_CMAKE=${CMAKE_COMMAND};VIDET_PYTHON_INSTALL_DIR=${VIDET_PYTHON_INSTALL_DIR}")
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;VIDET_CLI=$<TARGET_FILE:videt_cli>;VIDET_DATA_DIR=${VIDET_DATA_DIR};VIDET_SOURCE_DIR=${PROJECT_SOURCE_DIR};VIDET_BUILD_DIR=${PROJECT_BINARY_DIR};VIDET_CMAKE=${CMAKE_COMMAND};VIDET_PYTHON_INSTALL_DIR=${VIDET_PYTHON_INSTALL_DIR}")
   endforeach()
   set_tests_properties(python_live PROPERTIES RESOURCE_GROUPS cpus:1)  # (a real-time haptic loop)
 endif()
