@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
 """The Python call's overhead on StereoMatcher.match: a 640 x 480 pair (Middlebury's teddy,
-resized by nearest-neighbour sampling), each call timed from Python and against the C++ matcher's
-own time for the same pair in the same process (StereoMatcher.last_compute_s). The overhead is the
-checks, the copy of both views into the matcher, the GIL released and taken back, and the result
-handed over as an array. Prints the medians and the overhead in % of the match.
+resized by nearest-neighbour sampling), disparities 0..63, matched from Python and in a C++ loop
+in the same process (StereoMatcher._time_compute: the views copied once, the result's storage
+reused, as a C++ program calls the matcher), one after the other so that each pair sees the same
+machine; the overhead is the median of the pairs' differences. The overhead is the argument checks, the copy of both views, the GIL released and taken
+back, and the result handed over as a new array (its first touch included). Prints the medians and
+the overhead in % of the C++ match; also against the matcher's own time inside each Python call
+(last_compute_s).
 
-  PYTHONPATH=build/python python3 bench/bench_python.py [--calls 60] [--threads 1] [--scene data/stereo/teddy]
+  PYTHONPATH=build/python python3 bench/bench_python.py [--calls 200] [--threads 1] [--scene data/stereo/teddy]
 """
 import argparse
 import pathlib
@@ -26,7 +29,7 @@ def resized(image, width, height):
 def main():
     here = pathlib.Path(__file__).resolve().parents[1]
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--calls", type=int, default=60)
+    parser.add_argument("--calls", type=int, default=200)
     parser.add_argument("--threads", type=int, default=1, help="matcher threads (0 = all cores)")
     parser.add_argument("--scene", default=str(here / "data" / "stereo" / "teddy"))
     o = parser.parse_args()
@@ -36,18 +39,20 @@ def main():
     matcher = videt.StereoMatcher(640, 480, max_disparity=63, threads=o.threads)
     for _ in range(3):  # warm: buffers sized, caches filled
         matcher.match(left, right)
-    call_s, compute_s = [], []
-    for _ in range(o.calls):
+    call_s, inside_s, loop_s = [], [], []
+    for _ in range(o.calls):  # in pairs: one call from Python, one in C++, on the same machine's moment
         t0 = time.perf_counter()
         matcher.match(left, right)
         call_s.append(time.perf_counter() - t0)
-        compute_s.append(matcher.last_compute_s)
-    overhead_s = [c - m for c, m in zip(call_s, compute_s)]
-    call, compute, overhead = (statistics.median(v) for v in (call_s, compute_s, overhead_s))
-    print(f"640x480, disparities 0..63, {matcher.threads} thread(s), {o.calls} calls: match() {call * 1e3:.2f} ms, "
-          f"C++ compute {compute * 1e3:.2f} ms, overhead {overhead * 1e6:.0f} us = {100 * overhead / compute:.2f}% "
-          f"of the match (medians)")
-
+        inside_s.append(matcher.last_compute_s)
+        loop_s += matcher._time_compute(left, right, 1)
+    loop = statistics.median(loop_s)
+    overhead = statistics.median(c - m for c, m in zip(call_s, loop_s))
+    inside = statistics.median(c - m for c, m in zip(call_s, inside_s))
+    print(f"640x480, disparities 0..63, {matcher.threads} thread(s), {o.calls} pairs of calls (medians): "
+          f"match() in a C++ loop {loop * 1e3:.3f} ms, from Python {statistics.median(call_s) * 1e3:.3f} ms; "
+          f"overhead {overhead * 1e6:.0f} us = {100 * overhead / loop:.2f}% of the match "
+          f"({inside * 1e6:.0f} us = {100 * inside / loop:.2f}% against the matcher's own time inside the call)")
 
 if __name__ == "__main__":
     main()

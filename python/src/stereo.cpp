@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "bindings.hpp"
 #include "videt/error.hpp"
@@ -97,6 +98,23 @@ public:
         d["at_last_disparity_pixels"] = out.at_last_disparity_pixels;
         d["at_last_disparity_share"] = out.at_last_disparity_share();
         return d;
+    }
+
+    // The benchmark's reference (bench/bench_python.py): the pair matched `repeats` times in a C++
+    // loop, the views copied once and the result's storage reused, as a C++ program calls it.
+    std::vector<double> time_compute(const py::array& left, const py::array& right, int repeats) {
+        std::vector<double> seconds;
+        const Inputs in = inputs(left, right);
+        py::gil_scoped_release release;
+        const std::lock_guard lock(mutex_);
+        copy_into(in.left, left_);
+        copy_into(in.right, right_);
+        for (int i = 0; i < repeats; ++i) {
+            const auto t0 = std::chrono::steady_clock::now();
+            matcher_->compute(left_, right_, result_);
+            seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+        return seconds;
     }
 
     int width() const { return matcher_->width(); }
@@ -193,6 +211,8 @@ its pixels and outlives the matcher. The GIL is released while VSA runs.)")
   stage_ms    {stage: ms} of this call (preprocess, match, validate, subpixel, median, fill, smooth)
   compute_s   the C++ matcher's time for the pair, s
   matched_pixels, at_last_disparity_pixels, at_last_disparity_share  (the range check of `videt stereo`))")
+        .def("_time_compute", &PyStereoMatcher::time_compute, py::arg("left"), py::arg("right"), py::arg("repeats"),
+             "For bench/bench_python.py: seconds of each of `repeats` matches of the pair in a C++ loop (no Python between)")
         .def_property_readonly("width", &PyStereoMatcher::width, "View width, px")
         .def_property_readonly("height", &PyStereoMatcher::height, "View height, px")
         .def_property_readonly("threads", &PyStereoMatcher::threads, "Threads of the matcher's pool (the caller's included)")
