@@ -122,7 +122,9 @@ TEST(Layers, TheTableIsALadderWithEveryLayerAbove) {
     EXPECT_TRUE(table.at("core").depends.empty());
     for (const auto& [name, layer] : table) {
         EXPECT_FALSE(layer.depends.count(name)) << name << " links itself through a cycle";
-        if (name != "core") EXPECT_TRUE(layer.depends.count("core")) << name;
+        if (name != "core") {
+            EXPECT_TRUE(layer.depends.count("core")) << name;
+        }
     }
     // The lower layers know nothing of those above: VSA no relief, the relief no haptics, the
     // haptics no pipeline.

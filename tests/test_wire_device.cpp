@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <new>
 
 #include "videt/haptics/control/haptic_controller.hpp"
 #include "videt/haptics/device/random.hpp"
@@ -14,6 +16,17 @@
 
 namespace videt::haptics {
 namespace {
+
+TEST(WireDeviceConfig, ADefaultMadeDescriptionHasItsAnchorsAtZero) {
+    // Eigen's vectors are not zeroed by default: a description made where memory held anything
+    // else must still hold zero anchors, or two of them compare and print differently
+    // (PipelineSettings). Made over memory filled with a pattern, so that garbage shows.
+    alignas(WireDeviceConfig) unsigned char storage[sizeof(WireDeviceConfig)];
+    std::memset(storage, 0x5A, sizeof storage);
+    const auto* c = new (storage) WireDeviceConfig;
+    for (const Vec3& a : c->anchors_mm) EXPECT_EQ(a, Vec3::Zero());
+    c->~WireDeviceConfig();
+}
 
 TEST(WireActuator, CableCannotPush) {
     const WireDeviceConfig d = default_device_config("three-wire");

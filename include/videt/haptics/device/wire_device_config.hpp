@@ -67,7 +67,13 @@ struct TensionPidParams {
 struct WireDeviceConfig {
     std::string name = "three-wire";
     int wire_count = 3;
-    std::array<Vec3, kMaxWires> anchors_mm{};  // where each wire leaves the frame, relief frame
+    // Where each wire leaves the frame, relief frame (all zero until set: Eigen's vectors are not
+    // zeroed by {}, and two default-made descriptions must compare and print the same).
+    std::array<Vec3, kMaxWires> anchors_mm = [] {
+        std::array<Vec3, kMaxWires> zero;
+        zero.fill(Vec3::Zero());
+        return zero;
+    }();
     double drum_radius_mm = 6.0;
     double tension_min_n = 0.5;   // every wire stays taut (Springhead SPIDAR: 0.5 N; 0.25 N for 1 and 3 wires)
     double tension_max_n = 20.0;  // Springhead SPIDAR: 20 N
