@@ -69,41 +69,6 @@ void write_plot(const std::string& path, const std::string& input, const std::st
     file.commit();
 }
 
-// The path over the relief, refused (videt::Error) where the device cannot measure the thimble.
-// A relief that does not fit the device is the fault of its file (a model) or of the flag
-// that sized it; a path of the user's own that leaves the workspace is --path's.
-haptics::ExplorationPath path_in_workspace(const ExploreCliOptions& o, const haptics::WireDeviceConfig& device,
-                                           const relief::ReliefModel& model) {
-    const double ex = model.extent_x_mm(), ey = model.extent_y_mm();
-    if (2.0 * o.margin_mm >= ex || 2.0 * o.margin_mm >= ey)
-        throw Error("--margin-mm: " + std::to_string(o.margin_mm) + " mm leaves nothing of the relief to explore");
-    const bool model_file = relief::is_relief_model(o.input);
-    const std::string raster_blame = model_file ? o.input : "--width-mm";
-    const haptics::Vec3& lo = device.workspace_min_mm;
-    const haptics::Vec3& hi = device.workspace_max_mm;
-    const auto outside = [&](const haptics::Vec2& p) {
-        return p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y();
-    };
-    const auto refuse = [&](const std::string& blame, const haptics::Vec2& p) {
-        char buf[256];
-        std::snprintf(buf, sizeof buf,
-                      ": point (%.1f, %.1f) mm lies outside the device workspace x %.0f..%.0f, y %.0f..%.0f mm "
-                      "(relief %.1f x %.1f mm)",
-                      p.x(), p.y(), lo.x(), hi.x(), lo.y(), hi.y(), ex, ey);
-        throw Error(blame + buf);
-    };
-    const haptics::Vec2 far_corner(ex - o.margin_mm, ey - o.margin_mm);
-    if (o.path == "raster" && outside(far_corner)) refuse(raster_blame, far_corner);  // before the raster is built
-    haptics::ExplorationPath path =
-        haptics::ExplorationPath::parse(o.path, {ex, ey, o.margin_mm, o.raster_spacing_mm}, "--path");
-    for (const haptics::Vec2& p : path.points())
-        if (outside(p)) refuse(o.path == "raster" ? raster_blame : "--path", p);
-    if (model.bounds().max_mm.z() + 5.0 > hi.z())
-        throw Error((model_file ? o.input : "--height-mm") + ": the relief (" + std::to_string(model.bounds().max_mm.z()) +
-                    " mm high) rises too close to the top of the device workspace (" + std::to_string(hi.z()) + " mm)");
-    return path;
-}
-
 int run_explore(ExploreCliOptions& o) {
     // Options first, so that a bad one fails before any work or output.
     o.explore.validate();
@@ -127,7 +92,12 @@ int run_explore(ExploreCliOptions& o) {
     const std::shared_ptr<const relief::ReliefModel> model = relief::load_relief_input(o.input, o.relief);
     if (model->empty()) throw Error(o.input + ": no valid disparity left to model");
     const haptics::ReliefSurface surface(model);
-    const haptics::ExplorationPath path = path_in_workspace(o, device, *model);
+    // A relief that does not fit the device is the fault of its file (a model) or of the flag
+    // that sized it.
+    const bool model_file = relief::is_relief_model(o.input);
+    const haptics::ExplorationPath path =
+        haptics::path_in_workspace(o.path, *model, device, o.margin_mm, o.raster_spacing_mm,
+                                   model_file ? o.input : "--width-mm", model_file ? o.input : "--height-mm");
     const double ex = model->extent_x_mm(), ey = model->extent_y_mm();
 
     // Every output staged before the run (a folder that cannot be written fails now). SIGINT or

@@ -68,34 +68,12 @@ py::dict trace_columns(std::span<const TraceRow> rows, int wires) {
 }
 
 // The path over the relief, every point inside the device's workspace and the relief under its top.
-haptics::ExplorationPath path_over(const std::string& spec, const relief::ReliefModel& model,
-                                   const haptics::WireDeviceConfig& device, double margin_mm, double spacing_mm) {
-    const double ex = model.extent_x_mm(), ey = model.extent_y_mm();
-    if (!(margin_mm >= 0.0) || 2.0 * margin_mm >= std::min(ex, ey))
-        throw ParameterError("--margin-mm", "must be >= 0 and leave some of the " + std::to_string(ex) + " x " +
-                                                std::to_string(ey) + " mm relief to explore");
-    haptics::ExplorationPath path =
-        haptics::ExplorationPath::parse(spec, {ex, ey, margin_mm, spacing_mm}, "--path");
-    const haptics::Vec3& lo = device.workspace_min_mm;
-    const haptics::Vec3& hi = device.workspace_max_mm;
-    for (const haptics::Vec2& p : path.points())
-        if (p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y()) {
-            char text[200];
-            std::snprintf(text, sizeof text, "point (%.1f, %.1f) mm of the path lies outside the %s workspace x %.0f..%.0f, y %.0f..%.0f mm",
-                          p.x(), p.y(), device.name.c_str(), lo.x(), hi.x(), lo.y(), hi.y());
-            throw ParameterError("--path", text);
-        }
-    if (model.bounds().max_mm.z() + 5.0 > hi.z())
-        throw ParameterError("--height-mm", "the relief rises to within 5 mm of the top of the device workspace (" +
-                                                std::to_string(hi.z()) + " mm)");
-    return path;
-}
-
 py::dict explore(const py::object& relief_or_path, const std::string& device_spec, const std::string& path_spec,
                  double raster_spacing_mm, double margin_mm, double speed_mm_s, double push_n, double stiffness_n_per_mm,
                  double seconds, std::uint64_t seed, const std::optional<std::string>& trace_path, int every_ticks,
                  double disparity_scale, double width_mm, double height_mm) {
     std::shared_ptr<const relief::ReliefModel> model;
+    std::string model_file;  // a model read from a file: what a relief that does not fit is blamed on
     if (py::isinstance<PyRelief>(relief_or_path)) {
         model = relief_or_path.cast<const PyRelief&>().model;
     } else {
@@ -103,7 +81,9 @@ py::dict explore(const py::object& relief_or_path, const std::string& device_spe
         o.disparity_scale = disparity_scale;
         o.params.width_mm = width_mm;
         o.params.height_mm = height_mm;
-        model = relief::load_relief_input(relief_or_path.cast<std::string>(), o);
+        const std::string input = relief_or_path.cast<std::string>();
+        model = relief::load_relief_input(input, o);
+        if (relief::is_relief_model(input)) model_file = input;
     }
     if (model->empty()) throw Error("relief: no valid triangle to explore");
     if (every_ticks < 1) throw ParameterError("every_ticks", "must be at least 1");
@@ -119,7 +99,10 @@ py::dict explore(const py::object& relief_or_path, const std::string& device_spe
     device_options.allow_real = false;  // explore simulates its device, as `videt explore` does
     const haptics::WireDeviceConfig device = haptics::open_device(device_spec, device_options).config;
     const haptics::ReliefSurface surface(model);
-    const haptics::ExplorationPath path = path_over(path_spec, *model, device, margin_mm, raster_spacing_mm);
+    const haptics::ExplorationPath path =  // as `videt explore` lays it, with the command's messages
+        haptics::path_in_workspace(path_spec, *model, device, margin_mm, raster_spacing_mm,
+                                   model_file.empty() ? "--width-mm" : model_file,
+                                   model_file.empty() ? "--height-mm" : model_file);
 
     std::unique_ptr<haptics::ExploreSession> session;
     haptics::ExploreMetrics metrics;

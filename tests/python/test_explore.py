@@ -52,3 +52,17 @@ def test_bad_options_raise_the_commands_message(cli, data_dir, tmp_path):
     assert str(caught.value) == expected
     with pytest.raises(videt.Error, match="^--path: "):
         videt.explore(str(gt), disparity_scale=16, path="line:1,2")
+
+
+def test_a_path_outside_the_workspace_is_the_commands_message(cli, data_dir, tmp_path):
+    # The same check lays the path for both (haptics::path_in_workspace): the same line, naming
+    # --path for a path of the user's own and the flag that sized the relief for the raster.
+    gt = data_dir / "stereo" / "tsukuba" / "gt.png"
+    for path, extra in (("line:10,10,400,10", []), ("raster", ["--width-mm", 300])):
+        expected = cli_error(cli, "explore", gt, "--disparity-scale", 16, "--path", path, *extra,
+                             "--seconds", 1, "--trace", tmp_path / "t.csv")
+        kwargs = {"width_mm": 300.0} if extra else {}
+        with pytest.raises(videt.Error) as caught:
+            videt.explore(str(gt), disparity_scale=16, path=path, seconds=1.0, **kwargs)
+        assert str(caught.value) == expected
+        assert expected.startswith("--path: " if path != "raster" else "--width-mm: ")

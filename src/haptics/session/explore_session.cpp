@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -115,6 +116,34 @@ std::string to_json(const ExploreMetrics& m, int indent) {
         {"safety_hold_ticks", m.safety_hold_ticks},
     };
     return j.dump(indent);
+}
+
+ExplorationPath path_in_workspace(const std::string& spec, const relief::ReliefModel& model, const WireDeviceConfig& device,
+                                  double margin_mm, double raster_spacing_mm, const std::string& relief_source,
+                                  const std::string& height_source) {
+    const double ex = model.extent_x_mm(), ey = model.extent_y_mm();
+    if (2.0 * margin_mm >= ex || 2.0 * margin_mm >= ey)
+        throw Error("--margin-mm: " + std::to_string(margin_mm) + " mm leaves nothing of the relief to explore");
+    const Vec3& lo = device.workspace_min_mm;
+    const Vec3& hi = device.workspace_max_mm;
+    const auto outside = [&](const Vec2& p) { return p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y(); };
+    const auto refuse = [&](const std::string& blame, const Vec2& p) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      ": point (%.1f, %.1f) mm lies outside the device workspace x %.0f..%.0f, y %.0f..%.0f mm "
+                      "(relief %.1f x %.1f mm)",
+                      p.x(), p.y(), lo.x(), hi.x(), lo.y(), hi.y(), ex, ey);
+        throw Error(blame + buf);
+    };
+    const Vec2 far_corner(ex - margin_mm, ey - margin_mm);
+    if (spec == "raster" && outside(far_corner)) refuse(relief_source, far_corner);  // before the raster is built
+    ExplorationPath path = ExplorationPath::parse(spec, {ex, ey, margin_mm, raster_spacing_mm}, "--path");
+    for (const Vec2& p : path.points())
+        if (outside(p)) refuse(spec == "raster" ? relief_source : "--path", p);
+    if (model.bounds().max_mm.z() + 5.0 > hi.z())
+        throw Error(height_source + ": the relief (" + std::to_string(model.bounds().max_mm.z()) +
+                    " mm high) rises too close to the top of the device workspace (" + std::to_string(hi.z()) + " mm)");
+    return path;
 }
 
 }  // namespace videt::haptics

@@ -15,6 +15,7 @@
 #include "videt/haptics/session/haptic_session.hpp"
 #include "videt/haptics/session/trace.hpp"
 #include "videt/haptics/user/exploration_path.hpp"
+#include "videt/relief/relief_model.hpp"
 
 namespace videt::haptics {
 
@@ -63,5 +64,15 @@ private:
 
 // Metrics as a JSON object text.
 std::string to_json(const ExploreMetrics& metrics, int indent = 2);
+
+// The path `spec` (ExplorationPath::parse) over `model`, inset by margin_mm, refused (videt::Error)
+// where the device cannot measure the thimble: a point outside its workspace in x or y, or a
+// relief that rises within 5 mm of its top. The blame goes where the fault is: a relief that does
+// not fit the device is `relief_source`'s (a model file, or the option that sized the relief, as
+// "--width-mm"; `height_source` for its height), a path of the user's own that leaves the
+// workspace is "--path"'s. `videt explore` and the Python module's explore() lay their paths so.
+ExplorationPath path_in_workspace(const std::string& spec, const relief::ReliefModel& model, const WireDeviceConfig& device,
+                                  double margin_mm, double raster_spacing_mm, const std::string& relief_source,
+                                  const std::string& height_source);
 
 }  // namespace videt::haptics
