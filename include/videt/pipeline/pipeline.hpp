@@ -53,8 +53,8 @@ struct PipelineSettings {
     stereo::StereoParams stereo;     // max_disparity also fixes the relief's height range
     int stereo_threads = 1;          // VSA pool; 1 leaves a core to the haptic thread
     relief::ReliefParams relief;     // the height range is fixed to the stereo range (video: stable heights)
-    // The simulated device's description (or the real one's). The built-in three-wire device by
-    // default (a default-made WireDeviceConfig leaves its anchors unset).
+    // The simulated device's description (or the real one's); the built-in three-wire device by
+    // default, as `videt run`'s.
     haptics::WireDeviceConfig device = haptics::default_device_config("three-wire");
     haptics::RenderParams render;
     haptics::VirtualUserParams user;
