@@ -460,6 +460,10 @@ TEST(HostileClient, ASlowHeaderIsClosedWhileRequestsAreAnswered) {
     ::close(slow);
     EXPECT_TRUE(closed.load()) << sent.load() << " bytes sent, one a second";
     EXPECT_LE(sent.load(), 8);
+    // Beast's timer closes the socket before the read's handler runs and counts the timeout: the
+    // client can see the close first (a sanitized run did), so the count is waited for (2 s at most).
+    for (int i = 0; i < 200 && s.counters().connections_timed_out < 1; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
     EXPECT_EQ(s.counters().connections_timed_out, 1);
 }
 
