@@ -24,6 +24,7 @@
 #include "videt/pipeline/pipeline.hpp"
 #include "videt/pipeline/rectified_source.hpp"
 #include "videt/pipeline/source.hpp"
+#include "videt/stereo/matcher.hpp"
 #ifdef VIDET_HAVE_OPENCV
 #include "opencv_adapter.hpp"
 #endif
@@ -174,7 +175,7 @@ int run(const RunOptions& o) {
     const pipeline::StereoMetrics& st = m.stereo;
     if (st.saturated_frames > 0)  // once, over the run
         warn_saturated("videt run",
-                       st.matched_pixels ? static_cast<double>(st.at_last_disparity_pixels) / static_cast<double>(st.matched_pixels) : 0.0,
+                       stereo::at_last_disparity_share(st.at_last_disparity_pixels, st.matched_pixels),
                        max_disparity, calib ? &*calib : nullptr,
                        " (over the run; in " + std::to_string(st.saturated_frames) + " of " + std::to_string(st.frames) +
                            " frames more than 1%)");

@@ -160,7 +160,7 @@ int run_stereo(const StereoOptions& o) {
                     left.width(), left.height(), params.min_disparity, params.max_disparity, pool.size(), median_ms,
                     o.repeat, 100 * density(result.semi_dense), 100 * density(result.disparity));
     }
-    if (result.at_last_disparity_share() > stereo::kSaturatedShare)
+    if (result.saturated())
         warn_saturated("videt stereo", result.at_last_disparity_share(), params.max_disparity, calib.get());
     return 0;
 }

@@ -97,7 +97,7 @@ void VideoSide::process(const FrameSlot& f) {
     relief_ms_max_ = std::max(relief_ms_max_, relief_ms);
     matched_pixels_ += result_.matched_pixels;
     at_last_disparity_pixels_ += result_.at_last_disparity_pixels;
-    saturated_frames_ += result_.at_last_disparity_share() > stereo::kSaturatedShare;
+    saturated_frames_ += result_.saturated();
     const double bad = bad_share(result_.disparity, f.frame.ground_truth_px);
     if (std::isfinite(bad)) {
         bad_sum_ += bad;

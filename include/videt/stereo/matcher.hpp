@@ -19,6 +19,15 @@ namespace videt::stereo {
 enum class Stage : int { preprocess, match, validate, subpixel, median, fill, smooth, count };
 const char* stage_name(Stage stage);
 
+// The share of matched pixels at the range's last disparity above which `videt stereo` and
+// `videt run` warn that the search range ends before the nearest of the scene.
+inline constexpr double kSaturatedShare = 0.01;
+
+// The share of `matched` pixels that were at the range's last disparity (0 when none matched).
+inline double at_last_disparity_share(std::int64_t at_last, std::int64_t matched) {
+    return matched ? static_cast<double>(at_last) / static_cast<double>(matched) : 0.0;
+}
+
 struct StereoResult {
     ImageF32 disparity;       // final dense map, px; +inf where still unknown
     ImageF32 semi_dense;      // after validation and sub-pixel, px; +inf where rejected
@@ -30,13 +39,11 @@ struct StereoResult {
     // is too short).
     std::int64_t matched_pixels = 0, at_last_disparity_pixels = 0;
     double at_last_disparity_share() const {
-        return matched_pixels ? static_cast<double>(at_last_disparity_pixels) / static_cast<double>(matched_pixels) : 0.0;
+        return stereo::at_last_disparity_share(at_last_disparity_pixels, matched_pixels);
     }
+    // Whether more than kSaturatedShare of them were: the range ends before the nearest of the scene.
+    bool saturated() const { return at_last_disparity_share() > kSaturatedShare; }
 };
-
-// The share of matched pixels at the range's last disparity above which `videt stereo` and
-// `videt run` warn that the search range ends before the nearest of the scene.
-inline constexpr double kSaturatedShare = 0.01;
 
 class StereoMatcher {
 public:
