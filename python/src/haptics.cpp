@@ -34,20 +34,10 @@ py::dict trace_columns(std::span<const TraceRow> rows, int wires) {
         names.push_back(header.substr(start, comma - start));
         start = comma + 1;
     }
-    // Each row's values in the header's order (format_trace_row's).
+    // Each row's values in the header's order (the CSV's: for_each_trace_value).
     auto values = [wires](const TraceRow& r, std::vector<double>& v) {
         v.clear();
-        v.push_back(r.t_s);
-        v.insert(v.end(), r.thimble_mm, r.thimble_mm + 3);
-        v.insert(v.end(), r.proxy_mm, r.proxy_mm + 3);
-        v.push_back(r.surface_z_mm);
-        v.push_back(r.contact);
-        v.insert(v.end(), r.ideal_force_n, r.ideal_force_n + 3);
-        v.insert(v.end(), r.force_n, r.force_n + 3);
-        v.insert(v.end(), r.tension_n, r.tension_n + wires);
-        v.insert(v.end(), r.torque_nm, r.torque_nm + wires);
-        v.push_back(r.safety_hold);
-        v.push_back(r.steered);
+        haptics::for_each_trace_value(r, wires, [&v](double value, bool) { v.push_back(value); });
     };
     const auto n = static_cast<py::ssize_t>(rows.size());
     py::array_t<double> table({n, static_cast<py::ssize_t>(names.size())});
@@ -57,12 +47,13 @@ py::dict trace_columns(std::span<const TraceRow> rows, int wires) {
         values(rows[static_cast<std::size_t>(k)], v);
         for (std::size_t c = 0; c < v.size(); ++c) t(k, static_cast<py::ssize_t>(c)) = v[c];
     }
+    std::vector<bool> is_flag;  // the yes/no columns, as bool arrays
+    haptics::for_each_trace_value(TraceRow{}, wires, [&is_flag](double, bool flag) { is_flag.push_back(flag); });
     py::dict columns;
     const py::object flags = py::module_::import("numpy").attr("bool_");
     for (std::size_t c = 0; c < names.size(); ++c) {
         py::array column = table[py::make_tuple(py::slice(py::none(), py::none(), py::none()), py::int_(c))];
-        const bool flag = names[c] == "contact" || names[c] == "safety_hold" || names[c] == "steered";
-        columns[py::str(names[c])] = flag ? column.attr("astype")(flags) : column.attr("copy")();
+        columns[py::str(names[c])] = is_flag[c] ? column.attr("astype")(flags) : column.attr("copy")();
     }
     return columns;
 }

@@ -22,17 +22,7 @@ int format_trace_row(const TraceRow& row, int wires, char* buffer, int capacity)
                               : std::snprintf(buffer + used, capacity - used, "%.6g", v);
         if (w > 0) used = std::min(used + w, capacity - 2);
     };
-    add(row.t_s);
-    for (double v : row.thimble_mm) add(v);
-    for (double v : row.proxy_mm) add(v);
-    add(row.surface_z_mm);
-    add(row.contact ? 1 : 0, true);
-    for (double v : row.ideal_force_n) add(v);
-    for (double v : row.force_n) add(v);
-    for (int w = 0; w < wires; ++w) add(row.tension_n[w]);
-    for (int w = 0; w < wires; ++w) add(row.torque_nm[w]);
-    add(row.safety_hold ? 1 : 0, true);
-    add(row.steered ? 1 : 0, true);
+    for_each_trace_value(row, wires, add);
     buffer[used++] = '\n';
     buffer[used] = '\0';
     return used;

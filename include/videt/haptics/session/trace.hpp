@@ -38,6 +38,23 @@ struct TraceRow {
 
 // The CSV header line (without newline) for a device of `wires` wires.
 std::string trace_csv_header(int wires);
+// Calls visit(value, flag) for each of the row's values in the header's column order; `flag`:
+// a yes/no column (contact, safety_hold, steered), written as 0 or 1. What the CSV writes and
+// the Python module's arrays hold.
+template <typename Visit>
+void for_each_trace_value(const TraceRow& row, int wires, Visit&& visit) {
+    visit(row.t_s, false);
+    for (double v : row.thimble_mm) visit(v, false);
+    for (double v : row.proxy_mm) visit(v, false);
+    visit(row.surface_z_mm, false);
+    visit(row.contact ? 1.0 : 0.0, true);
+    for (double v : row.ideal_force_n) visit(v, false);
+    for (double v : row.force_n) visit(v, false);
+    for (int w = 0; w < wires; ++w) visit(row.tension_n[w], false);
+    for (int w = 0; w < wires; ++w) visit(row.torque_nm[w], false);
+    visit(row.safety_hold ? 1.0 : 0.0, true);
+    visit(row.steered ? 1.0 : 0.0, true);
+}
 // One row as CSV text with its newline into `buffer` ("%.6g" numbers); returns its length.
 // Never allocates; a row never needs more than kTraceRowChars.
 inline constexpr int kTraceRowChars = 1024;
